@@ -1,0 +1,50 @@
+"""vep_exact: the scalar elastic-plastic-viscous model of slowly sheared foams and emulsions, solved exactly.
+
+The model (Marmottant & Graner):
+
+    d(eps)/dt = dU/dt + epsdot_P                  total = elastic + plastic strain rate
+    epsdot_P  = h(U) H(U epsdot) epsdot           plasticity only while loading
+    sigma     = mu U + eta epsdot                 elastic + viscous stress
+
+Importing the package is light: it imports numpy only.  sympy is imported by
+the symbolic functions, mpmath by the high-precision contexts, scipy by the
+numerical reference and the fits, matplotlib by the plots.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+__version__ = "0.1.0"
+
+# public name -> module that defines it (imported on first use)
+_EXPORTS = {
+    # errors
+    "VepError": "errors", "InvalidParameter": "errors", "NoConvergence": "errors",
+    # contexts
+    "FLOAT64": "context", "mp": "context",
+    # materials and yield functions
+    "Material": "material",
+    "YieldFunction": "yielding", "Heaviside": "yielding", "Linear": "yielding",
+    "PowerLaw": "yielding", "Sin2": "yielding",
+    "CustomYield": "custom",
+    # imposed shear
+    "leg": "shear", "elastic_strain": "shear", "imposed_shear": "shear",
+    "startup": "shear", "flow_curve": "shear", "ShearResult": "shear",
+}
+
+__all__ = sorted(_EXPORTS) + ["__version__"]
+
+
+def __getattr__(name):
+    try:
+        module = _EXPORTS[name]
+    except KeyError:
+        raise AttributeError(f"module 'vep_exact' has no attribute {name!r}") from None
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return __all__

@@ -1,0 +1,1 @@
+"""Sub-commands of ``vep``: each module defines HELP, add_arguments(parser) and run(args)."""

@@ -1,0 +1,296 @@
+"""Number contexts: every numerical algorithm of the library is written once, against a context.
+
+Two kinds of context exist (the design of mpmath's ``ctx_fp`` / ``ctx_mp``):
+
+``FLOAT64``
+    numpy float64, vectorised over arrays.  It never imports mpmath.
+``mp(dps)``
+    arbitrary precision at ``dps`` decimal digits, on a *private*
+    :class:`mpmath.MPContext`, so the global ``mpmath.mp.dps`` is never read
+    or changed.  Arrays are numpy object arrays of ``mpf`` numbers, so the same
+    array code runs in both contexts.
+
+An algorithm touches numbers only through the context: ``ctx.exp``,
+``ctx.expm1``, ``ctx.where``, ``ctx.convert``, ``ctx.digamma``, ...
+"""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+from decimal import Decimal
+from functools import lru_cache
+
+import numpy as np
+
+from .errors import InvalidParameter
+
+__all__ = ["FLOAT64", "Float64Context", "MPContext", "mp", "as_context", "MIN_DPS", "MAX_DPS"]
+
+MIN_DPS = 15
+MAX_DPS = 5000
+
+_EULER_GAMMA = 0.57721566490153286060651209008240243
+
+
+def _float64_digamma(x):
+    """Digamma function psi(x) for x > 0, float64, vectorised.
+
+    Recurrence psi(x) = psi(x + 1) - 1/x up to x >= 12, then the asymptotic
+    (Stirling) series; absolute error below 1e-15 for x > 0.
+    """
+    x = np.asarray(x, dtype=float)
+    shift = np.zeros_like(x)
+    comp = np.zeros_like(x)  # Kahan compensation of the recurrence sum
+    y = x.copy()
+    for _ in range(13):
+        small = y < 12.0
+        if not np.any(small):
+            break
+        term = np.where(small, -1.0 / y, 0.0) - comp
+        total = shift + term
+        comp = (total - shift) - term
+        shift = total
+        y = np.where(small, y + 1.0, y)
+    inv2 = 1.0 / (y * y)
+    series = inv2 * (1.0 / 12 - inv2 * (1.0 / 120 - inv2 * (1.0 / 252 - inv2 * (1.0 / 240 - inv2 * (1.0 / 132 - inv2 * (691.0 / 32760 - inv2 / 12.0))))))
+    return shift + ((np.log(y) - 0.5 / y) - series)
+
+
+def _float64_wright_omega(x):
+    """Wright omega function w(x), the solution of w + log(w) = x (real x), float64.
+
+    w(x) = W0(exp(x)) without overflow.  Halley iterations from an asymptotic
+    start; relative error a few ulp.
+    """
+    x = np.asarray(x, dtype=float)
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        big = x > 1.0
+        lx = np.log(np.where(big, x, 2.0))
+        w = np.where(big, x - lx + lx / x, np.exp(np.minimum(x, 1.0)))
+        small = x < -2.0
+        w = np.where(small, np.exp(x) * (1.0 - np.exp(x)), w)
+        w = np.where((~big) & (~small), np.exp(x) / (1.0 + np.exp(x)) * (1 + 0.5 * np.exp(x) / (1 + np.exp(x))), w)
+        for _ in range(10):
+            # Newton on f(w) = w + log(w) - x, f'(w) = 1 + 1/w
+            r = x - w - np.log(w)
+            w_new = w + r * w / (1.0 + w)
+            w_new = np.where(w_new > 0, w_new, 0.5 * w)
+            done = np.all(np.abs(w_new - w) <= 2e-16 * np.abs(w_new))
+            w = w_new
+            if done:
+                break
+    return w
+
+
+# Gauss-Legendre nodes on [0, 1] for smooth integrands in float64
+def _gauss_legendre_01(n: int):
+    t, wts = np.polynomial.legendre.leggauss(n)
+    return 0.5 * (t + 1.0), 0.5 * wts
+
+
+class Float64Context:
+    """numpy float64 context, vectorised.  Results carry about 16 significant digits."""
+
+    name = "float64"
+    dps = 15
+    eps = float(np.finfo(float).eps)
+    tiny = float(np.finfo(float).tiny)
+    pi = math.pi
+    euler = _EULER_GAMMA
+    inf = math.inf
+    is_mp = False
+
+    exp = staticmethod(np.exp)
+    expm1 = staticmethod(np.expm1)
+    log = staticmethod(np.log)
+    log1p = staticmethod(np.log1p)
+    sqrt = staticmethod(np.sqrt)
+    sin = staticmethod(np.sin)
+    cos = staticmethod(np.cos)
+    tan = staticmethod(np.tan)
+    asin = staticmethod(np.arcsin)
+    acos = staticmethod(np.arccos)
+    atan = staticmethod(np.arctan)
+    atan2 = staticmethod(np.arctan2)
+    tanh = staticmethod(np.tanh)
+    atanh = staticmethod(np.arctanh)
+    sinh = staticmethod(np.sinh)
+    cosh = staticmethod(np.cosh)
+    fabs = staticmethod(np.abs)
+    power = staticmethod(np.power)
+    digamma = staticmethod(_float64_digamma)
+    wright_omega = staticmethod(_float64_wright_omega)
+
+    def convert(self, value):
+        """A parameter or array as float64 (strings and Fractions are read exactly, then rounded)."""
+        if isinstance(value, (str, Fraction, Decimal)):
+            return float(value)
+        if isinstance(value, np.ndarray) and value.dtype == object:
+            return value.astype(float)
+        try:
+            return np.asarray(value, dtype=float) if np.ndim(value) else float(value)
+        except TypeError:  # an mpf
+            return float(value)
+
+    def array(self, value):
+        return np.asarray(self.convert(value), dtype=float)
+
+    def zeros_like(self, x):
+        return np.zeros(np.shape(x))
+
+    def where(self, cond, a, b):
+        return np.where(cond, a, b)
+
+    def to_float(self, x):
+        return np.asarray(x, dtype=float)
+
+    def gauss_legendre(self, n: int):
+        """Nodes and weights on [0, 1] (cached)."""
+        return _gl_cache(n)
+
+    def __repr__(self):
+        return "FLOAT64"
+
+
+@lru_cache(maxsize=16)
+def _gl_cache(n):
+    return _gauss_legendre_01(n)
+
+
+class MPContext:
+    """Arbitrary-precision context on a private :class:`mpmath.MPContext` at ``dps`` digits.
+
+    Arrays are numpy object arrays of ``mpf``; scalar results are ``mpf``.
+    """
+
+    is_mp = True
+
+    def __init__(self, dps: int):
+        import mpmath  # imported only when a high-precision context is asked for
+
+        self.mpmath = mpmath
+        self._mp = mpmath.MPContext()
+        self._mp.dps = int(dps)
+        self.dps = int(dps)
+        self.name = f"mp{self.dps}"
+        m = self._mp
+        self.eps = m.eps
+        self.tiny = m.mpf(2) ** (-m.prec * 8)
+        self.pi = +m.pi
+        self.euler = +m.euler
+        self.inf = m.inf
+        u = lambda f: np.frompyfunc(f, 1, 1)  # noqa: E731
+        self.exp = u(m.exp)
+        self.expm1 = u(m.expm1)
+        self.log = u(m.log)
+        self.log1p = u(m.log1p)
+        self.sqrt = u(m.sqrt)
+        self.sin = u(m.sin)
+        self.cos = u(m.cos)
+        self.tan = u(m.tan)
+        self.asin = u(m.asin)
+        self.acos = u(m.acos)
+        self.atan = u(m.atan)
+        self.atan2 = np.frompyfunc(m.atan2, 2, 1)
+        self.tanh = u(m.tanh)
+        self.atanh = u(m.atanh)
+        self.sinh = u(m.sinh)
+        self.cosh = u(m.cosh)
+        self.fabs = u(m.fabs)
+        self.power = np.frompyfunc(m.power, 2, 1)
+        self.digamma = u(m.digamma)
+        self.wright_omega = u(lambda x: m.lambertw(m.exp(x)) if x < 600 else self._omega_large(x))
+
+    def _omega_large(self, x):
+        m = self._mp
+        w = x - m.log(x)
+        for _ in range(200):
+            r = x - w - m.log(w)
+            dw = r * w / (1 + w)
+            w += dw
+            if abs(dw) < m.eps * abs(w):
+                break
+        return w
+
+    @property
+    def mp(self):
+        """The private :class:`mpmath.MPContext` (for quad, findroot, odefun)."""
+        return self._mp
+
+    def mpf(self, value):
+        m = self._mp
+        if isinstance(value, Fraction):
+            return m.mpf(value.numerator) / value.denominator
+        if isinstance(value, Decimal):
+            return m.mpf(str(value))
+        if isinstance(value, (np.floating, np.integer)):
+            return m.mpf(value.item())
+        return m.mpf(value)
+
+    def convert(self, value):
+        """A parameter or array as mpf numbers (strings are read at full precision)."""
+        if isinstance(value, np.ndarray) or isinstance(value, (list, tuple)):
+            arr = np.asarray(value, dtype=object)
+            out = np.empty(arr.shape, dtype=object)
+            for idx, v in np.ndenumerate(arr):
+                out[idx] = self.mpf(v)
+            return out
+        return self.mpf(value)
+
+    def array(self, value):
+        v = self.convert(value)
+        if not isinstance(v, np.ndarray):
+            v = np.array(v, dtype=object)
+        return v
+
+    def zeros_like(self, x):
+        out = np.empty(np.shape(x), dtype=object)
+        out[...] = self._mp.zero
+        return out
+
+    def where(self, cond, a, b):
+        return np.where(np.asarray(cond, dtype=bool), a, b)
+
+    def to_float(self, x):
+        return np.asarray(x, dtype=object).astype(float)
+
+    def __repr__(self):
+        return f"mp(dps={self.dps})"
+
+
+FLOAT64 = Float64Context()
+
+
+def _check_dps(dps) -> int:
+    if isinstance(dps, bool) or not isinstance(dps, (int, np.integer)):
+        raise InvalidParameter(f"dps={dps!r} must be an integer number of decimal digits")
+    dps = int(dps)
+    if dps < MIN_DPS:
+        raise InvalidParameter(f"dps={dps} must be >= {MIN_DPS} (use the float64 context below that)")
+    if dps > MAX_DPS:
+        raise InvalidParameter(f"dps={dps} must be <= {MAX_DPS}")
+    return dps
+
+
+@lru_cache(maxsize=32)
+def _mp_cached(dps: int) -> MPContext:
+    return MPContext(dps)
+
+
+def mp(dps: int) -> MPContext:
+    """The arbitrary-precision context at ``dps`` decimal digits (cached per dps)."""
+    return _mp_cached(_check_dps(dps))
+
+
+def as_context(ctx=None, dps=None):
+    """Resolve the ``ctx`` / ``dps`` arguments of a public function to a context."""
+    if ctx is not None and dps is not None:
+        raise InvalidParameter("give either ctx or dps, not both")
+    if dps is not None:
+        return mp(dps)
+    if ctx is None:
+        return FLOAT64
+    if isinstance(ctx, (Float64Context, MPContext)):
+        return ctx
+    raise InvalidParameter(f"ctx={ctx!r} must be FLOAT64 or mp(dps)")

@@ -1,0 +1,66 @@
+"""The material: shear modulus, viscosity and yield function (paper eq. ``eq:stresselasticviscous``)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .errors import InvalidParameter, check_positive
+from .yielding import YieldFunction
+
+__all__ = ["Material"]
+
+
+@dataclass(frozen=True, slots=True)
+class Material:
+    """An elastic-plastic-viscous material, validated on construction.
+
+    Parameters
+    ----------
+    mu : real > 0
+        Shear elastic modulus (Pa): elastic stress mu * U.
+    eta : real >= 0
+        Macroscopic viscosity (Pa s): viscous stress eta * d(eps)/dt.
+    yield_function : YieldFunction
+        h(U), with its plasticity yield U_y and saturation yield U_Y.
+
+    Numbers may be given as str or Fraction so that an mp context reads them
+    exactly (``Material("1.7e3", "30", Heaviside("0.045"))``).
+
+    >>> from vep_exact import Material, Heaviside
+    >>> Material(100.0, 15.0, Heaviside(0.2)).relaxation_time
+    0.15
+    """
+
+    mu: object
+    eta: object
+    yield_function: YieldFunction
+
+    def __post_init__(self):
+        check_positive("mu", self.mu)
+        check_positive("eta", self.eta, allow_zero=True)
+        if not isinstance(self.yield_function, YieldFunction):
+            raise InvalidParameter(
+                f"yield_function={self.yield_function!r} must be a YieldFunction "
+                "(Heaviside, Linear, PowerLaw, Sin2 or CustomYield)")
+
+    @property
+    def U_Y(self) -> float:
+        return self.yield_function.U_Y
+
+    @property
+    def U_y(self) -> float:
+        return self.yield_function.U_y
+
+    @property
+    def relaxation_time(self) -> float:
+        """lambda = eta / mu (s), the time scale of creep (paper, section "Creep")."""
+        return float(self.eta) / float(self.mu)
+
+    @property
+    def yield_stress(self) -> float:
+        """mu * U_Y (Pa), the stress at saturation of the elastic strain."""
+        return float(self.mu) * self.yield_function.U_Y
+
+    def params(self, ctx):
+        """(mu, eta) as numbers of the context ``ctx``."""
+        return ctx.convert(self.mu), ctx.convert(self.eta)
