@@ -196,9 +196,8 @@ def parse_columns(spec):
 
 
 def _split_spec(spec):
-    # split on commas that start a new ROLE= item (names may contain commas only if quoted: not supported)
-    parts = [p for p in re.split(r",(?=\s*[A-Za-z'\"]+\s*=)", spec) if p.strip()]
-    return parts
+    # items are separated by commas (so a column name given here cannot contain a comma)
+    return [p for p in spec.split(",") if p.strip()] or [spec]
 
 
 def _is_number(text: str) -> bool:
