@@ -1,0 +1,1082 @@
+"""An independent numerical reference: the model ODEs integrated with events.
+
+This module integrates the model equations *numerically*, sharing no closed
+form with the exact engine.  It touches the yield function only through
+``h(U, ctx)``, ``U_y``, ``U_Y`` and ``clipped`` (never ``loading`` or
+``loading_strain``), and the material only through mu and eta.  It is what
+the test suite holds the exact code against, and what a user can call for
+histories the exact engine does not cover.
+
+Equations (paper, eqs. ``def_P``, ``def_h``, ``eq-evol-u-smooth`` and
+``eq:stresselasticviscous``)::
+
+    dU/dt = epsdot (1 - h(U) H(U epsdot))        H(0) = 1
+    sigma = mu U + eta epsdot
+
+* strain control: epsdot(t) is given, sigma follows;
+* stress control (eta > 0): epsdot = (sigma(t) - mu U) / eta.
+
+No smoothing.  The right-hand side is piecewise smooth; the integration is cut
+into *pieces* on each of which it is one fixed smooth branch:
+
+``elastic``     |U| < U_y: dU/dt = epsdot (h = 0), whatever the sign of epsdot;
+``unloading``   U epsdot < 0: dU/dt = epsdot;
+``plastic``     loading (U epsdot >= 0) with |U| >= U_y: dU/dt = epsdot (1 - h(U));
+``saturated``   loading with |U| >= U_Y and a clipped h (h = 1 there, e.g.
+                Heaviside): dU/dt = 0.
+
+A piece ends at an *event* (scipy ``solve_ivp`` events, or
+:func:`mpmath.findroot` on the dense Taylor solution in the mp path):
+|U| reaching U_y outwards, U crossing 0 while unloading, epsdot changing sign
+(loading <-> unloading; epsdot = 0 counts as loading since H(0) = 1), |U|
+reaching U_Y while loading a clipped h.  The integration restarts there on the
+new branch; at an event on U the state is set to the exact threshold value (the
+event *time* carries the integration error).  A sign change of epsdot inside
+the elastic band |U| < U_y, and U crossing U_y inwards, do not change the
+right-hand side and are not events.  For a non-clipped h (Linear, PowerLaw,
+where h > 1 above U_Y) U_Y is a smooth fixed point, not a switch.
+
+The strain is integrated along with U (d eps/dt = epsdot) so that the step-size
+control resolves the imposed history even where dU/dt = 0 (saturated pieces).
+
+scipy and mpmath are imported inside the functions.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import InvalidParameter, NoConvergence, check_positive, check_real
+from .material import Material
+
+__all__ = [
+    "METHODS",
+    "ReferenceResult",
+    "StressReferenceResult",
+    "ModuliReference",
+    "Switch",
+    "strain_history_reference",
+    "oscillation_reference",
+    "moduli_reference",
+    "stress_history_reference",
+    "creep_reference",
+]
+
+#: the scipy.integrate.solve_ivp methods accepted
+METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
+
+ELASTIC, UNLOADING, PLASTIC, SATURATED = "elastic", "unloading", "plastic", "saturated"
+
+_MAX_PIECES = 1_000_000
+_MAX_STALLED_RESTARTS = 200
+
+
+class _Stalled(Exception):
+    """Internal: the wall-clock limit was hit inside the right-hand side."""
+
+
+# ---------------------------------------------------------------------------
+# results
+# ---------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Switch:
+    """A switch of branch: time, what happened, U there, and the branch entered."""
+
+    t: object
+    kind: str
+    U: object
+    mode: str
+
+
+@dataclass(frozen=True)
+class ReferenceResult:
+    """Strain-controlled reference solution.  Unpacks as ``t, strain, U, stress``.
+
+    Attributes
+    ----------
+    t, strain, U, stress, strain_rate : arrays at the output times
+        (float64, or object arrays of mpf in the mp path).
+    switches : tuple of :class:`Switch`
+        Every event located during the integration, in order.
+    nfev : int
+        Right-hand-side evaluations.
+    pieces : tuple
+        ``(t_start, t_end, mode, sign, dense)`` for each smooth piece; ``dense(t)``
+        returns ``[U, eps]`` on the piece (scipy OdeSolution or mpmath odefun).
+    """
+
+    t: np.ndarray
+    strain: np.ndarray
+    U: np.ndarray
+    stress: np.ndarray
+    strain_rate: np.ndarray
+    switches: tuple = ()
+    nfev: int = 0
+    pieces: tuple = field(default=(), repr=False)
+
+    def __iter__(self):
+        return iter((self.t, self.strain, self.U, self.stress))
+
+    def U_at(self, t):
+        """U at any time(s) inside the integrated span, from the dense output of the pieces."""
+        return _dense_eval(self.pieces, t, 0)
+
+
+@dataclass(frozen=True)
+class StressReferenceResult:
+    """Stress-controlled reference solution.  Unpacks as ``t, U, strain_rate, strain``.
+
+    Attributes as in :class:`ReferenceResult`, plus ``stress`` (the imposed stress).
+    """
+
+    t: np.ndarray
+    U: np.ndarray
+    strain_rate: np.ndarray
+    strain: np.ndarray
+    stress: np.ndarray
+    switches: tuple = ()
+    nfev: int = 0
+    pieces: tuple = field(default=(), repr=False)
+
+    def __iter__(self):
+        return iter((self.t, self.U, self.strain_rate, self.strain))
+
+    def U_at(self, t):
+        """U at any time(s) inside the integrated span (dense output)."""
+        return _dense_eval(self.pieces, t, 0)
+
+
+@dataclass(frozen=True)
+class ModuliReference:
+    """First-harmonic moduli of the periodic cycle.  Unpacks as ``storage, loss, error``.
+
+    ``error`` = max(error_storage, error_loss): the disagreement of two
+    successive periodic cycles plus the disagreement of two quadratures
+    (quadrature carried as ODE components, and Gauss-Legendre on the dense
+    output split at every step and switch).
+    """
+
+    storage: float
+    loss: float
+    error: float
+    error_storage: float
+    error_loss: float
+    cycles: int
+    U_start: float
+    nfev: int = 0
+
+    def __iter__(self):
+        return iter((self.storage, self.loss, self.error))
+
+
+def _dense_eval(pieces, t, component):
+    t_arr = np.atleast_1d(np.asarray(t, dtype=float))
+    if not pieces:
+        raise InvalidParameter("no integrated pieces to evaluate")
+    starts = np.array([float(p[0]) for p in pieces])
+    t_lo, t_hi = float(pieces[0][0]), float(pieces[-1][1])
+    span = max(abs(t_hi - t_lo), 1.0)
+    if np.any(t_arr < t_lo - 1e-12 * span) or np.any(t_arr > t_hi + 1e-12 * span):
+        raise InvalidParameter(f"t must lie in the integrated span [{t_lo}, {t_hi}]")
+    idx = np.clip(np.searchsorted(starts, t_arr, side="right") - 1, 0, len(pieces) - 1)
+    out = np.empty(t_arr.shape)
+    for k, (ti, i) in enumerate(zip(t_arr, idx)):
+        out[k] = float(np.asarray(pieces[i][4](ti))[component])
+    return out if np.ndim(t) else out[0]
+
+
+# ---------------------------------------------------------------------------
+# branch logic (shared by the float and the mp engines)
+# ---------------------------------------------------------------------------
+
+def _sgn(x) -> int:
+    return 1 if x > 0 else (-1 if x < 0 else 0)
+
+
+def _classify(U, rate_sign, Uy, UY, clipped):
+    """Branch (mode, sign) entered at state U when the strain rate has sign ``rate_sign`` next.
+
+    rate_sign = 0 counts as loading (H(0) = 1).
+    """
+    a = abs(U)
+    if a < Uy:
+        return ELASTIC, 0
+    sU = _sgn(U) or (rate_sign or 1)
+    if rate_sign != 0 and sU * rate_sign < 0:
+        return UNLOADING, sU
+    if clipped and a >= UY:
+        return SATURATED, sU
+    return PLASTIC, sU
+
+
+def _events_of(mode, sign, clipped):
+    """Event specifications of a branch: (name, kind) with kind 'U' or 'rate'.
+
+    Every event function is written so that it fires when it crosses from < 0 to >= 0.
+    """
+    if mode == ELASTIC:
+        return [("yield+", "U"), ("yield-", "U")]
+    if mode == UNLOADING:
+        return [("zero", "U"), ("load", "rate")]
+    evs = [("unload", "rate")]
+    if mode == PLASTIC and clipped:
+        evs.append(("saturation", "U"))
+    return evs
+
+
+def _event_value(name, sign, U, rate, Uy, UY, tiny):
+    if name == "yield+":
+        return U - Uy
+    if name == "yield-":
+        return -U - Uy
+    if name == "zero":
+        return -sign * U
+    if name == "saturation":
+        return sign * U - UY
+    if name == "load":            # sign*rate from < 0 to >= 0 (rate = 0 is loading)
+        g = sign * rate
+        return g if g != 0 else tiny
+    if name == "unload":          # sign*rate from >= 0 to < 0
+        g = -sign * rate
+        return g if g != 0 else -tiny
+    raise AssertionError(name)
+
+
+def _after_event(name, mode, sign, U, Uy, UY, clipped):
+    """(new U, new mode, new sign) after an event; U is set to the exact threshold on U-events."""
+    if name == "yield+":
+        U, rs = Uy, 1
+    elif name == "yield-":
+        U, rs = -Uy, -1
+    elif name == "zero":
+        U, rs = 0 * U, -sign
+    elif name == "saturation":
+        U, rs = sign * UY, sign
+    elif name == "load":
+        rs = sign
+    elif name == "unload":
+        rs = -sign
+    else:  # pragma: no cover
+        raise AssertionError(name)
+    new_mode, new_sign = _classify(U, rs, Uy, UY, clipped)
+    return U, new_mode, new_sign
+
+
+# ---------------------------------------------------------------------------
+# validation helpers
+# ---------------------------------------------------------------------------
+
+def _check_material(material):
+    if not isinstance(material, Material):
+        raise InvalidParameter(f"material={material!r} must be a Material")
+    return material
+
+
+def _check_times(name, times, *, min_len=2, allow_negative=False):
+    if isinstance(times, str):
+        raise InvalidParameter(f"{name}={times!r} must be an array of times")
+    try:
+        t = np.asarray(times, dtype=float).ravel()
+    except (TypeError, ValueError):
+        raise InvalidParameter(f"{name} must hold real numbers") from None
+    if t.size < min_len:
+        raise InvalidParameter(f"{name} must hold at least {min_len} times (got {t.size})")
+    if not np.all(np.isfinite(t)):
+        raise InvalidParameter(f"{name} must be finite")
+    if not allow_negative and np.any(t < 0):
+        raise InvalidParameter(f"{name} must be >= 0 (got min {t.min()!r})")
+    if np.any(np.diff(t) <= 0):
+        raise InvalidParameter(f"{name} must be strictly increasing")
+    return t
+
+
+def _check_method(method):
+    if method not in METHODS:
+        raise InvalidParameter(f"method={method!r} must be one of {', '.join(METHODS)}")
+    return method
+
+
+def _check_tol(rtol, atol):
+    rtol = check_positive("rtol", rtol)
+    if rtol >= 1:
+        raise InvalidParameter(f"rtol={rtol!r} must be < 1")
+    if rtol < 1e-14:
+        raise InvalidParameter(f"rtol={rtol!r} must be >= 1e-14 in float64 (use dps= for more)")
+    if atol is not None:
+        atol = check_positive("atol", atol)
+    return rtol, atol
+
+
+def _check_time_limit(time_limit):
+    if time_limit is None:
+        return None
+    return check_positive("time_limit", time_limit)
+
+
+def _check_callable(name, fn):
+    if not callable(fn):
+        raise InvalidParameter(f"{name}={fn!r} must be a callable of t")
+    return fn
+
+
+def _t_eval_within(t_eval, t0, t1):
+    te = _check_times("t_eval", t_eval, min_len=1, allow_negative=True)
+    span = max(abs(t1 - t0), abs(t1), 1e-300)
+    if te[0] < t0 - 1e-14 * span or te[-1] > t1 + 1e-14 * span:
+        raise InvalidParameter(f"t_eval must lie within [{t0!r}, {t1!r}]")
+    return np.clip(te, t0, t1)
+
+
+# ---------------------------------------------------------------------------
+# float64 engine (scipy.integrate.solve_ivp with terminal events)
+# ---------------------------------------------------------------------------
+
+class _FloatProblem:
+    """Float data of the model and a rate function rate(t, U)."""
+
+    def __init__(self, material, rate, *, stress_fn=None):
+        yf = material.yield_function
+        self.yf = yf
+        self.mu = float(material.mu)
+        self.eta = float(material.eta)
+        self.Uy = float(yf.U_y)
+        self.UY = float(yf.U_Y)
+        self.clipped = bool(yf.clipped)
+        self.rate = rate
+        self.stress_fn = stress_fn
+
+    def h(self, U):
+        from .context import FLOAT64
+        v = float(np.asarray(self.yf.h(U, FLOAT64), dtype=float))
+        if not math.isfinite(v):
+            raise NoConvergence(f"h(U={U!r}) = {v!r} is not finite")
+        return v
+
+
+def _rate_sign_ahead(rate, t, U, t_next):
+    """Sign of the strain rate just after t (probing forward where it vanishes at t)."""
+    span = t_next - t
+    for frac in (1e-9, 0.0):
+        s = _sgn(rate(t + frac * span, U))
+        if s:
+            return s
+    for k in range(30, -1, -1):
+        s = _sgn(rate(t + span * 2.0 ** (-k), U))
+        if s:
+            return s
+    return 0
+
+
+def _float_engine(prob, breaks, U0, *, method, rtol, atol_vec, max_step, time_limit,
+                  extra=None, record_dense=True):
+    """Integrate over the breakpoints; return (pieces, switches, nfev, final y).
+
+    ``extra`` is a list of functions f(t, U, rate) whose integrals are carried as
+    additional ODE components (restarted from their value at every piece).
+    """
+    from scipy.integrate import solve_ivp
+
+    extra = extra or []
+    t_start_wall = time.monotonic()
+    Uy, UY, clipped = prob.Uy, prob.UY, prob.clipped
+    tiny = 1e-300
+    nfev = [0]
+
+    def check_clock():
+        if time_limit is not None and time.monotonic() - t_start_wall > time_limit:
+            raise _Stalled()
+
+    pieces, switches = [], []
+    y = np.array([float(U0), 0.0] + [0.0] * len(extra), dtype=float)
+    mode = None
+    sign = 0
+    stalled = 0
+    for ib in range(len(breaks) - 1):
+        ta, tb = float(breaks[ib]), float(breaks[ib + 1])
+        rs = _rate_sign_ahead(prob.rate, ta, y[0], tb)
+        mode, sign = _classify(y[0], rs, Uy, UY, clipped)
+        while True:
+            check_clock()
+            m, s = mode, sign
+
+            def fun(t, yy, m=m, s=s):
+                nfev[0] += 1
+                if time_limit is not None and (nfev[0] & 63) == 0:
+                    check_clock()
+                U = yy[0]
+                r = prob.rate(t, U)
+                if m == PLASTIC:
+                    dU = r * (1.0 - prob.h(U))
+                elif m == SATURATED:
+                    dU = 0.0
+                else:
+                    dU = r
+                out = [dU, r]
+                for f in extra:
+                    out.append(f(t, U, r))
+                return out
+
+            specs = _events_of(m, s, clipped)
+            evfuns = []
+            for name, _kind in specs:
+                def ev(t, yy, name=name, s=s):
+                    U = yy[0]
+                    return _event_value(name, s, U, prob.rate(t, U), Uy, UY, tiny)
+                ev.terminal = True
+                ev.direction = 1
+                evfuns.append(ev)
+            try:
+                sol = solve_ivp(fun, (ta, tb), y, method=method, rtol=rtol, atol=atol_vec,
+                                events=evfuns, dense_output=True, max_step=max_step)
+            except _Stalled:
+                raise NoConvergence(
+                    f"reference integration stalled: time_limit={time_limit} s exceeded "
+                    f"at t={ta!r} (method {method}, rtol={rtol!r})") from None
+            if sol.status < 0:
+                raise NoConvergence(f"solve_ivp failed at t={sol.t[-1]!r}: {sol.message}")
+            t_end = float(sol.t[-1])
+            y_end = np.array(sol.y[:, -1], dtype=float)
+            if t_end > ta and record_dense:
+                pieces.append((ta, t_end, m, s, sol.sol))
+            elif t_end > ta:
+                pieces.append((ta, t_end, m, s, None))
+            if sol.status == 1:
+                # which terminal event fired: the one whose last root is t_end
+                fired = None
+                for j, tev in enumerate(sol.t_events):
+                    if len(tev) and tev[-1] == sol.t[-1]:
+                        fired = specs[j][0]
+                        break
+                if fired is None:  # pragma: no cover - scipy always reports it
+                    raise NoConvergence("solve_ivp stopped on an unidentified event")
+                U_new, mode, sign = _after_event(fired, m, s, y_end[0], Uy, UY, clipped)
+                y_end[0] = U_new
+                switches.append(Switch(t_end, fired, float(U_new), mode))
+                if t_end - ta <= 1e-13 * max(abs(ta), abs(tb - ta)):
+                    stalled += 1
+                    if stalled > _MAX_STALLED_RESTARTS:
+                        raise NoConvergence(
+                            f"reference integration stalled: {stalled} events without progress near t={ta!r}")
+                else:
+                    stalled = 0
+                if len(switches) > _MAX_PIECES:
+                    raise NoConvergence("reference integration stalled: too many switches")
+                y, ta = y_end, t_end
+                if ta >= tb:
+                    break
+                continue
+            y = y_end
+            break
+    return pieces, switches, nfev[0], y
+
+
+def _evaluate_pieces(pieces, t_out):
+    """U and eps at the output times from the pieces' dense output."""
+    starts = np.array([p[0] for p in pieces])
+    idx = np.clip(np.searchsorted(starts, t_out, side="right") - 1, 0, len(pieces) - 1)
+    U = np.empty(len(t_out))
+    eps = np.empty(len(t_out))
+    for i in np.unique(idx):
+        sel = idx == i
+        vals = pieces[i][4](t_out[sel])
+        U[sel] = vals[0]
+        eps[sel] = vals[1]
+    return U, eps
+
+
+# ---------------------------------------------------------------------------
+# strain control
+# ---------------------------------------------------------------------------
+
+def strain_history_reference(material, times, strain_fn, strain_rate_fn, U0=0.0, method="LSODA",
+                             rtol=1e-10, atol=None, t_eval=None, *, max_step=np.inf,
+                             time_limit=None, dps=None, scan_points=64):
+    """Reference solution of an imposed strain history, by ODE integration with events.
+
+    Integrates eq. ``eq-evol-u-smooth``, dU/dt = epsdot (1 - h(U) H(U epsdot)),
+    with the stress of eq. ``eq:stresselasticviscous``, sigma = mu U + eta epsdot,
+    restarting at every switch of branch (see the module docstring).
+
+    Parameters
+    ----------
+    material : Material
+    times : increasing array of times >= 0
+        Integration from ``times[0]`` (where U = U0) to ``times[-1]``; the
+        integration is also restarted at every intermediate time (put the kinks
+        of a piecewise history there).  Output at these times unless ``t_eval``.
+    strain_fn, strain_rate_fn : callables of t
+        eps(t) (used for the output) and d eps/dt (drives the ODE).  In the mp
+        path they receive mpf numbers and must use mpmath functions.
+    U0 : real
+        Elastic strain at ``times[0]``.
+    method : one of :data:`METHODS` (scipy ``solve_ivp``), default "LSODA".
+    rtol, atol : tolerances (atol default rtol * U_Y for U, rtol * strain scale for eps).
+    t_eval : optional output times within [times[0], times[-1]].
+    max_step : largest solver step (default unbounded).
+    time_limit : wall-clock seconds; beyond, :class:`NoConvergence` ("... stalled ...").
+    dps : int, optional
+        Integrate instead with mpmath's Taylor-series ``odefun`` at ``dps`` digits
+        (short histories); switch points located by ``findroot`` on a scan of
+        ``scan_points`` sub-intervals per interval of ``times``.
+
+    Returns
+    -------
+    ReferenceResult
+        Unpacks as ``t, strain, U, stress``.
+
+    Examples
+    --------
+    >>> import math
+    >>> from vep_exact import Material, Heaviside
+    >>> r = strain_history_reference(Material(1.0, 0.0, Heaviside(1.0)), [0.0, 3.0],
+    ...                              lambda t: t, lambda t: 1.0)
+    >>> [round(float(u), 8) for u in r.U]           # U = min(eps, U_Y)
+    [0.0, 1.0]
+    >>> [(s.kind, round(s.t, 8)) for s in r.switches]
+    [('yield+', 1.0)]
+    """
+    material = _check_material(material)
+    t = _check_times("times", times)
+    _check_callable("strain_fn", strain_fn)
+    _check_callable("strain_rate_fn", strain_rate_fn)
+    U0f = check_real("U0", U0)
+    _check_method(method)
+    rtol, atol = _check_tol(rtol, atol) if dps is None else (rtol, atol)
+    time_limit = _check_time_limit(time_limit)
+    te = t if t_eval is None else _t_eval_within(t_eval, t[0], t[-1])
+    if dps is not None:
+        return _mp_strain(material, t, te, strain_fn, strain_rate_fn, U0, dps, scan_points, time_limit)
+    try:
+        max_step = float(max_step)
+    except (TypeError, ValueError):
+        raise InvalidParameter(f"max_step={max_step!r} must be a positive number") from None
+    if not max_step > 0:
+        raise InvalidParameter(f"max_step={max_step!r} must be > 0")
+
+    def rate(tt, U):
+        return float(strain_rate_fn(tt))
+
+    eps_probe = np.array([float(strain_fn(x)) for x in (t[0], t[-1])])
+    r_probe = np.array([rate(x, 0.0) for x in (t[0], t[-1])])
+    if not (np.all(np.isfinite(eps_probe)) and np.all(np.isfinite(r_probe))):
+        raise InvalidParameter("strain_fn and strain_rate_fn must return finite numbers")
+    prob = _FloatProblem(material, rate)
+    scale_eps = max(prob.UY, float(np.max(np.abs(eps_probe))))
+    atol_vec = _atol_vec(atol, rtol, prob.UY, scale_eps)
+    pieces, switches, nfev, _ = _float_engine(prob, t, U0f, method=method, rtol=rtol, atol_vec=atol_vec,
+                                              max_step=max_step, time_limit=time_limit)
+    U, _eps_int = _evaluate_pieces(pieces, te)
+    strain = np.array([float(strain_fn(x)) for x in te])
+    srate = np.array([rate(x, 0.0) for x in te])
+    stress = prob.mu * U + prob.eta * srate
+    return ReferenceResult(te, strain, U, stress, srate, tuple(switches), nfev, tuple(pieces))
+
+
+def _atol_vec(atol, rtol, UY, scale_eps, n_extra=0, extra_scale=1.0):
+    a_U = atol if atol is not None else rtol * UY
+    a_e = atol if atol is not None else rtol * scale_eps
+    return np.array([a_U, a_e] + [rtol * extra_scale] * n_extra)
+
+
+def _check_oscillation(gamma, omega):
+    g = check_real("gamma", gamma)
+    if g <= 0:
+        raise InvalidParameter(f"gamma={gamma!r} must be > 0 (strain amplitude)")
+    w = check_real("omega", omega)
+    if w <= 0:
+        raise InvalidParameter(f"omega={omega!r} must be > 0 (angular frequency, rad/s)")
+    return g, w
+
+
+def oscillation_reference(material, gamma, omega, cycles=3, points_per_cycle=200, method="LSODA",
+                          rtol=1e-10, atol=None, *, time_limit=None, dps=None):
+    """Oscillatory strain eps = gamma sin(omega t) from rest (U = 0 at t = 0), integrated.
+
+    The paper's oscillating shear (section "Oscillating shear"), through
+    :func:`strain_history_reference` with a restart at every period.
+
+    Returns
+    -------
+    ReferenceResult on ``cycles * points_per_cycle + 1`` equally spaced times.
+
+    Examples
+    --------
+    >>> from vep_exact import Material, Heaviside
+    >>> r = oscillation_reference(Material(1.0, 0.0, Heaviside(1.0)), 2.0, 1.0, cycles=1,
+    ...                           points_per_cycle=4)
+    >>> [round(float(u), 6) for u in r.U]   # saturates at U_Y = 1 then unloads by 2
+    [0.0, 1.0, -1.0, -1.0, 1.0]
+    """
+    material = _check_material(material)
+    g, w = _check_oscillation(gamma, omega)
+    if isinstance(cycles, bool) or not isinstance(cycles, (int, np.integer)) or cycles < 1:
+        raise InvalidParameter(f"cycles={cycles!r} must be an integer >= 1")
+    if isinstance(points_per_cycle, bool) or not isinstance(points_per_cycle, (int, np.integer)) \
+            or points_per_cycle < 2:
+        raise InvalidParameter(f"points_per_cycle={points_per_cycle!r} must be an integer >= 2")
+    T = 2 * math.pi / w
+    breaks = T * np.arange(cycles + 1)
+    te = np.linspace(0.0, cycles * T, cycles * points_per_cycle + 1)
+    if dps is not None:
+        from .context import mp as mp_ctx
+        m = mp_ctx(dps).mp
+        gm, wm = m.mpf(gamma) if not isinstance(gamma, float) else m.mpf(repr(gamma)), \
+            m.mpf(omega) if not isinstance(omega, float) else m.mpf(repr(omega))
+        Tm = 2 * m.pi / wm
+        breaks = [Tm * k for k in range(cycles + 1)]
+        te = [Tm * k / points_per_cycle for k in range(cycles * points_per_cycle + 1)]
+        return _mp_strain(material, breaks, te, lambda x: gm * m.sin(wm * x), lambda x: gm * wm * m.cos(wm * x),
+                          0, dps, 16, time_limit, time_scale=1 / wm)
+    return strain_history_reference(material, breaks, lambda x: g * math.sin(w * x),
+                                    lambda x: g * w * math.cos(w * x), 0.0, method, rtol, atol,
+                                    t_eval=te, time_limit=time_limit)
+
+
+def moduli_reference(material, gamma, omega, method="LSODA", rtol=1e-10, atol=None, *, tol=None,
+                     max_cycles=500, time_limit=None, gauss_nodes=8):
+    """G', G'' of the periodic cycle under eps = gamma sin(omega t), by integration (eq. G''integral).
+
+    With eps = gamma sin(omega t) over a period T = 2 pi / omega, eq. ``eq:G''integral``
+    reads (first harmonic)::
+
+        G'  = (omega / (pi gamma)) int_0^T sigma(t) sin(omega t) dt
+        G'' = (omega / (pi gamma)) int_0^T sigma(t) cos(omega t) dt
+
+    with sigma = mu U + eta epsdot from the integrated U(t).
+
+    The periodic cycle: the state at the start of a period is U alone, so the
+    period map U_k -> U_{k+1} is iterated from rest with Steffensen (Aitken)
+    acceleration, every value coming from the integrator; it stops when two
+    successive cycles start within ``tol`` (default 10 rtol U_Y).  The two
+    integrals are carried as ODE components (so they restart at every switch)
+    and recomputed by Gauss-Legendre on the dense output split at every solver
+    step and switch.
+
+    Returns
+    -------
+    ModuliReference
+        Unpacks as ``storage, loss, error``.
+
+    Examples
+    --------
+    >>> from vep_exact import Material, Heaviside
+    >>> G1, G2, err = moduli_reference(Material(2.0, 0.5, Heaviside(1.0)), 0.5, 3.0)
+    >>> round(G1, 7), round(G2, 7)     # purely elastic: G' = mu, G'' = eta omega
+    (2.0, 1.5)
+    """
+    material = _check_material(material)
+    g, w = _check_oscillation(gamma, omega)
+    _check_method(method)
+    rtol, atol = _check_tol(rtol, atol)
+    time_limit = _check_time_limit(time_limit)
+    if isinstance(max_cycles, bool) or not isinstance(max_cycles, (int, np.integer)) or max_cycles < 2:
+        raise InvalidParameter(f"max_cycles={max_cycles!r} must be an integer >= 2")
+    mu, eta = float(material.mu), float(material.eta)
+    UY = float(material.yield_function.U_Y)
+    tol = 10 * rtol * UY if tol is None else check_positive("tol", tol)
+    T = 2 * math.pi / w
+    wall0 = time.monotonic()
+
+    def rate(tt, U):
+        return g * w * math.cos(w * tt)
+
+    prob = _FloatProblem(material, rate)
+
+    def sig(tt, U, r):
+        return mu * U + eta * r
+
+    extra = [lambda tt, U, r: sig(tt, U, r) * math.sin(w * tt),
+             lambda tt, U, r: sig(tt, U, r) * math.cos(w * tt)]
+    sscale = (mu * max(UY, 1e-300) + eta * g * w) * T
+    atol_vec = _atol_vec(atol, rtol, UY, max(UY, g), n_extra=2, extra_scale=sscale)
+    nfev_total = [0]
+
+    def cycle(U_start, dense=False):
+        left = None if time_limit is None else time_limit - (time.monotonic() - wall0)
+        if left is not None and left <= 0:
+            raise NoConvergence(f"reference moduli stalled: time_limit={time_limit} s exceeded")
+        pieces, switches, nfev, y = _float_engine(prob, [0.0, T], U_start, method=method, rtol=rtol,
+                                                  atol_vec=atol_vec, max_step=T / 8, time_limit=left,
+                                                  extra=extra, record_dense=dense)
+        nfev_total[0] += nfev
+        c = w / (math.pi * g)
+        return float(y[0]), c * y[2], c * y[3], pieces
+
+    # from rest: a first cycle, then Steffensen on the period map
+    x = 0.0
+    n_cycles = 0
+    x1, *_ = cycle(x)
+    n_cycles += 1
+    x = x1
+    converged = False
+    while n_cycles < max_cycles:
+        x1, *_ = cycle(x)
+        n_cycles += 1
+        if abs(x1 - x) <= tol:
+            x = x1
+            converged = True
+            break
+        x2, *_ = cycle(x1)
+        n_cycles += 1
+        if abs(x2 - x1) <= tol:
+            x = x2
+            converged = True
+            break
+        den = x2 - 2 * x1 + x
+        xa = x - (x1 - x) ** 2 / den if den != 0 else x2
+        bound = max(abs(x), abs(x1), abs(x2), UY, g) * 2
+        x = xa if math.isfinite(xa) and abs(xa) <= bound else x2
+    if not converged:
+        raise NoConvergence(f"reference moduli: the cycle is not periodic to tol={tol!r} "
+                            f"after {max_cycles} cycles (gamma={g!r})")
+    # two successive periodic cycles, the second with dense output for the quadrature check
+    xa_, G1a, G2a, _ = cycle(x)
+    xb_, G1b, G2b, pieces = cycle(xa_, dense=True)
+    n_cycles += 2
+    G1q, G2q = _gauss_moduli(pieces, mu, eta, g, w, gauss_nodes)
+    e1 = abs(G1a - G1b) + abs(G1b - G1q)
+    e2 = abs(G2a - G2b) + abs(G2b - G2q)
+    return ModuliReference(float(G1b), float(G2b), float(max(e1, e2)), float(e1), float(e2),
+                           n_cycles, float(xa_), nfev_total[0])
+
+
+def _gauss_moduli(pieces, mu, eta, g, w, n):
+    """Gauss-Legendre quadrature of eq. G''integral on the dense output, split at every step."""
+    x, wt = np.polynomial.legendre.leggauss(n)
+    s1 = s2 = 0.0
+    for (ta, tb, _m, _s, dense) in pieces:
+        ts = np.asarray(dense.ts, dtype=float)
+        ts = np.clip(ts, min(ta, tb), max(ta, tb))
+        for a, b in zip(ts[:-1], ts[1:]):
+            if b <= a:
+                continue
+            nodes = 0.5 * (a + b) + 0.5 * (b - a) * x
+            U = dense(nodes)[0]
+            sig = mu * U + eta * g * w * np.cos(w * nodes)
+            s1 += 0.5 * (b - a) * np.sum(wt * sig * np.sin(w * nodes))
+            s2 += 0.5 * (b - a) * np.sum(wt * sig * np.cos(w * nodes))
+    c = w / (math.pi * g)
+    return c * s1, c * s2
+
+
+# ---------------------------------------------------------------------------
+# stress control
+# ---------------------------------------------------------------------------
+
+def stress_history_reference(material, times, stress_fn, U0=0.0, method="LSODA", rtol=1e-10, atol=None,
+                             t_eval=None, *, max_step=np.inf, time_limit=None, dps=None,
+                             scan_points=64):
+    """Reference solution of an imposed stress history (eta > 0), by ODE integration with events.
+
+    eta epsdot = sigma(t) - mu U (eq. ``eq:stresselasticviscous``) and
+    dU/dt = epsdot (1 - h(U) H(U epsdot)) (eq. ``eq-evol-u-smooth``); events where
+    epsdot changes sign (sigma - mu U = 0), |U| reaches U_y / U_Y, U crosses 0.
+
+    Parameters
+    ----------
+    material : Material with eta > 0
+    times : increasing times >= 0 (start, restarts, end; output unless ``t_eval``)
+    stress_fn : callable of t (mpf in the mp path)
+    U0, method, rtol, atol, t_eval, max_step, time_limit, dps, scan_points :
+        as in :func:`strain_history_reference`.
+
+    Returns
+    -------
+    StressReferenceResult
+        Unpacks as ``t, U, strain_rate, strain`` (strain = 0 at ``times[0]``).
+
+    Examples
+    --------
+    >>> import math
+    >>> from vep_exact import Material, Heaviside
+    >>> r = stress_history_reference(Material(1.0, 1.0, Heaviside(1.0)), [0.0, 1.0], lambda t: 0.5)
+    >>> round(float(r.U[-1]), 9) == round(0.5 * (1 - math.exp(-1.0)), 9)
+    True
+    """
+    material = _check_material(material)
+    if float(material.eta) == 0:
+        raise InvalidParameter("eta=0: stress control needs eta > 0 (eta epsdot = sigma - mu U)")
+    t = _check_times("times", times)
+    _check_callable("stress_fn", stress_fn)
+    U0f = check_real("U0", U0)
+    _check_method(method)
+    rtol, atol = _check_tol(rtol, atol) if dps is None else (rtol, atol)
+    time_limit = _check_time_limit(time_limit)
+    te = t if t_eval is None else _t_eval_within(t_eval, t[0], t[-1])
+    if dps is not None:
+        return _mp_stress(material, t, te, stress_fn, U0, dps, scan_points, time_limit)
+    try:
+        max_step = float(max_step)
+    except (TypeError, ValueError):
+        raise InvalidParameter(f"max_step={max_step!r} must be a positive number") from None
+    if not max_step > 0:
+        raise InvalidParameter(f"max_step={max_step!r} must be > 0")
+    mu, eta = float(material.mu), float(material.eta)
+
+    def rate(tt, U):
+        return (float(stress_fn(tt)) - mu * U) / eta
+
+    s_probe = np.array([float(stress_fn(x)) for x in (t[0], t[-1])])
+    if not np.all(np.isfinite(s_probe)):
+        raise InvalidParameter("stress_fn must return finite numbers")
+    prob = _FloatProblem(material, rate)
+    scale_eps = max(prob.UY, float(np.max(np.abs(s_probe))) / mu * (1 + (t[-1] - t[0]) * mu / eta))
+    atol_vec = _atol_vec(atol, rtol, prob.UY, scale_eps)
+    pieces, switches, nfev, _ = _float_engine(prob, t, U0f, method=method, rtol=rtol, atol_vec=atol_vec,
+                                              max_step=max_step, time_limit=time_limit)
+    U, eps = _evaluate_pieces(pieces, te)
+    sig = np.array([float(stress_fn(x)) for x in te])
+    srate = (sig - mu * U) / eta
+    return StressReferenceResult(te, U, srate, eps, sig, tuple(switches), nfev, tuple(pieces))
+
+
+def creep_reference(material, sigma_app, times, U0=0.0, method="LSODA", rtol=1e-10, atol=None, *,
+                    time_limit=None, dps=None, scan_points=64):
+    """Creep under a constant applied stress from t = 0 (paper, section "Creep"), integrated.
+
+    eta epsdot = sigma_app - mu U, dU/dt = epsdot (1 - h(U) H(U epsdot)), U(0) = U0.
+
+    Parameters
+    ----------
+    sigma_app : real (Pa), or str for the mp path
+    times : output times >= 0, increasing (the integration starts at t = 0)
+    dps : digits for the mpmath Taylor-series path
+
+    Returns
+    -------
+    StressReferenceResult (strain counted from t = 0)
+
+    Examples
+    --------
+    >>> import math
+    >>> from vep_exact import Material, Heaviside
+    >>> r = creep_reference(Material(1.0, 2.0, Heaviside(1.0)), 1.5, [0.0, 4.0, 6.0])
+    >>> t_star = -2.0 * math.log(1 - 1 / 1.5)   # U reaches U_Y = 1 at t*
+    >>> abs(r.switches[0].t - t_star) < 1e-8
+    True
+    >>> round(float(r.strain_rate[-1]), 8)      # (sigma - mu U_Y) / eta
+    0.25
+    """
+    material = _check_material(material)
+    if float(material.eta) == 0:
+        raise InvalidParameter("eta=0: creep needs eta > 0 (eta epsdot = sigma - mu U)")
+    s = check_real("sigma_app", sigma_app)
+    te = _check_times("times", times, min_len=1)
+    breaks = np.concatenate([[0.0], te]) if te[0] > 0 else te
+    if len(breaks) < 2:
+        raise InvalidParameter("times must reach beyond t = 0")
+    if dps is not None:
+        from .context import mp as mp_ctx
+        m = mp_ctx(dps).mp
+        sm = m.mpf(sigma_app) if not isinstance(sigma_app, float) else m.mpf(repr(sigma_app))
+        res = _mp_stress(material, [breaks[0], breaks[-1]], breaks, lambda x: sm, U0, dps, scan_points,
+                         time_limit)
+    else:
+        res = stress_history_reference(material, [breaks[0], breaks[-1]], lambda x: s, U0, method, rtol,
+                                       atol, t_eval=breaks, time_limit=time_limit)
+    if te[0] > 0:
+        res = StressReferenceResult(res.t[1:], res.U[1:], res.strain_rate[1:], res.strain[1:],
+                                    res.stress[1:], res.switches, res.nfev, res.pieces)
+    return res
+
+
+# ---------------------------------------------------------------------------
+# mp engine: mpmath odefun (Taylor series) piece by piece, switches by findroot
+# ---------------------------------------------------------------------------
+
+def _mp_num(m, x):
+    if isinstance(x, (np.floating, np.integer)):
+        x = x.item()
+    if isinstance(x, float):
+        return m.mpf(repr(x))
+    return m.mpf(x)
+
+
+def _mp_engine(material, breaks, t_out, rate_of, U0, dps, scan_points, time_limit, time_scale):
+    """mp analogue of :func:`_float_engine`; returns (pieces, switches, nfev, U_out, eps_out)."""
+    from .context import mp as mp_ctx
+
+    if isinstance(scan_points, bool) or not isinstance(scan_points, (int, np.integer)) or scan_points < 1:
+        raise InvalidParameter(f"scan_points={scan_points!r} must be an integer >= 1")
+    ctx = mp_ctx(dps)
+    m = ctx.mp
+    yf = material.yield_function
+    Uy, UY, clipped = yf.U_y_in(ctx), yf.U_Y_in(ctx), bool(yf.clipped)
+    tiny = m.mpf(2) ** (-m.prec * 4)
+    wall0 = time.monotonic()
+    nfev = [0]
+    Ts = _mp_num(m, time_scale)
+
+    def hval(U):
+        v = yf.h(U, ctx)
+        return v[()] if isinstance(v, np.ndarray) else v
+
+    def clock():
+        if time_limit is not None and time.monotonic() - wall0 > time_limit:
+            raise NoConvergence(f"reference integration (mp, dps={dps}) stalled: time_limit={time_limit} s exceeded")
+
+    breaks = [_mp_num(m, b) for b in breaks]
+    t_out = [_mp_num(m, x) for x in t_out]
+    U_out = [None] * len(t_out)
+    e_out = [None] * len(t_out)
+    pieces, switches = [], []
+    y = [_mp_num(m, U0), m.zero]
+    k_out = 0
+    for ib in range(len(breaks) - 1):
+        ta, tb = breaks[ib], breaks[ib + 1]
+        span = tb - ta
+        rs = 0
+        for frac in (m.mpf(10) ** (-dps // 2), 0):
+            rs = _sgn(rate_of(ta + frac * span, y[0]))
+            if rs:
+                break
+        mode, sign = _classify(y[0], rs, Uy, UY, clipped)
+        grid = [ta + span * k / scan_points for k in range(1, scan_points + 1)]
+        stalled = 0
+        while True:
+            clock()
+            md, sg, t0, y0 = mode, sign, +ta, [+v for v in y]
+
+            def F(s, yy, md=md, t0=t0):
+                nfev[0] += 1
+                if (nfev[0] & 255) == 0:
+                    clock()
+                tt = t0 + Ts * s
+                U = yy[0]
+                r = rate_of(tt, U)
+                if md == PLASTIC:
+                    dU = r * (1 - hval(U))
+                elif md == SATURATED:
+                    dU = 0 * r
+                else:
+                    dU = r
+                return [Ts * dU, Ts * r]
+
+            sol_s = m.odefun(F, m.zero, y0)
+
+            def sol(tt, sol_s=sol_s, t0=t0):
+                s = (_mp_num(m, tt) - t0) / Ts
+                return sol_s(s if s > 0 else m.zero)
+
+            specs = _events_of(md, sg, clipped)
+
+            def gvals(tt):
+                yy = sol(tt)
+                r = rate_of(tt, yy[0])
+                return [_event_value(nm, sg, yy[0], r, Uy, UY, tiny) for nm, _k in specs]
+
+            g_prev = gvals(t0)
+            t_prev = t0
+            fired = None
+            for tk in [x for x in grid if x > t0]:
+                g_new = gvals(tk)
+                hits = []
+                for j, (nm, _k) in enumerate(specs):
+                    if g_prev[j] < 0 <= g_new[j]:
+                        def gj(tt, j=j):
+                            return gvals(tt)[j]
+                        root = _mp_bracket_root(m, gj, t_prev, tk)
+                        hits.append((root, nm))
+                if hits:
+                    t_e, fired = min(hits, key=lambda p: p[0])
+                    break
+                g_prev, t_prev = g_new, tk
+            t_end = t_e if fired is not None else tb
+            # outputs on [t0, t_end]
+            while k_out < len(t_out) and t_out[k_out] <= t_end:
+                yy = sol(t_out[k_out])
+                U_out[k_out], e_out[k_out] = yy[0], yy[1]
+                k_out += 1
+            y_end = list(sol(t_end))
+            pieces.append((t0, t_end, md, sg, sol))
+            if fired is None:
+                y = y_end
+                break
+            U_new, mode, sign = _after_event(fired, md, sg, y_end[0], Uy, UY, clipped)
+            y_end[0] = U_new
+            switches.append(Switch(t_end, fired, U_new, mode))
+            if t_end - t0 <= m.eps * max(abs(t0), span):
+                stalled += 1
+                if stalled > _MAX_STALLED_RESTARTS:
+                    raise NoConvergence(f"reference integration (mp) stalled near t={t0}")
+            else:
+                stalled = 0
+            y, ta = y_end, t_end
+    # outputs exactly at the end
+    while k_out < len(t_out):
+        U_out[k_out], e_out[k_out] = y[0], y[1]
+        k_out += 1
+    return pieces, switches, nfev[0], np.array(U_out, dtype=object), np.array(e_out, dtype=object), ctx
+
+
+def _mp_bracket_root(m, g, a, b):
+    """Root of g in [a, b] with g(a) < 0 <= g(b): Anderson-Bjorck (mpmath findroot), bisection fallback."""
+    def gc(t):  # the solver may probe a hair outside the bracket
+        return g(a if t < a else (b if t > b else t))
+
+    try:
+        r = m.findroot(gc, (a, b), solver="anderson", verify=False)
+        if a <= r <= b and abs(g(r)) <= m.mpf(2) ** (-m.prec // 2):
+            return r
+    except (ValueError, ZeroDivisionError):
+        pass
+    lo, hi = a, b
+    for _ in range(4 * m.prec):
+        mid = (lo + hi) / 2
+        if g(mid) < 0:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo <= m.eps * max(abs(hi), 1):
+            break
+    return hi
+
+
+def _mp_strain(material, breaks, t_out, strain_fn, strain_rate_fn, U0, dps, scan_points, time_limit,
+               time_scale=None):
+    from .context import mp as mp_ctx
+    ctx = mp_ctx(dps)
+    m = ctx.mp
+    if isinstance(U0, float):
+        U0 = repr(U0)
+    span = float(breaks[-1]) - float(breaks[0])
+    Ts = time_scale if time_scale is not None else span / (8 * max(len(breaks) - 1, 1))
+
+    def rate_of(tt, U):
+        return m.mpf(strain_rate_fn(tt))
+
+    pieces, switches, nfev, U, _eps, ctx = _mp_engine(material, breaks, t_out, rate_of, U0, dps, scan_points,
+                                                      time_limit, Ts)
+    tm = np.array([_mp_num(m, x) for x in t_out], dtype=object)
+    strain = np.array([m.mpf(strain_fn(x)) for x in tm], dtype=object)
+    srate = np.array([m.mpf(strain_rate_fn(x)) for x in tm], dtype=object)
+    mu, eta = material.params(ctx)
+    stress = np.array([mu * u + eta * r for u, r in zip(U, srate)], dtype=object)
+    return ReferenceResult(tm, strain, U, stress, srate, tuple(switches), nfev, tuple(pieces))
+
+
+def _mp_stress(material, breaks, t_out, stress_fn, U0, dps, scan_points, time_limit):
+    from .context import mp as mp_ctx
+    ctx = mp_ctx(dps)
+    m = ctx.mp
+    mu, eta = material.params(ctx)
+    if isinstance(U0, float):
+        U0 = repr(U0)
+    span = float(breaks[-1]) - float(breaks[0])
+    lam = float(material.eta) / float(material.mu)
+    Ts = min(lam, span / (8 * max(len(breaks) - 1, 1)))
+
+    def rate_of(tt, U):
+        return (m.mpf(stress_fn(tt)) - mu * U) / eta
+
+    pieces, switches, nfev, U, eps, ctx = _mp_engine(material, breaks, t_out, rate_of, U0, dps, scan_points,
+                                                     time_limit, Ts)
+    tm = np.array([_mp_num(m, x) for x in t_out], dtype=object)
+    sig = np.array([m.mpf(stress_fn(x)) for x in tm], dtype=object)
+    srate = np.array([(s - mu * u) / eta for s, u in zip(sig, U)], dtype=object)
+    return StressReferenceResult(tm, U, srate, eps, sig, tuple(switches), nfev, tuple(pieces))
