@@ -313,6 +313,10 @@ def recipe(sweep, Gp=None, Gpp=None, *, omega=1.0, yield_function="heaviside", U
         if np.array_equal(new, sel):
             break
         sel = new
+    frac = float(np.max(sw.Gp[sel]) / mu)
+    if frac > 0.5:
+        raise InvalidParameter("the sweep does not reach the large-amplitude regime (G' at the largest "
+                               f"amplitudes is still {frac:.0%} of the plateau; the recipe needs G' < 50 %)")
     if gc >= sw.gamma[-1]:
         raise InvalidParameter("the sweep does not reach the large-amplitude regime "
                                f"(estimated crossing {gc:.3g} >= largest amplitude {sw.gamma[-1]:.3g})")

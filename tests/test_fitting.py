@@ -1,0 +1,293 @@
+"""The recipe, the asymptotic coefficient and the least-squares fit of amplitude sweeps.
+
+Independent routes used here:
+* the Heaviside moduli in closed form (G' = mu (x - sin x)/(2 pi), x = 4 asin(sqrt(U_Y/gamma)),
+  G'' = 4 mu r (1 - r)/pi + eta omega), themselves checked against a direct quadrature of the
+  periodic cycle (test_heaviside_closed_form_against_quadrature);
+* scipy.special for the power-law n = 1 coefficient (an incomplete gamma function);
+* the library's own moduli (vep_exact.oscillation) for the other yield functions, which the
+  fit must invert.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from vep_exact.errors import InvalidParameter
+from vep_exact.fitting import (HEAVISIDE_COEFFICIENT, PRINTED_COEFFICIENT, asymptotic_coefficient,
+                               compare_yield_functions, fit_sweep, model_moduli, recipe)
+from vep_exact.sweepio import Sweep
+from vep_exact.yielding import Heaviside, Linear, PowerLaw, Sin2
+
+
+def heaviside_closed_form(material, x):
+    """Stand-in model (tests only): Heaviside moduli in closed form, mu = 1, eta = 0."""
+    yf = material.yield_function
+    assert yf.kind == "heaviside"
+    UY = yf.U_Y
+    x = np.asarray(x, dtype=float)
+    r = np.minimum(UY / x, 1.0)
+    a = 4 * np.arcsin(np.sqrt(r))
+    gp = np.where(x > UY, (a - np.sin(a)) / (2 * np.pi), 1.0)
+    gpp = np.where(x > UY, 4 * r * (1 - r) / np.pi, 0.0)
+    return gp, gpp
+
+
+def _has_engine():
+    try:
+        from vep_exact.oscillation import moduli  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+needs_engine = pytest.mark.skipif(not _has_engine(), reason="vep_exact.oscillation not available yet")
+
+
+# ----------------------------------------------------------------------------- the stand-in itself
+def test_heaviside_closed_form_against_quadrature():
+    from scipy.integrate import quad
+
+    mu, eta, UY, om = 2.0, 0.3, 0.1, 1.7
+    for g in (0.05, 0.15, 0.3, 1.0, 10.0):
+        def U(th):  # periodic Heaviside cycle by hand: elastic from the turning point, clipped at -U_Y
+            th = th % (2 * math.pi)
+            sgn = 1.0
+            if not (math.pi / 2 <= th <= 3 * math.pi / 2):
+                th, sgn = (th + math.pi) % (2 * math.pi), -1.0
+            eps = g * math.sin(th)
+            u = eps if g <= UY else max(UY - (g - eps), -UY)
+            return sgn * u
+
+        def sig(th):
+            return mu * U(th) + eta * g * om * math.cos(th)
+
+        pts = [math.pi / 2, 3 * math.pi / 2]
+        if g > UY:
+            a = math.asin(1 - 2 * UY / g)
+            pts += [math.pi - a, 2 * math.pi - a]
+        Gp = quad(lambda t: sig(t) * math.sin(t), 0, 2 * math.pi, points=pts, limit=200, epsabs=1e-12, epsrel=1e-11)[0] / (math.pi * g)
+        Gpp = quad(lambda t: sig(t) * math.cos(t), 0, 2 * math.pi, points=pts, limit=200, epsabs=1e-12, epsrel=1e-11)[0] / (math.pi * g)
+        cp, cpp = heaviside_closed_form(type("M", (), {"yield_function": Heaviside(UY)})(), g)
+        assert Gp == pytest.approx(mu * float(cp), rel=1e-9, abs=1e-12)
+        assert Gpp == pytest.approx(mu * float(cpp) + eta * om, rel=1e-9)
+
+
+# ----------------------------------------------------------------------------- asymptotic coefficient
+def test_heaviside_coefficient_is_16_over_3pi_not_printed_4_over_pi():
+    """Errata: eq. eq:Gsecondhigh prints G' ~ mu (4/pi)(U_Y/gamma)^(3/2); the closed form gives 16/(3 pi)."""
+    UY = 1.0
+    for g, tol in ((1e4, 1e-3), (1e6, 1e-5)):
+        gp, _ = heaviside_closed_form(type("M", (), {"yield_function": Heaviside(UY)})(), g)
+        ratio = float(gp) / (UY / g) ** 1.5
+        assert ratio == pytest.approx(16 / (3 * math.pi), rel=tol)
+        assert abs(ratio / PRINTED_COEFFICIENT - 1) > 0.3  # the printed value is 26 % off
+    # the general formula, evaluated by quadrature through the yield-function object
+    assert asymptotic_coefficient(Heaviside(0.37)) == pytest.approx(HEAVISIDE_COEFFICIENT, rel=1e-10)
+    print(f"C(heaviside) = {HEAVISIDE_COEFFICIENT:.6f}, printed 4/pi = {PRINTED_COEFFICIENT:.6f}")
+
+
+def test_power_n1_coefficient_against_incomplete_gamma():
+    # F(x) = -log(1 - x) for h = U/U_Y: J = int_0^1 sqrt(1 - log(1-x)) dx = e Gamma(3/2, 1)
+    from scipy.special import gamma, gammaincc
+
+    J = math.e * gamma(1.5) * gammaincc(1.5, 1.0)
+    expected = math.sqrt(2) / math.pi * (4 / 3 + 2 * J)
+    assert asymptotic_coefficient("power", n=1) == pytest.approx(expected, rel=1e-10)
+    assert asymptotic_coefficient(PowerLaw(0.3, 1)) == pytest.approx(expected, rel=1e-10)
+    # linear with U_y = 0 is the same yield function as power n = 1
+    assert asymptotic_coefficient("linear", U_y_ratio=0.0) == pytest.approx(expected, rel=1e-10)
+
+
+def test_coefficient_limits():
+    # linear with U_y -> U_Y tends to Heaviside; power with n -> inf tends to Heaviside
+    assert asymptotic_coefficient("linear", U_y_ratio=0.999) == pytest.approx(HEAVISIDE_COEFFICIENT, rel=2e-3)
+    assert asymptotic_coefficient("power", n=2000) == pytest.approx(HEAVISIDE_COEFFICIENT, rel=2e-3)
+    with pytest.raises(InvalidParameter, match="U_y_ratio"):
+        asymptotic_coefficient("linear", U_y_ratio=1.0)
+    with pytest.raises(InvalidParameter, match="must be one of"):
+        asymptotic_coefficient("bingham")
+
+
+@needs_engine
+@pytest.mark.parametrize("yf", [Heaviside(1.0), Linear(1.0, 0.5), PowerLaw(1.0, 2), PowerLaw(1.0, 3.5), Sin2(1.0)],
+                         ids=lambda y: f"{y.kind}")
+def test_coefficient_against_library_moduli(yf):
+    """C from the quadrature formula vs G' (gamma/U_Y)^(3/2)/mu of the exact cycle at large gamma.
+
+    The approach to the limit is in powers of (U_Y/gamma)^(1/2); a Richardson step on
+    gamma = 1e4, 4e4 removes the leading correction."""
+    from vep_exact.material import Material
+    from vep_exact.oscillation import moduli
+
+    C = asymptotic_coefficient(yf)
+    g = np.array([1e4, 4e4])
+    gp = np.asarray(moduli(Material(1.0, 0.0, yf), g).storage, dtype=float)
+    r = gp * g ** 1.5
+    rich = (2 * r[1] - r[0])  # error ~ gamma^(-1/2): halves when gamma quadruples
+    print(f"{yf.kind}: C = {C:.6f}, G' g^1.5 at 1e4, 4e4: {r}, extrapolated {rich:.6f}")
+    assert rich == pytest.approx(C, rel=2e-3)
+
+
+# ----------------------------------------------------------------------------- the recipe
+GAMMA = np.geomspace(1e-3, 100.0, 50)  # in units of U_Y below
+
+
+def _sweep(yf_kind, mu, eta, UY, omega=1.0, model=None, gamma=None, **shape):
+    g = UY * (GAMMA if gamma is None else gamma)
+    gp, gpp = model_moduli(yf_kind, mu, eta, UY, g, omega, model=model, **shape)
+    return g, gp, gpp
+
+
+def test_recipe_heaviside_closed_form():
+    mu, eta, UY = 1.7e3, 30.0, 0.045
+    g, gp, gpp = _sweep("heaviside", mu, eta, UY, model=heaviside_closed_form)
+    rec = recipe(g, gp, gpp)
+    err = {k: rec.params()[k] / v - 1 for k, v in (("mu", mu), ("eta", eta), ("U_Y", UY))}
+    print("heaviside recipe relative errors:", err)
+    assert max(abs(e) for e in err.values()) < 0.10
+    assert rec.crossing == pytest.approx(rec.U_Y * HEAVISIDE_COEFFICIENT ** (2 / 3))
+    # with the printed coefficient the same reading would be off by (16/(3pi) / (4/pi))^(2/3) - 1 = 12 %
+    UY_printed = rec.crossing / PRINTED_COEFFICIENT ** (2 / 3)
+    assert abs(UY_printed / UY - 1) > 0.10
+    # the viscosity is G''/omega, not G'' (eq. eq:G-low-amplitude prints G'' = eta)
+    g2, gp2, gpp2 = _sweep("heaviside", mu, eta, UY, omega=2 * math.pi, model=heaviside_closed_form)
+    rec2 = recipe(g2, gp2, gpp2, omega=2 * math.pi)
+    assert rec2.eta == pytest.approx(eta, rel=1e-12)
+    assert recipe(Sweep(g2, gp2, gpp2, np.full_like(g2, 2 * math.pi))).eta == pytest.approx(eta, rel=1e-12)
+
+
+@needs_engine
+@pytest.mark.parametrize("kind,shape", [("heaviside", {}), ("linear", {"U_y": 0.5}), ("linear", {"U_y": 0.0}),
+                                        ("power", {"n": 2.0}), ("power", {"n": 1.0}), ("power", {"n": 3.5}),
+                                        ("sin2", {})], ids=str)
+def test_recipe_every_yield_function(kind, shape):
+    mu, eta, UY = 100.0, 15.0, 0.2
+    sh = {k: (v * UY if k == "U_y" else v) for k, v in shape.items()}
+    g, gp, gpp = _sweep(kind, mu, eta, UY, **sh)
+    kw = {"U_y_ratio": shape["U_y"]} if kind == "linear" else dict(shape)
+    rec = recipe(g, gp, gpp, yield_function=kind, **kw)
+    err = {k: rec.params()[k] / v - 1 for k, v in (("mu", mu), ("eta", eta), ("U_Y", UY))}
+    print(f"{kind} {shape} recipe relative errors:", {k: f"{v:+.2%}" for k, v in err.items()})
+    assert max(abs(e) for e in err.values()) < 0.10
+
+
+def test_recipe_eta_from_min_and_bad_inputs():
+    mu, eta, UY = 10.0, 1.0, 0.1
+    g, gp, gpp = _sweep("heaviside", mu, eta, UY, model=heaviside_closed_form)
+    gpp = gpp.copy()
+    gpp[:2] *= 3  # two noisy low-amplitude points (the paper's Fig. 5 case)
+    assert recipe(g, gp, gpp, eta_from="min").eta == pytest.approx(eta, rel=1e-12)
+    assert recipe(g, gp, gpp, eta_from="low").eta > 1.5 * eta
+    with pytest.raises(InvalidParameter, match="eta_from"):
+        recipe(g, gp, gpp, eta_from="median")
+    with pytest.raises(InvalidParameter, match="large-amplitude regime"):
+        recipe(g[:10], gp[:10], gpp[:10])
+    with pytest.raises(InvalidParameter, match="at least"):
+        recipe(g[:3], gp[:3], gpp[:3])
+    with pytest.raises(InvalidParameter, match="must be one of"):
+        recipe(g, gp, gpp, yield_function="bingham")
+
+
+# ----------------------------------------------------------------------------- the fit
+def _noisy(g, gp, gpp, level, seed):
+    rng = np.random.default_rng(seed)
+    return gp * np.exp(level * rng.standard_normal(g.size)), gpp * np.exp(level * rng.standard_normal(g.size))
+
+
+def _within(fit, truth, nsigma=3.0):
+    out = {}
+    for k, v in truth.items():
+        s = fit.stderr[k]
+        assert math.isfinite(s) and s > 0, (k, s)
+        out[k] = (fit.params[k] - v) / s
+    print(f"{fit.yield_kind}: (fit - truth)/sigma =", {k: f"{v:+.2f}" for k, v in out.items()},
+          " rel. sigma =", {k: f"{fit.stderr[k] / fit.params[k]:.2%}" for k in truth})
+    assert all(abs(z) < nsigma for z in out.values()), out
+    return out
+
+
+@pytest.mark.parametrize("level,seed", [(0.01, 1), (0.03, 2), (0.05, 3)])
+def test_fit_heaviside_closed_form_within_3_sigma(level, seed):
+    mu, eta, UY = 1.7e3, 30.0, 0.045
+    g, gp, gpp = _sweep("heaviside", mu, eta, UY, model=heaviside_closed_form)
+    gpn, gppn = _noisy(g, gp, gpp, level, seed)
+    fit = fit_sweep(g, gpn, gppn, model=heaviside_closed_form)
+    assert fit.success
+    _within(fit, {"mu": mu, "eta": eta, "U_Y": UY})
+    # the residual scale estimates the noise level
+    assert np.std(fit.residuals) == pytest.approx(level, rel=0.3)
+    assert fit.Gp_fit.shape == g.shape and fit.residuals.shape == (2, g.size)
+
+
+def test_fit_fixed_parameters_weights_and_relative_residuals():
+    mu, eta, UY = 100.0, 15.0, 0.2
+    g, gp, gpp = _sweep("heaviside", mu, eta, UY, model=heaviside_closed_form)
+    gpn, gppn = _noisy(g, gp, gpp, 0.02, 7)
+    fit = fit_sweep(g, gpn, gppn, model=heaviside_closed_form, fix={"eta": 15.0})
+    assert fit.free == ("mu", "U_Y") and fit.params["eta"] == 15.0 and fit.stderr["eta"] == 0.0
+    _within(fit, {"mu": mu, "U_Y": UY})
+    fit_r = fit_sweep(g, gpn, gppn, model=heaviside_closed_form, residuals="relative",
+                      weights=np.ones(g.size))
+    _within(fit_r, {"mu": mu, "eta": eta, "U_Y": UY})
+    # zero weight on G'' removes its information about eta: eta's uncertainty blows up or is unidentifiable
+    w = np.vstack([np.ones(g.size), np.ones(g.size)])
+    w[1, :] = 0.0
+    fit_w = fit_sweep(g, gpn, gppn, model=heaviside_closed_form, weights=w)
+    assert not math.isfinite(fit_w.stderr["eta"]) or fit_w.stderr["eta"] > 100 * fit.stderr["mu"]
+
+
+def test_fit_bad_inputs():
+    g, gp, gpp = _sweep("heaviside", 1.0, 0.1, 0.1, model=heaviside_closed_form)
+    m = heaviside_closed_form
+    with pytest.raises(InvalidParameter, match="cannot fix 'n'"):
+        fit_sweep(g, gp, gpp, model=m, fix={"n": 2})
+    with pytest.raises(InvalidParameter, match="not a number"):
+        fit_sweep(g, gp, gpp, model=m, fix={"eta": "abc"})
+    with pytest.raises(InvalidParameter, match="weights have shape"):
+        fit_sweep(g, gp, gpp, model=m, weights=np.ones(3))
+    with pytest.raises(InvalidParameter, match="residuals"):
+        fit_sweep(g, gp, gpp, model=m, residuals="abs")
+    with pytest.raises(InvalidParameter, match="must be one of"):
+        fit_sweep(g, gp, gpp, yield_function="bingham")
+    with pytest.raises(InvalidParameter, match="both fixed and free"):
+        fit_sweep(g, gp, gpp, model=m, fix={"mu": 1}, free=["mu"])
+
+
+@needs_engine
+@pytest.mark.parametrize("kind,truth,level,seed", [
+    ("heaviside", {}, 0.03, 11),
+    ("power", {"n": 2.0}, 0.02, 12),
+    ("linear", {"U_y": 0.1}, 0.01, 13),
+    ("sin2", {}, 0.05, 14),
+], ids=lambda v: str(v) if not isinstance(v, dict) else "")
+def test_fit_library_model_within_3_sigma(kind, truth, level, seed):
+    mu, eta, UY = 100.0, 15.0, 0.2
+    g = UY * np.geomspace(1e-2, 30, 30)
+    gp, gpp = model_moduli(kind, mu, eta, UY, g, 1.0, **truth)
+    gpn, gppn = _noisy(g, gp, gpp, level, seed)
+    fit = fit_sweep(g, gpn, gppn, yield_function=kind, **({"n": 1.5} if kind == "power" else {}))
+    assert fit.success
+    _within(fit, dict({"mu": mu, "eta": eta, "U_Y": UY}, **truth))
+
+
+@needs_engine
+def test_model_comparison_prefers_the_true_yield_function():
+    mu, eta, UY = 100.0, 15.0, 0.2
+    g = UY * np.geomspace(1e-2, 30, 30)
+    gp, gpp = model_moduli("heaviside", mu, eta, UY, g, 1.0)
+    gpn, gppn = _noisy(g, gp, gpp, 0.02, 5)
+    table = compare_yield_functions(g, gpn, gppn, kinds=("heaviside", "power", "sin2"))
+    print([(r["kind"], round(r["aic"], 1), round(r["akaike_weight"], 3)) for r in table])
+    assert table[0]["kind"] == "heaviside"
+    assert table[0]["delta_aic"] == 0.0 and table[1]["delta_aic"] > 10
+
+
+def test_plot_writes_a_file(tmp_path):
+    pytest.importorskip("matplotlib")
+    g, gp, gpp = _sweep("heaviside", 1.0, 0.1, 0.1, model=heaviside_closed_form)
+    fit = fit_sweep(g, gp, gpp, model=heaviside_closed_form)
+    out = tmp_path / "fit.png"
+    fit.plot(out)
+    assert out.stat().st_size > 1000
