@@ -1,0 +1,172 @@
+"""Fit mu, eta, U_Y (and U_y or n) of the exact model to an amplitude sweep file.
+
+The file holds strain amplitude, G', G'' and optionally the frequency (CSV or
+whitespace-separated text, ``#`` comments, optional header; see
+vep_exact.sweepio).  The fit starts from the paper's recipe (plateau of G',
+low-amplitude G''/omega, crossing of the plateau with the G' ~ gamma^(-3/2)
+law, with the corrected coefficient) and reports every parameter with its
+standard uncertainty.  ``--yield all`` fits every built-in yield function and
+ranks them by AIC.
+
+Examples::
+
+    vep fit sweep.csv --yield power --fix n=2
+    vep fit sweep.txt --columns strain=0,Gp=2,Gpp=1 --strain-unit percent --json
+    vep fit sweep.csv --yield all --plot fit.png
+"""
+
+from __future__ import annotations
+
+HELP = "fit the model's parameters to an amplitude sweep (G', G'' vs strain amplitude)"
+
+KINDS = ["heaviside", "linear", "power", "sin2"]
+
+
+def add_arguments(p):
+    p.add_argument("file", metavar="FILE", help="amplitude sweep: strain amplitude, G', G'' [, frequency]")
+    p.add_argument("--yield", dest="yield_kind", default="heaviside", choices=KINDS + ["all"],
+                   help="yield function to fit (default heaviside; 'all' compares them by AIC/BIC)")
+    p.add_argument("--fix", action="append", default=[], metavar="NAME=VALUE",
+                   help="hold a parameter fixed (mu, eta, U_Y, U_y, n); repeatable or comma-separated")
+    p.add_argument("--columns", default=None,
+                   help="column mapping, e.g. strain=0,Gp=1,Gpp=2,omega=3 (indices or header names)")
+    p.add_argument("--strain-unit", dest="strain_unit", default=None, choices=["abs", "percent"],
+                   help="strain amplitude unit (default: percent if the header says %%, else absolute)")
+    p.add_argument("--frequency-unit", dest="frequency_unit", default=None, choices=["rad/s", "Hz"],
+                   help="frequency column unit (default: Hz if the header says Hz, else rad/s)")
+    p.add_argument("--omega", default="1", help="pulsation in rad/s when the file has no frequency column (default 1)")
+    p.add_argument("--residuals", default="log", choices=["log", "relative"],
+                   help="log(model/data) (default) or (model-data)/data")
+    p.add_argument("--recipe-only", dest="recipe_only", action="store_true",
+                   help="only the paper's graphical recipe, no least-squares fit")
+    p.add_argument("--eta-from", dest="eta_from", default="low", choices=["low", "min"],
+                   help="recipe: eta from the low-amplitude G'' (default) or its minimum")
+    p.add_argument("--plot", default=None, metavar="OUT", help="save a plot of data and fit (matplotlib)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+
+
+def _parse_fix(items):
+    from ..errors import InvalidParameter
+    import math
+
+    out = {}
+    for item in items:
+        for part in item.split(","):
+            part = part.strip()
+            if not part:
+                continue
+            if "=" not in part:
+                raise InvalidParameter(f"--fix {part!r} must be NAME=VALUE (NAME one of mu, eta, U_Y, U_y, n)")
+            k, v = (s.strip() for s in part.split("=", 1))
+            if k not in ("mu", "eta", "U_Y", "U_y", "n"):
+                raise InvalidParameter(f"--fix {part!r}: unknown parameter {k!r} (mu, eta, U_Y, U_y, n)")
+            try:
+                x = float(v)
+            except ValueError:
+                raise InvalidParameter(f"--fix {part!r}: {v!r} is not a number") from None
+            if not math.isfinite(x):
+                raise InvalidParameter(f"--fix {part!r}: {v!r} must be finite")
+            out[k] = x
+    return out
+
+
+def run(args):
+    import json
+    import math
+    import sys
+
+    from ..errors import InvalidParameter
+    from ..fitting import compare_yield_functions, fit_sweep, recipe
+    from ..sweepio import read_sweep
+
+    try:
+        omega = float(args.omega)
+    except ValueError:
+        raise InvalidParameter(f"--omega={args.omega!r} is not a number") from None
+    if not (math.isfinite(omega) and omega > 0):
+        raise InvalidParameter(f"--omega={args.omega!r} must be > 0")
+    fix = _parse_fix(args.fix)
+    sweep = read_sweep(args.file, columns=args.columns, strain_unit=args.strain_unit,
+                       frequency_unit=args.frequency_unit)
+    kinds = KINDS if args.yield_kind == "all" else [args.yield_kind]
+
+    def shape_kw(kind):
+        kw = {}
+        if kind == "power" and "n" in fix:
+            kw["n"] = fix["n"]
+        if kind == "linear" and "U_y" in fix and "U_Y" in fix:
+            kw["U_y_ratio"] = fix["U_y"] / fix["U_Y"]
+        return kw
+
+    def fix_for(kind):
+        allowed = {"mu", "eta", "U_Y"} | ({"U_y"} if kind == "linear" else set()) | ({"n"} if kind == "power" else set())
+        bad = set(fix) - allowed
+        if bad and len(kinds) == 1:
+            raise InvalidParameter(f"--fix {', '.join(sorted(bad))}: not a parameter of the {kind} model")
+        return {k: v for k, v in fix.items() if k in allowed}
+
+    if args.recipe_only:
+        out = []
+        for kind in kinds:
+            rec = recipe(sweep, omega=omega, yield_function=kind, eta_from=args.eta_from, **shape_kw(kind))
+            out.append({"yield": kind, **rec.params(), "coefficient": rec.coefficient, "crossing": rec.crossing,
+                        "notes": list(rec.notes)})
+        if args.json:
+            json.dump(out if len(out) > 1 else out[0], sys.stdout, indent=1)
+            sys.stdout.write("\n")
+        else:
+            for r in out:
+                print(f"recipe ({r['yield']}, C = {r['coefficient']:.6g}, crossing gamma_c = {r['crossing']:.6g}):")
+                for k in ("mu", "eta", "U_Y", "U_y", "n"):
+                    if k in r:
+                        print(f"  {k:>4} = {r[k]:.6g}")
+                for n_ in r["notes"]:
+                    print(f"  note: {n_}")
+        return 0
+
+    if len(kinds) == 1:
+        fits = [fit_sweep(sweep, omega=omega, yield_function=kinds[0], fix=fix_for(kinds[0]),
+                          residuals=args.residuals, **shape_kw(kinds[0]))]
+        table = None
+    else:
+        table = compare_yield_functions(sweep, kinds=kinds, omega=omega, residuals=args.residuals,
+                                        fix={k: fix_for(k) for k in kinds})
+        fits = [r["fit"] for r in table]
+    best = fits[0]
+    if args.plot:
+        try:
+            best.plot(args.plot)
+        except ImportError:
+            raise InvalidParameter("--plot needs matplotlib (pip install matplotlib)") from None
+        except (OSError, ValueError) as exc:
+            raise InvalidParameter(f"--plot {args.plot!r}: {exc}") from None
+
+    def fit_json(f):
+        return {"yield": f.yield_kind, "params": f.params, "stderr": {k: (v if math.isfinite(v) else "inf")
+                                                                      for k, v in f.stderr.items()},
+                "free": list(f.free), "at_bound": list(f.at_bound), "rss": f.rss, "aic": f.aic, "bic": f.bic,
+                "points": int(f.gamma.size), "residuals": f.residual_kind, "success": f.success,
+                "message": f.message, "recipe": f.start.params()}
+
+    if args.json:
+        if table is None:
+            doc = fit_json(best)
+        else:
+            doc = {"ranking": [{k: v for k, v in r.items() if k != "fit"} for r in table],
+                   "fits": [fit_json(f) for f in fits]}
+        json.dump(doc, sys.stdout, indent=1)
+        sys.stdout.write("\n")
+        return 0
+    if table is not None:
+        print(f"{'yield':>10}  {'free':>4}  {'rss':>12}  {'AIC':>10}  {'BIC':>10}  {'dAIC':>8}  {'weight':>7}")
+        for r in table:
+            print(f"{r['kind']:>10}  {r['free']:>4}  {r['rss']:12.5g}  {r['aic']:10.2f}  {r['bic']:10.2f}  "
+                  f"{r['delta_aic']:8.2f}  {r['akaike_weight']:7.3f}")
+        print()
+    for f in fits[:1] if table is None else fits:
+        print(f.summary())
+        rp = f.start.params()
+        print("  recipe start: " + ", ".join(f"{k}={v:.6g}" for k, v in rp.items()))
+        if not f.success:
+            print(f"  warning: the optimiser did not converge ({f.message})")
+    return 0

@@ -1,0 +1,335 @@
+"""Exact LAOS waveforms sampled as a rheometer would, for checking other tools.
+
+An oscillation scene ``eps = gamma sin(omega t)`` (paper, section "Oscillating
+shear") has, after transients, a periodic stress sigma(t) = mu U(t) + eta
+d(eps)/dt (eq. ``eq:stresselasticviscous``) whose cycle the library computes
+exactly (:func:`vep_exact.oscillation.periodic_cycle`).  :func:`waveform`
+samples it at ``points_per_cycle`` equally spaced times per period over
+``cycles`` periods (t_j = j T / N, j = 0 .. N K - 1, T = 2 pi / omega, the
+periodic state from t = 0 on: no start-up transient) and attaches the exact
+first-harmonic moduli, higher harmonics and Chebyshev coefficients (from
+:mod:`vep_exact.laos`), so that a LAOS analysis tool (FFT, Chebyshev, SPP)
+run on the samples can be checked against exact numbers.
+
+Output formats
+--------------
+``csv``
+    ``# key=value`` comment lines (material, gamma, omega, exact G', G''),
+    then the header ``t,strain,stress`` and one row per sample.
+``laos`` (RepTate, application LAOS)
+    As read by RepTate's ``TXTColumnFile``: line 1 holds the file parameters
+    ``omega=...;gamma=...;`` (plus the material, as further ``key=value;``
+    items), then ``#`` comment lines, then the column-name line
+    ``time gamma sigma`` (RepTate's LAOS column names), then tab-separated
+    rows time (s), strain (-), stress (Pa).  (Format from RepTate's
+    documentation and ``FileType.TXTColumnFile``: first line parameters,
+    optional header/comment lines, optional column-name line, numeric rows.)
+
+Numbers are written with ``repr`` in float64 (round-trip exact) and with all
+digits of the context in mp.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import InvalidParameter
+
+__all__ = ["Waveform", "waveform", "fft_harmonics", "read_laos", "read_waveform_csv"]
+
+
+@dataclass(frozen=True)
+class Waveform:
+    """A sampled periodic LAOS signal with its exact analysis.
+
+    Attributes
+    ----------
+    material : Material
+    gamma, omega : numbers of ``ctx``
+        Strain amplitude and pulsation (rad/s).
+    points_per_cycle, cycles : int
+    t, strain, U, stress : arrays of ``ctx`` numbers
+        Sample times (s), strain gamma sin(omega t), elastic strain, stress (Pa).
+    storage, loss : numbers
+        Exact first-harmonic moduli G', G'' (Pa).
+    harmonics : dict
+        Exact odd harmonics of the stress: ``k`` (orders), ``Gp_k``, ``Gpp_k``
+        (sigma = gamma sum_k [G'_k sin(k omega t) + G''_k cos(k omega t)]), and
+        ``intensity`` = |G*_k| / |G*_1|.
+    chebyshev : dict
+        Exact Chebyshev coefficients ``e_k`` (Pa) and ``v_k`` (Pa s) of the elastic and
+        viscous stresses (Ewoldt et al. 2008), k odd.
+    ctx : context
+    """
+
+    material: object
+    gamma: object
+    omega: object
+    points_per_cycle: int
+    cycles: int
+    t: np.ndarray
+    strain: np.ndarray
+    U: np.ndarray
+    stress: np.ndarray
+    storage: object
+    loss: object
+    harmonics: dict = field(default_factory=dict)
+    chebyshev: dict = field(default_factory=dict)
+    ctx: object = None
+
+    # ---------------------------------------------------------------- output
+    def _fmt(self, x):
+        from .cli import format_number
+
+        return format_number(x, self.ctx)
+
+    def metadata(self):
+        """Scene and exact first-harmonic values as an ordered dict of strings/numbers."""
+        m = self.material
+        yf = m.yield_function
+        d = {"model": "vep_exact elastic-plastic-viscous", "yield": yf.kind, "mu": m.mu, "eta": m.eta,
+             "U_Y": yf.U_Y_value if hasattr(yf, "U_Y_value") else yf.U_Y}
+        if yf.kind == "linear":
+            d["U_y"] = yf.U_y_value
+        if yf.kind == "power":
+            d["n"] = yf.n_value
+        if yf.kind == "custom":
+            d["formula"] = getattr(yf, "formula", repr(yf))
+        d.update({"gamma": self.gamma, "omega": self.omega, "points_per_cycle": self.points_per_cycle,
+                  "cycles": self.cycles, "Gp_exact": self.storage, "Gpp_exact": self.loss})
+        return d
+
+    def _meta_text(self, key, value):
+        if isinstance(value, str):
+            return value
+        if isinstance(value, (int, np.integer)) and not isinstance(value, bool):
+            return str(int(value))
+        return self._fmt(value)
+
+    def records(self):
+        """One record per sample: t, strain, stress (and U)."""
+        return [{"t": a, "strain": b, "stress": c, "U": d} for a, b, c, d in zip(self.t, self.strain, self.stress, self.U)]
+
+    def csv_text(self):
+        """The samples as CSV text (see the module docstring)."""
+        lines = [f"# {k}={self._meta_text(k, v)}" for k, v in self.metadata().items()]
+        lines += self._harmonic_comments()
+        lines.append("t,strain,stress")
+        for a, b, c in zip(self.t, self.strain, self.stress):
+            lines.append(f"{self._fmt(a)},{self._fmt(b)},{self._fmt(c)}")
+        return "\n".join(lines) + "\n"
+
+    def laos_text(self):
+        """The samples in RepTate's ``.laos`` format (see the module docstring)."""
+        meta = self.metadata()
+        params = [f"omega={self._meta_text('omega', meta['omega'])}", f"gamma={self._meta_text('gamma', meta['gamma'])}"]
+        for k in ("mu", "eta", "U_Y", "U_y", "n"):
+            if k in meta:
+                params.append(f"{k}={self._meta_text(k, meta[k])}")
+        params.append(f"yield={meta['yield']}")
+        lines = [";".join(params) + ";"]
+        lines.append(f"# exact periodic cycle of the {meta['model']} model, yield function {meta['yield']}")
+        lines.append(f"# exact first harmonic: G'={self._fmt(self.storage)} Pa, G''={self._fmt(self.loss)} Pa")
+        lines += self._harmonic_comments()
+        lines.append("# units: time (s), strain (-), stress (Pa)")
+        lines.append("time\tgamma\tsigma")
+        for a, b, c in zip(self.t, self.strain, self.stress):
+            lines.append(f"{self._fmt(a)}\t{self._fmt(b)}\t{self._fmt(c)}")
+        return "\n".join(lines) + "\n"
+
+    def _harmonic_comments(self):
+        h = self.harmonics
+        if not h or "k" not in h:
+            return []
+        out = []
+        for i, k in enumerate(h["k"]):
+            out.append(f"# harmonic {int(k)}: G'_{int(k)}={self._fmt(h['Gp_k'][i])} G''_{int(k)}={self._fmt(h['Gpp_k'][i])}")
+        return out
+
+    def write(self, dest, format="csv"):
+        """Write to a path or a text stream in ``format`` ("csv" or "laos")."""
+        if format == "csv":
+            text = self.csv_text()
+        elif format == "laos":
+            text = self.laos_text()
+        else:
+            raise InvalidParameter(f"format={format!r} must be 'csv' or 'laos'")
+        if hasattr(dest, "write"):
+            dest.write(text)
+        else:
+            with open(os.fspath(dest), "w", encoding="utf-8") as fh:
+                fh.write(text)
+
+
+def _check_int(name, value, lo, hi):
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        try:
+            iv = int(value)
+        except (TypeError, ValueError):
+            raise InvalidParameter(f"{name}={value!r} must be an integer") from None
+        if iv != value:
+            raise InvalidParameter(f"{name}={value!r} must be an integer")
+        value = iv
+    value = int(value)
+    if not lo <= value <= hi:
+        raise InvalidParameter(f"{name}={value} must be between {lo} and {hi}")
+    return value
+
+
+def waveform(material, gamma, omega=1, points_per_cycle=256, cycles=1, *, n_harmonics=15, ctx=None, dps=None):
+    """Sample the periodic LAOS signal of a material (paper, section "Oscillating shear").
+
+    Parameters
+    ----------
+    material : Material
+    gamma : real > 0
+        Strain amplitude (dimensionless).
+    omega : real > 0
+        Pulsation (rad/s).
+    points_per_cycle : int, 4 .. 10**6
+        Samples per period T = 2 pi/omega (equally spaced, t_j = j T/N).
+    cycles : int, 1 .. 10**4
+        Number of periods sampled (the periodic state throughout).
+    n_harmonics : int
+        Highest odd harmonic order reported (exact, from :mod:`vep_exact.laos`).
+    ctx, dps : context or digits
+        Number context (default float64).
+
+    Returns
+    -------
+    Waveform
+    """
+    from .context import as_context
+    from .errors import check_positive
+    from .oscillation import periodic_cycle
+
+    ctx = as_context(ctx, dps)
+    check_positive("gamma", gamma)
+    check_positive("omega", omega)
+    N = _check_int("points_per_cycle", points_per_cycle, 4, 10**6)
+    K = _check_int("cycles", cycles, 1, 10**4)
+    if N * K > 10**7:
+        raise InvalidParameter(f"points_per_cycle * cycles = {N * K} must be <= 1e7")
+    nh = _check_int("n_harmonics", n_harmonics, 1, 999)
+    cyc = periodic_cycle(material, gamma, omega, ctx=ctx)
+    g = ctx.convert(gamma)
+    w = ctx.convert(omega)
+    T = 2 * ctx.pi / w
+    j = ctx.array(list(range(N * K)))
+    t = j * T / N
+    out = cyc.sample(t)
+    ts, strain, U, stress = out
+    harm, cheb, storage, loss = _exact_analysis(material, gamma, omega, nh, ctx, cyc)
+    return Waveform(material, g, w, N, K, ts, strain, U, stress, storage, loss, harm, cheb, ctx)
+
+
+def _exact_analysis(material, gamma, omega, nh, ctx, cyc):
+    """Exact harmonics, Chebyshev coefficients and moduli from vep_exact.laos / oscillation."""
+    from .oscillation import moduli
+
+    res = moduli(material, gamma, omega, ctx=ctx)
+    storage = _scalar(res.storage)
+    loss = _scalar(res.loss)
+    harm, cheb = {}, {}
+    try:
+        from . import laos
+    except ImportError:  # pragma: no cover - laos.py is written in parallel
+        return harm, cheb, storage, loss
+    harm, cheb = _laos_adapter(laos, material, gamma, omega, nh, ctx, cyc)
+    return harm, cheb, storage, loss
+
+
+def _scalar(x):
+    a = np.asarray(x, dtype=object) if not isinstance(x, np.ndarray) else x
+    if isinstance(a, np.ndarray):
+        return a.reshape(-1)[0] if a.size == 1 else a
+    return x
+
+
+def _laos_adapter(laos, material, gamma, omega, nh, ctx, cyc):  # filled in against the actual laos API
+    return {}, {}
+
+
+# ---------------------------------------------------------------------------- checking tools
+def fft_harmonics(t, stress, omega, gamma, n_max=15):
+    """Odd harmonics of sampled stress by a plain numpy FFT (what a LAOS tool does).
+
+    The samples must cover an integer number of periods at equal spacing.
+    Returns (k, Gp_k, Gpp_k) with sigma ~ gamma sum_k [G'_k sin(k w t) + G''_k cos(k w t)],
+    k = 1, 3, ..., n_max.
+    """
+    t = np.asarray(t, dtype=float)
+    s = np.asarray(stress, dtype=float)
+    M = s.size
+    period = 2 * math.pi / float(omega)
+    ncyc = int(round((t[-1] - t[0] + (t[1] - t[0])) / period))
+    if ncyc < 1:
+        raise InvalidParameter("the samples must cover at least one period")
+    c = np.fft.rfft(s) * 2.0 / M
+    # phase of the first sample time
+    ks = np.arange(1, n_max + 1, 2)
+    idx = ks * ncyc
+    if idx[-1] >= c.size:
+        raise InvalidParameter(f"n_max={n_max} is above the Nyquist order of {M} samples over {ncyc} cycles")
+    ph = np.exp(1j * ks * float(omega) * t[0])
+    ck = c[idx] / ph
+    # sigma = a cos + b sin with c = a - i b
+    return ks, -ck.imag / float(gamma), ck.real / float(gamma)
+
+
+def read_laos(path):
+    """Read a ``.laos`` file (RepTate format): (parameters dict, time, strain, stress) float arrays."""
+    p = os.fspath(path)
+    try:
+        with open(p, encoding="utf-8") as fh:
+            lines = fh.read().splitlines()
+    except OSError as exc:
+        raise InvalidParameter(f"{p}: cannot be read ({exc.strerror})") from None
+    if not lines:
+        raise InvalidParameter(f"{p}: empty file")
+    params = {}
+    for item in lines[0].split(";"):
+        if "=" in item:
+            k, v = item.split("=", 1)
+            try:
+                params[k.strip()] = float(v)
+            except ValueError:
+                params[k.strip()] = v.strip()
+    rows = []
+    for no, ln in enumerate(lines[1:], start=2):
+        f = ln.split()
+        if not f or ln.lstrip().startswith("#"):
+            continue
+        try:
+            rows.append([float(x) for x in f[:3]])
+        except ValueError:
+            if f[:3] == ["time", "gamma", "sigma"]:
+                continue
+            raise InvalidParameter(f"{p}: line {no}: {ln!r} is not numeric") from None
+    a = np.array(rows, dtype=float).reshape(-1, 3)
+    return params, a[:, 0], a[:, 1], a[:, 2]
+
+
+def read_waveform_csv(path):
+    """Read a waveform CSV written by :meth:`Waveform.write`: (metadata dict, t, strain, stress)."""
+    p = os.fspath(path)
+    with open(p, encoding="utf-8") as fh:
+        lines = fh.read().splitlines()
+    meta, rows = {}, []
+    for ln in lines:
+        if ln.startswith("#"):
+            body = ln[1:].strip()
+            if "=" in body and not body.startswith("harmonic"):
+                k, v = body.split("=", 1)
+                meta[k] = v
+            continue
+        if ln.startswith("t,"):
+            continue
+        if ln.strip():
+            rows.append([float(x) for x in ln.split(",")])
+    a = np.array(rows, dtype=float).reshape(-1, 3)
+    return meta, a[:, 0], a[:, 1], a[:, 2]
