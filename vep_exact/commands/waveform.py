@@ -1,0 +1,54 @@
+"""Exact LAOS waveform: the periodic (t, strain, stress) signal sampled as a rheometer would.
+
+Writes CSV (``# key=value`` comments, then ``t,strain,stress``) or RepTate's
+``.laos`` format (first line ``omega=..;gamma=..;``, comments, column line
+``time gamma sigma``, tab-separated rows), with the exact first-harmonic
+moduli (and higher harmonics when available) in the comments.
+
+Example::
+
+    vep waveform --yield power --U_Y 0.045 --n 2 --mu 1700 --eta 30 --gamma 0.2 \\
+        --omega 1 --points-per-cycle 512 --cycles 2 --format laos --out emulsion.laos
+"""
+
+from __future__ import annotations
+
+HELP = "exact periodic LAOS signal (t, strain, stress) as CSV or RepTate .laos"
+
+
+def add_arguments(p):
+    from ..cli import _int_arg, add_material_options
+
+    add_material_options(p)
+    p.add_argument("--gamma", required=True, help="strain amplitude (dimensionless, > 0)")
+    p.add_argument("--omega", default="1", help="pulsation in rad/s (default 1)")
+    p.add_argument("--points-per-cycle", dest="points_per_cycle", type=_int_arg("points-per-cycle"), default=256,
+                   help="samples per period (default 256)")
+    p.add_argument("--cycles", type=_int_arg("cycles"), default=1, help="number of periods (default 1)")
+    p.add_argument("--harmonics", type=_int_arg("harmonics"), default=15,
+                   help="highest odd harmonic reported in the comments (default 15)")
+    p.add_argument("--format", default="csv", choices=["csv", "laos"], help="output format (default csv)")
+    p.add_argument("--out", default=None, metavar="FILE", help="output file (default: standard output)")
+    p.add_argument("--dps", type=_int_arg("dps"), default=None, help="decimal digits (mp context); default float64")
+
+
+def run(args):
+    import sys
+
+    from ..cli import _number, context_from_args, material_from_args
+    from ..errors import InvalidParameter
+    from ..waveform import waveform
+
+    material = material_from_args(args)
+    ctx = context_from_args(args)
+    gamma = _number("gamma", args.gamma)
+    omega = _number("omega", args.omega)
+    w = waveform(material, gamma, omega, args.points_per_cycle, args.cycles, n_harmonics=args.harmonics, ctx=ctx)
+    if args.out is None:
+        w.write(sys.stdout, args.format)
+    else:
+        try:
+            w.write(args.out, args.format)
+        except OSError as exc:
+            raise InvalidParameter(f"--out {args.out!r}: {exc.strerror}") from None
+    return 0
