@@ -291,3 +291,62 @@ def test_plot_writes_a_file(tmp_path):
     out = tmp_path / "fit.png"
     fit.plot(out)
     assert out.stat().st_size > 1000
+
+
+# ----------------------------------------------------------------------------- the command line
+def _write(tmp_path, g, gp, gpp, unit="abs", name="s.csv"):
+    from vep_exact.sweepio import write_sweep
+
+    p = tmp_path / name
+    write_sweep(p, Sweep(g, gp, gpp), strain_unit=unit)
+    return p
+
+
+def test_cli_fit_recipe_json_and_errors(tmp_path, capsys):
+    import json
+
+    from vep_exact.cli import main
+
+    mu, eta, UY = 100.0, 15.0, 0.2
+    g, gp, gpp = _sweep("heaviside", mu, eta, UY, model=heaviside_closed_form)
+    p = _write(tmp_path, g, gp, gpp, unit="percent")
+    assert main(["fit", str(p), "--recipe-only", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["mu"] == pytest.approx(mu) and doc["U_Y"] == pytest.approx(UY, rel=0.05)
+    # percent read as absolute by force: U_Y comes out 100 times larger
+    assert main(["fit", str(p), "--recipe-only", "--json", "--strain-unit", "abs"]) == 0
+    assert json.loads(capsys.readouterr().out)["U_Y"] == pytest.approx(100 * UY, rel=0.05)
+    bad = tmp_path / "bad.csv"
+    bad.write_text("strain,G',G''\n0.1,1,1\n0.2,x,1\n")
+    for argv in (["fit", str(bad)], ["fit", str(tmp_path / "missing.csv")], ["fit", str(p), "--fix", "mu"],
+                 ["fit", str(p), "--fix", "mu=abc"], ["fit", str(p), "--fix", "q=1"], ["fit", str(p), "--omega", "-1"],
+                 ["fit", str(p), "--yield", "bingham"], ["fit", str(p), "--columns", "strain=0,Gp=1"]):
+        assert main(argv) == 2, argv
+        err = capsys.readouterr().err
+        assert err.startswith("vep: error:") and err.count("\n") == 1, err
+    assert main(["fit", str(bad)]) == 2
+    assert "line 3" in capsys.readouterr().err
+
+
+@needs_engine
+def test_cli_fit_library(tmp_path, capsys):
+    import json
+
+    from vep_exact.cli import main
+
+    mu, eta, UY = 100.0, 15.0, 0.2
+    g = UY * np.geomspace(1e-2, 30, 30)
+    gp, gpp = model_moduli("power", mu, eta, UY, g, 1.0, n=2.0)
+    gpn, gppn = _noisy(g, gp, gpp, 0.02, 21)
+    p = _write(tmp_path, g, gpn, gppn)
+    assert main(["fit", str(p), "--yield", "power", "--fix", "n=2", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    for k, v in (("mu", mu), ("eta", eta), ("U_Y", UY)):
+        assert abs(doc["params"][k] - v) < 3 * doc["stderr"][k], (k, doc)
+    assert doc["free"] == ["mu", "eta", "U_Y"] and doc["params"]["n"] == 2.0
+    assert main(["fit", str(p), "--yield", "power", "--fix", "n=2"]) == 0
+    assert "U_Y" in capsys.readouterr().out
+    if pytest.importorskip("matplotlib"):
+        out = tmp_path / "p.png"
+        assert main(["fit", str(p), "--yield", "sin2", "--plot", str(out)]) == 0
+        assert out.stat().st_size > 1000

@@ -648,10 +648,44 @@ def fit_sweep(sweep, Gp=None, Gpp=None, *, omega=1.0, yield_function="heaviside"
         return (sqW * r).ravel()
 
     z0 = np.clip(to_internal(p0), lo, hi)
+    # shape parameters: several starts unless the user gave one (the cost is not convex in U_y/U_Y or n,
+    # and U_y = 0 is a bound where the fit can stall)
+    starts = [z0]
+    user_start = set(start or ())
+    if "U_y" in free and "U_y" not in user_start:
+        i = free.index("U_y")
+        starts = []
+        for q in (0.5, 0.15, 0.85):
+            z = z0.copy()
+            z[i] = q
+            starts.append(z)
+    if "n" in free and "n" not in user_start:
+        i = free.index("n")
+        base = list(starts)
+        starts = []
+        for nn in (p0["n"], 1.0, 4.0) if p0["n"] not in (1.0, 4.0) else (p0["n"], 2.0, 6.0):
+            for zb in base:
+                z = zb.copy()
+                z[i] = math.log(min(max(nn, N_MIN), N_MAX))
+                starts.append(z)
     if free:
-        sol = least_squares(resid, z0, bounds=(lo, hi), method="trf", x_scale=1.0, max_nfev=max_nfev,
-                            diff_step=1e-7)
-        z, J, success, message, nfev = sol.x, sol.jac, bool(sol.success), str(sol.message), int(sol.nfev)
+        best_sol, nfev, failures = None, 0, []
+        for zs in starts:
+            try:
+                sol = least_squares(resid, zs, bounds=(lo, hi), method="trf", x_scale=1.0, max_nfev=max_nfev,
+                                    diff_step=1e-7)
+            except NoConvergence as exc:
+                failures.append(str(exc))
+                continue
+            nfev += int(sol.nfev)
+            if best_sol is None or sol.cost < best_sol.cost:
+                best_sol = sol
+        if best_sol is None:
+            raise NoConvergence(f"the fit failed from every start: {failures[0]}")
+        sol = best_sol
+        z, J, success, message = sol.x, sol.jac, bool(sol.success), str(sol.message)
+        if failures:
+            message += f" ({len(failures)} of {len(starts)} starts failed: {failures[0]})"
     else:
         z, J, success, message, nfev = z0, np.zeros((2 * m, 0)), True, "nothing to fit", 1
     p = to_params(z)
