@@ -148,6 +148,8 @@ def test_recipe_heaviside_closed_form():
     print("heaviside recipe relative errors:", err)
     assert max(abs(e) for e in err.values()) < 0.10
     assert rec.crossing == pytest.approx(rec.U_Y * HEAVISIDE_COEFFICIENT ** (2 / 3))
+    # reading U_Y directly at the crossing (the paper's wording) would overestimate it by C^(2/3) - 1 = 42 %
+    assert rec.crossing / UY - 1 > 0.40
     # with the printed coefficient the same reading would be off by (16/(3pi) / (4/pi))^(2/3) - 1 = 12 %
     UY_printed = rec.crossing / PRINTED_COEFFICIENT ** (2 / 3)
     assert abs(UY_printed / UY - 1) > 0.10
@@ -219,6 +221,34 @@ def test_fit_heaviside_closed_form_within_3_sigma(level, seed):
     # the residual scale estimates the noise level
     assert np.std(fit.residuals) == pytest.approx(level, rel=0.3)
     assert fit.Gp_fit.shape == g.shape and fit.residuals.shape == (2, g.size)
+
+
+def test_reported_uncertainties_are_calibrated():
+    """Over 40 noise seeds, (fit - truth)/sigma behaves like a standard normal variable."""
+    mu, eta, UY = 100.0, 15.0, 0.2
+    g, gp, gpp = _sweep("heaviside", mu, eta, UY, model=heaviside_closed_form, gamma=np.geomspace(1e-2, 30, 30))
+    z = []
+    for seed in range(40):
+        gpn, gppn = _noisy(g, gp, gpp, 0.03, 100 + seed)
+        fit = fit_sweep(g, gpn, gppn, model=heaviside_closed_form)
+        z.append([(fit.params[k] - v) / fit.stderr[k] for k, v in (("mu", mu), ("eta", eta), ("U_Y", UY))])
+    z = np.array(z)
+    inside = np.mean(np.abs(z) < 2, axis=0)
+    print("fraction within 2 sigma (mu, eta, U_Y):", inside, " std of z:", z.std(axis=0))
+    assert np.all(inside >= 0.85)  # 95 % expected; 40 draws
+    assert np.all((z.std(axis=0) > 0.6) & (z.std(axis=0) < 1.5))
+
+
+def test_fit_with_a_frequency_column():
+    """Points at several pulsations: G'' = G''_plastic(gamma) + eta omega per point."""
+    mu, eta, UY = 100.0, 15.0, 0.2
+    g = UY * np.geomspace(1e-2, 30, 40)
+    om = np.where(np.arange(40) % 2 == 0, 1.0, 2 * math.pi)
+    gp, gpp = model_moduli("heaviside", mu, eta, UY, g, om, model=heaviside_closed_form)
+    gpn, gppn = _noisy(g, gp, gpp, 0.02, 31)
+    fit = fit_sweep(Sweep(g, gpn, gppn, om), model=heaviside_closed_form)
+    _within(fit, {"mu": mu, "eta": eta, "U_Y": UY})
+    assert np.array_equal(fit.omega, om)
 
 
 def test_fit_fixed_parameters_weights_and_relative_residuals():
