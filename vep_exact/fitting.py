@@ -267,6 +267,16 @@ def recipe(sweep, Gp=None, Gpp=None, *, omega=1.0, yield_function="heaviside", U
     Returns
     -------
     RecipeResult
+
+    Examples
+    --------
+    The emulsion of the paper's Fig. 5 (mu = 1.7e3 Pa, eta = 30 Pa s, U_Y = 0.045, h = (U/U_Y)^2):
+
+    >>> g = 0.045 * np.geomspace(1e-2, 50, 40)
+    >>> gp, gpp = model_moduli("power", 1.7e3, 30.0, 0.045, g, n=2)
+    >>> r = recipe(g, gp, gpp, yield_function="power", n=2)
+    >>> round(r.mu), round(r.eta, 1), round(r.U_Y, 4)
+    (1700, 30.0, 0.0443)
     """
     sw = _as_sweep(sweep, Gp, Gpp).sorted()
     _check_kind(yield_function)
@@ -495,6 +505,14 @@ def fit_sweep(sweep, Gp=None, Gpp=None, *, omega=1.0, yield_function="heaviside"
     Returns
     -------
     FitResult
+
+    Examples
+    --------
+    >>> g = 0.045 * np.geomspace(1e-2, 50, 40)
+    >>> gp, gpp = model_moduli("power", 1.7e3, 30.0, 0.045, g, n=2)
+    >>> f = fit_sweep(g, gp, gpp, yield_function="power", fix={"n": 2})
+    >>> {k: round(v, 6) for k, v in f.params.items()}
+    {'mu': 1700.0, 'eta': 30.0, 'U_Y': 0.045, 'n': 2.0}
 
     Notes
     -----
