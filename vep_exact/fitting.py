@@ -353,11 +353,17 @@ def model_moduli(kind, mu, eta, U_Y, gamma, omega=1.0, *, U_y=None, n=None, mode
     ``model``, if given, replaces that call: ``model(material, x)`` returns
     (G', G'') of ``material`` (mu = 1, eta = 0, U_Y = 1) at the amplitudes x.
     """
-    from .material import Material
-
     gamma = np.asarray(gamma, dtype=float)
     x = gamma / float(U_Y)
     q = None if U_y is None else float(U_y) / float(U_Y)
+    gp, gpp = _unit_moduli(kind, x, q, n, model)
+    return float(mu) * gp, float(mu) * gpp + float(eta) * np.asarray(omega, dtype=float)
+
+
+def _unit_moduli(kind, x, q, n, model=None):
+    """(G'/mu, G''_plastic/mu) at x = gamma/U_Y for U_Y = 1 (shape q = U_y/U_Y or n)."""
+    from .material import Material
+
     unit = Material(1.0, 0.0, make_yield_function(kind, 1.0, U_y=q, n=n))
     if model is None:
         from .oscillation import moduli
@@ -368,8 +374,9 @@ def model_moduli(kind, mu, eta, U_Y, gamma, omega=1.0, *, U_y=None, n=None, mode
         gp, gpp = model(unit, x)
         gp, gpp = np.asarray(gp, dtype=float), np.asarray(gpp, dtype=float)
     if not (np.all(np.isfinite(gp)) and np.all(np.isfinite(gpp))):
-        raise NoConvergence(f"the moduli of the {kind} model are not finite at some amplitude")
-    return float(mu) * gp, float(mu) * gpp + float(eta) * np.asarray(omega, dtype=float)
+        raise NoConvergence(f"the moduli of the {kind} model are not finite at some amplitude "
+                            f"(U_y/U_Y={q}, n={n})")
+    return gp, gpp
 
 
 # ----------------------------------------------------------------------------- the fit
@@ -649,21 +656,67 @@ def fit_sweep(sweep, Gp=None, Gpp=None, *, omega=1.0, yield_function="heaviside"
             hi.append(np.inf)
     lo, hi = np.array(lo), np.array(hi)
 
+    cache = {}
+
+    def unit(z):
+        """(p, f1, f2): parameters and the normalised moduli at x = gamma/U_Y (cached per z)."""
+        key = tuple(np.asarray(z, dtype=float).tolist())
+        if key not in cache:
+            p = to_params(z)
+            q = p["U_y"] / p["U_Y"] if kind == "linear" else None
+            f1, f2 = _unit_moduli(kind, sw.gamma / p["U_Y"], q, p.get("n"), model)
+            if len(cache) > 64:
+                cache.clear()
+            cache[key] = (p, f1, f2)
+        return cache[key]
+
     def curves(p):
         return model_moduli(kind, p["mu"], p["eta"], p["U_Y"], sw.gamma, w_om,
                             U_y=p.get("U_y"), n=p.get("n"), model=model)
+
+    def _scale(gp, gpp):
+        # d(residual)/d(model) for each row
+        if residuals == "log":
+            return 1.0 / np.maximum(gp, 1e-300), 1.0 / np.maximum(gpp, 1e-300)
+        return 1.0 / sw.Gp, 1.0 / sw.Gpp
 
     def resid(z):
         p = to_params(z)
         if kind == "linear" and not p["U_y"] < p["U_Y"]:
             return np.full(2 * m, 1e3)
-        gp, gpp = curves(p)
+        p, f1, f2 = unit(z)
+        gp, gpp = p["mu"] * f1, p["mu"] * f2 + p["eta"] * w_om
         if residuals == "log":
             with np.errstate(divide="ignore", invalid="ignore"):
                 r = np.vstack([np.log(np.maximum(gp, 1e-300) / sw.Gp), np.log(np.maximum(gpp, 1e-300) / sw.Gpp)])
         else:
             r = np.vstack([(gp - sw.Gp) / sw.Gp, (gpp - sw.Gpp) / sw.Gpp])
         return (sqW * r).ravel()
+
+    H = 1e-7  # forward-difference step for the nonlinear parameters (the moduli are exact to ~1e-15)
+
+    def jac(z):
+        """Jacobian: mu and eta analytically (the model is linear in them), U_Y and the shape by one
+        extra model evaluation each."""
+        z = np.asarray(z, dtype=float)
+        p, f1, f2 = unit(z)
+        gp, gpp = p["mu"] * f1, p["mu"] * f2 + p["eta"] * w_om
+        s1, s2 = _scale(gp, gpp)
+        J = np.zeros((2, m, len(free)))
+        for i, k in enumerate(free):
+            if k == "mu":
+                J[0, :, i] = s1 * gp
+                J[1, :, i] = s2 * p["mu"] * f2
+            elif k == "eta":
+                J[1, :, i] = s2 * eta_scale * w_om
+            else:
+                step = H if k != "U_y" else (H if z[i] + H <= Q_MAX else -H)
+                z2 = z.copy()
+                z2[i] += step
+                p2, g1, g2 = unit(z2)
+                J[0, :, i] = s1 * p["mu"] * (g1 - f1) / step
+                J[1, :, i] = s2 * p["mu"] * (g2 - f2) / step
+        return (sqW[:, :, None] * J).reshape(2 * m, len(free))
 
     z0 = np.clip(to_internal(p0), lo, hi)
     # shape parameters: several starts unless the user gave one (the cost is not convex in U_y/U_Y or n,
@@ -681,7 +734,9 @@ def fit_sweep(sweep, Gp=None, Gpp=None, *, omega=1.0, yield_function="heaviside"
         i = free.index("n")
         base = list(starts)
         starts = []
-        for nn in (p0["n"], 1.0, 4.0) if p0["n"] not in (1.0, 4.0) else (p0["n"], 2.0, 6.0):
+        # one start at the given n (the moduli of a general n are the slowest to evaluate); a second
+        # start is tried below only if the first one ends on a bound of n
+        for nn in (p0["n"],):
             for zb in base:
                 z = zb.copy()
                 z[i] = math.log(min(max(nn, N_MIN), N_MAX))
@@ -690,14 +745,27 @@ def fit_sweep(sweep, Gp=None, Gpp=None, *, omega=1.0, yield_function="heaviside"
         best_sol, nfev, failures = None, 0, []
         for zs in starts:
             try:
-                sol = least_squares(resid, zs, bounds=(lo, hi), method="trf", x_scale=1.0, max_nfev=max_nfev,
-                                    diff_step=1e-7)
+                sol = least_squares(resid, zs, jac=jac, bounds=(lo, hi), method="trf", x_scale=1.0,
+                                    max_nfev=max_nfev)
             except NoConvergence as exc:
                 failures.append(str(exc))
                 continue
             nfev += int(sol.nfev)
             if best_sol is None or sol.cost < best_sol.cost:
                 best_sol = sol
+        if best_sol is not None and "n" in free and "n" not in user_start:
+            i = free.index("n")
+            if best_sol.x[i] <= lo[i] + 1e-6 or best_sol.x[i] >= hi[i] - 1e-6:
+                zs = best_sol.x.copy()
+                zs[i] = math.log(4.0 if p0["n"] < 4.0 else 1.0)
+                try:
+                    sol = least_squares(resid, zs, jac=jac, bounds=(lo, hi), method="trf", x_scale=1.0,
+                                        max_nfev=max_nfev)
+                    nfev += int(sol.nfev)
+                    if sol.cost < best_sol.cost:
+                        best_sol = sol
+                except NoConvergence as exc:
+                    failures.append(str(exc))
         if best_sol is None:
             raise NoConvergence(f"the fit failed from every start: {failures[0]}")
         sol = best_sol
