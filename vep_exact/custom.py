@@ -1,0 +1,697 @@
+"""User-supplied yield functions: ``CustomYield("Min(1, (Abs(U)/0.3)**2)")``.
+
+A yield function h(U) (paper eq. ``def_h``) given as TEXT or as a sympy
+expression in one symbol.  Text is parsed *without eval*: Python's ``ast``
+parses it and a whitelist walker builds the sympy expression node by node:
+
+* the symbol ``U``; numbers (decimal literals are read exactly as rationals);
+  the constants ``pi`` and ``E``;
+* the operators ``+ - * / **`` and unary ``-``/``+``;
+* calls of ``Abs, Min, Max, exp, log, sqrt, sin, cos, tan, tanh, atan, erf,
+  Heaviside, Piecewise``; comparisons ``< <= > >=`` and ``&``/``and``/``or`` only
+  inside the conditions of ``Piecewise((value, condition), ...)``;
+
+anything else (attribute access, dunder names, lambda, subscripts, strings,
+calls of other names, keyword arguments, input longer than 500 characters,
+numbers too large to represent) raises :class:`InvalidParameter` naming the
+problem.
+
+Validation (numerical, on a dense grid, thresholds refined by bisection at
+high precision): h must be even, h(0) = 0, values in [0, 1] and
+non-decreasing for 0 <= U <= U_Y, reach 1 at some U_Y <= 1e6, and beyond U_Y
+either stay 1 (``clipped``) or exceed 1 (a state above U_Y relaxes back).
+The plasticity yield U_y (largest U with h = 0) and the saturation yield U_Y
+(smallest U with h = 1) are found by bisection at the working precision of
+each context (cached per precision).  When h touches 1 tangentially
+(h'(U_Y) = 0) the bisection on "h(U) >= 1" locates U_Y only to about the
+square root of the working precision; the bisection therefore runs at twice
+the digits of the context.
+
+Numerics: h is compiled once at construction to numpy (float64) and to
+Python code whose ``mpmath.*`` names are bound to a *private* mpmath context
+(:func:`vep_exact.symbolic.mp_function`); construction imports sympy,
+numeric calls afterwards do not.  The plastic strain
+eps(v0 -> v1) = int dU/(1 - h) (eq. ``gamma_(U)``) is computed by mpmath
+quadrature in the variable s = -log|U_Y - U|, in which the integrand
+|U_Y - U|/|1 - h| stays bounded when h'(U_Y) is finite (the logarithmic
+divergence of the strain at U_Y becomes a linear growth in s), split at the
+kinks of h.  The loading branch U(v0, delta) is found by a bracketed Newton
+iteration on log G(s) = log delta, G(s) the strain from v0; U reaches U_Y
+at a finite strain when h'(U_Y) is infinite, which the bracket detects.
+The float64 path runs the mp path at 20 digits and rounds (accurate to
+about 1e-15 relative); it is slower than the built-ins' closed forms.
+"""
+
+from __future__ import annotations
+
+import ast
+import math
+
+import numpy as np
+
+from .context import FLOAT64, mp as _mp_context
+from .errors import InvalidParameter, NoConvergence
+from .yielding import YieldFunction
+
+__all__ = ["CustomYield", "parse_formula", "MAX_FORMULA_LENGTH", "ALLOWED_FUNCTIONS"]
+
+MAX_FORMULA_LENGTH = 500
+_MAX_NODES = 400
+#: functions a formula may call, with their allowed argument counts
+ALLOWED_FUNCTIONS = {
+    "Abs": (1, 1), "Min": (2, 16), "Max": (2, 16), "exp": (1, 1), "log": (1, 1), "sqrt": (1, 1),
+    "sin": (1, 1), "cos": (1, 1), "tan": (1, 1), "tanh": (1, 1), "atan": (1, 1), "erf": (1, 1),
+    "Heaviside": (1, 2), "Piecewise": (1, 16),
+}
+_CONSTANTS = ("pi", "E")
+_GRID_MAX = 1e6
+_FLOAT_PATH_DPS = 20
+_VALIDATION_DPS = 30
+
+
+# ------------------------------------------------------------------ parsing without eval
+def parse_formula(text, symbol=None):
+    """Parse a yield-function formula into a sympy expression of the symbol U (no eval).
+
+    >>> parse_formula("Min(1, (Abs(U)/0.3)**2)")
+    Min(1, 100*Abs(U)**2/9)
+    >>> parse_formula("U.__class__")
+    Traceback (most recent call last):
+    ...
+    vep_exact.errors.InvalidParameter: formula='U.__class__': dunder names (__...__) are not allowed
+    """
+    import sympy as sp
+
+    if not isinstance(text, str):
+        raise InvalidParameter(f"formula={text!r} must be a string or a sympy expression")
+    shown = text if len(text) <= 60 else text[:57] + "..."
+    if len(text) > MAX_FORMULA_LENGTH:
+        raise InvalidParameter(f"formula is too long ({len(text)} characters; at most {MAX_FORMULA_LENGTH})")
+    if not text.strip():
+        raise InvalidParameter("formula is empty")
+    if "__" in text:
+        raise InvalidParameter(f"formula={shown!r}: dunder names (__...__) are not allowed")
+    try:
+        tree = ast.parse(text.strip(), mode="eval")
+    except SyntaxError as exc:
+        raise InvalidParameter(f"formula={shown!r} is not a valid expression ({exc.msg})") from None
+    if sum(1 for _ in ast.walk(tree)) > _MAX_NODES:
+        raise InvalidParameter(f"formula={shown!r} is too complex (more than {_MAX_NODES} syntax nodes)")
+    Usym = symbol if symbol is not None else sp.Symbol("U", real=True)
+    src = text.strip()
+
+    def bad(msg):
+        return InvalidParameter(f"formula={shown!r}: {msg}")
+
+    def number(node):
+        v = node.value
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            if isinstance(v, str):
+                raise bad("strings are not allowed")
+            if isinstance(v, complex):
+                raise bad("complex numbers are not allowed")
+            raise bad(f"the constant {v!r} is not allowed")
+        seg = ast.get_source_segment(src, node) or repr(v)
+        if isinstance(v, float) and not math.isfinite(v):
+            raise bad(f"the number {seg} is too large")
+        if isinstance(v, int) and abs(v) > 10 ** 100:
+            raise bad(f"the number {seg} is too large")
+        return sp.Rational(seg.replace("_", "")) if isinstance(v, float) else sp.Integer(v)
+
+    def power(b, e):
+        if b.is_number and e.is_number:
+            try:
+                bf, ef = abs(complex(b)), float(e)
+            except (TypeError, ValueError):
+                raise bad("a power of numbers that is not real") from None
+            if bf > 0 and abs(ef * math.log10(bf)) > 300:
+                raise bad("a power of numbers that is too large")
+        elif e.is_number and abs(float(e)) > 1e4:
+            raise bad(f"the exponent {e} is too large (at most 1e4)")
+        return b ** e
+
+    def expr(node, in_cond=False):
+        if isinstance(node, ast.Expression):
+            return expr(node.body)
+        if isinstance(node, ast.Constant):
+            return number(node)
+        if isinstance(node, ast.Name):
+            if node.id == "U":
+                return Usym
+            if node.id == "pi":
+                return sp.pi
+            if node.id == "E":
+                return sp.E
+            if node.id in ALLOWED_FUNCTIONS:
+                raise bad(f"{node.id} must be called with arguments")
+            if node.id == "lambda":  # pragma: no cover - a keyword, a syntax error
+                raise bad("lambda is not allowed")
+            raise bad(f"unknown name {node.id!r} (allowed: U, pi, E and the functions "
+                      f"{', '.join(sorted(ALLOWED_FUNCTIONS))})")
+        if isinstance(node, ast.BinOp):
+            ops = {ast.Add: lambda a, b: a + b, ast.Sub: lambda a, b: a - b,
+                   ast.Mult: lambda a, b: a * b, ast.Div: lambda a, b: a / b, ast.Pow: power}
+            if isinstance(node.op, ast.BitAnd) and in_cond:
+                return sp.And(cond(node.left), cond(node.right))
+            if isinstance(node.op, ast.BitOr) and in_cond:
+                return sp.Or(cond(node.left), cond(node.right))
+            if isinstance(node.op, ast.BitXor):
+                raise bad("'^' is not allowed: write powers with **")
+            f = ops.get(type(node.op))
+            if f is None:
+                raise bad(f"the operator {type(node.op).__name__} is not allowed (use + - * / **)")
+            return f(expr(node.left), expr(node.right))
+        if isinstance(node, ast.UnaryOp):
+            if isinstance(node.op, ast.USub):
+                return -expr(node.operand)
+            if isinstance(node.op, ast.UAdd):
+                return expr(node.operand)
+            raise bad(f"the operator {type(node.op).__name__} is not allowed")
+        if isinstance(node, ast.Call):
+            if not isinstance(node.func, ast.Name):
+                if isinstance(node.func, ast.Attribute):
+                    raise bad("attribute access ('.') is not allowed")
+                raise bad("only calls of the allowed functions by name are allowed")
+            name = node.func.id
+            if name not in ALLOWED_FUNCTIONS:
+                raise bad(f"calls of {name!r} are not allowed (allowed functions: "
+                          f"{', '.join(sorted(ALLOWED_FUNCTIONS))})")
+            if node.keywords:
+                raise bad(f"keyword arguments are not allowed in {name}(...)")
+            if any(isinstance(a, ast.Starred) for a in node.args):
+                raise bad("starred arguments are not allowed")
+            lo, hi = ALLOWED_FUNCTIONS[name]
+            if not lo <= len(node.args) <= hi:
+                raise bad(f"{name} takes {lo}" + (f" to {hi}" if hi != lo else "") +
+                          f" argument(s), got {len(node.args)}")
+            if name == "Piecewise":
+                pieces = []
+                for a in node.args:
+                    if not isinstance(a, ast.Tuple) or len(a.elts) != 2:
+                        raise bad("Piecewise takes pairs (value, condition)")
+                    pieces.append((expr(a.elts[0]), cond(a.elts[1])))
+                return sp.Piecewise(*pieces)
+            args = [expr(a) for a in node.args]
+            fn = {"Abs": sp.Abs, "Min": sp.Min, "Max": sp.Max, "exp": sp.exp, "log": sp.log, "sqrt": sp.sqrt,
+                  "sin": sp.sin, "cos": sp.cos, "tan": sp.tan, "tanh": sp.tanh, "atan": sp.atan, "erf": sp.erf,
+                  "Heaviside": sp.Heaviside}[name]
+            if name == "exp" and args[0].is_number and float(args[0]) > 690:
+                raise bad("exp of a number that is too large")
+            return fn(*args)
+        if isinstance(node, ast.Compare):
+            raise bad("comparisons are allowed only as Piecewise conditions")
+        if isinstance(node, ast.Lambda):
+            raise bad("lambda is not allowed")
+        if isinstance(node, ast.Attribute):
+            raise bad("attribute access ('.') is not allowed")
+        if isinstance(node, ast.Subscript):
+            raise bad("indexing ([...]) is not allowed")
+        if isinstance(node, (ast.List, ast.Dict, ast.Set, ast.ListComp, ast.DictComp, ast.SetComp,
+                             ast.GeneratorExp)):
+            raise bad("lists, dicts, sets and comprehensions are not allowed")
+        if isinstance(node, ast.Tuple):
+            raise bad("tuples are allowed only as Piecewise pieces (value, condition)")
+        if isinstance(node, ast.JoinedStr):
+            raise bad("strings are not allowed")
+        raise bad(f"{type(node).__name__} is not allowed")
+
+    def cond(node):
+        if isinstance(node, ast.Constant) and node.value is True:
+            return sp.true
+        if isinstance(node, ast.Compare):
+            ops = {ast.Lt: sp.Lt, ast.LtE: sp.Le, ast.Gt: sp.Gt, ast.GtE: sp.Ge}
+            left = expr(node.left)
+            parts = []
+            for op, right_node in zip(node.ops, node.comparators):
+                f = ops.get(type(op))
+                if f is None:
+                    raise bad(f"the comparison {type(op).__name__} is not allowed (use < <= > >=)")
+                right = expr(right_node)
+                parts.append(f(left, right))
+                left = right
+            return sp.And(*parts)
+        if isinstance(node, ast.BoolOp):
+            f = sp.And if isinstance(node.op, ast.And) else sp.Or
+            return f(*[cond(v) for v in node.values])
+        if isinstance(node, ast.BinOp) and isinstance(node.op, (ast.BitAnd, ast.BitOr)):
+            return expr(node, in_cond=True)
+        raise bad("a Piecewise condition must be a comparison (< <= > >=), and/or of comparisons, or True")
+
+    return expr(tree)
+
+
+# ------------------------------------------------------------------ the yield function
+class CustomYield(YieldFunction):
+    """A user yield function h(U), validated; same interface as the built-ins.
+
+    Parameters
+    ----------
+    formula : str or sympy expression
+        h as text in U (see the module docstring for what is allowed) or a
+        sympy expression in one symbol.
+
+    Attributes
+    ----------
+    kind : "custom"
+    formula : the text (``str(sympy_h)`` for an expression)
+    sympy_h : the sympy expression (in a real symbol ``U``)
+    U_Y_value, U_y_value : saturation and plasticity yields as 30-digit strings
+    clipped : True when h = 1 above U_Y, False when h > 1 there
+
+    Examples
+    --------
+    >>> yf = CustomYield("Piecewise((0, Abs(U) <= 0.2), ((Abs(U) - 0.2)/0.5, True))")
+    >>> yf.U_y, yf.U_Y, yf.clipped
+    (0.2, 0.7, False)
+    >>> CustomYield("0.5 + U**2")
+    Traceback (most recent call last):
+    ...
+    vep_exact.errors.InvalidParameter: custom yield function: h(0) = 0.5 but must be 0
+    """
+
+    kind = "custom"
+    closed_form_inverse = False
+
+    def __init__(self, formula):
+        import sympy as sp
+
+        from .symbolic import mp_function, numpy_function
+
+        Usym = sp.Symbol("U", real=True)
+        if isinstance(formula, str):
+            expr = parse_formula(formula, Usym)
+            text = formula.strip()
+        elif isinstance(formula, sp.Basic):
+            free = formula.free_symbols
+            if len(free) > 1:
+                raise InvalidParameter(f"formula={formula}: h must depend on one symbol only, "
+                                       f"got {sorted(map(str, free))}")
+            expr = formula.subs(next(iter(free)), Usym) if free else formula
+            bad_funcs = {type(f).__name__ for f in expr.atoms(sp.Function)} - set(ALLOWED_FUNCTIONS) - {"Abs"}
+            if bad_funcs:
+                raise InvalidParameter(f"formula={formula}: the functions {sorted(bad_funcs)} are not supported")
+            text = str(expr)
+        else:
+            raise InvalidParameter(f"formula={formula!r} must be a string or a sympy expression")
+        if not expr.free_symbols:
+            raise InvalidParameter(f"custom yield function {text!r} does not depend on U")
+        self.formula = text
+        self.sympy_h = expr
+        try:
+            self._np = numpy_function(expr, [Usym])
+            self._bind = mp_function(expr, [Usym])
+        except Exception as exc:  # noqa: BLE001 - any failure to compile is a bad formula
+            raise InvalidParameter(f"custom yield function {text!r} cannot be compiled ({exc})") from None
+        # switch expressions (kinks of h): Piecewise conditions, Min/Max, Abs, Heaviside
+        switches = []
+        for pw in expr.atoms(sp.Piecewise):
+            for _, c in pw.args:
+                for rel in c.atoms(sp.Rel):
+                    switches.append(rel.lhs - rel.rhs)
+        for mm in expr.atoms(sp.Min, sp.Max):
+            a = mm.args
+            switches += [a[i] - a[j] for i in range(len(a)) for j in range(i + 1, len(a))]
+        for f in expr.atoms(sp.Abs, sp.Heaviside):
+            switches.append(f.args[0])
+        self._switches = [mp_function(sw, [Usym]) for sw in switches if sw.free_symbols]
+        self._fns = {}
+        self._thr = {}
+        self._kinks = {}
+        self._validate()
+
+    # ---------------------------------------------------------- compiled h
+    def _fn(self, m):
+        key = id(m)
+        got = self._fns.get(key)
+        if got is None or got[0] is not m:
+            raw = self._bind(m)
+            mpf = m.mpf
+            got = (m, lambda x: mpf(raw(x)))
+            self._fns[key] = got
+        return got[1]
+
+    def _ctx(self, dps):
+        return _mp_context(max(int(dps), 15)).mp
+
+    def h(self, U, ctx=FLOAT64):
+        """h(U) (the user's formula), vectorised; float64 through numpy, mp through mpmath."""
+        if not ctx.is_mp:
+            x = np.asarray(ctx.array(U), dtype=float)
+            with np.errstate(all="ignore"):
+                out = np.asarray(self._np(x), dtype=float)
+            out = np.broadcast_to(out, x.shape).copy()
+            return out[()] if out.ndim == 0 else out
+        f = self._fn(ctx.mp)
+        arr = ctx.array(U)
+        out = np.frompyfunc(f, 1, 1)(arr)
+        return out[()] if isinstance(out, np.ndarray) and out.ndim == 0 else out
+
+    # ---------------------------------------------------------- validation
+    def _fail(self, msg):
+        return InvalidParameter(f"custom yield function: {msg}")
+
+    def _validate(self):
+        m = self._ctx(_VALIDATION_DPS)
+        f = self._fn(m)
+        tol = m.mpf(10) ** -(_VALIDATION_DPS - 8)
+
+        def ev(x):
+            try:
+                v = f(m.mpf(x))
+            except (ZeroDivisionError, ValueError, TypeError, OverflowError) as exc:
+                raise self._fail(f"h cannot be evaluated at U = {m.nstr(m.mpf(x), 8)} ({exc})") from None
+            if not isinstance(v, m.mpf) or not m.isfinite(v):
+                raise self._fail(f"h(U) = {v} at U = {m.nstr(m.mpf(x), 8)} is not a finite real number")
+            return v
+
+        h0 = ev(0)
+        if abs(h0) > tol:
+            raise self._fail(f"h(0) = {m.nstr(h0, 8)} but must be 0")
+        # coarse logarithmic scan for the first U with h >= 1
+        grid = [0.0] + list(np.logspace(-6, math.log10(_GRID_MAX), 1201))
+        prev = 0.0
+        hit = None
+        prev_v = h0
+        for x in grid[1:]:
+            v = ev(x)
+            if v < prev_v - tol:
+                raise self._fail(f"h decreases between U={prev:.6g} and U={x:.6g} (from {m.nstr(prev_v, 6)} "
+                                 f"to {m.nstr(v, 6)}): h must be non-decreasing for U > 0")
+            if v >= 1:
+                hit = x
+                break
+            prev, prev_v = x, v
+        if hit is None:
+            raise self._fail(f"h never reaches 1 for 0 <= U <= {_GRID_MAX:g} (h({_GRID_MAX:g}) = {m.nstr(v, 8)})")
+        self._UY_bracket = (prev, hit)
+        m2 = self._ctx(2 * _VALIDATION_DPS)   # twice the digits: U_Y to full precision when h'(U_Y) = 0
+        UY = m.mpf(self._bisect_UY(m2, prev, hit, self._fn(m2)))
+        UYf = float(UY)
+        # dense check on [0, U_Y]: values in [0, 1], non-decreasing, even
+        N = 2000
+        xs = [UY * k / N for k in range(N + 1)]
+        vals = [ev(x) for x in xs]
+        for k, (x, v) in enumerate(zip(xs, vals)):
+            if v < -tol:
+                raise self._fail(f"h({m.nstr(x, 6)}) = {m.nstr(v, 6)} < 0: h must be in [0, 1]")
+            if k and v < vals[k - 1] - tol:
+                raise self._fail(f"h decreases between U={m.nstr(xs[k - 1], 6)} and U={m.nstr(x, 6)} "
+                                 f"(from {m.nstr(vals[k - 1], 6)} to {m.nstr(v, 6)}): "
+                                 "h must be non-decreasing for U > 0")
+        for x, v in zip(xs[::20] + [UY * 3 / 2, 3 * UY], vals[::20] + [ev(UY * 3 / 2), ev(3 * UY)]):
+            w = ev(-x)
+            if abs(w - v) > tol * (1 + abs(v)):
+                raise self._fail(f"h is not even: h({m.nstr(-x, 6)}) = {m.nstr(w, 6)} but "
+                                 f"h({m.nstr(x, 6)}) = {m.nstr(v, 6)}")
+        # beyond U_Y: stays 1 (clipped) or exceeds 1
+        above = [UY * (1 + 9 * (k / 400) ** 2) for k in range(1, 401)]
+        av = [ev(x) for x in above]
+        for x, v in zip(above, av):
+            if v < 1 - tol:
+                raise self._fail(f"h({m.nstr(x, 6)}) = {m.nstr(v, 6)} < 1 beyond the saturation yield "
+                                 f"U_Y = {m.nstr(UY, 10)}: clip it, e.g. Min(1, ...)")
+        ones = [abs(v - 1) <= tol for v in av]
+        if all(ones):
+            self.clipped = True
+        elif not any(ones):
+            self.clipped = False
+        else:
+            raise self._fail(f"h must either stay 1 or exceed 1 above U_Y = {m.nstr(UY, 10)} (it does both)")
+        # plasticity yield: the zeros of a non-decreasing h >= 0 form [0, U_y]
+        last0 = 0
+        for k, v in enumerate(vals):
+            if v == 0:
+                last0 = k
+            else:
+                break
+        self._Uy_bracket = (float(xs[last0]), float(xs[last0 + 1]))
+        Uy = self._bisect_Uy(m, m.mpf(xs[last0]), m.mpf(xs[last0 + 1]), f)
+        self.U_Y_value = m.nstr(UY, 30)
+        self.U_y_value = m.nstr(Uy, 30) if Uy != 0 else "0"
+        self._UYf = UYf
+
+    def _bisect_UY(self, m, lo, hi, f):
+        """Smallest U with h(U) >= 1 in [lo, hi] (h(lo) < 1 <= h(hi)), at the precision of m."""
+        lo, hi = m.mpf(lo), m.mpf(hi)
+        for _ in range(int(m.prec) + 60):
+            mid = (lo + hi) / 2
+            if mid == lo or mid == hi:
+                break
+            if f(mid) >= 1:
+                hi = mid
+            else:
+                lo = mid
+        return hi
+
+    def _bisect_Uy(self, m, lo, hi, f):
+        """Largest U with h(U) = 0 in [lo, hi] (h(lo) = 0 < h(hi))."""
+        if lo == 0 and f(hi) > 0 and f(hi / 2 ** 40) > 0:
+            # h > 0 right above 0 at every scale we probe: U_y = 0 (checked down to 2^-40 of the grid step)
+            return m.zero
+        for _ in range(int(m.prec) + 60):
+            mid = (lo + hi) / 2
+            if mid == lo or mid == hi:
+                break
+            if f(mid) == 0:
+                lo = mid
+            else:
+                hi = mid
+        return lo
+
+    # ---------------------------------------------------------- thresholds per precision
+    def _thresholds(self, m):
+        """(U_y, U_Y) at the precision of the private context m (cached)."""
+        key = m.prec
+        got = self._thr.get(key)
+        if got is None:
+            wm = self._ctx(2 * m.dps + 10)
+            f = self._fn(wm)
+            UY = self._bisect_UY(wm, *self._UY_bracket, f)
+            Uy = self._bisect_Uy(wm, wm.mpf(self._Uy_bracket[0]), wm.mpf(self._Uy_bracket[1]), f) \
+                if self.U_y_value != "0" else wm.zero
+            got = (m.mpf(Uy), m.mpf(UY))
+            self._thr[key] = got
+        return got
+
+    def U_Y_in(self, ctx):
+        if not ctx.is_mp:
+            return float(self.U_Y_value)
+        return self._thresholds(ctx.mp)[1]
+
+    def U_y_in(self, ctx):
+        if not ctx.is_mp:
+            return float(self.U_y_value)
+        return self._thresholds(ctx.mp)[0]
+
+    def _kink_brackets(self):
+        """Float brackets [a, b] of the zeros of the switch expressions in (0, 10 U_Y), found once."""
+        if getattr(self, "_kbr", None) is not None:
+            return self._kbr
+        m = self._ctx(_VALIDATION_DPS)
+        out = []
+        UY = float(self.U_Y_value)
+        xs = [float(x) for x in np.linspace(0, 10 * UY, 2001)[1:]]
+        for i, bind in enumerate(self._switches):
+            g = bind(m)
+            try:
+                vals = [g(m.mpf(x)) for x in xs]
+            except (ZeroDivisionError, ValueError, TypeError):  # pragma: no cover - validated h
+                continue
+            for k in range(len(xs) - 1):
+                a, b = vals[k], vals[k + 1]
+                if a == 0:
+                    out.append((i, xs[k], xs[k]))
+                elif (a < 0) != (b < 0) and b != 0:
+                    out.append((i, xs[k], xs[k + 1]))
+        self._kbr = out
+        return out
+
+    def _kink_points(self, m):
+        """Zeros of the switch expressions (kinks of h) in (0, 10 U_Y), at the precision of m (cached)."""
+        key = m.prec
+        got = self._kinks.get(key)
+        if got is not None:
+            return got
+        pts = []
+        for i, a, b in self._kink_brackets():
+            lo, hi = m.mpf(a), m.mpf(b)
+            if lo == hi:
+                pts.append(lo)
+                continue
+            g = self._switches[i](m)
+            neg_lo = g(lo) < 0
+            for _ in range(int(m.prec) + 10):
+                mid = (lo + hi) / 2
+                if mid == lo or mid == hi:
+                    break
+                if (g(mid) < 0) == neg_lo:
+                    lo = mid
+                else:
+                    hi = mid
+            pts.append((lo + hi) / 2)
+        got = sorted(set(pts))
+        self._kinks[key] = got
+        return got
+
+    # ---------------------------------------------------------- plastic branch
+    def _work(self, ctx):
+        """(private mpmath context for the computation, output converter)."""
+        if ctx.is_mp:
+            return self._ctx(ctx.dps + 10), ctx.mp.mpf
+        return self._ctx(_FLOAT_PATH_DPS), float
+
+    def _setup(self, wm, v0):
+        """Variables of the s-substitution for a start state v0 (mpf of wm)."""
+        _, UY = self._thresholds(wm)
+        above = v0 > UY
+        sign = 1 if above else -1          # U = U_Y + sign * exp(-s)
+        return UY, above, sign
+
+    def _g(self, wm, UY, sign):
+        """Integrand of the strain in s: |U_Y - U| / |1 - h(U)| at U = U_Y + sign e^-s (positive)."""
+        f = self._fn(wm)
+
+        def g(sv):
+            w = wm.exp(-sv)
+            one_minus = 1 - f(UY + sign * w)
+            return w / abs(one_minus) if one_minus != 0 else wm.inf
+        return g
+
+    def _s_breaks(self, wm, UY, sign, s_lo, s_hi):
+        pts = []
+        for k in self._kink_points(wm):
+            d = (k - UY) * sign
+            if d > 0:
+                sk = -wm.log(d)
+                if s_lo < sk < s_hi:
+                    pts.append(sk)
+        return sorted(pts)
+
+    def _G(self, wm, g, UY, sign, a, b):
+        """int_a^b g(s) ds, split at the kinks."""
+        if b <= a:
+            return wm.zero
+        pts = [a] + self._s_breaks(wm, UY, sign, a, b) + [b]
+        return wm.quad(g, pts)
+
+    def _strain_one(self, v0, v1, wm):
+        UY = self._thresholds(wm)[1]
+        if v1 == v0:
+            return wm.zero
+        if v0 < UY:
+            if v1 >= UY:
+                return wm.inf
+            if v1 < v0:
+                raise InvalidParameter("loading_strain needs u0 <= u1 below U_Y")
+            sign = -1
+        else:
+            if self.clipped:
+                return wm.zero if v1 <= v0 else wm.inf
+            if v1 > v0 or v1 < UY:
+                raise InvalidParameter("above U_Y a loading branch decreases towards U_Y: need U_Y <= u1 <= u0")
+            if v1 == UY:
+                return wm.inf
+            sign = 1
+        s0 = -wm.log(abs(v0 - UY))
+        s1 = -wm.log(abs(v1 - UY))
+        # extra digits for the cancellation in 1 - h near U_Y
+        extra = int(max(float(s0), float(s1)) / math.log(10)) + 5
+        hm = self._ctx(wm.dps + max(extra, 0))
+        UYh = self._thresholds(hm)[1]
+        g = self._g(hm, UYh, sign)
+        return wm.mpf(self._G(hm, g, UYh, sign, hm.mpf(s0), hm.mpf(s1)))
+
+    def _plastic_strain(self, v0, v1, ctx):
+        wm, out = self._work(ctx)
+        v0a = np.asarray(v0, dtype=object)
+        v1a = np.asarray(v1, dtype=object)
+        v0a, v1a = np.broadcast_arrays(v0a, v1a)
+        res = np.empty(v0a.shape, dtype=object)
+        UYf = float(self.U_Y_value)
+        for idx in np.ndindex(v0a.shape):
+            if not ctx.is_mp and float(v0a[idx]) < UYf <= float(v1a[idx]):
+                res[idx] = math.inf   # float64: U_Y compared as the float it rounds to, like the built-ins
+                continue
+            res[idx] = out(self._strain_one(wm.mpf(v0a[idx]), wm.mpf(v1a[idx]), wm))
+        if not ctx.is_mp:
+            res = res.astype(float)
+        return res[()] if res.ndim == 0 else res
+
+    def _plastic_one(self, v0, d, wm, target_dps):
+        UY = self._thresholds(wm)[1]
+        if d == 0 or v0 == UY:
+            return v0
+        if v0 > UY and self.clipped:
+            return v0
+        sign = 1 if v0 > UY else -1
+        s0 = -wm.log(abs(v0 - UY))
+        # beyond s_max, U = U_Y to the target precision
+        s_max = max(s0, -wm.log(UY)) + math.log(10) * (target_dps + 5)
+        extra = int(float(s_max) / math.log(10)) + 5
+        hm = self._ctx(wm.dps + extra)
+        UYh = self._thresholds(hm)[1]
+        g = self._g(hm, UYh, sign)
+        s0h, smax = hm.mpf(s0), hm.mpf(s_max)
+        dh = hm.mpf(d)
+        Gmax = self._G(hm, g, UYh, sign, s0h, smax)
+        if Gmax <= dh:
+            return wm.mpf(UYh)   # saturated (to the precision asked), possibly at a finite strain
+        lo, Glo = s0h, hm.zero
+        hi, Ghi = smax, Gmax
+        # first guess: elastic-like step dU = d (1 - h(v0)) in s
+        g0 = g(s0h)
+        s = s0h + dh / g0 if g0 not in (0, hm.inf) else (s0h + smax) / 2
+        if not lo < s < hi:
+            s = (lo + hi) / 2
+        tol = hm.mpf(10) ** -(target_dps + 3)
+        for _ in range(200):
+            # G(s) from the nearest bracket end
+            Gs = Glo + self._G(hm, g, UYh, sign, lo, s) if s - lo <= hi - s else Ghi - self._G(hm, g, UYh, sign, s, hi)
+            if Gs < dh:
+                lo, Glo = s, Gs
+            else:
+                hi, Ghi = s, Gs
+            gs = g(s)
+            # Newton on log G(s) = log d
+            if Gs > 0 and gs not in (0, hm.inf):
+                step = (hm.log(dh) - hm.log(Gs)) * Gs / gs
+                # accuracy in U: |dU| = e^-s |ds|
+                if hm.exp(-s) * abs(step) <= tol * abs(UYh):
+                    s = s + step
+                    break
+                s_new = s + step
+            else:
+                s_new = (lo + hi) / 2
+            if not lo < s_new < hi:
+                s_new = (lo + hi) / 2
+            if hi - lo <= tol * (1 + abs(s)):
+                s = s_new
+                break
+            s = s_new
+        else:
+            raise NoConvergence(f"custom yield function {self.formula!r}: loading branch did not converge")
+        return wm.mpf(UYh + sign * hm.exp(-s))
+
+    def _plastic(self, v0, delta, ctx):
+        wm, out = self._work(ctx)
+        target = ctx.dps if ctx.is_mp else 17
+        v0a, da = np.broadcast_arrays(np.asarray(v0, dtype=object), np.asarray(delta, dtype=object))
+        res = np.empty(v0a.shape, dtype=object)
+        for idx in np.ndindex(v0a.shape):
+            res[idx] = out(self._plastic_one(wm.mpf(v0a[idx]), wm.mpf(da[idx]), wm, target))
+        if not ctx.is_mp:
+            res = res.astype(float)
+        return res[()] if res.ndim == 0 else res
+
+    # ---------------------------------------------------------- value semantics
+    def __repr__(self):
+        return f"CustomYield({self.formula!r})"
+
+    def __eq__(self, other):
+        return isinstance(other, CustomYield) and other.sympy_h == self.sympy_h
+
+    def __hash__(self):
+        return hash(("custom", str(self.sympy_h)))
+
+    def describe(self) -> str:
+        return f"custom h(U) = {self.formula} (U_y = {self.U_y:.6g}, U_Y = {self.U_Y:.6g})"
