@@ -232,7 +232,9 @@ class Sin2(YieldFunction):
         UY = self.U_Y_in(ctx)
         k = self._k(ctx)
         below = v0 < UY
-        T0 = ctx.tan(k * ctx.where(below, v0, 0 * v0))
+        # tan(k v0) = 1/tan(k (U_Y - v0)): the complement keeps its digits near saturation
+        w0 = ctx.where(below, UY - v0, UY + 0 * v0)
+        T0 = ctx.cos(k * w0) / ctx.sin(k * w0)
         kd = k * delta
         inc = ctx.atan(kd / (1 + T0 * (T0 + kd))) / k
         return ctx.where(below, v0 + inc, v0)
@@ -242,7 +244,8 @@ class Sin2(YieldFunction):
         UY = self.U_Y_in(ctx)
         ok = v1 < UY
         v1c = ctx.where(ok, v1, v0)
-        val = ctx.sin(k * (v1c - v0)) / (k * ctx.cos(k * v0) * ctx.cos(k * v1c))
+        # cos(k v) = sin(k (U_Y - v)), accurate near saturation
+        val = ctx.sin(k * (v1c - v0)) / (k * ctx.sin(k * (UY - v0)) * ctx.sin(k * (UY - v1c)))
         return ctx.where(ok, val, ctx.where(v1 > v0, ctx.inf + 0 * v0, 0 * v0))
 
 
@@ -351,15 +354,24 @@ def _T(c, v, ctx):
             f = np.expm1((c - 1.0) * np.log1p(-sv)) / sv
         f = np.where(sv == 0, 1.0 - c, f)
         return v * np.sum(w * f, axis=-1)
-    m = ctx.mp
-    cm = m.mpf(c)
-
-    def one(vv):
-        if vv == 0:
-            return m.zero
-        return m.quad(lambda s: m.expm1((cm - 1) * m.log1p(-s)) / s if s != 0 else 1 - cm, [0, vv])
-
-    return np.frompyfunc(one, 1, 1)(v)
+    # mp: T(c, v) = sum_{j>=1} (1-c)_j / (j! j) v^j; every term >= 0 for c <= 1 (no cancellation)
+    # (for c > 1 the terms alternate; callers then work with guard digits, see _phi_B)
+    v = ctx.array(v)
+    coef = ctx.zeros_like(v) + 1
+    total = ctx.zeros_like(v)
+    vj = ctx.zeros_like(v) + 1
+    j = 0
+    while True:
+        j += 1
+        coef = coef * (j - c) / j
+        vj = vj * v
+        term = coef * vj / j
+        total = total + term
+        if np.all(np.asarray(ctx.fabs(term) <= ctx.eps * 0.125 * ctx.fabs(total), dtype=bool)):
+            break
+        if j > 100000:
+            raise NoConvergence("T series did not converge")
+    return total
 
 
 _LN2 = 0.6931471805599453
@@ -395,9 +407,24 @@ def _Q(b, y, ctx):
     return total + np.maximum(y - ystar, 0.0)
 
 
+def _guard_bits(b):
+    """Bits lost to cancellation in form B when b = 1/n > 1 (terms ~ 2^b, 1.5^b)."""
+    return int(1.6 * float(b)) + 32
+
+
 def _phi_B(y, v, b, n, ctx):
-    """phi in region B (z > 1/2) from y = -log(1-z) and v = 1 - z."""
+    """phi in region B (z > 1/2) from y = -log(1-z) and v = 1 - z.
+
+    For b <= 1 every term of b [y - psi(b) - gamma - T(b, v)] is of the size of
+    the result.  For b > 1 they cancel: float64 then integrates the positive
+    form phi(x_h) + b Q(y) instead; mp keeps the form B with guard digits.
+    """
     if float(b) > 1:
+        if ctx.is_mp:
+            with ctx.mp.extraprec(_guard_bits(b)):
+                vg = ctx.exp(-y)  # v consistent with y at the guard precision
+                val = b * (y - ctx.digamma(b + 0 * vg) - ctx.mp.euler - _T(b, vg, ctx))
+            return val * 1
         x_h = ctx.exp(-b * ctx.log(2 + 0 * v))
         return _series_A(x_h, 0.5 + 0 * v, n, ctx) + b * _Q(b, y, ctx)
     return b * (y - ctx.digamma(b + 0 * v) - ctx.euler - _T(b, v, ctx))
@@ -414,8 +441,15 @@ def _phi(x, n, ctx):
     inA = z <= 0.5
     zA = ctx.where(inA, z, 0 * z)
     a = _series_A(x, zA, n, ctx)
-    v = ctx.where(inA, 0.5 + 0 * z, -ctx.expm1(lnz))  # 1 - z
-    bform = _phi_B(-ctx.log(v), v, b, n, ctx)
+    if ctx.is_mp and float(b) > 1:
+        with ctx.mp.extraprec(_guard_bits(b)):  # y and v to the guard digits form B needs
+            lnzg = n * ctx.log(xs)
+            v = ctx.where(inA, 0.5 + 0 * z, -ctx.expm1(lnzg))
+            bform = _phi_B(-ctx.log(v), v, b, n, ctx)
+            bform = bform * 1
+    else:
+        v = ctx.where(inA, 0.5 + 0 * z, -ctx.expm1(lnz))  # 1 - z
+        bform = _phi_B(-ctx.log(v), v, b, n, ctx)
     return ctx.where(inA, a, bform)
 
 
@@ -441,7 +475,7 @@ def _power_loading_below(x0, d, n, ctx):
     x_h = ctx.exp(-b * ctx.log(2 + 0 * half))
     P_h = _phi(x_h, n, ctx)
     inA = P <= P_h
-    tol = 4 * ctx.eps
+    tol = 64 * ctx.eps  # Newton is quadratic: the last step leaves an error far below tol
     # region A: Newton in x on phi(x) = P, from the right of the root (phi convex)
     x = ctx.where(inA, ctx.where(P < x_h, P, x_h + 0 * P), x_h + 0 * P)
     for it in range(100):
@@ -475,56 +509,58 @@ def _power_loading_below(x0, d, n, ctx):
     return ctx.where(inA, xA, xB)
 
 
-def _K(c, z, ctx):
-    """K(c, z) = int_0^z t^(c-1)/(1-t) dt + psi(c) + gamma, up to an additive constant per c.
-
-    Used only through differences in z.  z >= 1/2: -log(1-z) - T(c, 1-z);
-    z < 1/2 needs c > 0: z^c sum_k z^k/(k+c) + psi(c) + gamma.
-    """
-    inB = z >= 0.5
-    v = ctx.where(inB, 1 - z, 0.5 + 0 * z)
-    formB = -ctx.log(v) - _T(c, v, ctx)
-    if np.all(np.asarray(inB, dtype=bool)):
-        return formB
-    if float(c) <= 0:
-        raise InvalidParameter(
-            "a power-law state above 2**(1/n) U_Y with n <= 1 is outside the supported range")
-    zA = ctx.where(inB, 0 * z, z)
+def _I_series(c, z, ctx):
+    """I(c, z) = int_0^z t^(c-1)/(1-t) dt = z^c sum_k z^k/(k+c), for c > 0 and 0 <= z <= 1/2."""
     total = ctx.zeros_like(z)
     zk = ctx.zeros_like(z) + 1
     k = 0
     while True:
         term = zk / (k + c)
         total = total + term
-        if np.all(np.asarray(ctx.fabs(term) <= ctx.eps * 0.25 * ctx.fabs(total), dtype=bool)):
+        if np.all(np.asarray(ctx.fabs(term) <= ctx.eps * 0.125 * ctx.fabs(total), dtype=bool)):
             break
-        zk = zk * zA
+        zk = zk * z
         k += 1
         if k > 10000:
             raise NoConvergence("series did not converge")
     with np.errstate(divide="ignore"):
-        formA = ctx.exp(c * ctx.log(ctx.where(zA > 0, zA, 1 + 0 * zA))) * total + ctx.digamma(c + 0 * z) + ctx.euler
-    return ctx.where(inB, formB, formA)
+        zc = ctx.where(z > 0, ctx.exp(c * ctx.log(ctx.where(z > 0, z, 1 + 0 * z))), 0 * z)
+    return zc * total
 
 
 def _power_loading_above(x0, d, n, ctx):
     """x after loading d from x0 > 1 (h = x^n > 1, x decreases towards 1).
 
-    With r = 1/x, z = r^n and c = 1 - 1/n: d = (1/n) [K(c, z) - K(c, z0)].
-    Solved by safeguarded Newton in z for z < 1/2 and in y = -log(1 - z) above.
+    With r = 1/x, z = r^n and c = 1 - 1/n: d = (1/n) int_{z0}^{z} t^(c-1)/(1-t) dt.
+    z <= 1/2 (needs c > 0, i.e. n > 1): I(c, z) by its series, Newton in z;
+    z > 1/2: I(c, z) + psi(c) + gamma = y - T(c, e^-y), y = -log(1-z), Newton in y.
     """
     b = 1 / n
     c = 1 - b
     z0 = ctx.exp(-n * ctx.log(x0))
-    target = _K(c, z0, ctx) + d / b
-    K_h = _K(c, 0.5 + 0 * z0, ctx)
-    inA = target <= K_h
-    tol = 4 * ctx.eps
-    # region A: z in [z0, 1/2]
-    lo, hi = z0, 0.5 + 0 * z0
-    z = ctx.where(inA, z0, 0.25 + 0 * z0)
+    startA = z0 < 0.5
+    if np.any(np.asarray(startA, dtype=bool)) and float(c) <= 0:
+        raise InvalidParameter(
+            "a power-law state above 2**(1/n) U_Y with n <= 1 is outside the supported range")
+    half = 0.5 + 0 * z0
+    if float(c) > 0:
+        I0 = ctx.where(startA, _I_series(c, ctx.where(startA, z0, half), ctx), 0 * z0)
+        I_h = _I_series(c, half, ctx)
+        const = ctx.digamma(c + 0 * z0) + ctx.euler
+    else:
+        I0 = I_h = const = 0 * z0
+    targetA = I0 + d / b
+    inA = startA & (targetA <= I_h)
+    # K-form target for region B
+    vB0 = ctx.where(startA, half, 1 - z0)
+    KB0 = -ctx.log(vB0) - _T(c, vB0, ctx)
+    targetB = ctx.where(startA, targetA + const, KB0 + d / b)
+    tol = 64 * ctx.eps
+    # region A: Newton in z on I(c, z) = targetA, bracketed in [z0, 1/2]
+    lo, hi = ctx.where(inA, z0, 0.25 + 0 * z0), half
+    z = lo
     for it in range(200):
-        f = ctx.where(inA, _K(c, ctx.where(inA, z, 0.25 + 0 * z), ctx) - target, 0 * z)
+        f = ctx.where(inA, _I_series(c, z, ctx) - targetA, 0 * z)
         df = ctx.exp((c - 1) * ctx.log(z)) / (1 - z)
         lo = ctx.where(f < 0, z, lo)
         hi = ctx.where(f > 0, z, hi)
@@ -537,16 +573,16 @@ def _power_loading_above(x0, d, n, ctx):
     else:
         raise NoConvergence("power-law relaxation from above U_Y did not converge")
     xA = ctx.exp(-b * ctx.log(z))
-    # region B: y = -log(1 - z) >= log 2, K = y - T(c, e^-y)
-    y = ctx.where(inA, 1 + 0 * z0, ctx.where(target > _LN2, target, _LN2 + 0 * z0))
+    # region B: y >= log 2, y - T(c, e^-y) = targetB
+    y = ctx.where(inA, 1 + 0 * z0, ctx.where(targetB > _LN2, targetB, _LN2 + 0 * z0))
     for it in range(200):
         v = ctx.exp(-y)
-        g = ctx.where(inA, 0 * y, y - _T(c, v, ctx) - target)
+        g = ctx.where(inA, 0 * y, y - _T(c, v, ctx) - targetB)
         dg = ctx.exp((c - 1) * ctx.log1p(-v))
         dy = g / dg
         y = y - dy
         y = ctx.where(y > _LN2, y, _LN2 + 0 * y)
-        if np.all(np.asarray(ctx.fabs(dy) * b * v <= tol * (1 - v) + tol * ctx.fabs(y) * 0, dtype=bool)):
+        if np.all(np.asarray(ctx.fabs(dy) * b * v <= tol * (1 - v), dtype=bool)):
             break
     else:
         raise NoConvergence("power-law relaxation from above U_Y did not converge")
