@@ -162,8 +162,9 @@ def test_loading_is_monotone_and_bounded(yf, start, d):
 
 @given(yf=yield_functions)
 def test_loading_tends_to_saturation(yf):
-    """Exponential approach where h'(U_Y) is finite; sin^2 has h'(U_Y) = 0: algebraic, U_Y - U ~ 4 U_Y^2/(pi^2 eps)."""
-    eps = 200 * yf.U_Y
+    """Exponential approach exp(-h'(U_Y) eps) where h'(U_Y) is finite (h' = n/U_Y for the power law);
+    sin^2 has h'(U_Y) = 0: algebraic, U_Y - U ~ 4 U_Y^2/(pi^2 eps)."""
+    eps = 200 * yf.U_Y * (max(1.0, 1 / yf.n) if yf.kind == "power" else 1.0)
     u = float(yf.loading(0.0, eps))
     if yf.kind == "sin2":
         assert yf.U_Y - u == pytest.approx(4 * yf.U_Y ** 2 / (math.pi ** 2 * eps), rel=1e-4)
