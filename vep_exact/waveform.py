@@ -133,6 +133,8 @@ class Waveform:
         params.append(f"yield={meta['yield']}")
         lines = [";".join(params) + ";"]
         lines.append(f"# exact periodic cycle of the {meta['model']} model, yield function {meta['yield']}")
+        if "formula" in meta:
+            lines.append(f"# custom yield function h(U) = {meta['formula']}")
         lines.append(f"# exact first harmonic: G'={self._fmt(self.storage)} Pa, G''={self._fmt(self.loss)} Pa")
         lines += self._harmonic_comments()
         lines.append("# units: time (s), strain (-), stress (Pa)")
