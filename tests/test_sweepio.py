@@ -61,6 +61,13 @@ def test_explicit_mapping_by_index_and_name(tmp_path):
     assert np.allclose(read_sweep(p, strain_unit="percent").gamma, GAMMA, rtol=1e-15)
 
 
+def test_bom_and_crlf(tmp_path):
+    p = tmp_path / "win.csv"
+    p.write_bytes(("\ufeffstrain,G',G''\r\n" + _rows(",").replace("\n", "\r\n")).encode("utf-8"))
+    sw = read_sweep(p)
+    assert sw.gamma.tolist() == GAMMA and sw.Gpp.tolist() == GPP
+
+
 def test_four_columns_without_header_are_strain_Gp_Gpp_omega():
     sw = read_sweep_text(_rows(",", extra=[3.0] * 5))
     assert sw.omega.tolist() == [3.0] * 5

@@ -228,7 +228,7 @@ def _split(line: str, delim):
     return [f.strip() for f in line.split(delim)]
 
 
-def read_sweep(path, columns=None, strain_unit=None, frequency_unit=None, delimiter=None, encoding="utf-8"):
+def read_sweep(path, columns=None, strain_unit=None, frequency_unit=None, delimiter=None, encoding="utf-8-sig"):
     """Read an amplitude sweep from a file (format: see the module docstring).
 
     Parameters
