@@ -1,0 +1,343 @@
+"""Creep under constant stress: closed forms against independent routes.
+
+Independent references used here (none of them shares code with vep_exact.creep):
+* t(U) = lambda int dU / ((s - U)(1 - h(U))) and eps(U) = int dU/(1 - h) by
+  mpmath quad in the variable U at 40 digits, with h written from its definition;
+* mpmath odefun (Taylor series) of the ODE system for analytic h;
+* sympy dsolve / apart for the Heaviside and Linear closed forms;
+* limiting cases (eta -> 0, sigma << mu U_Y).
+"""
+
+from __future__ import annotations
+
+import math
+
+import mpmath
+import numpy as np
+import pytest
+
+from vep_exact.context import FLOAT64, mp
+from vep_exact.creep import creep, effective_viscosity, long_time_rate, stress_difference, yield_time
+from vep_exact.errors import InvalidParameter
+from vep_exact.material import Material
+from vep_exact.yielding import Heaviside, Linear, PowerLaw, Sin2
+
+YIELDS = {
+    "heaviside": Heaviside(1.0),
+    "linear": Linear(1.0, 0.75),
+    "linear0": Linear(1.0, 0.0),
+    "power1": PowerLaw(1.0, 1),
+    "power2": PowerLaw(1.0, 2),
+    "power3.5": PowerLaw(1.0, 3.5),
+    "power0.5": PowerLaw(1.0, 0.5),
+    "sin2": Sin2(1.0),
+}
+CLOSED = ["heaviside", "linear", "linear0", "power1", "power2"]
+GENERIC = ["power3.5", "power0.5", "sin2"]
+
+
+def _h_ref(name, M):
+    """h(U) for 0 <= U <= U_Y = 1 written from the definitions (mpmath context M)."""
+    if name == "heaviside":
+        return lambda u: M.one if u >= 1 else M.zero
+    if name == "linear":
+        return lambda u: M.zero if u <= M.mpf("0.75") else (u - M.mpf("0.75")) / M.mpf("0.25")
+    if name in ("linear0", "power1"):
+        return lambda u: u
+    if name == "power2":
+        return lambda u: u ** 2
+    if name == "power3.5":
+        return lambda u: u ** M.mpf("3.5")
+    if name == "power0.5":
+        return lambda u: M.sqrt(u)
+    if name == "sin2":
+        return lambda u: M.sin(M.pi * u / 2) ** 2
+    raise KeyError(name)
+
+
+def _rel(a, b, floor=1e-300):
+    a = np.asarray([float(x) for x in np.ravel(a)])
+    b = np.asarray([float(x) for x in np.ravel(b)])
+    return float(np.max(np.abs(a - b) / np.maximum(np.abs(b), floor)))
+
+
+def _rel_mp(a, b):
+    return max(abs(x - y) / max(abs(y), mpmath.mpf(10) ** -300) for x, y in zip(a, b))
+
+
+# ---------------------------------------------------------------- independent reference: quadrature in U
+@pytest.mark.parametrize("name", list(YIELDS))
+@pytest.mark.parametrize("ratio", ["0.5", "0.9", "1", "1.5", "3"])
+def test_against_quadrature_of_t_of_U(name, ratio):
+    M = mpmath.MPContext()
+    M.dps = 40
+    h = _h_ref(name, M)
+    mu, eta = M.mpf(2), M.mpf(3)
+    lam = eta / mu
+    s = M.mpf(ratio)
+    sigma = mu * s
+    Uy = {"heaviside": 1, "linear": M.mpf("0.75")}.get(name, 0)
+    A = min(s, M.one)
+    if name == "heaviside" and s > 1:
+        targets = [M.mpf("0.3"), M.mpf("0.9"), M.mpf("0.999")]
+    else:
+        targets = [A * f for f in (M.mpf("0.3"), M.mpf("0.8"), M.mpf("0.99"), 1 - M.mpf("1e-6"))]
+    mat = Material(2.0, 3.0, YIELDS[name])
+
+    def t_of(u):
+        pts = [M.zero] + ([M.mpf(Uy)] if 0 < Uy < u else []) + [u]
+        return lam * M.quad(lambda x: 1 / ((s - x) * (1 - h(x))), pts)
+
+    def e_of(u):
+        pts = [M.zero] + ([M.mpf(Uy)] if 0 < Uy < u else []) + [u]
+        return M.quad(lambda x: 1 / (1 - h(x)), pts)
+
+    times = [t_of(u) for u in targets]
+    tf = [float(t) for t in times]
+    for ctx in (FLOAT64, mp(30)):
+        if ctx.is_mp:
+            r = creep(mat, M.nstr(sigma, 40), [M.nstr(t, 40) for t in times], ctx=ctx)
+            slack = [0.0] * len(targets)
+            tol = 1e-25
+        else:
+            r = creep(mat, float(sigma), tf, ctx=ctx)
+            tol = 1e-13
+            # float64 reads sigma and the times rounded: allow for their effect on U
+            slack = [float(abs((s - u) * (1 - h(u)) / lam * (times[k] - M.mpf(tf[k]))) / u)
+                     + float(abs(M.mpf(float(sigma)) - sigma) / sigma) * 1e3 for k, u in enumerate(targets)]
+        for k, u in enumerate(targets):
+            e_ref = e_of(u)
+            rate_ref = (s - u) / lam
+            assert abs(M.mpf(r.U[k]) - u) / u <= tol + 2 * slack[k], (ctx, k)
+            assert abs(M.mpf(r.strain[k]) - e_ref) / e_ref <= 10 * tol + 4 * slack[k] * float(u / e_ref), (ctx, k)
+            assert abs(M.mpf(r.strain_rate[k]) - rate_ref) / rate_ref <= 10 * tol + 4 * slack[k] * float(u / (s - u)), (ctx, k)
+
+
+# ---------------------------------------------------------------- forward integration with odefun
+@pytest.mark.parametrize("name", ["power2", "sin2", "linear0", "power3.5"])
+@pytest.mark.parametrize("ratio", ["0.6", "1.4"])
+def test_against_odefun(name, ratio):
+    M = mpmath.MPContext()
+    M.dps = 30
+    h = _h_ref(name, M)
+    s, lam = M.mpf(ratio), M.mpf(1)
+    # start slightly above 0 (U^3.5 is not analytic at 0): state from the library at t = 0.05
+    t0 = M.mpf("0.05")
+    mat = Material(1.0, 1.0, YIELDS[name])
+    r0 = creep(mat, ratio, [t0], dps=30)
+    F = lambda t, y: [(s - y[0]) * (1 - h(y[0])) / lam, (s - y[0]) / lam]  # noqa: E731
+    sol = M.odefun(F, t0, [r0.U[0], r0.strain[0]])
+    times = [M.mpf(x) for x in ("0.4", "1.3", "3")]
+    r = creep(mat, ratio, [str(t) for t in times], dps=30)
+    for k, t in enumerate(times):
+        U, e = sol(t)
+        assert abs(r.U[k] - U) / U < 1e-24
+        assert abs(r.strain[k] - e) / e < 1e-24
+
+
+# ---------------------------------------------------------------- float64 vs mp(50), hard regimes
+RATIOS = [0.5, 1 - 1e-12, 1.0, 1 + 1e-12, 1.5, 3.0]
+
+
+@pytest.mark.parametrize("name", CLOSED)
+@pytest.mark.parametrize("lam", [1e-8, 1.0, 1e8])
+def test_float64_vs_mp50_closed(name, lam):
+    mu = 3.0
+    mat = Material(mu, lam * mu, YIELDS[name])
+    times = [x * lam for x in (0.0, 1e-9, 1e-3, 0.3, 1.0, 3.0, 30.0, 1e3, 1e6)]
+    for ratio in RATIOS:
+        sigma = ratio * mu * 1.0
+        a = creep(mat, sigma, times)
+        b = creep(mat, sigma, times, dps=50)
+        for fa, fb in ((a.U, b.U), (a.strain_rate, b.strain_rate), (a.strain, b.strain)):
+            assert _rel(fa, fb) <= 1e-13, (name, lam, ratio)
+
+
+@pytest.mark.parametrize("name", GENERIC)
+def test_float64_vs_mp50_generic(name):
+    lam = 1e-3
+    mat = Material(1.0, lam, YIELDS[name])
+    times = [x * lam for x in (0.0, 1e-3, 0.3, 3.0, 1e3, 1e6)]
+    for ratio in (0.5, 1 - 1e-12, 1 + 1e-12, 2.0):
+        a = creep(mat, ratio, times)
+        b = creep(mat, ratio, times, dps=50)
+        for fa, fb in ((a.U, b.U), (a.strain_rate, b.strain_rate), (a.strain, b.strain)):
+            assert _rel(fa, fb) <= 1e-13, (name, ratio)
+
+
+@pytest.mark.parametrize("name", list(YIELDS))
+def test_mp_d_vs_2d(name):
+    mat = Material("1.3", "0.7", YIELDS[name])
+    times = ["0", "0.01", "0.5", "2", "20"]
+    for ratio in ("0.8", "1", "1.000000000001", "1.7"):
+        sigma = str(1.3 * float(ratio)) if ratio != "1" else "1.3"
+        a = creep(mat, sigma, times, dps=20)
+        b = creep(mat, sigma, times, dps=40)
+        for fa, fb in ((a.U, b.U), (a.strain_rate, b.strain_rate), (a.strain, b.strain)):
+            assert _rel_mp(fa, fb) < mpmath.mpf(10) ** -17, (name, ratio)
+
+
+# ---------------------------------------------------------------- closed forms re-derived with sympy
+def test_heaviside_yield_time_long_time_rate_eta_eff_sympy():
+    sp = pytest.importorskip("sympy")
+    t, lam, s, UY, mu, sig, eta = sp.symbols("t lambda s U_Y mu sigma eta", positive=True)
+    U = sp.Function("U")
+    sol = sp.dsolve(sp.Eq(lam * U(t).diff(t), s - U(t)), U(t), ics={U(0): 0}).rhs
+    tY = sp.solve(sp.Eq(sol, UY), t)[0]
+    # printed form: t_Y = -lambda log(1 - mu U_Y / sigma)
+    assert sp.simplify(sp.expand_log(tY - (-lam * sp.log(1 - UY / s)), force=True)) == 0
+    vals = {lam: sp.Rational(7, 3), s: sp.Rational(13, 10), UY: sp.Rational(9, 10)}
+    mat = Material("1", "2.3333333333333333333333333333333333333333", Heaviside("0.9"))
+    got = yield_time(mat, "1.3", dps=40)
+    assert abs(got - mpmath.mpf(str(sp.N(tY.subs(vals), 45)))) < mpmath.mpf(10) ** -37
+    # long-time rate (sigma - mu U_Y)/eta and the printed eta_eff = eta / (1 - mu U_Y / sigma)
+    m2 = Material("2", "5", Heaviside("0.9"))
+    rate = long_time_rate(m2, "3", dps=40)
+    assert abs(rate - (3 - 2 * mpmath.mpf("0.9")) / 5) < mpmath.mpf(10) ** -38
+    eeff = effective_viscosity(m2, "3", dps=40)
+    printed = sp.N((eta / (1 - mu * UY / sig)).subs({eta: 5, mu: 2, UY: sp.Rational(9, 10), sig: 3}), 45)
+    assert abs(eeff - mpmath.mpf(str(printed))) < mpmath.mpf(10) ** -37
+    assert effective_viscosity(m2, 1.8) == math.inf          # sigma = mu U_Y exactly: flow stops
+    assert effective_viscosity(m2, 1.0) == math.inf
+    assert yield_time(m2, 1.8) is None
+
+
+def test_linear_closed_inverse_sympy():
+    """kappa = int_w^w0 dw/(w (w+g)) inverts to w = w0 e^{-g kappa}/(1 + w0 kappa (1-e^{-g kappa})/(g kappa))."""
+    sp = pytest.importorskip("sympy")
+    w, w0, g, k, x = sp.symbols("w w0 g kappa x", positive=True)
+    kap = sp.integrate(1 / (x * (x + g)), (x, w, w0))
+    winv = w0 * sp.exp(-g * k) / (1 + w0 * k * (1 - sp.exp(-g * k)) / (g * k))
+    res = sp.simplify(sp.expand_log(kap.subs(w, winv) - k, force=True))
+    assert res == 0
+    # the n = 2 partial fractions used by the power-law solver
+    u, s_, Y = sp.symbols("u s Y", positive=True)
+    lhs = 1 / ((s_ - u) * (Y - u) * (Y + u))
+    rhs = 1 / (2 * Y) / ((s_ - u) * (Y - u)) + 1 / (2 * Y * (s_ + Y)) * (1 / (s_ - u) + 1 / (Y + u))
+    assert sp.simplify(lhs - rhs) == 0
+
+
+def test_heaviside_explicit_formulas():
+    mat = Material(2.0, 6.0, Heaviside(0.5))       # lambda = 3, mu U_Y = 1
+    sigma = 1.5
+    tY = -3 * math.log(1 - 1 / 1.5)
+    times = [0.5 * tY, tY, tY + 4.0]
+    r = creep(mat, sigma, times, dps=30)
+    s = mpmath.mpf("0.75")
+    M = r.ctx.mp
+    t0 = M.mpf(times[0])
+    assert abs(r.U[0] - s * (1 - M.exp(-t0 / 3))) < 1e-29
+    assert abs(r.yield_time - 3 * M.log(3)) < 1e-29
+    t2 = M.mpf(times[2])
+    assert r.U[2] == M.mpf("0.5")
+    assert abs(r.strain_rate[2] - M.mpf("0.5") / 6) < 1e-29
+    assert abs(r.strain[2] - (M.mpf("0.5") + (t2 - 3 * M.log(3)) * M.mpf("0.5") / 6)) < 1e-28
+
+
+# ---------------------------------------------------------------- limits
+@pytest.mark.parametrize("name", list(YIELDS))
+def test_eta_to_zero_limit(name):
+    yf = YIELDS[name]
+    for ratio in (0.6, 1.4):
+        inst = creep(Material(1.0, 0.0, yf), ratio, [0.0, 1.0])
+        small = creep(Material(1.0, 1e-9, yf), ratio, [1.0])
+        assert inst.U[0] == 0.0
+        assert abs(float(inst.U[1]) - float(small.U[0])) < 1e-12
+        if ratio < 1:
+            assert inst.strain_rate[1] == 0
+            assert abs(float(inst.strain[1]) - float(small.strain[0])) < 1e-9
+        else:
+            assert math.isinf(inst.strain[1]) and math.isinf(inst.strain_rate[1])
+            assert float(inst.effective_viscosity) == 0.0
+
+
+@pytest.mark.parametrize("name", ["power1", "power2", "sin2", "power3.5"])
+def test_small_stress_is_elastic(name):
+    """sigma << mu U_Y: U = s (1 - exp(-t/lambda)) up to O(s^(n+1)) (h(U) = O(U^n))."""
+    mat = Material(1.0, 2.0, YIELDS[name])
+    s = 1e-4
+    t = [0.5, 2.0, 10.0]
+    r = creep(mat, s, t)
+    el = np.array([s * -math.expm1(-x / 2) for x in t])
+    n = {"power1": 1, "power2": 2, "sin2": 2, "power3.5": 3.5}[name]
+    assert np.max(np.abs(np.asarray(r.U, float) - el) / el) < 10 * s ** n
+
+
+def test_below_at_above_yield_heaviside():
+    mat = Material(1.0, 1.0, Heaviside(1.0))
+    for ratio, flows in ((1 - 1e-12, False), (1.0, False), (1 + 1e-12, True)):
+        r = creep(mat, ratio, [1e6])
+        if flows:
+            assert abs(float(r.strain_rate[0]) - 1e-12) / 1e-12 < 1e-13
+            assert r.yield_time is not None
+            assert abs(r.yield_time - math.log1p(1 / 1e-12)) < 1e-12 * 28
+            assert abs(float(r.effective_viscosity) / (1 + 1e-12) / 1e12 - 1) < 1e-13
+        else:
+            assert r.yield_time is None
+            assert r.strain_rate[0] == 0.0
+            assert r.effective_viscosity == math.inf
+
+
+def test_stress_difference_exact():
+    # sigma - mu X where mu X is not representable: exact value from fractions
+    from fractions import Fraction
+
+    sigma, mu, X = 0.30000000000000004, 3.0, 0.1
+    exact = Fraction(sigma) - Fraction(mu) * Fraction(X)
+    assert stress_difference(FLOAT64, sigma, mu, X) == float(exact)
+    got = stress_difference(mp(30), "1.000000000001", "1", "1")
+    assert abs(got - mpmath.mpf("1e-12")) < mpmath.mpf(10) ** -40
+
+
+def test_symmetry_and_unloading():
+    mat = Material(1.0, 1.0, Linear(1.0, 0.3))
+    t = [0.0, 0.2, 1.0, 3.0]
+    a = creep(mat, 1.2, t, U0=-0.4)
+    b = creep(mat, -1.2, t, U0=0.4)
+    assert np.allclose(np.asarray(a.U, float), -np.asarray(b.U, float), rtol=0, atol=1e-16)
+    assert np.allclose(np.asarray(a.strain, float), -np.asarray(b.strain, float), rtol=0, atol=1e-15)
+    # unloading from U0 = -0.4 under sigma = 1.2: elastic until U = 0 at t = log(1 + 0.4/1.2)
+    t0 = math.log1p(0.4 / 1.2)
+    r = creep(mat, 1.2, [t0 * 0.5, t0], U0=-0.4, dps=30)
+    assert abs(float(r.U[0]) - (1.2 - 1.6 * math.exp(-t0 * 0.5))) < 1e-15
+    assert abs(float(r.U[1])) < 1e-28
+    assert abs(float(r.strain[1]) - 0.4) < 1e-28
+
+
+def test_recovery_at_zero_stress():
+    mat = Material(2.0, 1.0, Sin2(1.0))
+    r = creep(mat, 0.0, [0.0, 0.5, 2.0], U0=0.7)
+    lam = 0.5
+    for k, t in enumerate([0.0, 0.5, 2.0]):
+        assert abs(float(r.U[k]) - 0.7 * math.exp(-t / lam)) < 1e-16
+        assert abs(float(r.strain[k]) - (0.7 * math.exp(-t / lam) - 0.7)) < 1e-16
+    assert r.yield_time is None and r.onset_time is None
+
+
+def test_heaviside_from_saturation():
+    mat = Material(1.0, 2.0, Heaviside(1.0))
+    r = creep(mat, 1.5, [0.0, 4.0], U0=1.0)
+    assert float(r.yield_time) == 0.0
+    assert float(r.U[1]) == 1.0 and abs(float(r.strain[1]) - 1.0) < 1e-15
+
+
+# ---------------------------------------------------------------- bad input
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(sigma_app=float("nan"), times=[1.0]), "sigma_app"),
+    (dict(sigma_app=float("inf"), times=[1.0]), "sigma_app"),
+    (dict(sigma_app="abc", times=[1.0]), "sigma_app"),
+    (dict(sigma_app=1.0, times=[-1.0]), "times"),
+    (dict(sigma_app=1.0, times=[2.0, 1.0]), "non-decreasing"),
+    (dict(sigma_app=1.0, times=[float("nan")]), "times"),
+    (dict(sigma_app=1.0, times=[]), "times"),
+    (dict(sigma_app=1.0, times=[1.0], U0=float("nan")), "U0"),
+])
+def test_bad_input(kwargs, match):
+    mat = Material(1.0, 1.0, Heaviside(1.0))
+    with pytest.raises(InvalidParameter, match=match):
+        creep(mat, **kwargs)
+
+
+def test_bad_material():
+    with pytest.raises(InvalidParameter, match="material"):
+        creep("foam", 1.0, [1.0])

@@ -1,0 +1,76 @@
+"""Creep under a constant applied stress: U(t), strain rate and strain from the state U0 at t = 0.
+
+Output: a table of time, U, strain_rate, strain, followed by the yield time
+(time at which |U| reaches U_Y; "none" when never reached) and the effective
+viscosity eta_eff = sigma / rate(t -> inf) ("inf" where the flow stops).
+
+With --json the output is one object:
+
+    {"yield_time": <number or null>, "onset_time": <number or null>,
+     "long_time_rate": <number>, "effective_viscosity": <number or "inf">,
+     "records": [{"time": .., "U": .., "strain_rate": .., "strain": ..}, ...]}
+
+(with --dps every number is a string holding all its digits).  With --csv the
+records only, then two comment lines "# yield_time=.." and
+"# effective_viscosity=..".
+
+Example: vep creep --yield heaviside --U_Y 0.05 --mu 100 --eta 10 --stress 7 --time 0:2:5
+"""
+
+from __future__ import annotations
+
+HELP = "creep under a constant applied stress (yield time, effective viscosity)"
+
+
+def add_arguments(p):
+    from ..cli import add_material_options, add_output_options
+
+    add_material_options(p)
+    p.add_argument("--stress", required=True, help="applied stress sigma in Pa")
+    p.add_argument("--time", required=True, help="LIST_OR_RANGE of times in s (>= 0, non-decreasing)")
+    p.add_argument("--U0", default="0", help="elastic strain at t = 0 (default 0)")
+    add_output_options(p)
+
+
+def _json_number(x, ctx):
+    from ..cli import format_number
+
+    if x is None:
+        return None
+    s = format_number(x, ctx)
+    if s in ("inf", "-inf"):
+        return s
+    if ctx.is_mp:
+        return s
+    return float(s)
+
+
+def run(args):
+    import json
+    import sys
+
+    from ..cli import _number, context_from_args, emit, format_number, material_from_args, parse_list_or_range
+    from ..creep import creep
+
+    material = material_from_args(args)
+    ctx = context_from_args(args)
+    times = parse_list_or_range("time", args.time, ctx)
+    res = creep(material, _number("stress", args.stress), times, U0=_number("U0", args.U0), ctx=ctx)
+    cols = ["time", "U", "strain_rate", "strain"]
+    if args.json:
+        out = {
+            "yield_time": _json_number(res.yield_time, ctx),
+            "onset_time": _json_number(res.onset_time, ctx),
+            "long_time_rate": _json_number(res.long_time_rate, ctx),
+            "effective_viscosity": _json_number(res.effective_viscosity, ctx),
+            "records": [{k: _json_number(v, ctx) for k, v in r.items()} for r in res.records()],
+        }
+        json.dump(out, sys.stdout, indent=1)
+        sys.stdout.write("\n")
+        return 0
+    emit(res.records(), args, ctx, columns=cols)
+    yt = "none" if res.yield_time is None else format_number(res.yield_time, ctx)
+    prefix = "# " if args.csv else ""
+    sys.stdout.write(f"{prefix}yield_time={yt}\n")
+    sys.stdout.write(f"{prefix}effective_viscosity={format_number(res.effective_viscosity, ctx)}\n")
+    return 0
