@@ -1,0 +1,229 @@
+"""The derivation document: LaTeX generated from the same sympy expressions the library uses.
+
+Nothing in the document is a hand-written formula: every displayed equation
+is ``sympy.latex`` of an expression derived in :mod:`vep_exact.symbolic` (or
+contributed by another module).  The document for the built-in yield
+functions is kept in ``derivations/vep_derivations.tex``; a test regenerates
+it and compares, another compiles it with pdflatex.
+
+Sections come from a registry, so other modules can contribute::
+
+    from vep_exact.derivation_doc import register_section
+
+    @register_section("moduli", order=50)
+    def moduli_section():
+        return "Storage and loss moduli", [
+            ("Text in LaTeX (may hold $math$):", sympy_expression),
+            (plain("plain text, escaped for LaTeX: U_Y -> 1"), None),
+        ]
+
+A section function returns ``(title, items)``; each item is ``(text,
+expression or None)``.  Texts are LaTeX; wrap plain text in :func:`plain`.
+Modules listed in :data:`CONTRIBUTOR_MODULES` are imported (when they exist)
+before the document is built, so their ``register_section`` calls run.
+Each expression is set with breqn's ``dmath`` environment, which breaks long
+lines automatically.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+import os
+import re
+import shutil
+import subprocess
+import tempfile
+
+from .errors import InvalidParameter, VepError
+
+__all__ = ["register_section", "registered_sections", "plain", "latex_document", "builtin_document",
+           "custom_section", "write_document", "compile_pdf", "overfull_boxes", "CONTRIBUTOR_MODULES",
+           "DEFAULT_DOCUMENT"]
+
+#: modules imported before building the full document (each may call register_section)
+CONTRIBUTOR_MODULES: list = []
+
+#: the checked-in document of the built-in yield functions, relative to the repository root
+DEFAULT_DOCUMENT = os.path.join("derivations", "vep_derivations.tex")
+
+_REGISTRY: dict = {}
+
+
+def register_section(key, order=100):
+    """Decorator: register ``func() -> (title, items)`` under ``key`` (sorted by ``order``, then key)."""
+    def deco(func):
+        _REGISTRY[key] = (order, func)
+        return func
+    return deco
+
+
+def registered_sections():
+    """[(key, func)] of every registered section, after importing the contributor modules."""
+    for name in CONTRIBUTOR_MODULES:
+        if importlib.util.find_spec(name) is not None:
+            importlib.import_module(name)
+    return [(k, f) for k, (o, f) in sorted(_REGISTRY.items(), key=lambda kv: (kv[1][0], kv[0]))]
+
+
+_ESC = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#", "_": r"\_",
+        "{": r"\{", "}": r"\}", "~": r"\textasciitilde{}", "^": r"\textasciicircum{}"}
+
+
+def plain(text):
+    """Plain text escaped for LaTeX ('->' becomes an arrow)."""
+    out = "".join(_ESC.get(c, c) for c in text)
+    return out.replace("->", r"$\to$")
+
+
+# ------------------------------------------------------------------ built-in sections
+_TITLES = {
+    "heaviside": "Heaviside yield function (abrupt transition), eq.~(eq:hHeaviside)",
+    "linear": "Piecewise-linear yield function between $U_y$ and $U_Y$, eq.~(h\\_interpolate)",
+    "power1": "Power law $n = 1$",
+    "power2": "Power law $n = 2$",
+    "power": "Power law, general exponent $n$, eq.~(eq:hpowerlaw)",
+    "sin2": "$\\sin^2$ yield function as implemented ($U_Y$ is the saturation yield)",
+    "sin2_paper": "$\\sin^2(U/U_Y)$ as printed in Table I",
+}
+
+
+def _kind_section(kind):
+    from . import symbolic as S
+
+    def section():
+        sol = S.derive(kind)
+        items = [(step, expr) for step, expr in sol.steps()]
+        for note in sol.notes:
+            items.append((plain(note), None))
+        return _TITLES[kind], items
+    return section
+
+
+def _register_builtins():
+    from . import symbolic as S
+
+    for i, kind in enumerate(S.BUILTIN_KINDS):
+        register_section(f"yield:{kind}", order=10 + i)(_kind_section(kind))
+
+    @register_section("tableI", order=30)
+    def table_section():
+        items = [(plain("Table I of the paper against the derivation (both columns are U itself; "
+                        "the printed column was U/U_Y)."), None)]
+        for row, h, printed, derived in S.table_I():
+            items.append((plain(f"Row {row}: h = ") + f"${_latex(h)}$; " + plain("printed:"),
+                          printed if printed is not None else None))
+            items.append((plain("derived:"), derived))
+        for row, sentence in S.table_I_discrepancies():
+            items.append((r"\textbf{Erratum} (" + plain(row) + "): " + plain(sentence), None))
+        return "Table I and eq.~(finite\\_Um) checked", items
+
+
+_register_builtins()
+
+
+# ------------------------------------------------------------------ custom yield functions
+def custom_section(yield_function, timeout=10.0):
+    """(title, items) for a :class:`vep_exact.custom.CustomYield`, as far as sympy carries it."""
+    from . import symbolic as S
+
+    steps, stopped = S.derive_from_h(yield_function.sympy_h, yield_function.U_y_value,
+                                     yield_function.U_Y_value, timeout=timeout)
+    items = list(steps)
+    if stopped:
+        items.append((r"\textbf{Where the derivation stops:} " + plain(stopped), None))
+    return "Custom yield function " + plain(yield_function.formula), items
+
+
+# ------------------------------------------------------------------ LaTeX
+def _latex(expr):
+    import sympy as sp
+
+    return sp.latex(expr)
+
+
+_PREAMBLE = r"""\documentclass[11pt]{article}
+\usepackage[a4paper,margin=2.2cm]{geometry}
+\usepackage[T1]{fontenc}
+\usepackage{amsmath,amssymb}
+\usepackage{breqn}
+\setlength{\parindent}{0pt}
+\setlength{\parskip}{4pt}
+\sloppy
+"""
+
+
+def latex_document(sections, title="Derivations of vep\\_exact"):
+    """A complete LaTeX document from ``[(title, items)]`` (see the module docstring)."""
+    out = [_PREAMBLE, "\\title{" + title + "}", "\\date{}", "\\begin{document}", "\\maketitle", "",
+           "This document is generated by \\texttt{vep derive} from the sympy expressions that the "
+           "library derives and checks; do not edit it by hand. Conventions: loading frame $U \\ge 0$, "
+           "$dU/d\\varepsilon = 1 - h(U)$ while loading (paper eq.~(eq-evol-u-smooth)), "
+           "$\\sigma = \\mu U + \\eta\\dot\\varepsilon$.", ""]
+    for sec_title, items in sections:
+        out.append("\\section{" + sec_title + "}")
+        for text, expr in items:
+            if text:
+                out.append(text)
+                out.append("")
+            if expr is not None:
+                out.append("\\begin{dmath*}")
+                out.append(_latex(expr))
+                out.append("\\end{dmath*}")
+                out.append("")
+    out.append("\\end{document}")
+    return "\n".join(out) + "\n"
+
+
+def builtin_document():
+    """The document of every registered section (the built-ins and the contributors)."""
+    return latex_document([func() for _, func in registered_sections()])
+
+
+def write_document(path, text):
+    """Write ``text`` to ``path`` (directories created)."""
+    d = os.path.dirname(os.path.abspath(path))
+    os.makedirs(d, exist_ok=True)
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write(text)
+    return path
+
+
+def compile_pdf(tex_path, timeout=300):
+    """Compile ``tex_path`` with pdflatex (twice) in a scratch directory; returns (pdf path, log text).
+
+    The PDF is copied next to the .tex file.  Raises :class:`VepError` when
+    pdflatex is absent or reports an error.
+    """
+    exe = shutil.which("pdflatex")
+    if exe is None:
+        raise VepError("pdflatex not found: install texlive-latex-base, texlive-latex-recommended "
+                       "and texlive-latex-extra")
+    tex_path = os.path.abspath(tex_path)
+    if not os.path.isfile(tex_path):
+        raise InvalidParameter(f"{tex_path} does not exist")
+    base = os.path.splitext(os.path.basename(tex_path))[0]
+    with tempfile.TemporaryDirectory() as tmp:
+        shutil.copy(tex_path, os.path.join(tmp, base + ".tex"))
+        for _ in range(2):
+            proc = subprocess.run([exe, "-interaction=nonstopmode", "-halt-on-error", base + ".tex"],
+                                  cwd=tmp, capture_output=True, text=True, timeout=timeout,
+                                  stdin=subprocess.DEVNULL)
+        with open(os.path.join(tmp, base + ".log"), encoding="latin-1") as fh:
+            log = fh.read()
+        if proc.returncode != 0 or re.search(r"^! ", log, re.M):
+            first = re.search(r"^! .*$", log, re.M)
+            raise VepError(f"pdflatex failed on {tex_path}: {first.group(0) if first else proc.returncode}")
+        pdf = os.path.splitext(tex_path)[0] + ".pdf"
+        shutil.copy(os.path.join(tmp, base + ".pdf"), pdf)
+    return pdf, log
+
+
+def overfull_boxes(log, limit_pt=20.0):
+    """Overfull \\hbox warnings of a pdflatex log that exceed ``limit_pt``: list of (pt, line)."""
+    out = []
+    for mt in re.finditer(r"Overfull \\hbox \(([0-9.]+)pt too wide\)[^\n]*", log):
+        pt = float(mt.group(1))
+        if pt > limit_pt:
+            out.append((pt, mt.group(0)))
+    return out
