@@ -74,7 +74,7 @@ def parse_formula(text, symbol=None):
     """Parse a yield-function formula into a sympy expression of the symbol U (no eval).
 
     >>> parse_formula("Min(1, (Abs(U)/0.3)**2)")
-    Min(1, 100*Abs(U)**2/9)
+    Min(1, 100*U**2/9)
     >>> parse_formula("U.__class__")
     Traceback (most recent call last):
     ...
