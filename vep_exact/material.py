@@ -61,6 +61,19 @@ class Material:
         """mu * U_Y (Pa), the stress at saturation of the elastic strain."""
         return float(self.mu) * self.yield_function.U_Y
 
+    def hardening_modulus(self, U, ctx=None):
+        """Hardening modulus K = d sigma / d eps_P = mu (1/h(U) - 1) along a loading branch (Pa).
+
+        From sigma = mu U, dU = (1 - h) d eps and d eps_P = h d eps (eqs. ``def_P``, ``def_h``).
+        The paper's discussion prints K = 1/h(U) - 1 (a missing factor mu, see docs/errata.md).
+        It vanishes at saturation and is infinite where h = 0 (purely elastic).
+        """
+        from .context import as_context
+
+        ctx = as_context(ctx)
+        mu = ctx.convert(self.mu)
+        return mu * self.yield_function.hardening_ratio(U, ctx)
+
     def params(self, ctx):
         """(mu, eta) as numbers of the context ``ctx``."""
         return ctx.convert(self.mu), ctx.convert(self.eta)

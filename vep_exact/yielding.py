@@ -115,11 +115,17 @@ class YieldFunction:
         out = elastic + self._plastic_strain(v0, v1, ctx)
         return out[()] if isinstance(out, np.ndarray) and out.ndim == 0 else out
 
-    def hardening_modulus(self, U, ctx=FLOAT64):
-        """K = 1/h(U) - 1 (paper, section "Elastic, plastic, viscous model"); inf where h = 0."""
+    def hardening_ratio(self, U, ctx=FLOAT64):
+        """K/mu = 1/h(U) - 1, the hardening modulus in units of mu (inf where h = 0).
+
+        See :meth:`vep_exact.material.Material.hardening_modulus`; the paper prints
+        K = 1/h - 1 without the factor mu (docs/errata.md).
+        """
         hv = ctx.array(self.h(U, ctx))
         with np.errstate(divide="ignore"):
-            return ctx.where(hv == 0, ctx.inf, 1 / ctx.where(hv == 0, 1 + 0 * hv, hv) - 1)
+            return ctx.where(hv == 0, ctx.inf + 0 * hv, 1 / ctx.where(hv == 0, 1 + 0 * hv, hv) - 1)
+
+    hardening_modulus = hardening_ratio  # K in units of mu; kept for callers of the first API
 
     def describe(self) -> str:
         return repr(self)
