@@ -1,0 +1,54 @@
+"""Regenerate the paper's figures and tables from the exact solutions.
+
+Writes, into --out (default ./paper_output), one PNG and one PDF per figure and
+one CSV per figure holding exactly the numbers drawn, plus README.md listing
+the files:
+
+  fig1_responses_from_rest   h(U) and U/U_Y vs eps/U_Y from rest (Table I yield functions)
+  fig2_creep                 U(t)/U_Y and strain rate vs t/lambda, abrupt and smooth yielding
+  fig3_cycles                periodic cycles U/U_Y vs eps/U_Y, gamma/U_Y = 0.75, 1.1, 1.8
+  fig4_moduli                G', G'' vs amplitude for the paper's three materials, asymptotes, SRFS
+  fig5_phase_diagram         trajectories in the (strain rate, U) plane, crossover lines
+
+One progress line per figure goes to stderr.
+
+Example: vep paper --out paper_output
+"""
+
+from __future__ import annotations
+
+HELP = "regenerate the paper's figures (PNG, PDF) and their CSV tables"
+
+
+def add_arguments(p):
+    p.add_argument("--out", default=None, help="output directory (default ./paper_output)")
+    p.add_argument("--quick", action="store_true", help="fewer points per curve (fast; for tests)")
+    p.add_argument("--format", dest="formats", default="png,pdf",
+                   help="comma-separated figure formats among png, pdf, svg (default png,pdf)")
+    p.add_argument("--dpi", default="150", help="PNG resolution in dots per inch (default 150)")
+    p.add_argument("--figure", dest="figures", default=None,
+                   help="comma-separated figure names (default all), e.g. fig4_moduli")
+
+
+def run(args):
+    import sys
+    import time
+
+    from ..errors import InvalidParameter
+    from ..paper import DEFAULT_OUT, generate
+
+    try:
+        dpi = int(args.dpi)
+    except ValueError:
+        raise InvalidParameter(f"--dpi={args.dpi!r} must be an integer") from None
+    formats = [f.strip() for f in args.formats.split(",") if f.strip()]
+    if not formats:
+        raise InvalidParameter("--format is empty")
+    figures = None if args.figures is None else [f.strip() for f in args.figures.split(",") if f.strip()]
+    out = args.out if args.out is not None else DEFAULT_OUT
+    t0 = time.perf_counter()
+    written = generate(out, quick=args.quick, formats=formats, dpi=dpi, figures=figures, progress=sys.stderr)
+    n = sum(len(v) for v in written.values())
+    print(f"vep paper: wrote {n} files to {out} in {time.perf_counter() - t0:.1f} s (index: {written['index'][0]})",
+          file=sys.stderr)
+    return 0
