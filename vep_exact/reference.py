@@ -379,6 +379,18 @@ def _float_engine(prob, breaks, U0, *, method, rtol, atol_vec, max_step, time_li
     ``extra`` is a list of functions f(t, U, rate) whose integrals are carried as
     additional ODE components (restarted from their value at every piece).
     """
+    try:
+        return _float_engine_body(prob, breaks, U0, method=method, rtol=rtol, atol_vec=atol_vec,
+                                  max_step=max_step, time_limit=time_limit, extra=extra,
+                                  record_dense=record_dense)
+    except _Stalled as exc:
+        raise NoConvergence(
+            f"reference integration stalled: time_limit={time_limit} s exceeded at t={exc.args[0]!r} "
+            f"(method {method}, rtol={rtol!r})") from None
+
+
+def _float_engine_body(prob, breaks, U0, *, method, rtol, atol_vec, max_step, time_limit, extra,
+                       record_dense):
     from scipy.integrate import solve_ivp
 
     extra = extra or []
@@ -387,9 +399,11 @@ def _float_engine(prob, breaks, U0, *, method, rtol, atol_vec, max_step, time_li
     tiny = 1e-300
     nfev = [0]
 
+    where = [float(breaks[0])]
+
     def check_clock():
         if time_limit is not None and time.monotonic() - t_start_wall > time_limit:
-            raise _Stalled()
+            raise _Stalled(where[0])
 
     pieces, switches = [], []
     y = np.array([float(U0), 0.0] + [0.0] * len(extra), dtype=float)
@@ -407,6 +421,7 @@ def _float_engine(prob, breaks, U0, *, method, rtol, atol_vec, max_step, time_li
             def fun(t, yy, m=m, s=s):
                 nfev[0] += 1
                 if time_limit is not None and (nfev[0] & 63) == 0:
+                    where[0] = t
                     check_clock()
                 U = yy[0]
                 r = prob.rate(t, U)
@@ -430,13 +445,9 @@ def _float_engine(prob, breaks, U0, *, method, rtol, atol_vec, max_step, time_li
                 ev.terminal = True
                 ev.direction = 1
                 evfuns.append(ev)
-            try:
-                sol = solve_ivp(fun, (ta, tb), y, method=method, rtol=rtol, atol=atol_vec,
-                                events=evfuns, dense_output=True, max_step=max_step)
-            except _Stalled:
-                raise NoConvergence(
-                    f"reference integration stalled: time_limit={time_limit} s exceeded "
-                    f"at t={ta!r} (method {method}, rtol={rtol!r})") from None
+            where[0] = ta
+            sol = solve_ivp(fun, (ta, tb), y, method=method, rtol=rtol, atol=atol_vec,
+                            events=evfuns, dense_output=True, max_step=max_step)
             if sol.status < 0:
                 raise NoConvergence(f"solve_ivp failed at t={sol.t[-1]!r}: {sol.message}")
             t_end = float(sol.t[-1])
@@ -495,7 +506,7 @@ def _evaluate_pieces(pieces, t_out):
 
 def strain_history_reference(material, times, strain_fn, strain_rate_fn, U0=0.0, method="LSODA",
                              rtol=1e-10, atol=None, t_eval=None, *, max_step=np.inf,
-                             time_limit=None, dps=None, scan_points=64):
+                             time_limit=None, dps=None, scan_points=64, time_scale=None, degree=None):
     """Reference solution of an imposed strain history, by ODE integration with events.
 
     Integrates eq. ``eq-evol-u-smooth``, dU/dt = epsdot (1 - h(U) H(U epsdot)),
@@ -522,7 +533,18 @@ def strain_history_reference(material, times, strain_fn, strain_rate_fn, U0=0.0,
     dps : int, optional
         Integrate instead with mpmath's Taylor-series ``odefun`` at ``dps`` digits
         (short histories); switch points located by ``findroot`` on a scan of
-        ``scan_points`` sub-intervals per interval of ``times``.
+        ``scan_points`` sub-intervals per interval of ``times``.  The callables
+        must then compute with the library's private context
+        ``m = vep_exact.mp(dps).mp`` (mpmath's Taylor method differentiates them
+        at a raised precision of that context; a callable that does not is
+        refused with InvalidParameter).
+    time_scale, degree : mp path only
+        Time unit of the Taylor steps (default span/4; a step is at most half
+        of it) and the Taylor degree (default mpmath's, 3 + 1.5 dps; mpmath works at
+        (degree + 1) times the precision while building a series, so a lower
+        degree is faster, but mpmath sizes its steps from the last Taylor
+        coefficient alone, which can vanish by symmetry: a low degree can then
+        cost digits).
 
     Returns
     -------
@@ -550,7 +572,8 @@ def strain_history_reference(material, times, strain_fn, strain_rate_fn, U0=0.0,
     time_limit = _check_time_limit(time_limit)
     te = t if t_eval is None else _t_eval_within(t_eval, t[0], t[-1])
     if dps is not None:
-        return _mp_strain(material, t, te, strain_fn, strain_rate_fn, U0, dps, scan_points, time_limit)
+        return _mp_strain(material, t, te, strain_fn, strain_rate_fn, U0, dps, scan_points, time_limit,
+                          time_scale, degree)
     try:
         max_step = float(max_step)
     except (TypeError, ValueError):
@@ -631,7 +654,7 @@ def oscillation_reference(material, gamma, omega, cycles=3, points_per_cycle=200
         breaks = [Tm * k for k in range(cycles + 1)]
         te = [Tm * k / points_per_cycle for k in range(cycles * points_per_cycle + 1)]
         return _mp_strain(material, breaks, te, lambda x: gm * m.sin(wm * x), lambda x: gm * wm * m.cos(wm * x),
-                          0, dps, 16, time_limit, time_scale=1 / wm)
+                          0, dps, 16, time_limit, 1 / wm, None)
     return strain_history_reference(material, breaks, lambda x: g * math.sin(w * x),
                                     lambda x: g * w * math.cos(w * x), 0.0, method, rtol, atol,
                                     t_eval=te, time_limit=time_limit)
@@ -770,7 +793,7 @@ def _gauss_moduli(pieces, mu, eta, g, w, n):
 
 def stress_history_reference(material, times, stress_fn, U0=0.0, method="LSODA", rtol=1e-10, atol=None,
                              t_eval=None, *, max_step=np.inf, time_limit=None, dps=None,
-                             scan_points=64):
+                             scan_points=64, time_scale=None, degree=None):
     """Reference solution of an imposed stress history (eta > 0), by ODE integration with events.
 
     eta epsdot = sigma(t) - mu U (eq. ``eq:stresselasticviscous``) and
@@ -782,8 +805,8 @@ def stress_history_reference(material, times, stress_fn, U0=0.0, method="LSODA",
     material : Material with eta > 0
     times : increasing times >= 0 (start, restarts, end; output unless ``t_eval``)
     stress_fn : callable of t (mpf in the mp path)
-    U0, method, rtol, atol, t_eval, max_step, time_limit, dps, scan_points :
-        as in :func:`strain_history_reference`.
+    U0, method, rtol, atol, t_eval, max_step, time_limit, dps, scan_points, time_scale, degree :
+        as in :func:`strain_history_reference` (mp default time_scale: min(lambda, span/4)).
 
     Returns
     -------
@@ -809,7 +832,7 @@ def stress_history_reference(material, times, stress_fn, U0=0.0, method="LSODA",
     time_limit = _check_time_limit(time_limit)
     te = t if t_eval is None else _t_eval_within(t_eval, t[0], t[-1])
     if dps is not None:
-        return _mp_stress(material, t, te, stress_fn, U0, dps, scan_points, time_limit)
+        return _mp_stress(material, t, te, stress_fn, U0, dps, scan_points, time_limit, time_scale, degree)
     try:
         max_step = float(max_step)
     except (TypeError, ValueError):
@@ -836,7 +859,7 @@ def stress_history_reference(material, times, stress_fn, U0=0.0, method="LSODA",
 
 
 def creep_reference(material, sigma_app, times, U0=0.0, method="LSODA", rtol=1e-10, atol=None, *,
-                    time_limit=None, dps=None, scan_points=64):
+                    time_limit=None, dps=None, scan_points=64, time_scale=None, degree=None):
     """Creep under a constant applied stress from t = 0 (paper, section "Creep"), integrated.
 
     eta epsdot = sigma_app - mu U, dU/dt = epsdot (1 - h(U) H(U epsdot)), U(0) = U0.
@@ -875,7 +898,7 @@ def creep_reference(material, sigma_app, times, U0=0.0, method="LSODA", rtol=1e-
         m = mp_ctx(dps).mp
         sm = m.mpf(sigma_app) if not isinstance(sigma_app, float) else m.mpf(repr(sigma_app))
         res = _mp_stress(material, [breaks[0], breaks[-1]], breaks, lambda x: sm, U0, dps, scan_points,
-                         time_limit)
+                         time_limit, time_scale, degree)
     else:
         res = stress_history_reference(material, [breaks[0], breaks[-1]], lambda x: s, U0, method, rtol,
                                        atol, t_eval=breaks, time_limit=time_limit)
@@ -897,7 +920,7 @@ def _mp_num(m, x):
     return m.mpf(x)
 
 
-def _mp_engine(material, breaks, t_out, rate_of, U0, dps, scan_points, time_limit, time_scale):
+def _mp_engine(material, breaks, t_out, rate_of, U0, dps, scan_points, time_limit, time_scale, degree):
     """mp analogue of :func:`_float_engine`; returns (pieces, switches, nfev, U_out, eps_out)."""
     from .context import mp as mp_ctx
 
@@ -911,6 +934,7 @@ def _mp_engine(material, breaks, t_out, rate_of, U0, dps, scan_points, time_limi
     wall0 = time.monotonic()
     nfev = [0]
     Ts = _mp_num(m, time_scale)
+    degree = _mp_degree(degree)
 
     def hval(U):
         v = yf.h(U, ctx)
@@ -957,7 +981,7 @@ def _mp_engine(material, breaks, t_out, rate_of, U0, dps, scan_points, time_limi
                     dU = r
                 return [Ts * dU, Ts * r]
 
-            sol_s = m.odefun(F, m.zero, y0)
+            sol_s = m.odefun(F, m.zero, y0, degree=degree)
 
             def sol(tt, sol_s=sol_s, t0=t0):
                 s = (_mp_num(m, tt) - t0) / Ts
@@ -1014,6 +1038,43 @@ def _mp_engine(material, breaks, t_out, rate_of, U0, dps, scan_points, time_limi
     return pieces, switches, nfev[0], np.array(U_out, dtype=object), np.array(e_out, dtype=object), ctx
 
 
+def _check_mp_function(name, fn, t0, t1, m, dps):
+    """Refuse a callable that does not compute at the working precision of ``m``.
+
+    mpmath's Taylor-series odefun differentiates the right-hand side by finite
+    differences at a raised precision of the *private* context, so the history
+    must be written with that context: ``m = vep_exact.mp(dps).mp``.
+    """
+    t0 = m.mpf(t0)
+    probe = t0 + (m.mpf(t1) - t0) / 7
+    try:
+        d = m.mpf(2) ** (-m.prec * 3)
+        with m.workprec(m.prec * 4):
+            fine = (m.mpf(fn(probe + d)) - m.mpf(fn(probe))) / d
+        d2 = m.mpf(2) ** (-m.prec // 3)
+        coarse = (m.mpf(fn(probe + d2)) - m.mpf(fn(probe))) / d2
+    except (TypeError, ValueError, AttributeError) as exc:
+        raise InvalidParameter(f"{name} must accept and return mpf numbers in the mp path ({exc})") from None
+    if abs(coarse - fine) > m.mpf(2) ** (-m.prec // 8) * (1 + abs(coarse)):
+        raise InvalidParameter(
+            f"{name} does not compute at the working precision of the mp context: write it with "
+            f"m = vep_exact.mp({dps}).mp (e.g. lambda t: g * m.sin(w * t))")
+
+
+def _mp_time_scale(time_scale, default):
+    if time_scale is None:
+        return default
+    return check_positive("time_scale", time_scale)
+
+
+def _mp_degree(degree):
+    if degree is None:
+        return None
+    if isinstance(degree, bool) or not isinstance(degree, (int, np.integer)) or not 2 <= degree <= 500:
+        raise InvalidParameter(f"degree={degree!r} must be an integer in [2, 500]")
+    return int(degree)
+
+
 def _mp_bracket_root(m, g, a, b):
     """Root of g in [a, b] with g(a) < 0 <= g(b): Anderson-Bjorck (mpmath findroot), bisection fallback."""
     def gc(t):  # the solver may probe a hair outside the bracket
@@ -1038,20 +1099,22 @@ def _mp_bracket_root(m, g, a, b):
 
 
 def _mp_strain(material, breaks, t_out, strain_fn, strain_rate_fn, U0, dps, scan_points, time_limit,
-               time_scale=None):
+               time_scale, degree):
     from .context import mp as mp_ctx
     ctx = mp_ctx(dps)
     m = ctx.mp
     if isinstance(U0, float):
         U0 = repr(U0)
     span = float(breaks[-1]) - float(breaks[0])
-    Ts = time_scale if time_scale is not None else span / (8 * max(len(breaks) - 1, 1))
+    Ts = _mp_time_scale(time_scale, span / 4)
+
+    _check_mp_function("strain_rate_fn", strain_rate_fn, breaks[0], breaks[-1], m, dps)
 
     def rate_of(tt, U):
         return m.mpf(strain_rate_fn(tt))
 
     pieces, switches, nfev, U, _eps, ctx = _mp_engine(material, breaks, t_out, rate_of, U0, dps, scan_points,
-                                                      time_limit, Ts)
+                                                      time_limit, Ts, degree)
     tm = np.array([_mp_num(m, x) for x in t_out], dtype=object)
     strain = np.array([m.mpf(strain_fn(x)) for x in tm], dtype=object)
     srate = np.array([m.mpf(strain_rate_fn(x)) for x in tm], dtype=object)
@@ -1060,7 +1123,7 @@ def _mp_strain(material, breaks, t_out, strain_fn, strain_rate_fn, U0, dps, scan
     return ReferenceResult(tm, strain, U, stress, srate, tuple(switches), nfev, tuple(pieces))
 
 
-def _mp_stress(material, breaks, t_out, stress_fn, U0, dps, scan_points, time_limit):
+def _mp_stress(material, breaks, t_out, stress_fn, U0, dps, scan_points, time_limit, time_scale, degree):
     from .context import mp as mp_ctx
     ctx = mp_ctx(dps)
     m = ctx.mp
@@ -1069,13 +1132,15 @@ def _mp_stress(material, breaks, t_out, stress_fn, U0, dps, scan_points, time_li
         U0 = repr(U0)
     span = float(breaks[-1]) - float(breaks[0])
     lam = float(material.eta) / float(material.mu)
-    Ts = min(lam, span / (8 * max(len(breaks) - 1, 1)))
+    Ts = _mp_time_scale(time_scale, min(lam, span / 4))
+
+    _check_mp_function("stress_fn", stress_fn, breaks[0], breaks[-1], m, dps)
 
     def rate_of(tt, U):
         return (m.mpf(stress_fn(tt)) - mu * U) / eta
 
     pieces, switches, nfev, U, eps, ctx = _mp_engine(material, breaks, t_out, rate_of, U0, dps, scan_points,
-                                                     time_limit, Ts)
+                                                     time_limit, Ts, degree)
     tm = np.array([_mp_num(m, x) for x in t_out], dtype=object)
     sig = np.array([m.mpf(stress_fn(x)) for x in tm], dtype=object)
     srate = np.array([(s - mu * u) / eta for s, u in zip(sig, U)], dtype=object)
