@@ -162,8 +162,8 @@ def test_recipe_heaviside_closed_form():
 
 @needs_engine
 @pytest.mark.parametrize("kind,shape", [("heaviside", {}), ("linear", {"U_y": 0.5}), ("linear", {"U_y": 0.0}),
-                                        ("power", {"n": 2.0}), ("power", {"n": 1.0}), ("power", {"n": 3.5}),
-                                        ("sin2", {})], ids=str)
+                                        ("linear", {"U_y": 0.75}), ("power", {"n": 2.0}), ("power", {"n": 1.0}),
+                                        ("power", {"n": 0.5}), ("power", {"n": 3.5}), ("sin2", {})], ids=str)
 def test_recipe_every_yield_function(kind, shape):
     mu, eta, UY = 100.0, 15.0, 0.2
     sh = {k: (v * UY if k == "U_y" else v) for k, v in shape.items()}
