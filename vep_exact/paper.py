@@ -243,7 +243,8 @@ def _data_fig3(quick):
             Um = float(cycle_amplitude(m, g))
             # the joints (U = 0 at eps = -gamma + U_m, U = U_y at -gamma + U_m + U_y) are nodes: sharp corners
             joints = [e for e in (-g + Um, -g + Um + yf.U_y) if -g < e < g]
-            eps = np.unique(np.concatenate([np.linspace(-g, g, n), joints, [-e for e in joints]]))
+            half = np.concatenate([np.linspace(0.0, g, n // 2 + 1), np.abs(joints)])
+            eps = np.unique(np.concatenate([-half, half]))    # a grid symmetric about eps = 0
             up = np.asarray(leg(yf, -Um, eps + g), dtype=float)          # from (-gamma, -U_m)
             down = np.asarray(leg(yf, Um, eps[::-1] - g), dtype=float)    # from (gamma, U_m)
             rows += [_row(key, key, "gamma/U_Y", g, "up-leg eps/U_Y", e, "eps/U_Y", e, "U/U_Y", u)
