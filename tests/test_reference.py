@@ -258,10 +258,17 @@ def test_exact_leg_agrees_with_reference_on_oscillation(yf):
     np.testing.assert_allclose(r.U, exact, atol=200 * RTOL)
 
 
-@given(Uy=st.floats(0.0, 0.9), U0=st.floats(-0.95, 0.95),
+YIELDS = st.one_of(
+    st.builds(Linear, st.just(1.0), st.floats(0.0, 0.9)),
+    st.builds(PowerLaw, st.just(1.0), st.sampled_from([1, 2, 0.7, 3.0])),
+    st.builds(Heaviside, st.just(1.0)),
+    st.builds(Sin2, st.just(1.0)),
+)
+
+
+@given(yf=YIELDS, U0=st.floats(-0.95, 0.95),
        steps=st.lists(st.floats(-2.0, 2.0).filter(lambda x: abs(x) > 1e-3), min_size=1, max_size=4))
-def test_exact_leg_agrees_with_reference_on_random_paths(Uy, U0, steps):
-    yf = Linear(1.0, Uy)
+def test_exact_leg_agrees_with_reference_on_random_paths(yf, U0, steps):
     knots = np.concatenate([[0.0], np.cumsum(steps)])
     times = np.arange(len(knots), dtype=float)
 
@@ -346,6 +353,40 @@ def test_stress_oscillation_methods_agree():
     np.testing.assert_allclose(b.strain, a.strain, atol=1e-6)
     assert [s.kind for s in a.switches] == [s.kind for s in b.switches]
     assert [s.kind for s in a.switches][:4] == ["yield+", "unload", "zero", "yield-"]
+
+
+def test_stress_and_strain_control_agree():
+    # U depends on the strain path only: replaying the strain of a stress-controlled run as an
+    # imposed strain history must give back the same U(t).
+    mu, eta = 1.0, 0.5
+    mat = Material(mu, eta, Linear(1.0, 0.4))
+    t = np.linspace(0.0, 9.0, 19)
+    rs = stress_history_reference(mat, t, lambda x: 1.4 * math.sin(x), method="DOP853", rtol=1e-12)
+
+    def rate(x):
+        return (1.4 * math.sin(x) - mu * rs.U_at(x)) / eta
+
+    re = strain_history_reference(mat, t, rs.strain_at, rate, method="DOP853", rtol=1e-10)
+    np.testing.assert_allclose(re.U, rs.U, atol=1e-8)
+    np.testing.assert_allclose(re.stress, 1.4 * np.sin(t), atol=1e-8)
+    kinds = [s.kind for s in rs.switches]
+    assert [s.kind for s in re.switches] == kinds
+
+
+@pytest.mark.parametrize("yf", [Heaviside(1.0), Linear(1.0, 0.4), PowerLaw(1.0, 2), Sin2(1.0)],
+                         ids=lambda y: y.kind)
+def test_exact_leg_agrees_with_reference_under_stress_control(yf):
+    # the strain of a stress-controlled run is monotone between the rate reversals: chain exact legs
+    mu, eta = 1.0, 0.5
+    t_out = np.linspace(0.0, 9.0, 10)
+    r = stress_history_reference(Material(mu, eta, yf), t_out, lambda x: 1.4 * math.sin(x),
+                                 method="DOP853", rtol=1e-12)
+    rev = [s.t for s in r.switches if s.kind in ("load", "unload")]
+    times = np.array(sorted(set(t_out) | set(rev)))
+    eps = r.strain_at(times)
+    U = _leg_chain(yf, eps)
+    keep = np.isin(times, t_out)
+    np.testing.assert_allclose(U[keep], r.U, atol=1e-9)
 
 
 # ---------------------------------------------------------------------------

@@ -85,7 +85,13 @@ class _Stalled(Exception):
 
 @dataclass(frozen=True)
 class Switch:
-    """A switch of branch: time, what happened, U there, and the branch entered."""
+    """A switch of branch: time, what happened, U there, and the branch entered.
+
+    ``kind``: "yield+" / "yield-" (|U| reaches U_y outwards), "zero" (U crosses 0
+    while unloading), "load" / "unload" (the strain rate changes sign),
+    "saturation" (|U| reaches U_Y while loading a clipped h), "breakpoint" (the
+    branch changes at one of the given times, a kink of the history).
+    """
 
     t: object
     kind: str
@@ -149,6 +155,10 @@ class StressReferenceResult:
     def U_at(self, t):
         """U at any time(s) inside the integrated span (dense output)."""
         return _dense_eval(self.pieces, t, 0)
+
+    def strain_at(self, t):
+        """Strain (from 0 at the start) at any time(s) inside the integrated span (dense output)."""
+        return _dense_eval(self.pieces, t, 1)
 
 
 @dataclass(frozen=True)
@@ -413,7 +423,10 @@ def _float_engine_body(prob, breaks, U0, *, method, rtol, atol_vec, max_step, ti
     for ib in range(len(breaks) - 1):
         ta, tb = float(breaks[ib]), float(breaks[ib + 1])
         rs = _rate_sign_ahead(prob.rate, ta, y[0], tb)
-        mode, sign = _classify(y[0], rs, Uy, UY, clipped)
+        new = _classify(y[0], rs, Uy, UY, clipped)
+        if mode is not None and new != (mode, sign):   # a kink of the history at a breakpoint
+            switches.append(Switch(ta, "breakpoint", float(y[0]), new[0]))
+        mode, sign = new
         while True:
             check_clock()
             m, s = mode, sign
@@ -959,7 +972,10 @@ def _mp_engine(material, breaks, t_out, rate_of, U0, dps, scan_points, time_limi
             rs = _sgn(rate_of(ta + frac * span, y[0]))
             if rs:
                 break
-        mode, sign = _classify(y[0], rs, Uy, UY, clipped)
+        new = _classify(y[0], rs, Uy, UY, clipped)
+        if ib > 0 and new != (mode, sign):   # a kink of the history at a breakpoint
+            switches.append(Switch(ta, "breakpoint", y[0], new[0]))
+        mode, sign = new
         grid = [ta + span * k / scan_points for k in range(1, scan_points + 1)]
         stalled = 0
         while True:
