@@ -73,8 +73,11 @@ def test_registry_accepts_contributed_sections():
 def test_custom_derivation_closed_case():
     yf = CustomYield("Piecewise((0, Abs(U) <= 0.2), ((Abs(U) - 0.2)/0.5, True))")
     title, items = D.custom_section(yf, timeout=20)
-    exprs = [e for _, e in items if e is not None]
-    inverse = exprs[-1].rhs
+    inverse = [e for t, e in items if t.startswith("Its inverse")][0].rhs
+    rest = [e for t, e in items if t.startswith("Elastic strain from rest")][0].rhs
+    assert sp.simplify(rest - (sp.Rational(7, 10) - sp.Rational(1, 2) * sp.exp(-(S.eps - sp.Rational(1, 5)) * 2))) == 0
+    creep = [e for t, e in items if t.startswith("Creep")][0].rhs
+    assert not creep.has(sp.Integral)
     u0, d = S.u0, S.delta
     # the derived inverse is the linear branch U_Y - (U_Y - u0) exp(-delta/(U_Y - U_y))
     ref = sp.Rational(7, 10) - (sp.Rational(7, 10) - u0) * sp.exp(-d / sp.Rational(1, 2))

@@ -228,3 +228,18 @@ def test_mp_function_uses_the_private_context_only():
     v = f(m.mpf(1))
     assert mpmath.mp.dps == before
     assert abs(v - m.pi) < m.mpf(10) ** -75
+
+
+def test_approach_to_saturation_exponential_vs_algebraic():
+    # h'(U_Y) finite: exponential approach (eps * gap -> 0); sin^2: h' = 0 at saturation, gap ~ c/eps
+    for kind in ("linear", "power1", "power2"):
+        assert S.saturation_gap(kind) == 0
+    assert sp.simplify(S.saturation_gap("sin2_paper") - S.U_Y ** 2) == 0
+    assert sp.simplify(S.saturation_gap("sin2") - 4 * S.U_Y ** 2 / sp.pi ** 2) == 0
+    # independent check by quadrature: eps(U) for the library sin^2 near U_Y behaves as c/(U_Y - U)
+    m = _m(30)
+    a = m.mpf("0.7")
+    k = m.pi / (2 * a)
+    for w in (m.mpf("1e-4"), m.mpf("1e-6")):
+        e = m.quad(lambda v: 1 / m.cos(k * v) ** 2, [0, a - w])
+        assert abs(e * w - 4 * a ** 2 / m.pi ** 2) < 10 * w

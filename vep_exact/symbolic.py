@@ -51,7 +51,7 @@ __all__ = [
     "U", "V", "u0", "delta", "eps", "U_Y", "U_y", "n", "s", "gamma", "lam", "U_m",
     "BUILTIN_KINDS", "BranchSolution", "yield_expression", "derive", "derive_all",
     "realify_logs", "loading_residual", "strain_residual", "runtime_forms",
-    "runtime_form_difference", "table_I", "table_I_discrepancies", "mp_function",
+    "runtime_form_difference", "table_I", "table_I_discrepancies", "saturation_gap", "mp_function",
     "numpy_function", "derive_from_h",
 ]
 
@@ -372,27 +372,72 @@ def derive_from_h(h_expr, U_y_value, U_Y_value, var=None, *, timeout=10.0):
     hU = h_expr.subs(var, U)
     steps = [("Yield function $h(U)$:", sp.Eq(sp.Symbol("h"), hU)),
              ("Plasticity and saturation yields (numerical, largest $U$ with $h=0$ and smallest with $h=1$):",
-              sp.Eq(sp.Tuple(U_y, U_Y), sp.Tuple(sp.Float(U_y_value, 20), sp.Float(U_Y_value, 20))))]
+              sp.Eq(sp.Tuple(U_y, U_Y), sp.Tuple(_threshold_number(U_y_value), _threshold_number(U_Y_value))))]
     # on the branch U_y < U < U_Y: drop Abs, Min, Max, Piecewise pieces by evaluating them at a sample point
-    mid = (sp.Float(U_y_value, 30) + sp.Float(U_Y_value, 30)) / 2
+    Uyv, UYv = _threshold_number(U_y_value), _threshold_number(U_Y_value)
+    mid = (Uyv + UYv) / 2
     hb = _branch_piece(hU, mid)
-    steps.append(("On the plastic branch $U_y < U < U_Y$:", sp.Eq(sp.Symbol("h"), hb)))
-    steps.append(("Hardening modulus:", sp.Eq(sp.Symbol("K"), sp.simplify(1 / hb - 1))))
-    sample = {U: mid, V: mid, u0: (sp.Float(U_y_value, 30) * 3 + sp.Float(U_Y_value, 30)) / 4}
+    steps.append((f"On the plastic branch $U_y < U < U_Y$ (the piece of $h$ active at $U = {float(mid):.6g}$; "
+                  "where $h$ has further kinks between $U_y$ and $U_Y$ the formulas below hold on that piece):",
+                  sp.Eq(sp.Symbol("h"), hb)))
+    steps.append(("Hardening modulus $K = 1/h - 1$:",
+                  sp.Eq(sp.Symbol("K"), _safe_simplify(1 / hb - 1, timeout))))
+    sample = {U: mid, V: mid, u0: (Uyv * 3 + UYv) / 4}
+    integral = sp.Integral(1 / (1 - hb.subs(U, V)), (V, u0, U))
     F = _with_timeout(_antiderivative_job, (hb, sample), timeout)
     if F is None or F == "timeout":
         why = "sympy found no closed antiderivative" if F is None else f"sympy exceeded {timeout:g} s"
-        steps.append(("Plastic-branch strain:", sp.Eq(sp.Symbol("varepsilon"),
-                                                          sp.Integral(1 / (1 - hb.subs(U, V)), (V, u0, U)))))
-        return steps, f"The derivation stops at the plastic-branch integral ({why}); the library integrates it numerically."
-    steps.append(("Plastic-branch strain from any state $u_0$:",
-                  sp.Eq(sp.Integral(1 / (1 - hb.subs(U, V)), (V, u0, U)), sp.simplify(F - F.subs(U, u0)))))
+        steps.append(("Plastic-branch strain (eq. gamma\\_(U)):", sp.Eq(sp.Symbol("varepsilon"), integral)))
+        steps.append(("Periodic cycle of amplitude $\\gamma$:",
+                      sp.Eq(U_m + U_y + integral.subs({u0: U_y, U: U_m}), 2 * gamma)))
+        return steps, (f"The derivation stops at the plastic-branch integral ({why}); "
+                       "the library integrates it numerically.")
+    strain = _safe_simplify(F - F.subs(U, u0), timeout)
+    steps.append(("Plastic-branch strain from any state $u_0$ (eq. gamma\\_(U)):", sp.Eq(integral, strain)))
+    from_rest_strain = _safe_simplify(Uyv + strain.subs(u0, Uyv), timeout) if Uyv != 0 else \
+        _safe_simplify(strain.subs(u0, 0), timeout)
+    steps.append(("Strain from rest, for $U_y \\le U < U_Y$:", sp.Eq(sp.Symbol("varepsilon"), from_rest_strain)))
+    steps.append(("Periodic cycle of amplitude $\\gamma$ (for $U_m > U_y$):",
+                  sp.Eq(U_m + from_rest_strain.subs(U, U_m), 2 * gamma)))
+    stopped = None
+    creep = _with_timeout(_creep_job, (hb, sample), timeout)
+    if creep is None or creep == "timeout":
+        why = "not a rational integrand, or no closed form" if creep is None else f"sympy exceeded {timeout:g} s"
+        steps.append(("Creep at $\\sigma = \\mu s$ along the loading branch (not closed: " + why + "):",
+                      sp.Eq(sp.Symbol("t") / lam, sp.Integral(1 / ((s - V) * (1 - hb.subs(U, V))), (V, u0, U)))))
+    else:
+        steps.append(("Creep at $\\sigma = \\mu s$ along the loading branch:", sp.Eq(sp.Symbol("t") / lam, creep)))
     inv = _with_timeout(_invert_job, (F, sample), timeout)
     if inv is None or inv == "timeout":
         why = "sympy found no inverse" if inv is None else f"sympy exceeded {timeout:g} s"
-        return steps, f"The derivation stops before U(delta) ({why}); the library inverts the strain numerically."
+        return steps, (f"The derivation stops before U(delta) ({why}); "
+                       "the library inverts the strain numerically.")
+    inv = _simplify_loading(inv)
     steps.append(("Its inverse, $U$ after a loading strain $\\delta$ from $u_0$:", sp.Eq(sp.Symbol("U"), inv)))
-    return steps, None
+    rest = inv.subs({u0: Uyv, delta: eps - Uyv}) if Uyv != 0 else inv.subs({u0: 0, delta: eps})
+    steps.append(("Elastic strain from rest, for $\\varepsilon \\ge U_y$:",
+                  sp.Eq(sp.Symbol("U"), _safe_simplify(rest, timeout))))
+    return steps, stopped
+
+
+def _safe_simplify(expr, timeout):
+    """sympy.simplify under a time limit (the expression unchanged when it runs out)."""
+    out = _with_timeout(sp.simplify, (expr,), timeout)
+    return expr if out is None or (isinstance(out, str) and out == "timeout") else out
+
+
+def _creep_job(hb, sample):
+    d = dict(sample)
+    d[s] = 3 * sample[U]
+    return _creep(hb, d)
+
+
+def _threshold_number(text):
+    """A threshold string as an exact rational when it is a short decimal, else a 30-digit Float."""
+    text = str(text)
+    if len(text) <= 14:
+        return sp.Rational(text)
+    return sp.Float(text, 30)
 
 
 def _branch_piece(expr, at):
@@ -554,6 +599,16 @@ def table_I():
     return rows
 
 
+def saturation_gap(kind):
+    """sympy limit of eps * (U_sat - U(eps)) as eps -> oo: finite nonzero for an algebraic approach
+    to saturation (h'(U_sat) = 0), zero for an exponential one (h'(U_sat) finite)."""
+    sol = derive(kind)
+    Usat = sol.U_Y
+    rest = sol.from_rest.args[-1][0] if isinstance(sol.from_rest, sp.Piecewise) else sol.from_rest
+    # U_y = U_Y/3 fixes the sign of U_Y - U_y for the limit (any 0 <= U_y < U_Y gives the same verdict)
+    return sp.limit((eps * (Usat - rest)).subs(U_y, U_Y / 3), eps, sp.oo)
+
+
 def table_I_discrepancies():
     """Where the printed Table I / eq. finite_Um differ from the derivation: list of (row, sentence).
 
@@ -583,7 +638,9 @@ def table_I_discrepancies():
             if d != 0:  # pragma: no cover - the printed formula is right for its own h
                 out.append((name, "printed U(eps) differs from the derivation"))
             out.append((name, "h = sin^2(U/U_Y) reaches 1 at U = (pi/2) U_Y, not at U_Y, and decreases beyond: "
-                              "U_Y is not its saturation yield; U(eps) = U_Y atan(eps/U_Y) -> (pi/2) U_Y"))
+                              "U_Y is not its saturation yield; U(eps) = U_Y atan(eps/U_Y) -> (pi/2) U_Y. "
+                              "There h' = 0, so U approaches saturation algebraically, (pi/2) U_Y - U ~ U_Y^2/eps, "
+                              "not exponentially as the Appendix says of 'most examples of Table I'"))
             continue
         if d != 0:
             out.append((name, f"printed {printed} but derived {derived}"))
