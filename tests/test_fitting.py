@@ -308,10 +308,16 @@ def test_model_comparison_prefers_the_true_yield_function():
     g = UY * np.geomspace(1e-2, 30, 30)
     gp, gpp = model_moduli("heaviside", mu, eta, UY, g, 1.0)
     gpn, gppn = _noisy(g, gp, gpp, 0.02, 5)
-    table = compare_yield_functions(g, gpn, gppn, kinds=("heaviside", "power", "sin2"))
+    # power with n fixed to 2 (the paper's smooth choice); with n free the power law nests Heaviside as n -> inf
+    table = compare_yield_functions(g, gpn, gppn, kinds=("heaviside", "power", "sin2"), fix={"power": {"n": 2.0}})
     print([(r["kind"], round(r["aic"], 1), round(r["akaike_weight"], 3)) for r in table])
     assert table[0]["kind"] == "heaviside"
     assert table[0]["delta_aic"] == 0.0 and table[1]["delta_aic"] > 10
+    assert table[0]["rss"] < min(r["rss"] for r in table[1:])
+    free_n = compare_yield_functions(g, gpn, gppn, kinds=("heaviside", "power"))
+    pw = [r for r in free_n if r["kind"] == "power"][0]
+    print("power with n free on Heaviside data: n =", pw["n"], "delta AIC =", pw["delta_aic"])
+    assert pw["n"] > 8  # drifts towards the abrupt limit
 
 
 def test_plot_writes_a_file(tmp_path):
