@@ -1,18 +1,14 @@
-"""Regenerate the paper's figures and tables from the exact solutions.
+"""Regenerate the paper's figures and tables from the exact solutions of the model.
 
-Writes, into --out (default ./paper_output), one PNG and one PDF per figure and
-one CSV per figure holding exactly the numbers drawn, plus README.md listing
-the files:
-
-  fig1_responses_from_rest   h(U) and U/U_Y vs eps/U_Y from rest (Table I yield functions)
-  fig2_creep                 U(t)/U_Y and strain rate vs t/lambda, abrupt and smooth yielding
-  fig3_cycles                periodic cycles U/U_Y vs eps/U_Y, gamma/U_Y = 0.75, 1.1, 1.8
-  fig4_moduli                G', G'' vs amplitude for the paper's three materials, asymptotes, SRFS
-  fig5_phase_diagram         trajectories in the (strain rate, U) plane, crossover lines
-
-One progress line per figure goes to stderr.
-
-Example: vep paper --out paper_output
+Writes into --out (default ./paper_output) one PNG and one PDF per figure, one
+CSV per figure holding exactly the numbers drawn, and README.md listing the
+files. The figures: fig1_responses_from_rest (h(U) and U/U_Y against eps/U_Y
+from rest, Table I yield functions); fig2_creep (U/U_Y and the strain rate
+against t/lambda, abrupt and smooth yielding); fig3_cycles (periodic cycles,
+gamma/U_Y = 0.75, 1.1, 1.8); fig4_moduli (G' and G'' against the amplitude for
+the paper's three materials, asymptotes, strain-rate frequency superposition);
+fig5_phase_diagram (trajectories in the strain-rate/U plane, crossover lines).
+One progress line per figure goes to stderr. Example: vep paper --out paper_output
 """
 
 from __future__ import annotations
