@@ -45,11 +45,6 @@ __all__ = [
 ]
 
 
-def _raw(value):
-    """Keep a parameter as given (str/Fraction/Decimal/float) so mp contexts read it exactly."""
-    return value
-
-
 class YieldFunction:
     """Base class: see the module docstring for the interface."""
 
@@ -155,9 +150,8 @@ class Heaviside(YieldFunction):
         return v0 + 0 * delta
 
     def _plastic_strain(self, v0, v1, ctx):
-        UY = self.U_Y_in(ctx)
-        return ctx.where(v1 > v0, ctx.inf + 0 * v0, 0 * v0) if False else ctx.where(
-            (v1 > v0) & (v1 >= UY), ctx.inf + 0 * v0, 0 * v0)
+        # the plastic branch of the abrupt transition is the point U = U_Y: going past it takes infinite strain
+        return ctx.where(v1 > v0, ctx.inf + 0 * v0, 0 * v0)
 
 
 @dataclass(frozen=True, slots=True)
