@@ -283,6 +283,18 @@ def test_exact_leg_agrees_with_reference_on_random_paths(yf, U0, steps):
     np.testing.assert_allclose(r.U, _leg_chain(yf, knots, U0), atol=100 * RTOL)
 
 
+@pytest.mark.parametrize("yf", [Heaviside(1.0), Linear(1.0, 0.5), PowerLaw(1.0, 2), PowerLaw(1.0, 0.5),
+                                Sin2(1.0)], ids=lambda y: f"{y.kind}")
+@pytest.mark.parametrize("g", [0.4, 1.5])
+def test_exact_moduli_agree_with_reference(yf, g):
+    from vep_exact import oscillation
+    mat = Material(1.3, 0.2, yf)
+    ref = moduli_reference(mat, g, 2.0)
+    ex = oscillation.moduli(mat, g, 2.0)
+    assert float(np.ravel(ex.storage)[0]) == pytest.approx(ref.storage, abs=3 * ref.error)
+    assert float(np.ravel(ex.loss)[0]) == pytest.approx(ref.loss, abs=3 * ref.error)
+
+
 # ---------------------------------------------------------------------------
 # stress control
 # ---------------------------------------------------------------------------
@@ -332,6 +344,19 @@ def test_creep_smooth_yield_long_time_rate():
     # 1/delta grows like k^2 eps: its slope between the two late times
     slope = (1 / delta[2] - 1 / delta[1]) / (r.strain[2] - r.strain[1])
     assert slope == pytest.approx(k * k, rel=0.02)
+
+
+@pytest.mark.parametrize("yf", [Heaviside(1.0), Linear(1.0, 0.5), PowerLaw(1.0, 2), Sin2(1.0)],
+                         ids=lambda y: y.kind)
+@pytest.mark.parametrize("s", [0.6, 1.7])
+def test_exact_creep_agrees_with_reference(yf, s):
+    from vep_exact import creep
+    mat = Material(1.0, 0.7, yf)
+    t = np.linspace(0.0, 10.0, 6)
+    ref = creep_reference(mat, s, t, method="DOP853", rtol=1e-12)
+    ex = creep.creep(mat, s, t)
+    np.testing.assert_allclose(np.asarray(ex.U, dtype=float), ref.U, atol=1e-10)
+    np.testing.assert_allclose(np.asarray(ex.strain, dtype=float), ref.strain, atol=1e-10)
 
 
 def test_stress_elastic_sine_is_the_linear_ode_solution():

@@ -166,9 +166,10 @@ class ModuliReference:
     """First-harmonic moduli of the periodic cycle.  Unpacks as ``storage, loss, error``.
 
     ``error`` = max(error_storage, error_loss): the disagreement of two
-    successive periodic cycles plus the disagreement of two quadratures
+    successive periodic cycles, plus the disagreement of two quadratures
     (quadrature carried as ODE components, and Gauss-Legendre on the dense
-    output split at every step and switch).
+    output split at every step and switch), plus 10 rtol (|G'| + |G''|) for the
+    global integration error (a heuristic estimate, not a bound).
     """
 
     storage: float
@@ -775,8 +776,11 @@ def moduli_reference(material, gamma, omega, method="LSODA", rtol=1e-10, atol=No
     xb_, G1b, G2b, pieces = cycle(xa_, dense=True)
     n_cycles += 2
     G1q, G2q = _gauss_moduli(pieces, mu, eta, g, w, gauss_nodes)
-    e1 = abs(G1a - G1b) + abs(G1b - G1q)
-    e2 = abs(G2a - G2b) + abs(G2b - G2q)
+    # cycle-to-cycle + quadrature disagreement, plus the global error of the
+    # integration (observed ~ 10 rtol relative against the exact engine)
+    floor = 10 * rtol * (abs(G1b) + abs(G2b))
+    e1 = abs(G1a - G1b) + abs(G1b - G1q) + floor
+    e2 = abs(G2a - G2b) + abs(G2b - G2q) + floor
     return ModuliReference(float(G1b), float(G2b), float(max(e1, e2)), float(e1), float(e2),
                            n_cycles, float(xa_), nfev_total[0])
 
