@@ -273,7 +273,7 @@ def _plot_fig3(rows):
         a.set_xlabel(r"applied strain $\varepsilon/U_Y$,  $\varepsilon = \gamma\sin\omega t$")
         a.set_title(title, fontsize="medium")
         a.legend(fontsize="small", loc="upper left")
-    ax[0, 0].set_ylabel(r"elastic strain $U/U_Y$ (stress $\mu U$ at $\eta = 0$)")
+    ax[0, 0].set_ylabel(r"elastic strain $U/U_Y$ ($= \sigma/\mu U_Y$ at $\eta = 0$)")
     return fig
 
 
