@@ -66,6 +66,26 @@ def run(repeat=3, points=50):
     return rows
 
 
+def engine_cost(points=50):
+    from vep_exact.fitting import make_yield_function
+    from vep_exact.material import Material
+    from vep_exact.oscillation import moduli
+
+    x = np.geomspace(1e-2, 30.0, points)
+    out = []
+    for label, kind, kw in [("heaviside", "heaviside", {}), ("linear U_y/U_Y = 0.5", "linear", {"U_y": 0.5}),
+                            ("power n = 2 (closed form)", "power", {"n": 2.0}),
+                            ("power n = 1.885 (general n)", "power", {"n": 1.885}), ("sin2", "sin2", {})]:
+        m = Material(1.0, 0.0, make_yield_function(kind, 1.0, **kw))
+        best = np.inf
+        for _ in range(3):
+            t0 = time.perf_counter()
+            moduli(m, x)
+            best = min(best, time.perf_counter() - t0)
+        out.append((label, best))
+    return out
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
@@ -91,6 +111,13 @@ def main(argv=None):
         else:
             lines.append(f"| {label} | {t:.3f} | {nfev} | {pars} |")
     lines += ["", "True values: mu = 100 Pa, eta = 15 Pa s, U_Y = 0.2, U_y = 0.1 (linear), n = 2 (power).", ""]
+    lines += ["Cost of one evaluation of the exact moduli at the 50 amplitudes (vep_exact.oscillation.moduli, "
+              "float64, best of 3); a fit needs one per iteration plus one per nonlinear parameter "
+              "(U_Y, U_y, n) for the Jacobian (mu and eta enter linearly and are differentiated analytically):", "",
+              "| yield function | time per evaluation (s) |", "|---|---:|"]
+    for label, t in engine_cost(a.points):
+        lines.append(f"| {label} | {t:.4f} |")
+    lines.append("")
     text = "\n".join(lines)
     print(text)
     if not a.no_write:

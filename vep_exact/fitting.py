@@ -670,10 +670,6 @@ def fit_sweep(sweep, Gp=None, Gpp=None, *, omega=1.0, yield_function="heaviside"
             cache[key] = (p, f1, f2)
         return cache[key]
 
-    def curves(p):
-        return model_moduli(kind, p["mu"], p["eta"], p["U_Y"], sw.gamma, w_om,
-                            U_y=p.get("U_y"), n=p.get("n"), model=model)
-
     def _scale(gp, gpp):
         # d(residual)/d(model) for each row
         if residuals == "log":
@@ -816,7 +812,8 @@ def fit_sweep(sweep, Gp=None, Gpp=None, *, omega=1.0, yield_function="heaviside"
     for i, k in enumerate(free):
         v = cov[i, i]
         stderr[k] = float(math.sqrt(v)) if np.isfinite(v) and v >= 0 else math.inf
-    gp, gpp = curves(p)
+    _, f1, f2 = unit(z)  # cached: the curves at the solution
+    gp, gpp = p["mu"] * f1, p["mu"] * f2 + p["eta"] * w_om
     params = {k: float(p[k]) for k in names}
     logterm = N * math.log(rss / N) if rss > 0 else -math.inf
     return FitResult(kind, params, stderr, free, cov, sw.gamma, sw.Gp, sw.Gpp, w_om, gp, gpp,
