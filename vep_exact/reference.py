@@ -168,7 +168,7 @@ class ModuliReference:
     ``error`` = max(error_storage, error_loss): the disagreement of two
     successive periodic cycles, plus the disagreement of two quadratures
     (quadrature carried as ODE components, and Gauss-Legendre on the dense
-    output split at every step and switch), plus 10 rtol (|G'| + |G''|) for the
+    output split at every step and switch), plus 20 rtol (|G'| + |G''|) for the
     global integration error (a heuristic estimate, not a bound).
     """
 
@@ -540,7 +540,8 @@ def strain_history_reference(material, times, strain_fn, strain_rate_fn, U0=0.0,
     U0 : real
         Elastic strain at ``times[0]``.
     method : one of :data:`METHODS` (scipy ``solve_ivp``), default "LSODA".
-    rtol, atol : tolerances (atol default rtol * U_Y for U, rtol * strain scale for eps).
+    rtol, atol : tolerances (atol default: rtol times the scale of U, min(U_Y, strain travel),
+        and rtol times the strain travel for the strain component).
     t_eval : optional output times within [times[0], times[-1]].
     max_step : largest solver step (default unbounded).
     time_limit : wall-clock seconds; beyond, :class:`NoConvergence` ("... stalled ...").
@@ -598,13 +599,15 @@ def strain_history_reference(material, times, strain_fn, strain_rate_fn, U0=0.0,
     def rate(tt, U):
         return float(strain_rate_fn(tt))
 
-    eps_probe = np.array([float(strain_fn(x)) for x in (t[0], t[-1])])
-    r_probe = np.array([rate(x, 0.0) for x in (t[0], t[-1])])
+    probes = _probe_times(t)
+    eps_probe = np.array([float(strain_fn(x)) for x in probes])
+    r_probe = np.array([rate(x, 0.0) for x in probes])
     if not (np.all(np.isfinite(eps_probe)) and np.all(np.isfinite(r_probe))):
         raise InvalidParameter("strain_fn and strain_rate_fn must return finite numbers")
     prob = _FloatProblem(material, rate)
-    scale_eps = max(prob.UY, float(np.max(np.abs(eps_probe))))
-    atol_vec = _atol_vec(atol, rtol, prob.UY, scale_eps)
+    travel = float(np.max(np.abs(eps_probe - eps_probe[0])))
+    scale_U = max(min(prob.UY, travel), abs(U0f)) or prob.UY
+    atol_vec = _atol_vec(atol, rtol, scale_U, max(travel, scale_U))
     pieces, switches, nfev, _ = _float_engine(prob, t, U0f, method=method, rtol=rtol, atol_vec=atol_vec,
                                               max_step=max_step, time_limit=time_limit)
     U, _eps_int = _evaluate_pieces(pieces, te)
@@ -614,8 +617,14 @@ def strain_history_reference(material, times, strain_fn, strain_rate_fn, U0=0.0,
     return ReferenceResult(te, strain, U, stress, srate, tuple(switches), nfev, tuple(pieces))
 
 
-def _atol_vec(atol, rtol, UY, scale_eps, n_extra=0, extra_scale=1.0):
-    a_U = atol if atol is not None else rtol * UY
+def _probe_times(t, n=32):
+    """The given times and n interior points: where the history is sampled to set tolerances."""
+    return np.union1d(t, np.linspace(t[0], t[-1], n + 1))
+
+
+def _atol_vec(atol, rtol, scale_U, scale_eps, n_extra=0, extra_scale=1.0):
+    """Absolute tolerances: rtol times the scale of U, of the strain and of the extra components."""
+    a_U = atol if atol is not None else rtol * scale_U
     a_e = atol if atol is not None else rtol * scale_eps
     return np.array([a_U, a_e] + [rtol * extra_scale] * n_extra)
 
@@ -729,8 +738,9 @@ def moduli_reference(material, gamma, omega, method="LSODA", rtol=1e-10, atol=No
 
     extra = [lambda tt, U, r: sig(tt, U, r) * math.sin(w * tt),
              lambda tt, U, r: sig(tt, U, r) * math.cos(w * tt)]
-    sscale = (mu * max(UY, 1e-300) + eta * g * w) * T
-    atol_vec = _atol_vec(atol, rtol, UY, max(UY, g), n_extra=2, extra_scale=sscale)
+    scale_U = min(UY, g)
+    sscale = (mu * scale_U + eta * g * w) * T
+    atol_vec = _atol_vec(atol, rtol, scale_U, g, n_extra=2, extra_scale=sscale)
     nfev_total = [0]
 
     def cycle(U_start, dense=False):
@@ -777,8 +787,8 @@ def moduli_reference(material, gamma, omega, method="LSODA", rtol=1e-10, atol=No
     n_cycles += 2
     G1q, G2q = _gauss_moduli(pieces, mu, eta, g, w, gauss_nodes)
     # cycle-to-cycle + quadrature disagreement, plus the global error of the
-    # integration (observed ~ 10 rtol relative against the exact engine)
-    floor = 10 * rtol * (abs(G1b) + abs(G2b))
+    # integration (observed up to ~ 15 rtol relative against the exact engine)
+    floor = 20 * rtol * (abs(G1b) + abs(G2b))
     e1 = abs(G1a - G1b) + abs(G1b - G1q) + floor
     e2 = abs(G2a - G2b) + abs(G2b - G2q) + floor
     return ModuliReference(float(G1b), float(G2b), float(max(e1, e2)), float(e1), float(e2),
@@ -861,12 +871,14 @@ def stress_history_reference(material, times, stress_fn, U0=0.0, method="LSODA",
     def rate(tt, U):
         return (float(stress_fn(tt)) - mu * U) / eta
 
-    s_probe = np.array([float(stress_fn(x)) for x in (t[0], t[-1])])
+    s_probe = np.array([float(stress_fn(x)) for x in _probe_times(t)])
     if not np.all(np.isfinite(s_probe)):
         raise InvalidParameter("stress_fn must return finite numbers")
     prob = _FloatProblem(material, rate)
-    scale_eps = max(prob.UY, float(np.max(np.abs(s_probe))) / mu * (1 + (t[-1] - t[0]) * mu / eta))
-    atol_vec = _atol_vec(atol, rtol, prob.UY, scale_eps)
+    s_max = float(np.max(np.abs(s_probe)))
+    scale_U = max(min(prob.UY, s_max / mu), abs(U0f)) or prob.UY
+    scale_eps = max(scale_U, (s_max + mu * abs(U0f)) / eta * (t[-1] - t[0]))
+    atol_vec = _atol_vec(atol, rtol, scale_U, scale_eps)
     pieces, switches, nfev, _ = _float_engine(prob, t, U0f, method=method, rtol=rtol, atol_vec=atol_vec,
                                               max_step=max_step, time_limit=time_limit)
     U, eps = _evaluate_pieces(pieces, te)
