@@ -538,6 +538,24 @@ def figure_data(stem, quick=False):
     return _BUILDERS[stem][0](bool(quick))
 
 
+_CSV_KEYS = {
+    "fig1_responses_from_rest": "panel a: x = U/U_Y, y = h(U); panel b: x = eps/U_Y, y = U/U_Y from rest. "
+                                "models: heaviside, linear (U_y = 0.75 U_Y), power1, power2, sin2 (U_Y = 1).",
+    "fig2_creep": "panel U: y = U/U_Y; panel rate: y = lambda*strain_rate/U_Y; x = t/lambda; param = "
+                  "sigma_app/(mu U_Y). models: heaviside, linear (U_y = 0.75 U_Y); mu = eta = U_Y = 1.",
+    "fig3_cycles": "x = eps/U_Y, y = U/U_Y on the up-leg then the down-leg (along_name says which); "
+                   "param = gamma/U_Y. models: heaviside, linear (U_y = 0.5 U_Y); eta = 0.",
+    "fig4_moduli": "panels a (emulsion), b (polydisperse foam), c (monodisperse foam, normalised): x = gamma, "
+                   "y = G' or G'' (Pa; mu units in c); models abrupt_ep, abrupt_vep, smooth_vep and line:* "
+                   "asymptotes. panel d: SRFS, x = omega/(gammadot0/U_Y), y = G'/mu or G''/mu, param = gammadot0, "
+                   "along = gamma (omega = gammadot0/gamma).",
+    "fig5_phase_diagram": "x = Wi_M/U_Y = eta*strain_rate/(mu U_Y), y = U/U_Y; models: creep heaviside "
+                          "(param sigma/(mu U_Y), along t/lambda), startup linear (param lambda*rate/U_Y), "
+                          "cycle linear (param gamma/U_Y, along omega t, omega lambda = 0.5), line:* crossover "
+                          "lines; mu = eta = U_Y = 1.",
+}
+
+
 def _index_text(written, quick):
     lines = ["# vep paper output", "",
              "Regenerated with `vep paper`" + (" --quick (fewer points)" if quick else "") +
@@ -547,11 +565,11 @@ def _index_text(written, quick):
              "`along` is the input of the library call (strain, time, amplitude), `x`/`y` the plotted",
              "coordinates; rows whose model starts with `line:` are drawn reference lines (asymptotes,",
              "crossover lines). Strains are the paper's scalar strain (Couette: epsilon_12 = eps/2).", "",
-             "| file | content |", "|---|---|"]
+             "| figure | files | content | CSV key |", "|---|---|---|---|"]
     for stem, title in FIGURES:
         if stem in written:
-            for p in written[stem]:
-                lines.append(f"| {os.path.basename(p)} | {title} |")
+            files = ", ".join(os.path.basename(p) for p in written[stem])
+            lines.append(f"| {stem} | {files} | {title} | {_CSV_KEYS[stem]} |")
     return "\n".join(lines) + "\n"
 
 
