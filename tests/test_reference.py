@@ -285,7 +285,7 @@ def test_exact_leg_agrees_with_reference_on_random_paths(yf, U0, steps):
 
 @pytest.mark.parametrize("yf", [Heaviside(1.0), Linear(1.0, 0.5), PowerLaw(1.0, 2), PowerLaw(1.0, 0.5),
                                 Sin2(1.0)], ids=lambda y: f"{y.kind}")
-@pytest.mark.parametrize("g", [0.4, 1.5])
+@pytest.mark.parametrize("g", [0.01, 0.4, 1.5])
 def test_exact_moduli_agree_with_reference(yf, g):
     from vep_exact import oscillation
     mat = Material(1.3, 0.2, yf)

@@ -698,7 +698,7 @@ def moduli_reference(material, gamma, omega, method="LSODA", rtol=1e-10, atol=No
     The periodic cycle: the state at the start of a period is U alone, so the
     period map U_k -> U_{k+1} is iterated from rest with Steffensen (Aitken)
     acceleration, every value coming from the integrator; it stops when two
-    successive cycles start within ``tol`` (default 10 rtol U_Y).  The two
+    successive cycles start within ``tol`` (default 10 rtol min(U_Y, gamma)).  The two
     integrals are carried as ODE components (so they restart at every switch)
     and recomputed by Gauss-Legendre on the dense output split at every solver
     step and switch.
@@ -724,7 +724,7 @@ def moduli_reference(material, gamma, omega, method="LSODA", rtol=1e-10, atol=No
         raise InvalidParameter(f"max_cycles={max_cycles!r} must be an integer >= 2")
     mu, eta = float(material.mu), float(material.eta)
     UY = float(material.yield_function.U_Y)
-    tol = 10 * rtol * UY if tol is None else check_positive("tol", tol)
+    tol = 10 * rtol * min(UY, g) if tol is None else check_positive("tol", tol)
     T = 2 * math.pi / w
     wall0 = time.monotonic()
 
