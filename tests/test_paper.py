@@ -228,6 +228,8 @@ def test_fig4_plateaux_and_drawn_asymptotes(outdir):
                 assert abs(r["y"] - want) <= 1e-12 * mu
             if r["model"] == "line:large_Gp":
                 assert abs(r["y"] - 16 / (3 * math.pi) * mu * (UY / r["x"]) ** 1.5) <= 1e-14 * r["y"]
+            if r["model"] == "line:printed_Gp_4_over_pi":
+                assert panel == "c" and abs(r["y"] - 4 / math.pi * mu * (UY / r["x"]) ** 1.5) <= 1e-14 * r["y"]
             if r["model"] == "line:large_Gpp_vep":
                 assert abs(r["y"] - (4 * mu * UY / (math.pi * r["x"]) + eta)) <= 1e-14 * r["y"]
 

@@ -319,6 +319,10 @@ def _data_fig4(quick):
                              4 * mu * UY / (math.pi * g)))
             rows.append(_row(panel, "line:large_Gpp_vep", "omega", omega, "gamma", g, "gamma", g, "G''",
                              4 * mu * UY / (math.pi * g) + eta * omega))
+        if key == "monodisperse_foam":       # the paper's printed coefficient, for comparison (errata)
+            for g in large:
+                rows.append(_row(panel, "line:printed_Gp_4_over_pi", "omega", omega, "gamma", g, "gamma", g, "G'",
+                                 4 / math.pi * mu * (UY / g) ** 1.5))
     # (d) strain-rate frequency superposition for the monodisperse foam, smooth viscous model
     _, _, mu, UY, eta, _, _ = PAPER_MATERIALS[2]
     m = _moduli_models(mu, UY, eta)[2][2]
@@ -369,6 +373,11 @@ def _plot_fig4(rows):
                 y, x = y / mu, x / UY
             a.plot(x, y, label="asymptotes (abrupt model)" if first else None, **st)
             first = False
+        x, y = _yseries(rows, panel, "line:printed_Gp_4_over_pi", "G'")
+        if len(x):
+            h = a.plot(x / UY, y / mu, color="k", lw=0.9, ls=(0, (1, 2)), zorder=1)
+            a.legend(h, [r"as printed: $G' \simeq (4/\pi)\,\mu\,(U_Y/\gamma)^{3/2}$ (see errata)"],
+                     fontsize="x-small", loc="lower left")
         a.set_xscale("log")
         a.set_yscale("log")
         if unit == "Pa":
