@@ -519,7 +519,7 @@ def _plot_fig5(rows):
     a.set_ylabel(r"elastic strain $U/U_Y$")
     a.set_title(r"Phase diagram, $\mu = \eta = U_Y = 1$ ($\lambda = \eta/\mu = 1$); dots: start of each creep",
                 fontsize="medium")
-    fig.legend(loc="outside lower center", ncol=2, fontsize="x-small", frameon=False)
+    fig.legend(loc="outside lower center", ncol=2, fontsize="small", frameon=False)
     return fig
 
 
