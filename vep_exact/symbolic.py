@@ -210,7 +210,8 @@ def _invert(F, value, var=U, sample=None):
     """Solve F(var) = value for var: the root that is real and inverts F at the sample point, or None."""
     sample = dict(_SAMPLE if sample is None else sample)
     at = sample.get(V, _SAMPLE[V])
-    sols = sp.solve(sp.Eq(F, Phi), var)
+    # check=False: every candidate is verified numerically below
+    sols = sp.solve(sp.Eq(sp.expand_log(F, force=True), Phi), var, check=False)
     good = []
     for sol in sols:
         try:
