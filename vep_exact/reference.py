@@ -39,6 +39,23 @@ where h > 1 above U_Y) U_Y is a smooth fixed point, not a switch.
 The strain is integrated along with U (d eps/dt = epsdot) so that the step-size
 control resolves the imposed history even where dU/dt = 0 (saturated pieces).
 
+The periodic cycle of :func:`moduli_reference` is found by iterating the
+numerical period map with Steffensen acceleration; every value comes from the
+integrator.
+
+Limitations
+    * Only the thresholds U_y, U_Y are switch points: a (custom) h with another
+      discontinuity is integrated across it by the step-size control alone.
+    * The mp path (``dps=``) uses mpmath's Taylor-series ``odefun``, which needs
+      a right-hand side analytic along each piece and evaluable at a raised
+      precision of the library's private context (write histories with
+      ``m = vep_exact.mp(dps).mp``).  A power law with non-integer n loading
+      from U = 0 is not analytic there: the series steps shrink and the run is
+      slow (bound it with ``time_limit``).  Cost grows quickly with the length
+      of the history; it is meant for short histories.
+    * ``time_limit`` is checked between solver steps (every 64 right-hand-side
+      calls in float64, 256 in mp), so a run stops shortly after the limit.
+
 scipy and mpmath are imported inside the functions.
 """
 
