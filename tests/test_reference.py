@@ -295,6 +295,21 @@ def test_exact_moduli_agree_with_reference(yf, g):
     assert float(np.ravel(ex.loss)[0]) == pytest.approx(ref.loss, abs=3 * ref.error)
 
 
+@pytest.mark.parametrize("Uy", [1e-300, 1e-12])
+def test_tiny_elastic_band(Uy):
+    # U_y far below the integration noise: must behave as U_y = 0 (PowerLaw n = 1 is Linear(U_Y, 0))
+    knots = np.array([0.0, 1.0, -0.5625])
+
+    def eps(t):
+        return t if t <= 1 else 1.0 - (t - 1) * 1.5625
+
+    def rate(t):
+        return 1.0 if t < 1 else -1.5625
+
+    r = strain_history_reference(Material(1.0, 0.0, Linear(1.0, Uy)), [0.0, 1.0, 2.0], eps, rate)
+    np.testing.assert_allclose(r.U, _leg_chain(PowerLaw(1.0, 1), knots), atol=100 * RTOL)
+
+
 # ---------------------------------------------------------------------------
 # stress control
 # ---------------------------------------------------------------------------

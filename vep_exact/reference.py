@@ -477,8 +477,29 @@ def _float_engine_body(prob, breaks, U0, *, method, rtol, atol_vec, max_step, ti
                 ev.direction = 1
                 evfuns.append(ev)
             where[0] = ta
-            sol = solve_ivp(fun, (ta, tb), y, method=method, rtol=rtol, atol=atol_vec,
-                            events=evfuns, dense_output=True, max_step=max_step)
+            # a U-threshold closer than the integration noise fires at once: scipy's root
+            # bracketing on the dense output cannot resolve it (e.g. U_y = 1e-300)
+            now = _immediate_event(specs, m, s, y[0], prob.rate, ta, tb, Uy, UY, tiny, 4 * atol_vec[0])
+            if now is None:
+                try:
+                    sol = solve_ivp(fun, (ta, tb), y, method=method, rtol=rtol, atol=atol_vec,
+                                    events=evfuns, dense_output=True, max_step=max_step)
+                except ValueError as exc:
+                    if "different signs" not in str(exc):
+                        raise
+                    now = _immediate_event(specs, m, s, y[0], prob.rate, ta, tb, Uy, UY, tiny, math.inf)
+                    if now is None:
+                        raise NoConvergence(f"event location failed near t={ta!r}: {exc}") from None
+            if now is not None:
+                U_new, mode, sign = _after_event(now, m, s, y[0], Uy, UY, clipped)
+                y = np.array(y, dtype=float)
+                y[0] = U_new
+                switches.append(Switch(ta, now, float(U_new), mode))
+                stalled += 1
+                if stalled > _MAX_STALLED_RESTARTS:
+                    raise NoConvergence(f"reference integration stalled: {stalled} events without progress "
+                                        f"near t={ta!r}")
+                continue
             if sol.status < 0:
                 raise NoConvergence(f"solve_ivp failed at t={sol.t[-1]!r}: {sol.message}")
             t_end = float(sol.t[-1])
@@ -515,6 +536,24 @@ def _float_engine_body(prob, breaks, U0, *, method, rtol, atol_vec, max_step, ti
             y = y_end
             break
     return pieces, switches, nfev[0], y
+
+
+def _immediate_event(specs, mode, sign, U, rate, ta, tb, Uy, UY, tiny, noise):
+    """The U-event (if any) whose threshold lies within ``noise`` ahead of U at the start of a piece."""
+    best, best_g = None, -math.inf
+    rs = None
+    for name, kind in specs:
+        if kind != "U":
+            continue
+        if name in ("yield+", "yield-"):
+            if rs is None:
+                rs = _rate_sign_ahead(rate, ta, U, tb)
+            if rs == 0 or (name == "yield+") != (rs > 0):
+                continue
+        g = _event_value(name, sign, U, 0.0, Uy, UY, tiny)
+        if -noise <= g < 0 and g > best_g:
+            best, best_g = name, g
+    return best
 
 
 def _evaluate_pieces(pieces, t_out):
