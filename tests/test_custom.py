@@ -207,3 +207,41 @@ def test_value_semantics():
     assert "custom" in a.describe()
     assert "CustomYield(" in repr(a)
     assert isinstance(a.sympy_h, sp.Basic)
+
+
+# ------------------------------------------------------------------ independent routes
+from hypothesis import given, strategies as st  # noqa: E402
+
+
+@given(u0=st.floats(0.0, 1.2), delta=st.floats(0.0, 8.0))
+def test_property_linear_custom_equals_builtin(linear_pair, u0, delta):
+    c, L = linear_pair
+    assert abs(float(c.loading(u0, delta)) - float(L.loading(u0, delta))) < 1e-12
+
+
+def test_erf_yield_function_matches_direct_quadrature_and_findroot():
+    # no closed form: compare the s-variable quadrature + Newton branch with a plain route,
+    # mpmath quad of 1/(1-h) in U and findroot (secant) on eps(U) = delta
+    c = CustomYield("Min(1, 1.2*erf(Abs(U)/0.3))")
+    ctx = mp(25)
+    m = ctx.mp
+    UY = c.U_Y_in(ctx)
+    # U_Y solves 1.2 erf(U_Y/0.3) = 1
+    assert abs(m.mpf("1.2") * m.erf(UY / m.mpf("0.3")) - 1) < m.mpf(10) ** -22
+    h = lambda u: m.mpf("1.2") * m.erf(u / m.mpf("0.3"))  # noqa: E731
+    u0 = m.mpf("0.05")
+    for e in ("0.1", "0.4"):
+        got = c.loading(u0, m.mpf(e), ctx)
+        ref = m.findroot(lambda U: m.quad(lambda v: 1 / (1 - h(v)), [u0, U]) - m.mpf(e), (got * 0.99, got * 1.01),
+                         solver="secant")
+        assert abs(got - ref) < m.mpf(10) ** -20
+
+
+def test_strain_and_loading_are_inverse_for_a_non_builtin(linear_pair):
+    c = CustomYield("Min(1, 1.2*erf(Abs(U)/0.3))")
+    ctx = mp(30)
+    m = ctx.mp
+    for u0, d in (("0", "0.3"), ("0.1", "2"), ("0.25", "0.01")):
+        U = c.loading(m.mpf(u0), m.mpf(d), ctx)
+        back = c.loading_strain(m.mpf(u0), U, ctx)
+        assert abs(back - m.mpf(d)) < m.mpf(10) ** -25 * (1 + m.mpf(d))
