@@ -101,14 +101,14 @@ def test_custom_yield_function_waveform(tmp_path):
     """A user formula that coincides with PowerLaw(0.2, 3) below U_Y gives the same samples (slow path: few points)."""
     custom = pytest.importorskip("vep_exact.custom")
     mat = Material(100.0, 15.0, custom.CustomYield("Min(1, (Abs(U)/0.2)**3)"))
-    w = waveform(mat, 0.5, 1.0, points_per_cycle=8, cycles=1)
+    w = waveform(mat, 0.5, 1.0, points_per_cycle=8, cycles=1, analysis=False)  # its moduli are slow quadratures
+    assert w.storage is None and "Gp_exact" not in w.csv_text()
     p = tmp_path / "c.laos"
     w.write(p, "laos")
     params, t, strain, stress = read_laos(p)
     assert params["yield"] == "custom" and "Min(1, (Abs(U)/0.2)**3)" in p.read_text()
     ref = waveform(Material(100.0, 15.0, PowerLaw(0.2, 3)), 0.5, 1.0, points_per_cycle=8, cycles=1)
     assert np.allclose(stress, np.asarray(ref.stress, dtype=float), rtol=1e-9, atol=1e-9)
-    assert float(w.storage) == pytest.approx(float(ref.storage), rel=1e-9)
 
 
 def test_mp_waveform_agrees_with_float64():

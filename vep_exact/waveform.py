@@ -100,7 +100,9 @@ class Waveform:
         if yf.kind == "custom":
             d["formula"] = getattr(yf, "formula", repr(yf))
         d.update({"gamma": self.gamma, "omega": self.omega, "points_per_cycle": self.points_per_cycle,
-                  "cycles": self.cycles, "Gp_exact": self.storage, "Gpp_exact": self.loss})
+                  "cycles": self.cycles})
+        if self.storage is not None:
+            d.update({"Gp_exact": self.storage, "Gpp_exact": self.loss})
         return d
 
     def _meta_text(self, key, value):
@@ -135,7 +137,8 @@ class Waveform:
         lines.append(f"# exact periodic cycle of the {meta['model']} model, yield function {meta['yield']}")
         if "formula" in meta:
             lines.append(f"# custom yield function h(U) = {meta['formula']}")
-        lines.append(f"# exact first harmonic: G'={self._fmt(self.storage)} Pa, G''={self._fmt(self.loss)} Pa")
+        if self.storage is not None:
+            lines.append(f"# exact first harmonic: G'={self._fmt(self.storage)} Pa, G''={self._fmt(self.loss)} Pa")
         lines += self._harmonic_comments()
         lines.append("# units: time (s), strain (-), stress (Pa)")
         lines.append("time\tgamma\tsigma")
@@ -182,7 +185,8 @@ def _check_int(name, value, lo, hi):
     return value
 
 
-def waveform(material, gamma, omega=1, points_per_cycle=256, cycles=1, *, n_harmonics=15, ctx=None, dps=None):
+def waveform(material, gamma, omega=1, points_per_cycle=256, cycles=1, *, n_harmonics=15, analysis=True,
+             ctx=None, dps=None):
     """Sample the periodic LAOS signal of a material (paper, section "Oscillating shear").
 
     Parameters
@@ -198,6 +202,10 @@ def waveform(material, gamma, omega=1, points_per_cycle=256, cycles=1, *, n_harm
         Number of periods sampled (the periodic state throughout).
     n_harmonics : int
         Highest odd harmonic order reported (exact, from :mod:`vep_exact.laos`).
+    analysis : bool
+        Compute the exact moduli and harmonics (default).  False gives the samples
+        only (``storage``, ``loss`` None): much faster for a custom yield function,
+        whose moduli need quadratures.
     ctx, dps : context or digits
         Number context (default float64).
 
@@ -225,7 +233,10 @@ def waveform(material, gamma, omega=1, points_per_cycle=256, cycles=1, *, n_harm
     t = j * T / N
     out = cyc.sample(t)
     ts, strain, U, stress = out
-    harm, cheb, storage, loss = _exact_analysis(material, gamma, omega, nh, ctx, cyc)
+    if analysis:
+        harm, cheb, storage, loss = _exact_analysis(material, gamma, omega, nh, ctx, cyc)
+    else:
+        harm, cheb, storage, loss = {}, {}, None, None
     return Waveform(material, g, w, N, K, ts, strain, U, stress, storage, loss, harm, cheb, ctx)
 
 

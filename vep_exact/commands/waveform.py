@@ -27,6 +27,8 @@ def add_arguments(p):
     p.add_argument("--cycles", type=_int_arg("cycles"), default=1, help="number of periods (default 1)")
     p.add_argument("--harmonics", type=_int_arg("harmonics"), default=15,
                    help="highest odd harmonic reported in the comments (default 15)")
+    p.add_argument("--no-analysis", dest="no_analysis", action="store_true",
+                   help="samples only, without the exact moduli/harmonics (fast for --yield custom)")
     p.add_argument("--format", default="csv", choices=["csv", "laos"], help="output format (default csv)")
     p.add_argument("--out", default=None, metavar="FILE", help="output file (default: standard output)")
     p.add_argument("--dps", type=_int_arg("dps"), default=None, help="decimal digits (mp context); default float64")
@@ -43,7 +45,8 @@ def run(args):
     ctx = context_from_args(args)
     gamma = _number("gamma", args.gamma)
     omega = _number("omega", args.omega)
-    w = waveform(material, gamma, omega, args.points_per_cycle, args.cycles, n_harmonics=args.harmonics, ctx=ctx)
+    w = waveform(material, gamma, omega, args.points_per_cycle, args.cycles, n_harmonics=args.harmonics,
+                 analysis=not args.no_analysis, ctx=ctx)
     if args.out is None:
         w.write(sys.stdout, args.format)
     else:
