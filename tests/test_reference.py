@@ -384,6 +384,23 @@ def test_stress_elastic_sine_is_the_linear_ode_solution():
     np.testing.assert_allclose(r.U, want, atol=20 * RTOL)
 
 
+def test_double_crossing_inside_one_step_is_caught():
+    # U0 > 0 unloads through U = 0 and the rate turns positive soon after: with DOP853's long
+    # steps both sign changes of U fall inside one step (found by a fuzz run); every method must
+    # report the zero crossing and agree.
+    mat = Material(0.5722960150421057, 0.23594763763300447, PowerLaw(1.0, 1))
+    U0, A, w, c = 0.023383418400413136, 2.2980835763919365, 4.4384459330026225, -0.3763959363293954
+    t = np.linspace(0.0, 2.0, 7)
+    res = [stress_history_reference(mat, t, lambda x: c + A * math.sin(w * x), U0=U0, method=m, rtol=1e-12)
+           for m in ("DOP853", "LSODA", "Radau")]
+    for r in res:
+        assert [s.kind for s in r.switches][:3] == ["zero", "unload", "zero"]
+        np.testing.assert_allclose(r.U, res[0].U, atol=1e-8)
+    # just after the first switch U has turned negative, as unloading through 0 requires
+    t1 = res[0].switches[0].t
+    assert res[0].U_at(t1 + 1e-4) < 0 < res[0].U_at(t1 - 1e-4)
+
+
 def test_stress_oscillation_methods_agree():
     mat = Material(1.0, 0.5, Linear(1.0, 0.5))
     t = np.linspace(0.0, 8.0, 9)

@@ -504,6 +504,16 @@ def _float_engine_body(prob, breaks, U0, *, method, rtol, atol_vec, max_step, ti
                 raise NoConvergence(f"solve_ivp failed at t={sol.t[-1]!r}: {sol.message}")
             t_end = float(sol.t[-1])
             y_end = np.array(sol.y[:, -1], dtype=float)
+            # scipy sees an event only as a sign change between step ends: a double
+            # crossing inside one step (e.g. U dipping through 0 and back) goes unseen.
+            # Sample the dense output inside every step and take the earliest crossing.
+            missed = _missed_event(sol, specs, s, prob.rate, ta, t_end, Uy, UY, tiny)
+            if missed is not None:
+                t_end, name = missed
+                y_end = np.array(sol.sol(t_end), dtype=float)
+                sol.status = 1
+                sol.t_events = [np.array([t_end]) if nm == name else np.array([]) for nm, _k in specs]
+                sol.t = np.array([ta, t_end])
             if t_end > ta and record_dense:
                 pieces.append((ta, t_end, m, s, sol.sol))
             elif t_end > ta:
@@ -536,6 +546,55 @@ def _float_engine_body(prob, breaks, U0, *, method, rtol, atol_vec, max_step, ti
             y = y_end
             break
     return pieces, switches, nfev[0], y
+
+
+def _missed_event(sol, specs, sign, rate, ta, t_end, Uy, UY, tiny, per_step=4):
+    """Earliest event crossing (from < 0 to >= 0) of the dense output strictly inside (ta, t_end).
+
+    Returns (t, name) located by brentq, or None.
+    """
+    from scipy.optimize import brentq
+
+    ts = np.asarray(sol.t, dtype=float)
+    if len(ts) < 2 or t_end <= ta:
+        return None
+    frac = (np.arange(1, per_step + 1) / (per_step + 1))
+    inner = (ts[:-1, None] + (ts[1:] - ts[:-1])[:, None] * frac[None, :]).ravel()
+    pts = np.concatenate([[ta], np.sort(np.concatenate([inner, ts[1:-1]]))])
+    pts = pts[pts < t_end - 1e-9 * (t_end - ta)]
+    if len(pts) < 2:
+        return None
+    Us = sol.sol(pts)[0]
+    best = None
+    for name, _kind in specs:
+        g = np.array([_event_value(name, sign, U, rate(t, U), Uy, UY, tiny) for t, U in zip(pts, Us)])
+        hit = np.nonzero((g[:-1] < 0) & (g[1:] >= 0))[0]
+        if hit.size == 0:
+            continue
+        k = hit[0]
+        if best is not None and pts[k] >= best[0]:
+            continue
+
+        def gf(t, name=name):
+            U = float(sol.sol(t)[0])
+            return _event_value(name, sign, U, rate(t, U), Uy, UY, tiny)
+
+        a_, b_ = float(pts[k]), float(pts[k + 1])
+        if gf(a_) >= 0:
+            root = a_
+        elif gf(b_) < 0:
+            root = b_
+        else:
+            root = brentq(gf, a_, b_, xtol=4e-16 * max(1.0, abs(b_)))
+            lo, hi = a_, b_
+            for _ in range(200):          # land on the crossed side, as scipy's terminal events do
+                if gf(root) >= 0:
+                    break
+                lo = root
+                root = np.nextafter(root, hi) if hi - root > 8e-16 * max(1.0, abs(hi)) else hi
+        if best is None or root < best[0]:
+            best = (float(root), name)
+    return best
 
 
 def _immediate_event(specs, mode, sign, U, rate, ta, tb, Uy, UY, tiny, noise):
