@@ -1,0 +1,1076 @@
+"""Oscillating shear eps = gamma sin(omega t): the exact periodic cycle and the moduli G', G''.
+
+Paper, section "Oscillating shear" (subsections "Hysteresis cycle and
+non-linear response", "Storage and loss moduli: predictions", eq.
+``G''integral``).  Derivations (checked by the tests against independent
+quadratures of the time signal and against higher precision):
+
+Periodic cycle
+    U depends on the strain path only, so the periodic state is a fixed point
+    of the half-cycle map.  The up-leg starts at (eps = -gamma, U = -U_m),
+    unloads elastically to U = 0 (strain U_m), loads elastically up to U_y and
+    plastically up to U_m at eps = +gamma:
+
+        U_m + loading_strain(0, U_m) = 2 gamma.                        (C)
+
+    gamma <= U_y: purely elastic, U_m = gamma.  Heaviside: U_m = U_Y for
+    gamma >= U_Y.  Linear (a = U_Y - U_y): with s = log((U_Y - U_m)/a), (C)
+    reads expm1(s) + s = -2 (gamma - U_y)/a, i.e. (U_Y - U_m)/a =
+    W(exp((U_Y + U_y - 2 gamma)/a)) (Lambert W; s = X - omega(X) with the
+    Wright omega function, no underflow).  Other yield functions: safeguarded
+    Newton in the same variable s, which stays well conditioned when U_m
+    approaches U_Y (s -> -inf) and when it approaches U_y (s -> 0).
+
+Moduli (first harmonic, eq. ``G''integral``)
+    G' = (omega/(pi gamma)) int_0^T sigma sin(omega t) dt,
+    G'' = (omega/(pi gamma)) int_0^T sigma cos(omega t) dt, with
+    sigma = mu U + eta epsdot.  The viscous term adds eta*omega to G'' and 0 to
+    G' (the paper prints G'' = eta at low amplitude: it holds for omega = 1 only,
+    see docs/errata.md).  Using U(t + T/2) = -U(t) and integrating by parts along
+    the up-leg (U is a function of eps there):
+
+        G'    = (2 mu/(pi gamma^2)) int_{-U_m}^{U_m} sqrt(gamma^2 - eps_up(U)^2) dU
+        G''_el = -(2 mu/(pi gamma^2)) int_{-U_m}^{U_m} eps_up(U) dU
+               = (2 mu/(pi gamma^2)) int_{U_y}^{U_m} U h(U)/(1 - h(U)) dU.
+
+    The elastic part of G' is a circular-segment area: (x - sin x)/(2 pi) mu with
+    x = 4 asin(sqrt((U_m + U_y)/(2 gamma))).  The G'' integral has closed forms
+    for Linear, PowerLaw n = 1, 2 and Sin2; the plastic part of G' is a
+    quadrature in s = log((U_Y - U)/(U_Y - U_y)), split into panels graded
+    towards both ends, with a t^2 substitution removing the square-root
+    singularity at U = U_m.  Heaviside (U_m = U_Y, no plastic area in dU):
+
+        G' = mu (x - sin x)/(2 pi), x = 4 asin(sqrt(U_Y/gamma)),
+        G'' = (4 mu/pi)(U_Y/gamma)(1 - U_Y/gamma) + eta omega     (gamma > U_Y).
+
+    At large amplitude G' ~ (16/(3 pi)) mu (U_Y/gamma)^(3/2) (the paper prints
+    4/pi, eq. ``Gsecondhigh``) and G'' ~ (4/pi) mu U_Y/gamma + eta omega.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from fractions import Fraction
+from functools import lru_cache
+
+import numpy as np
+
+from .context import FLOAT64, as_context
+from .errors import InvalidParameter, NoConvergence, check_positive
+
+__all__ = [
+    "storage_modulus", "loss_modulus", "moduli", "ModuliResult",
+    "periodic_cycle", "PeriodicCycle", "cycle_amplitude", "transient_cycles",
+]
+
+
+# ----------------------------------------------------------------------------- helpers
+def _material(material):
+    from .material import Material
+
+    if not isinstance(material, Material):
+        raise InvalidParameter(f"material={material!r} must be a Material")
+    return material
+
+
+def _gamma_array(gamma, ctx):
+    if isinstance(gamma, str):
+        vals = [gamma]
+        scalar = True
+    else:
+        scalar = np.ndim(gamma) == 0
+        vals = np.atleast_1d(np.asarray(gamma, dtype=object)).ravel().tolist()
+    if not vals:
+        raise InvalidParameter("gamma must hold at least one amplitude")
+    fl = []
+    for v in vals:
+        if isinstance(v, bool):
+            raise InvalidParameter(f"gamma={v!r} must be a real number")
+        try:
+            f = float(v)
+        except (TypeError, ValueError):
+            raise InvalidParameter(f"gamma={v!r} must be a real number") from None
+        if not math.isfinite(f):
+            raise InvalidParameter(f"gamma={v!r} must be finite")
+        if f <= 0:
+            raise InvalidParameter(f"gamma={v!r} must be > 0 (a strain amplitude)")
+        fl.append(f)
+    if ctx.is_mp:
+        arr = ctx.array([v if not isinstance(v, (np.floating,)) else float(v) for v in vals])
+    else:
+        arr = np.asarray(fl, dtype=float)
+    shape = () if scalar else np.shape(gamma)
+    return arr, shape
+
+
+def _omega(omega, ctx):
+    if isinstance(omega, str):
+        check_positive("omega", float(omega) if _isnum(omega) else omega)
+    else:
+        check_positive("omega", omega)
+    return ctx.convert(omega)
+
+
+def _isnum(text):
+    try:
+        float(text)
+        return True
+    except ValueError:
+        raise InvalidParameter(f"omega={text!r} must be a number") from None
+
+
+def _x_minus_sin(x, ctx):
+    """x - sin(x) without cancellation (series below x = 1), x >= 0, vectorised."""
+    x = ctx.array(x)
+    small = x < 1
+    xs = ctx.where(small, x, 0 * x)
+    x2 = xs * xs
+    term = xs * x2 / 6
+    total = term
+    k = 3
+    for _ in range(200):
+        term = -term * x2 / ((k + 1) * (k + 2))
+        total = total + term
+        k += 2
+        if np.all(np.asarray(ctx.fabs(term) <= ctx.eps * 0.125 * ctx.fabs(total) + (total == 0), dtype=bool)):
+            break
+    return ctx.where(small, total, x - ctx.sin(ctx.where(small, 1 + 0 * x, x)))
+
+
+def _seg_angle(p, q, ctx):
+    """x = 4 asin(sqrt(p)) with q = 1 - p given separately (no cancellation near p = 1)."""
+    return 4 * ctx.atan2(ctx.sqrt(p), ctx.sqrt(q))
+
+
+def _series_loop(first_term, ratio_fn, ctx, nmax=400):
+    """Sum of a power series term_{j+1} = term_j * ratio_fn(j) until relative eps."""
+    total = first_term
+    term = first_term
+    for j in range(nmax):
+        term = term * ratio_fn(j)
+        total = total + term
+        if np.all(np.asarray(ctx.fabs(term) <= ctx.eps * 0.125 * ctx.fabs(total) + (total == 0), dtype=bool)):
+            return total
+    raise NoConvergence("series did not converge")
+
+
+@lru_cache(maxsize=8)
+def _tan_series_coeffs(nterms):
+    """c_n (n >= 2) of g(y) = y tan y + log cos y - y^2/2 = sum c_n y^(2n), exact Fractions."""
+    # Bernoulli numbers B_0..B_{2N} (Akiyama-Tanigawa)
+    N = 2 * nterms + 2
+    B = []
+    a = [Fraction(0)] * (N + 1)
+    for m in range(N + 1):
+        a[m] = Fraction(1, m + 1)
+        for j in range(m, 0, -1):
+            a[j - 1] = j * (a[j - 1] - a[j])
+        B.append(a[0])  # B_1 = +1/2 here, unused
+    out = []
+    fact = 1
+    for n in range(1, nterms + 1):
+        fact_2n = math.factorial(2 * n)
+        c = Fraction(2 ** (2 * n) * (2 ** (2 * n) - 1)) * abs(B[2 * n]) / fact_2n * Fraction(2 * n - 1, 2 * n)
+        out.append(c)
+    return tuple(out[1:])  # from n = 2
+
+
+# ----------------------------------------------------------------------------- s-parametrisations
+class _SParam:
+    """A plastic loading branch parametrised by s = log(w/a), w = U_Y - U, a = U_Y - U_y (s in (-inf, 0]).
+
+    Methods take arrays of ``ctx`` (or scalars of ctx.mp through ``M``).
+    ``Lp(s)``: plastic loading strain from U_y to U(s);
+    ``dLp(sm, s)`` = Lp(sm) - Lp(s) >= 0 for sm <= s, without cancellation;
+    ``dLp_ds(s)`` = -w/(1 - h);  ``r(s)`` = h w/(1 - h)  (G'' integrand / U in ds);
+    ``G2(sm)``: closed form of int_{U_y}^{U_m} U h/(1-h) dU, or None.
+    """
+
+    exact = True  # w is represented without loss as s -> -inf
+
+    def __init__(self, yf, ctx):
+        self.yf = yf
+        self.ctx = ctx
+        self.UY = yf.U_Y_in(ctx)
+        self.Uy = yf.U_y_in(ctx)
+        self.a = self.UY - self.Uy
+
+    def U(self, s, M):
+        return self.Uy - self.a * M.expm1(s)
+
+    def guess(self, c, ctx):
+        # small plastic part: Lp ~ U - U_y, so -2 a expm1(s) ~ c
+        return ctx.log1p(-ctx.where(c < self.a, c, 0 * c) / (2 * self.a)) + ctx.where(c < self.a, 0 * c, -c / self.a)
+
+    def G2(self, sm, ctx):
+        return None
+
+
+class _LinearS(_SParam):
+    """h = (U - U_y)/(U_Y - U_y): Lp = -a s (also PowerLaw n = 1 with U_y = 0)."""
+
+    def Lp(self, s, M):
+        return -self.a * s
+
+    def dLp(self, sm, s, M):
+        return self.a * (s - sm)
+
+    def dLp_ds(self, s, M):
+        return -self.a + 0 * s
+
+    def r(self, s, M):
+        return -self.a * M.expm1(s)
+
+    def guess(self, c, ctx):
+        X = 1 - c / self.a
+        return X - ctx.wright_omega(X)
+
+    def G2(self, sm, ctx):
+        # U_y a f1 + a^2 f2, f1 = expm1(s) - s, f2 = f1 - expm1(s)^2/2 (series for |s| < 1)
+        small = ctx.fabs(sm) < 1
+        ss = ctx.where(small, sm, 0 * sm)
+        # f1 = sum_{k>=2} s^k/k! ; f2 = sum_{k>=3} (2 - 2^(k-1)) s^k/k!
+        t = ss * ss / 2
+        f1s = t
+        f2s = 0 * ss
+        pw = 2  # 2^(k-1) at k = 2
+        k = 2
+        for _ in range(400):
+            k += 1
+            t = t * ss / k
+            pw *= 2
+            f1s = f1s + t
+            f2s = f2s + (2 - pw) * t
+            if np.all(np.asarray(ctx.fabs(t) * pw <= ctx.eps * 0.0625 * (ctx.fabs(f2s) + (f2s == 0)), dtype=bool)) and k > 4:
+                break
+        em = ctx.expm1(ctx.where(small, 0 * sm - 2, sm))
+        sb = ctx.where(small, 0 * sm - 2, sm)
+        f1b = em - sb
+        f2b = f1b - em * em / 2
+        f1 = ctx.where(small, f1s, f1b)
+        f2 = ctx.where(small, f2s, f2b)
+        return self.Uy * self.a * f1 + self.a * self.a * f2
+
+
+class _Power2S(_SParam):
+    """h = (U/U_Y)^2: Lp = U_Y atanh(x) = (U_Y/2)(log1p(x) - s), x = -expm1(s)."""
+
+    def Lp(self, s, M):
+        x = -M.expm1(s)
+        return self.UY / 2 * (M.log1p(x) - s)
+
+    def dLp(self, sm, s, M):
+        x = -M.expm1(s)
+        num = -M.exp(s) * M.expm1(sm - s)  # x_m - x = e^s - e^sm
+        return self.UY / 2 * ((s - sm) + M.log1p(num / (1 + x)))
+
+    def dLp_ds(self, s, M):
+        return -self.UY / (2 - M.exp(s))
+
+    def r(self, s, M):
+        x = -M.expm1(s)
+        return self.UY * x * x / (1 + x)
+
+    def guess(self, c, ctx):
+        big = c > self.UY
+        cs = ctx.where(big, 0 * c, c)
+        small_guess = ctx.log1p(-cs / (2 * self.UY))
+        cb = ctx.where(big, c, 2 * self.UY + 0 * c)
+        big_guess = ctx.log(2 + 0 * c) + 2 * (self.UY - cb) / self.UY
+        return ctx.where(big, big_guess, small_guess)
+
+    def G2(self, sm, ctx):
+        # (U_Y^2/2) [-log(1 - z) - z], z = x_m^2, 1 - z = e^s (2 - e^s)
+        x = -ctx.expm1(sm)
+        z = x * x
+        small = z < 0.5
+        zs = ctx.where(small, z, 0 * z)
+        ser = _series_loop(zs * zs / 2, lambda j: zs * (j + 2) / (j + 3), ctx)
+        big = -sm - ctx.log1p(x) - z
+        return self.UY * self.UY / 2 * ctx.where(small, ser, big)
+
+
+class _Sin2S(_SParam):
+    """h = sin^2(k U), k = pi/(2 U_Y): Lp = tan(k U)/k = cot(k w)/k."""
+
+    def __init__(self, yf, ctx):
+        super().__init__(yf, ctx)
+        self.k = ctx.pi / (2 * self.UY)
+
+    def _cot(self, s, M):
+        w = self.UY * M.exp(s)
+        U = -self.UY * M.expm1(s)
+        if M is self.ctx:
+            return self.ctx.where(U <= w, M.tan(self.k * U), 1 / M.tan(self.k * w))
+        return M.tan(self.k * U) if U <= w else 1 / M.tan(self.k * w)
+
+    def Lp(self, s, M):
+        return self._cot(s, M) / self.k
+
+    def dLp(self, sm, s, M):
+        k = self.k
+        w = self.UY * M.exp(s)
+        wm = self.UY * M.exp(sm)
+        dw = -w * M.expm1(sm - s)
+        return M.sin(k * dw) / (k * M.sin(k * wm) * M.sin(k * w))
+
+    def dLp_ds(self, s, M):
+        w = self.UY * M.exp(s)
+        sw = M.sin(self.k * w)
+        return -w / (sw * sw)
+
+    def r(self, s, M):
+        w = self.UY * M.exp(s)
+        ct = self._cot(s, M)
+        return w * ct * ct
+
+    def guess(self, c, ctx):
+        big = c > 2 * self.UY
+        cs = ctx.where(big, 0 * c, c)
+        small_guess = ctx.log1p(-cs / (2 * self.UY) * 0.999)
+        cb = ctx.where(big, c, 3 * self.UY + 0 * c)
+        big_guess = -ctx.log((cb - self.UY) * self.k * self.k * self.UY)
+        return ctx.where(big, big_guess, small_guess)
+
+    def G2(self, sm, ctx):
+        k = self.k
+        Um = self.U(sm, ctx)
+        y = k * Um
+        small = y < 0.5
+        ys = ctx.where(small, y, 0 * y)
+        y2 = ys * ys
+        nterms = 30 if not ctx.is_mp else int(ctx.dps * 1.1) + 10
+        coeffs = _tan_series_coeffs(nterms)
+        total = 0 * ys
+        p = y2 * y2
+        for c in coeffs:
+            cc = (c.numerator / c.denominator) if not ctx.is_mp else ctx.mp.mpf(c.numerator) / c.denominator
+            term = cc * p
+            total = total + term
+            p = p * y2
+            if np.all(np.asarray(ctx.fabs(term) <= ctx.eps * 0.0625 * ctx.fabs(total) + (total == 0), dtype=bool)):
+                break
+        wm = self.UY * ctx.exp(sm)
+        yb = ctx.where(small, 1 + 0 * y, y)
+        smb = ctx.where(small, 0 * sm - 1, sm)
+        wmb = self.UY * ctx.exp(smb)
+        big = yb * self._cot(smb, ctx) + ctx.log(ctx.sin(k * wmb)) - yb * yb / 2
+        return ctx.where(small, total, big) / (k * k)
+
+
+class _PowerNS(_SParam):
+    """h = (U/U_Y)^n, any real n: Lp = U_Y phi(x), phi(x) = int_0^x dt/(1 - t^n) (eq. gamma_(U)).
+
+    x = -expm1(s), z = x^n.  Region A (z <= 1/2): the power series of phi.
+    Region B (z > 1/2) from s directly: v = 1 - z = -expm1(n log1p(-e^s)),
+    y = -log v = -s - log n - log q with q = v/(n e^s), so nothing underflows
+    as s -> -inf; phi = b [y - psi(b) - gamma_E - T(b, v)] (b = 1/n <= 1) or
+    phi(2^-b) + b Q(b, y) (b > 1) (the forms of vep_exact.yielding; in mp
+    T and Q are summed here as series in v <= 1/2 and 2^-k).
+    Non-integer n: h is not analytic at U = 0 (s = 0), so the panels are
+    graded geometrically towards s = 0.
+    """
+
+    graded_top = True
+
+    def __init__(self, yf, ctx):
+        super().__init__(yf, ctx)
+        self.n = yf._n(ctx)
+        self.b = 1 / self.n
+        self.graded_top = float(yf.n) != round(float(yf.n))
+
+    def _xzvq(self, s):
+        ctx = self.ctx
+        es = ctx.exp(s)
+        x = -ctx.expm1(s)
+        pos = np.asarray(x > 0, dtype=bool)
+        z = ctx.where(pos, ctx.exp(self.n * ctx.log(ctx.where(pos, x, 1 + 0 * x))), 0 * x)
+        ok = np.asarray(es > 1e-300, dtype=bool) & pos
+        esg = ctx.where(ok, es, 0.5 + 0 * es)
+        qB = -ctx.expm1(self.n * ctx.log1p(-esg)) / (self.n * esg)
+        qB = ctx.where(ok, qB, ctx.where(pos, 1 + 0 * es, 1 / self.n + 0 * es))
+        small = np.asarray(z <= 0.5, dtype=bool)
+        v = ctx.where(small, 1 - z, self.n * es * qB)
+        return x, z, v, qB, es, small
+
+    def _T_mp(self, c, v):
+        ctx = self.ctx
+        m = ctx.mp
+        cm = m.mpf(c)
+
+        def one(vv):
+            if vv == 0:
+                return m.zero
+            tot = m.zero
+            term = m.one  # (1-c)_k v^k / k!
+            k = 0
+            while True:
+                k += 1
+                term = term * (k - cm) * vv / k
+                add = term / k
+                tot += add
+                if abs(add) <= m.eps * abs(tot) * 0.25 or k > 100000:
+                    return tot
+        return np.frompyfunc(one, 1, 1)(v)
+
+    def _Q_mp(self, b, y):
+        ctx = self.ctx
+        m = ctx.mp
+        bm = m.mpf(b)
+        ln2 = m.log(2)
+
+        def one(yy):
+            tot = yy - ln2
+            term = m.one  # (1-b)_k / k!
+            k = 0
+            ey = m.exp(-yy)
+            while True:
+                k += 1
+                term = term * (k - bm) / k
+                add = term * (m.mpf(2) ** (-k) - ey ** k) / k
+                tot += add
+                if abs(add) <= m.eps * abs(tot) * 0.25 or k > 100000:
+                    return tot
+        return np.frompyfunc(one, 1, 1)(y)
+
+    def _phi_B(self, y, v):
+        from .yielding import _phi_B, _series_A
+
+        ctx = self.ctx
+        if not ctx.is_mp:
+            return _phi_B(y, v, self.b, self.n, ctx)
+        b, n = self.b, self.n
+        if float(b) > 1:
+            x_h = ctx.exp(-b * ctx.log(2 + 0 * v))
+            return _series_A(x_h, 0.5 + 0 * v, n, ctx) + b * self._Q_mp(b, y)
+        return b * (y - ctx.digamma(b + 0 * v) - ctx.euler - self._T_mp(b, v))
+
+    def Lp(self, s, M):
+        from .yielding import _series_A
+
+        ctx = self.ctx
+        x, z, v, q, es, inA = self._xzvq(s)
+        A = _series_A(ctx.where(inA, x, 0 * x), ctx.where(inA, z, 0 * z), self.n, ctx)
+        y = -s - ctx.log(self.n + 0 * s) - ctx.log(q)
+        yB = ctx.where(inA, 0.6931471805599453 + 0 * y, y)
+        vB = ctx.where(inA, 0.5 + 0 * v, v)
+        B = self._phi_B(yB, vB)
+        return self.UY * ctx.where(inA, A, B)
+
+    def dLp(self, sm, s, M):
+        return self.Lp(sm, M) - self.Lp(s, M)
+
+    def dLp_ds(self, s, M):
+        x, z, v, q, es, inA = self._xzvq(s)
+        return ctx_where(self.ctx, inA, -self.UY * es / v, -self.UY / (self.n * q))
+
+    def r(self, s, M):
+        x, z, v, q, es, inA = self._xzvq(s)
+        return ctx_where(self.ctx, inA, z * self.UY * es / v, z * self.UY / (self.n * q))
+
+    def guess(self, c, ctx):
+        big = c > self.UY
+        cs = ctx.where(big, 0 * c, c)
+        return ctx.where(big, -self.n * c / self.UY, ctx.log1p(-cs / (2 * self.UY)))
+
+
+def ctx_where(ctx, cond, a, b):
+    return ctx.where(cond, a, b)
+
+
+class _GenericS(_SParam):
+    """Any yield function through its loading_strain (U loses digits where U_Y - U < eps U_Y)."""
+
+    exact = False
+
+    def Lp(self, s, M):
+        return self._L(s, M)
+
+    def _L(self, s, M):
+        ctx = self.ctx
+        U = self.U(s, ctx)
+        with np.errstate(all="ignore"):
+            return ctx.array(self.yf.loading_strain(ctx.array(self.Uy + 0 * U), U, ctx))
+
+    def dLp(self, sm, s, M):
+        return self._L(sm, M) - self._L(s, M)
+
+    def _one_minus_h(self, s):
+        ctx = self.ctx
+        h = ctx.array(self.yf.h(self.U(s, ctx), ctx))
+        om = 1 - h
+        ok = np.asarray(om > 0, dtype=bool)
+        return h, ctx.where(ok, om, ctx.tiny + 0 * om), ok
+
+    def dLp_ds(self, s, M):
+        ctx = self.ctx
+        w = self.a * ctx.exp(s)
+        h, om, ok = self._one_minus_h(s)
+        with np.errstate(all="ignore"):
+            return -w / om
+
+    def r(self, s, M):
+        ctx = self.ctx
+        w = self.a * ctx.exp(s)
+        h, om, ok = self._one_minus_h(s)
+        with np.errstate(all="ignore"):
+            return ctx.where(ok, h * w / om, 0 * w)
+
+
+def _sparam(yf, ctx):
+    from .yielding import Linear, PowerLaw, Sin2
+
+    if isinstance(yf, Linear):
+        return _LinearS(yf, ctx)
+    if isinstance(yf, PowerLaw) and yf.n == 1.0:
+        return _LinearS(yf, ctx)
+    if isinstance(yf, PowerLaw) and yf.n == 2.0:
+        return _Power2S(yf, ctx)
+    if isinstance(yf, Sin2):
+        return _Sin2S(yf, ctx)
+    if isinstance(yf, PowerLaw):
+        return _PowerNS(yf, ctx)
+    return _GenericS(yf, ctx)
+
+
+def _solve_sm(sp, c, ctx):
+    """Root s_m of F(s) = -a expm1(s) + Lp(s) - c (c = 2(gamma - U_y) > 0): eq. (C) in the variable s.
+
+    Safeguarded Newton: the bracket [lo, 0] with F(lo) > 0 > F(0) = -c, bisection
+    whenever a Newton step leaves it.
+    """
+    a = sp.a
+
+    def F(s):
+        with np.errstate(all="ignore"):
+            return -a * ctx.expm1(s) + sp.Lp(s, ctx) - c
+
+    def dF(s):
+        with np.errstate(all="ignore"):
+            return -a * ctx.exp(s) + sp.dLp_ds(s, ctx)
+
+    s = ctx.array(sp.guess(c, ctx))
+    s = ctx.where(s < 0, s, -c / (4 * a) + 0 * s)
+    hi = 0 * s
+    lo = ctx.where(s < 0, s, -1 + 0 * s)
+    for _ in range(80):
+        f = F(lo)
+        bad = ~np.asarray(f > 0, dtype=bool)
+        if not np.any(bad):
+            break
+        lo = ctx.where(bad, 2 * lo - 1, lo)
+    else:
+        raise NoConvergence("could not bracket the cycle amplitude")
+    s = ctx.where((s > lo) & (s < hi), s, (lo + hi) / 2)
+    tol = 4 * ctx.eps
+    quiet = 0
+    for it in range(200):
+        f = F(s)
+        lo = ctx.where(f > 0, s, lo)
+        hi = ctx.where(f < 0, s, hi)
+        step = f / dF(s)
+        sn = s - step
+        out = ~np.asarray((sn > lo) & (sn < hi), dtype=bool) | ~np.asarray(np.isfinite(ctx.to_float(sn)), dtype=bool)
+        sn = ctx.where(out, (lo + hi) / 2, sn)
+        ds = ctx.fabs(sn - s)
+        s = sn
+        conv = np.asarray(ds <= tol * ctx.fabs(s), dtype=bool) | np.asarray(f == 0, dtype=bool)
+        width = np.asarray(hi - lo <= 2 * tol * ctx.fabs(s), dtype=bool)
+        if np.all(conv | width):
+            quiet += 1
+            if quiet >= 2:
+                return s
+    if np.all(np.asarray(ds <= 64 * tol * (1 + ctx.fabs(s)), dtype=bool)):
+        return s
+    raise NoConvergence("the cycle amplitude U_m did not converge")
+
+
+# ----------------------------------------------------------------------------- the cycle amplitude
+@dataclass(frozen=True)
+class _CycleState:
+    gamma: object   # amplitudes (array)
+    Um: object      # U_m
+    sm: object      # log((U_Y - U_m)/a) on the plastic amplitudes (0 elsewhere)
+    Lpm: object     # plastic loading strain of the up-leg, 2 gamma - U_m - U_y (0 if elastic)
+    elastic: np.ndarray  # bool: gamma <= U_y
+    sp: object
+
+
+def _cycle_state(yf, gamma, ctx):
+    from .yielding import Heaviside
+
+    UY = yf.U_Y_in(ctx)
+    Uy = yf.U_y_in(ctx)
+    elastic = np.asarray(gamma <= Uy, dtype=bool)
+    if isinstance(yf, Heaviside):
+        Um = ctx.where(elastic, gamma, UY + 0 * gamma)
+        Lpm = ctx.where(elastic, 0 * gamma, 2 * (gamma - UY))
+        return _CycleState(gamma, Um, 0 * gamma, Lpm, elastic, None)
+    sp = _sparam(yf, ctx)
+    c = ctx.where(elastic, 0 * gamma + sp.a, 2 * (gamma - Uy))
+    sm = _solve_sm(sp, c, ctx)
+    sm = ctx.where(elastic, 0 * gamma, sm)
+    Um = ctx.where(elastic, gamma, sp.U(sm, ctx))
+    Lpm = ctx.where(elastic, 0 * gamma, sp.Lp(sm, ctx))
+    return _CycleState(gamma, Um, sm, Lpm, elastic, sp)
+
+
+def cycle_amplitude(material, gamma, ctx=None, *, dps=None):
+    """U_m, the elastic-strain amplitude of the periodic cycle under eps = gamma sin(omega t) (eq. (C)).
+
+    >>> from vep_exact import Material, Linear
+    >>> m = Material(1, 0, Linear(1.0, 0.5))
+    >>> round(float(cycle_amplitude(m, 0.3)), 15)    # elastic: U_m = gamma
+    0.3
+    """
+    yf = material.yield_function if hasattr(material, "yield_function") else material
+    ctx = as_context(ctx, dps)
+    g, shape = _gamma_array(gamma, ctx)
+    st = _cycle_state(yf, g, ctx)
+    out = st.Um
+    return out[0] if shape == () else out.reshape(shape)
+
+
+# ----------------------------------------------------------------------------- quadrature of G'
+_T_EDGES = (0.0, 0.25, 0.75, 1.75, 3.75, 7.75, 15.75, 31.75, 47.75, 63.75, 79.75, 95.75, 111.75, 127.75)
+
+
+def _panels(sm, Sstar, ctx, graded_top=False):
+    """Panel edges on [max(sm, -S*), 0] graded towards both ends; bool: bottom end is the singular s_m.
+
+    ``graded_top``: add 12 geometrically shrinking panels (ratio 2) towards s = 0
+    for integrands that are not analytic there (power law with non-integer n).
+    Returns (lo, hi, singular) arrays of shape (N, P).
+    """
+    N = len(sm)
+    L = ctx.where(sm > -Sstar, -sm, Sstar + 0 * sm)
+    has_sing = np.asarray(sm > -Sstar, dtype=bool)
+    half = ctx.where(has_sing, L / 2, L)
+    tops = [t for t in _T_EDGES]
+    los, his, sing = [], [], []
+    if graded_top:
+        # panels [-h 2^-(k), -h 2^-(k+1)] inside the first fixed panel, h = min(half, 0.25)
+        h0 = ctx.where(half < 0.25, half, 0.25 + 0 * half)
+        K = 12 if not ctx.is_mp else int(1.7 * ctx.dps) + 4
+        lo_ = -h0 * ctx.convert(2) ** (-K)
+        los.append(lo_)
+        his.append(0 * h0)
+        sing.append(np.zeros(N, dtype=bool))
+        for k in range(K, 0, -1):
+            los.append(-h0 * ctx.convert(2) ** (-(k - 1)))
+            his.append(-h0 * ctx.convert(2) ** (-k))
+            sing.append(np.zeros(N, dtype=bool))
+        tops = [t for t in _T_EDGES[1:]]
+        # first fixed panel now starts at -h0: make the top sequence start there
+        tops[0] = 0.25
+    # upper half: panels [-min(t_{j+1}, half), -min(t_j, half)]
+    for t0, t1 in zip(tops[:-1], tops[1:]):
+        hi_ = -ctx.where(half < t0, half, t0 + 0 * half)
+        lo_ = -ctx.where(half < t1, half, t1 + 0 * half)
+        los.append(lo_)
+        his.append(hi_)
+        sing.append(np.zeros(N, dtype=bool))
+    # lower half (only when s_m is inside): panels [sm + min(t_j, half), sm + min(t_{j+1}, half)]
+    for j, (t0, t1) in enumerate(zip(_T_EDGES[:-1], _T_EDGES[1:])):
+        lo_ = ctx.where(has_sing, sm + ctx.where(half < t0, half, t0 + 0 * half), 0 * sm)
+        hi_ = ctx.where(has_sing, sm + ctx.where(half < t1, half, t1 + 0 * half), 0 * sm)
+        los.append(lo_)
+        his.append(hi_)
+        sing.append(has_sing & (j == 0))
+    lo = np.stack(los, axis=1)
+    hi = np.stack(his, axis=1)
+    sg = np.stack(sing, axis=1)
+    # drop panels that are empty for every amplitude
+    keep = np.any(np.asarray(hi - lo > 0, dtype=bool), axis=0)
+    return lo[:, keep], hi[:, keep], sg[:, keep]
+
+
+def _mp_nodes(ctx, degree):
+    from mpmath.calculus.quadrature import GaussLegendre
+
+    key = (ctx.dps, degree)
+    cache = _mp_nodes.cache
+    if key not in cache:
+        nodes = GaussLegendre(ctx.mp).calc_nodes(degree, ctx.mp.prec)
+        x = np.array([(n[0] + 1) / 2 for n in nodes], dtype=object)
+        w = np.array([n[1] / 2 for n in nodes], dtype=object)
+        cache[key] = (x, w)
+    return cache[key]
+
+
+_mp_nodes.cache = {}
+
+
+def _rules(ctx):
+    """Two Gauss-Legendre rules on [0, 1] (the second, coarser, gives the error estimate)."""
+    if not ctx.is_mp:
+        return ctx.gauss_legendre(24), ctx.gauss_legendre(16)
+    n_needed = 0.9 * ctx.dps + 8
+    degree = 1
+    while 3 * 2 ** (degree - 1) < n_needed:
+        degree += 1
+    return _mp_nodes(ctx, degree), _mp_nodes(ctx, degree - 1)
+
+
+def _gprime_plastic(st, ctx):
+    """(2/(pi gamma^2)) int_{U_y}^{U_m} sqrt(gamma^2 - eps_up^2) dU over the plastic amplitudes, and its error."""
+    sp = st.sp
+    idx = np.nonzero(~st.elastic)[0]
+    out = ctx.zeros_like(st.gamma)
+    err = np.zeros(len(st.gamma))
+    if len(idx) == 0:
+        return out, err
+    g = st.gamma[idx]
+    sm = st.sm[idx]
+    Um = st.Um[idx]
+    Uy = sp.Uy
+    ratio = np.asarray(ctx.to_float(g), dtype=float) / float(sp.UY)
+    digits = 17.0 if not ctx.is_mp else ctx.dps + 3.0
+    Sstar_f = digits * math.log(10) + 4 + 0.5 * np.log(np.maximum(ratio, 1.0))
+    Sstar = ctx.array(Sstar_f)
+    lo, hi, sing = _panels(sm, Sstar, ctx, getattr(sp, "graded_top", False))
+    width = hi - lo
+
+    def integrand(s, gg, smm, Umm):
+        D = sp.dLp(smm, s, ctx)
+        E = Umm + Uy + sp.Lp(s, ctx)
+        w = sp.a * ctx.exp(s)
+        with np.errstate(all="ignore"):
+            val = ctx.sqrt(ctx.where(D > 0, D, 0 * D) * E) * w
+        return val
+
+    results = []
+    for (x, wts) in _rules(ctx):
+        x = ctx.array(x) if ctx.is_mp else x
+        # nodes: shape (N, P, n); singular panels use s = lo + width tau^2
+        tau = x[None, None, :]
+        sg = sing[:, :, None]
+        W = width[:, :, None]
+        L0 = lo[:, :, None]
+        s_nodes = ctx.where(sg, L0 + W * tau * tau, L0 + W * tau)
+        jac = ctx.where(sg, 2 * W * tau, W + 0 * tau)
+        gg = g[:, None, None]
+        f = integrand(s_nodes, gg, sm[:, None, None], Um[:, None, None])
+        tot = np.sum(f * jac * wts[None, None, :], axis=(1, 2))
+        results.append(tot)
+    q, q2 = results
+    gam2 = g * g
+    val = 2 * q / (ctx.pi * gam2)
+    e_quad = np.abs(np.asarray(ctx.to_float(q - q2), dtype=float)) * 2 / (math.pi * np.asarray(ctx.to_float(gam2), dtype=float))
+    # tail beyond S*: int sqrt(D E) w ds <= 2 gamma a e^{-S*}
+    tail = 2 * 2 * float(sp.a) * np.exp(-Sstar_f) / (math.pi * np.asarray(ctx.to_float(g), dtype=float))
+    out[idx] = val
+    err[idx] = e_quad + tail * np.asarray(np.asarray(ctx.to_float(sm), dtype=float) < -Sstar_f, dtype=float)
+    return out, err
+
+
+def _gsecond_quad(st, ctx):
+    """I2 = int_{U_y}^{U_m} U h/(1-h) dU by quadrature in s (yield functions without a closed form).
+
+    s_m > -S*: the bounded integrand U h w/(1-h) on [s_m, 0].  s_m <= -S*
+    (deep saturation; the integrand tends to a constant and does not decay), by
+    parts: I2 = U_m Lp_m - (U_m^2 - U_y^2)/2 - int_{s_m}^0 Lp(s) w ds, whose
+    integrand decays like |s| e^s (truncated at -S*, tail bounded).
+    """
+    sp = st.sp
+    idx = np.nonzero(~st.elastic)[0]
+    out = ctx.zeros_like(st.gamma)
+    err = np.zeros(len(st.gamma))
+    if len(idx) == 0:
+        return out, err
+    sm = st.sm[idx]
+    Um = st.Um[idx]
+    Lpm = st.Lpm[idx]
+    ratio = np.asarray(ctx.to_float(st.gamma[idx]), dtype=float) / float(sp.UY)
+    digits = 17.0 if not ctx.is_mp else ctx.dps + 3.0
+    Sstar_f = digits * math.log(10) + 6 + np.log(np.maximum(ratio, 1.0))
+    Sstar = ctx.array(Sstar_f)
+    trunc = np.asarray(sm <= -Sstar, dtype=bool)
+    lo, hi, sing = _panels(sm, Sstar, ctx, getattr(sp, "graded_top", False))
+    width = hi - lo
+    results = []
+    for (x, wts) in _rules(ctx):
+        x = ctx.array(x) if ctx.is_mp else x
+        tau = x[None, None, :]
+        s_nodes = lo[:, :, None] + width[:, :, None] * tau
+        with np.errstate(all="ignore"):
+            direct = sp.U(s_nodes, ctx) * sp.r(s_nodes, ctx)
+            parts = sp.Lp(s_nodes, ctx) * sp.a * ctx.exp(s_nodes)
+        f = ctx.where(trunc[:, None, None], parts, direct)
+        results.append(np.sum(f * width[:, :, None] * wts[None, None, :], axis=(1, 2)))
+    q, q2 = results
+    byparts = Um * Lpm - (Um * Um - sp.Uy * sp.Uy) / 2 - q
+    out[idx] = ctx.where(trunc, byparts, q)
+    e = np.abs(np.asarray(ctx.to_float(q - q2), dtype=float))
+    tail = (Sstar_f + 2) * np.exp(-Sstar_f) * float(sp.a) * float(sp.a) * 4
+    err[idx] = e + np.where(trunc, tail, 0.0) + np.where(trunc, 8 * float(ctx.eps) * np.abs(
+        np.asarray(ctx.to_float(Um * Lpm), dtype=float)), 0.0)
+    return out, err
+
+
+# ----------------------------------------------------------------------------- moduli
+@dataclass(frozen=True)
+class ModuliResult:
+    """First-harmonic moduli of the periodic cycle (paper eq. ``G''integral``).
+
+    Attributes
+    ----------
+    gamma : array
+        Strain amplitudes.
+    omega : number
+    storage, loss : arrays
+        G' and G'' (Pa), numbers of ``ctx``.
+    error_estimate : ndarray of float
+        Estimated absolute error (Pa) of the worse of G' and G'' per amplitude
+        (max of ``storage_error`` and ``loss_error``).
+    storage_error, loss_error : ndarray of float
+        Estimated absolute errors (Pa) of G' and of G'' separately: the
+        difference of two Gauss-Legendre rules (24 and 16 nodes per panel in
+        float64), the bound of the truncated tail, and 8 ulp of the value.
+    U_m : array
+        Elastic-strain amplitude of each cycle.
+    ctx : the number context.
+    """
+
+    gamma: object
+    omega: object
+    storage: object
+    loss: object
+    error_estimate: np.ndarray
+    U_m: object
+    ctx: object
+    storage_error: np.ndarray = None
+    loss_error: np.ndarray = None
+
+    def records(self):
+        return [{"gamma": g, "storage_modulus": s, "loss_modulus": l, "error_estimate": e, "U_m": u}
+                for g, s, l, e, u in zip(np.atleast_1d(self.gamma), np.atleast_1d(self.storage),
+                                         np.atleast_1d(self.loss), np.atleast_1d(self.error_estimate),
+                                         np.atleast_1d(self.U_m))]
+
+
+def _heaviside_moduli(yf, g, ctx):
+    UY = yf.U_Y_in(ctx)
+    el = np.asarray(g <= UY, dtype=bool)
+    gp = ctx.where(el, 2 * UY + 0 * g, g)
+    r = UY / gp
+    q = (gp - UY) / gp
+    x = _seg_angle(r, q, ctx)
+    g1 = ctx.where(el, 1 + 0 * g, _x_minus_sin(x, ctx) / (2 * ctx.pi))
+    g2 = ctx.where(el, 0 * g, 4 * r * q / ctx.pi)
+    return g1, g2, np.zeros(len(g))
+
+
+def _normalised_moduli(yf, g, ctx):
+    """(G'/mu, G''_elastic-plastic/mu, error estimate, U_m) for amplitudes g (1-d array of ctx)."""
+    from .yielding import Heaviside
+
+    if isinstance(yf, Heaviside):
+        g1, g2, err = _heaviside_moduli(yf, g, ctx)
+        UY = yf.U_Y_in(ctx)
+        return g1, g2, (err, err), ctx.where(np.asarray(g <= UY, dtype=bool), g, UY + 0 * g)
+    st = _cycle_state(yf, g, ctx)
+    sp = st.sp
+    el = st.elastic
+    gp = ctx.where(el, 2 * sp.UY + 0 * g, g)
+    p = (st.Um + sp.Uy) / (2 * gp)
+    qv = st.Lpm / (2 * gp)
+    x = _seg_angle(p, ctx.where(el, 0.5 + 0 * g, qv), ctx)
+    g1_el = _x_minus_sin(x, ctx) / (2 * ctx.pi)
+    g1_pl, e1 = _gprime_plastic(st, ctx)
+    g1 = ctx.where(el, 1 + 0 * g, g1_el + g1_pl)
+    I2 = sp.G2(ctx.where(el, -1 + 0 * g, st.sm), ctx)
+    if I2 is None:
+        I2, e2 = _gsecond_quad(st, ctx)
+    else:
+        e2 = np.zeros(len(g))
+    g2 = ctx.where(el, 0 * g, 2 * I2 / (ctx.pi * gp * gp))
+    e2 = e2 * 2 / (math.pi * np.asarray(ctx.to_float(gp), dtype=float) ** 2)
+    if not sp.exact:
+        # U(s) is held as U_y - a expm1(s): near saturation w = U_Y - U keeps only eps U_Y absolutely
+        w = np.asarray(ctx.to_float(sp.a * ctx.exp(st.sm)), dtype=float)
+        extra = np.where(el, 0.0, float(ctx.eps) * float(sp.UY) / np.maximum(w, 1e-300)) * 1e-2
+        e1 = e1 + extra
+        e2 = e2 + extra
+    return g1, g2, (e1, e2), st.Um
+
+
+def moduli(material, gamma, omega=1, ctx=None, dps=None) -> ModuliResult:
+    """Storage and loss moduli G'(gamma, omega), G''(gamma, omega) of the periodic cycle (eq. ``G''integral``).
+
+    Parameters
+    ----------
+    material : Material
+    gamma : real or array
+        Strain amplitudes (> 0, finite); str values are read exactly by mp contexts.
+    omega : real > 0
+        Angular frequency (rad/s): enters only through the viscous term eta*omega of G''.
+    ctx, dps : number context (default float64, vectorised) or decimal digits.
+
+    Returns
+    -------
+    ModuliResult
+        ``.storage`` = G' (<= mu), ``.loss`` = G'' (>= eta omega), ``.error_estimate``.
+
+    Examples
+    --------
+    >>> from vep_exact import Material, Heaviside
+    >>> r = moduli(Material(1.0, 0.0, Heaviside(1.0)), [0.5, 2.0])
+    >>> [round(float(v), 12) for v in r.storage]
+    [1.0, 0.5]
+    >>> round(float(r.loss[1]), 12) == round(1 / 3.141592653589793, 12)
+    True
+    """
+    material = _material(material)
+    ctx = as_context(ctx, dps)
+    g, shape = _gamma_array(gamma, ctx)
+    om = _omega(omega, ctx)
+    mu, eta = material.params(ctx)
+    g1, g2, (e1, e2), Um = _normalised_moduli(material.yield_function, g, ctx)
+    storage = mu * g1
+    loss = mu * g2 + eta * om
+    scale = float(mu)
+    # quadrature estimate + rounding of the closed forms (a few ulp of the values)
+    e1 = np.asarray(e1, dtype=float) * scale + 8 * float(ctx.eps) * np.abs(np.asarray(ctx.to_float(storage), dtype=float))
+    e2 = np.asarray(e2, dtype=float) * scale + 8 * float(ctx.eps) * np.abs(np.asarray(ctx.to_float(loss), dtype=float))
+    err = np.maximum(e1, e2)
+    if shape == ():
+        return ModuliResult(g[0], om, storage[0], loss[0], err.reshape(()), Um[0], ctx,
+                            e1.reshape(()), e2.reshape(()))
+    return ModuliResult(g.reshape(shape), om, storage.reshape(shape), loss.reshape(shape),
+                        err.reshape(shape), Um.reshape(shape), ctx, e1.reshape(shape), e2.reshape(shape))
+
+
+def storage_modulus(material, gamma, omega=1, ctx=None, dps=None):
+    """G'(gamma): first-harmonic in-phase modulus (eq. ``G''integral``); see :func:`moduli`."""
+    return moduli(material, gamma, omega, ctx, dps).storage
+
+
+def loss_modulus(material, gamma, omega=1, ctx=None, dps=None):
+    """G''(gamma, omega): first-harmonic out-of-phase modulus, eta*omega included (eq. ``G''integral``)."""
+    return moduli(material, gamma, omega, ctx, dps).loss
+
+
+# ----------------------------------------------------------------------------- the periodic cycle
+@dataclass(frozen=True)
+class PeriodicCycle:
+    """The exact periodic cycle under eps = gamma sin(omega t).
+
+    Attributes
+    ----------
+    material, gamma, omega, ctx
+    U_m : elastic-strain amplitude (eq. (C))
+    path : Path of the up-leg then the down-leg, from t = -T/4 (eps = -gamma, U = -U_m)
+    switch_times : times in [-T/4, 3T/4) of every joint (U = 0, U = +-U_y, reversals)
+    """
+
+    material: object
+    gamma: object
+    omega: object
+    U_m: object
+    path: object
+    switch_times: tuple
+    switch_strains: tuple
+    ctx: object
+
+    @property
+    def period(self):
+        return 2 * self.ctx.pi / self.omega
+
+    def U_up(self, eps):
+        """U on the up-leg at strain(s) eps in [-gamma, gamma] (closed forms)."""
+        ctx = self.ctx
+        yf = self.material.yield_function
+        eps = ctx.array(eps)
+        Uy = yf.U_y_in(ctx)
+        e1 = -self.gamma + self.U_m + Uy   # end of the elastic part
+        el = np.asarray(eps <= e1, dtype=bool) | bool(self.gamma <= Uy)
+        Ue = eps + self.gamma - self.U_m
+        delta = ctx.where(el, 0 * eps, eps - e1)
+        Up = ctx.array(yf.loading(Uy + 0 * eps, delta, ctx))
+        return ctx.where(el, Ue, Up)
+
+    def sample(self, t):
+        """(t, strain, U, stress) at times t (s): U(t + T/2) = -U(t), period T = 2 pi/omega."""
+        ctx = self.ctx
+        t = ctx.array(t)
+        mu, eta = self.material.params(ctx)
+        th = self.omega * t
+        eps = self.gamma * ctx.sin(th)
+        rate = self.gamma * self.omega * ctx.cos(th)
+        # phase reduced to [-pi/2, 3pi/2): up-leg on [-pi/2, pi/2]
+        two_pi = 2 * ctx.pi
+        ph = th + ctx.pi / 2
+        k = np.floor(np.asarray(ctx.to_float(ph / two_pi), dtype=float))
+        ph = ph - ctx.array(k) * two_pi if ctx.is_mp else ph - k * two_pi
+        up = np.asarray(ph <= ctx.pi, dtype=bool)
+        U = ctx.where(up, self.U_up(ctx.where(up, eps, -eps)), -self.U_up(ctx.where(up, eps, -eps)))
+        stress = mu * U + eta * rate
+        return t, eps, U, stress
+
+    def records(self, points=64):
+        ctx = self.ctx
+        T = self.period
+        t = ctx.array([T * k / points for k in range(points)]) if ctx.is_mp else np.arange(points) * float(T) / points
+        t, e, U, s = self.sample(t)
+        return [{"t": a, "strain": b, "U": c, "stress": d} for a, b, c, d in zip(t, e, U, s)]
+
+
+def periodic_cycle(material, gamma, omega=1, ctx=None, dps=None) -> PeriodicCycle:
+    """The exact periodic cycle of eps = gamma sin(omega t) (fixed point of the half-cycle map, eq. (C)).
+
+    >>> from vep_exact import Material, Heaviside
+    >>> c = periodic_cycle(Material(1, 0, Heaviside(1.0)), 2.0)
+    >>> float(c.U_m), [round(float(e), 12) for e in c.switch_strains]
+    (1.0, [-1.0, 0.0, 2.0, 1.0, 0.0])
+    """
+    from .stitch import strain_history
+
+    material = _material(material)
+    ctx = as_context(ctx, dps)
+    g, shape = _gamma_array(gamma, ctx)
+    if shape != ():
+        raise InvalidParameter("periodic_cycle takes one amplitude gamma")
+    om = _omega(omega, ctx)
+    g = g[0]
+    Um = cycle_amplitude(material, g, ctx)
+    path = strain_history(material.yield_function, [-g, g, -g], U0=-Um, ctx=ctx)
+    times, strains = [], []
+    for seg in path.segments[1:]:
+        e = seg.eps0
+        up = seg.direction > 0 if seg is not path.segments[0] else True
+        # the joint lies on the leg of the previous segment's direction: asin maps [-g, g] to [-T/4, T/4]
+        base = ctx.asin(ctx.where(e / g > 1, 1 + 0 * e, ctx.where(e / g < -1, -1 + 0 * e, e / g)))
+        strains.append(e)
+        times.append(base / om if seg.direction > 0 else (ctx.pi - base) / om)
+    return PeriodicCycle(material, g, om, Um, path, tuple(times), tuple(strains), ctx)
+
+
+def transient_cycles(material, gamma, n_half_cycles=20, ctx=None, *, dps=None):
+    """|U| at successive turning points of eps = gamma sin(omega t) started from rest (eps = U = 0).
+
+    The first value is U at eps = +gamma after the first quarter period.  The
+    half-cycle map u -> loading(0, 2 gamma - u) contracts at the fixed point
+    with factor -(1 - h(U_m)): successive deviations u_k - U_m alternate in sign
+    and shrink geometrically with ratio 1 - h(U_m) (exactly 0 for Heaviside, so
+    the cycle is reached after the first reversal; never exactly for U_y = 0
+    yield functions with h(U_m) < 1).
+
+    Returns (amplitudes, contraction factor -(1 - h(U_m))).
+    """
+    from .stitch import strain_history, turning_states
+
+    material = _material(material)
+    ctx = as_context(ctx, dps)
+    g, shape = _gamma_array(gamma, ctx)
+    g = g[0]
+    n = int(n_half_cycles)
+    if n < 1:
+        raise InvalidParameter(f"n_half_cycles={n_half_cycles!r} must be >= 1")
+    pts = [0 * g] + [g if k % 2 == 0 else -g for k in range(n)]
+    path = strain_history(material.yield_function, pts, U0=0, ctx=ctx)
+    amps = [abs(u) for u in turning_states(path)[1:]]
+    Um = cycle_amplitude(material, g, ctx)
+    h = material.yield_function.h(Um, ctx)
+    return amps, -(1 - ctx.array(h)[()])
