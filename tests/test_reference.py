@@ -533,6 +533,7 @@ BAD = [
     (lambda: strain_history_reference(MAT, [0.0, 1.0], *R, t_eval=[0.5, 2.0]), "t_eval"),
     (lambda: strain_history_reference(MAT, [0.0, 1.0], lambda t: t, lambda t: float("nan")), "finite"),
     (lambda: strain_history_reference("foam", [0.0, 1.0], *R), "material"),
+    (lambda: strain_history_reference(MAT, [0.0, 1.0], lambda t: 2 * t, lambda t: 1.0), "disagree"),
     (lambda: stress_history_reference(MAT0, [0.0, 1.0], lambda t: 1.0), "eta"),
     (lambda: creep_reference(MAT0, 1.0, [0.0, 1.0]), "eta"),
     (lambda: creep_reference(MAT, float("inf"), [0.0, 1.0]), "sigma_app"),

@@ -725,9 +725,15 @@ def strain_history_reference(material, times, strain_fn, strain_rate_fn, U0=0.0,
     atol_vec = _atol_vec(atol, rtol, scale_U, max(travel, scale_U))
     pieces, switches, nfev, _ = _float_engine(prob, t, U0f, method=method, rtol=rtol, atol_vec=atol_vec,
                                               max_step=max_step, time_limit=time_limit)
-    U, _eps_int = _evaluate_pieces(pieces, te)
+    U, eps_int = _evaluate_pieces(pieces, te)
     strain = np.array([float(strain_fn(x)) for x in te])
     srate = np.array([rate(x, 0.0) for x in te])
+    # the ODE is driven by strain_rate_fn; strain_fn must be its integral
+    mismatch = float(np.max(np.abs(eps_int + eps_probe[0] - strain)))
+    if mismatch > max(1e-6, 1e4 * rtol) * max(travel, float(np.max(np.abs(strain - eps_probe[0]))), 1e-300):
+        raise InvalidParameter(
+            f"strain_fn and strain_rate_fn disagree: the integral of strain_rate_fn differs from "
+            f"strain_fn by {mismatch:.3g} (strain travel {travel:.3g})")
     stress = prob.mu * U + prob.eta * srate
     return ReferenceResult(te, strain, U, stress, srate, tuple(switches), nfev, tuple(pieces))
 
