@@ -95,7 +95,7 @@ class BranchSolution:
     strain_from_rest : eps(U) from U = 0 (elastic part U_y included)
     from_rest : U(eps) from rest (Table I column), or None
     hardening : K(U) = 1/h - 1
-    creep : t(U)/lambda from u0 at constant s = sigma/mu, or None where not elementary
+    creep : t(U)/lambda from u0 at constant s = sigma/mu, or None where no closed form is derived
     cycle_equation : sympy Eq for U_m(gamma)
     cycle_solution : U_m(gamma) where closed, else None
     notes : list of str (what is not closed and why)
@@ -308,7 +308,8 @@ def derive(kind):
         loading = None
         notes.append("For general n the strain is U 2F1(1, 1/n; 1 + 1/n; (U/U_Y)^n) (DLMF 15.4); "
                      "its inverse is not closed: the library inverts it by Newton's method.")
-        notes.append("Creep t(U) for general n is not elementary (integrated numerically).")
+        notes.append("Creep t(U) is not derived in closed form for general real n (for integer n the integrand is "
+                     "rational and splits into partial fractions); the library integrates it numerically.")
         creep = None
     else:
         F = _antiderivative(hb)
@@ -318,7 +319,8 @@ def derive(kind):
             loading = _simplify_loading(loading)
         creep = _creep(hb)
         if creep is None:
-            notes.append("Creep t(U) is not elementary for this h (integrated numerically).")
+            notes.append("Creep t(U): the integrand 1/((s - V)(1 - h(V))) is not rational in V, so no partial-fraction "
+                         "closed form is attempted; the library integrates it numerically.")
     # from rest: elastic up to U_y, then the branch from u0 = U_y
     if strain is not None and kind == "power":
         strain_from_rest = F
