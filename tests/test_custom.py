@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from vep_exact.context import FLOAT64, mp
+from vep_exact.context import mp
 from vep_exact.custom import CustomYield, parse_formula
 from vep_exact.errors import InvalidParameter
 from vep_exact.shear import leg

@@ -2,8 +2,6 @@
 
 import os
 import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -31,7 +29,8 @@ def test_document_holds_every_builtin_and_the_errata():
     text = DOC.read_text(encoding="utf-8")
     for kind in S.BUILTIN_KINDS:
         sol = S.derive(kind)
-        assert sp.latex(sp.Eq(U := sp.Symbol("U"), sol.from_rest)) in text if sol.from_rest is not None else True
+        if sol.from_rest is not None:
+            assert sp.latex(sp.Eq(sp.Symbol("U"), sol.from_rest)) in text, kind
     assert text.count(r"\textbf{Erratum}") == len(S.table_I_discrepancies())
     assert "W" in text  # the Lambert W of the linear cycle
     assert r"\begin{dmath*}" in text

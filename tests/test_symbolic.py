@@ -11,7 +11,6 @@
 import random
 
 import mpmath
-import numpy as np
 import pytest
 import sympy as sp
 
