@@ -373,13 +373,8 @@ CLI_ROWS = [
 ]
 
 CLI_KNOWN = {
-    "h-nan": "yielding: Heaviside.h(nan) returns nan silently",
-    "fft_harmonics-empty": "waveform.fft_harmonics([], [], ...) raises IndexError",
-    "read_waveform_csv-missing": "waveform.read_waveform_csv on a missing file raises FileNotFoundError "
-                                 "(read_sweep and read_laos raise InvalidParameter)",
-    "yield_expression-bad": "symbolic.yield_expression raises a plain ValueError, not InvalidParameter",
-    "derive-bad": "symbolic.derive raises a plain ValueError, not InvalidParameter",
-    "weissenberg-nan": "phase.weissenberg(material, nan) returns nan silently",
+    "creep-eta-zero": "creep._instant_segments (eta = 0) divides by the raw material.mu: TypeError "
+                      "traceback when mu is a str (as the CLI passes it)",
 }
 
 
