@@ -245,3 +245,13 @@ def test_strain_and_loading_are_inverse_for_a_non_builtin(linear_pair):
         U = c.loading(m.mpf(u0), m.mpf(d), ctx)
         back = c.loading_strain(m.mpf(u0), U, ctx)
         assert abs(back - m.mpf(d)) < m.mpf(10) ** -25 * (1 + m.mpf(d))
+
+
+@pytest.mark.parametrize("text", [
+    "Min(1, Abs(U)*1e-7 + 1e-300*Abs(sin(exp(exp(exp(Abs(U)))))))",
+    "Min(1, Abs(U)*1e-7 + 1e-300*2**(2**Abs(U)))",
+])
+def test_explosive_formulas_are_rejected_instead_of_hanging(text):
+    # mp evaluation is guarded: exp/power results beyond exponent ~1e6 and trig of |x| > 1e30 raise
+    with pytest.raises(InvalidParameter, match="cannot be evaluated"):
+        CustomYield(text)

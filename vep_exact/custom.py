@@ -324,7 +324,7 @@ class CustomYield(YieldFunction):
         key = id(m)
         got = self._fns.get(key)
         if got is None or got[0] is not m:
-            raw = self._bind(m)
+            raw = self._bind(m, guard=True)
             mpf = m.mpf
             got = (m, lambda x: mpf(raw(x)))
             self._fns[key] = got

@@ -667,6 +667,12 @@ class _Printer(MpmathPrinter):
         bq = ", ".join(self._print(b) for b in e.bq)
         return f"mpmath.hyper([{ap}], [{bq}], {self._print(e.argument)})"
 
+    def _print_Pow(self, expr, rational=False):
+        # a power whose exponent depends on the variables goes through mpmath.power (guardable)
+        if expr.exp.free_symbols:
+            return f"mpmath.power({self._print(expr.base)}, {self._print(expr.exp)})"
+        return super()._print_Pow(expr, rational=rational)
+
     def _print_expm1(self, e):
         return f"mpmath.expm1({self._print(e.args[0])})"
 
@@ -699,11 +705,58 @@ def mp_function(expr, args):
         if not hasattr(_mpmath_module.mp, name):
             raise ValueError(f"cannot compile {expr} for mpmath: unknown name {name!r}")
 
-    def bind(mpctx):
-        return types.FunctionType(code, {"mpmath": mpctx, "__builtins__": {"min": min, "max": max, "abs": abs}},
+    def bind(mpctx, guard=False):
+        ns = _guarded(mpctx, attrs) if guard else mpctx
+        return types.FunctionType(code, {"mpmath": ns, "__builtins__": {"min": min, "max": max, "abs": abs}},
                                   "compiled")
 
     return bind
+
+
+#: bounds of the guarded evaluation (see :func:`_guarded`)
+EXP_ARGUMENT_LIMIT = 1e6
+TRIG_ARGUMENT_LIMIT = 1e30
+
+
+def _guarded(m, names):
+    """A namespace with the mpmath functions ``names`` of context m, where exp, sinh, cosh, power
+    refuse arguments whose result would have an exponent beyond ~1e6 (e.g. exp(exp(exp(U))) at
+    large U, which would otherwise never finish) and sin, cos, tan refuse |x| > 1e30 (argument
+    reduction of huge numbers costs their digit count).  They raise OverflowError instead."""
+    ns = types.SimpleNamespace()
+    for name in names:
+        setattr(ns, name, getattr(m, name))
+    lim = m.mpf(EXP_ARGUMENT_LIMIT)
+    tlim = m.mpf(TRIG_ARGUMENT_LIMIT)
+
+    def big_exp(fn, label):
+        def g(x):
+            if abs(x) > lim:
+                raise OverflowError(f"{label} of {m.nstr(x, 6)} is too large")
+            return fn(x)
+        return g
+
+    def big_trig(fn, label):
+        def g(x):
+            if abs(x) > tlim:
+                raise OverflowError(f"{label} of {m.nstr(x, 6)}: argument too large")
+            return fn(x)
+        return g
+
+    def power(b, e):
+        if b != 0 and abs(e * m.log(abs(b))) > lim:
+            raise OverflowError(f"power {m.nstr(b, 6)}**{m.nstr(e, 6)} is too large")
+        return m.power(b, e)
+
+    for name in ("exp", "sinh", "cosh"):
+        if name in names:
+            setattr(ns, name, big_exp(getattr(m, name), name))
+    for name in ("sin", "cos", "tan"):
+        if name in names:
+            setattr(ns, name, big_trig(getattr(m, name), name))
+    if "power" in names:
+        ns.power = power
+    return ns
 
 
 def numpy_function(expr, args):
