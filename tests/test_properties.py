@@ -377,3 +377,33 @@ def test_custom_clipped_power_against_reference(UY, n, u0, inc):
     # ... and it equals the non-clipped PowerLaw while U stays below U_Y (same h there)
     c = float(leg(PowerLaw(UY, n), U0, incr))
     assert abs(a - c) <= 1e-10 * UY
+
+
+# ----------------------------------------------------------------------------- mp reference (mpmath odefun)
+@given(yf=yield_functions(kinds=("linear", "power_int", "sin2")), u0=st.floats(-0.9, 0.9),
+       inc=st.floats(-3.0, 3.0))
+@settings(max_examples=_examples(0.12), phases=NO_SHRINK)
+def test_leg_mp_against_mp_reference(yf, u0, inc):
+    """leg at 25 digits = the reference's mpmath Taylor-series integration at 25 digits (to ~1e-20)."""
+    UY = yf.U_Y
+    U0, incr = u0 * UY, inc * UY
+    assume(abs(incr) > 1e-3 * UY)
+    m = Material(1.0, 0.0, yf)
+    # decimal strings for both (the reference reads a float by its repr, the contexts by its binary value)
+    U0s, d = repr(U0), mp(25).convert(repr(incr))
+    r = ref.strain_history_reference(m, [0, 1], lambda t: d * t, lambda t: d, U0=U0s, dps=25)
+    exact = leg(yf, U0s, d, dps=25)
+    assert abs(float(r.U[-1] - exact)) <= 1e-20 * UY
+
+
+@given(sr=st.floats(0.2, 3.0), kind=st.sampled_from(["linear", "power_int"]))
+@settings(max_examples=_examples(0.12), phases=NO_SHRINK)
+def test_creep_mp_against_mp_reference(sr, kind):
+    """creep at 25 digits = mpmath odefun integration of eta deps/dt = sigma - mu U at 25 digits."""
+    assume(abs(sr - 1) > 1e-2)
+    yf = Linear(1.0, 0.3) if kind == "linear" else PowerLaw(1.0, 2)
+    m = Material(1.0, 1.0, yf)
+    c = creep_mod.creep(m, repr(sr), [1.0, 3.0], dps=25)      # the same decimal value for both
+    R = ref.creep_reference(m, repr(sr), [1.0, 3.0], dps=25)
+    for a, b in zip(c.U, R.U):
+        assert abs(float(a - b)) <= 1e-20
