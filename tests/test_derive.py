@@ -60,7 +60,9 @@ def test_registry_accepts_contributed_sections():
     try:
         keys = [k for k, _ in D.registered_sections()]
         assert keys[-1] == "zz-test"
-        text = D.builtin_document()
+        # not a contributor module: left out of the library's document
+        assert "zz-test" not in [k for k, _ in D.document_sections()]
+        text = D.latex_document([f() for _, f in D.registered_sections()])
         assert "\\section{Test section}" in text
         assert r"a\_b \textasciicircum{} c $\to$ d \& 50\%" in text
         assert "x^{2}" in text

@@ -20,7 +20,9 @@ Sections come from a registry, so other modules can contribute::
 A section function returns ``(title, items)``; each item is ``(text,
 expression or None)``.  Texts are LaTeX; wrap plain text in :func:`plain`.
 Modules listed in :data:`CONTRIBUTOR_MODULES` are imported (when they exist)
-before the document is built, so their ``register_section`` calls run.
+before the document is built, so their ``register_section`` calls run; only
+sections registered by those modules (and this one) enter the library's
+document, so it never depends on what else happens to be imported.
 Each expression is set with breqn's ``dmath`` environment, which breaks long
 lines automatically.
 """
@@ -37,7 +39,7 @@ import tempfile
 
 from .errors import InvalidParameter, VepError
 
-__all__ = ["register_section", "registered_sections", "plain", "latex_document", "builtin_document",
+__all__ = ["register_section", "registered_sections", "document_sections", "plain", "latex_document", "builtin_document",
            "custom_section", "write_document", "compile_pdf", "overfull_boxes", "CONTRIBUTOR_MODULES",
            "DEFAULT_DOCUMENT"]
 
@@ -175,9 +177,17 @@ def latex_document(sections, title="Derivations of vep\\_exact"):
     return "\n".join(out) + "\n"
 
 
+def document_sections():
+    """[(key, func)] of the sections that make the library's document: those registered by this
+    module and by the modules in :data:`CONTRIBUTOR_MODULES` (a section registered elsewhere is
+    left out, so the document does not depend on which modules happen to be imported)."""
+    allowed = {__name__, *CONTRIBUTOR_MODULES}
+    return [(k, f) for k, f in registered_sections() if getattr(f, "__module__", None) in allowed]
+
+
 def builtin_document():
-    """The document of every registered section (the built-ins and the contributors)."""
-    return latex_document([func() for _, func in registered_sections()])
+    """The library's document: every section of :func:`document_sections`."""
+    return latex_document([func() for _, func in document_sections()])
 
 
 def write_document(path, text):
