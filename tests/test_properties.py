@@ -184,9 +184,9 @@ gammas = st.floats(0.05, 30.0)   # in units of U_Y
 omegas = st.floats(0.01, 100.0)
 
 
-@pytest.mark.xfail(strict=True, reason="oscillation.PeriodicCycle.U_up treats the whole up-leg as elastic "
-                   "when U_m == U_y (Heaviside above U_Y): U exceeds U_Y")
 def test_heaviside_cycle_sample_saturates():
+    # regression: PeriodicCycle.U_up once treated the whole up-leg as elastic when U_m == U_y
+    # (Heaviside above U_Y), so U exceeded U_Y
     """Heaviside cycle above yield: U(t) must stay in [-U_Y, U_Y] and equal leg() along the up-leg."""
     m = Material(1.0, 0.0, Heaviside(1.0))
     cyc = osc.periodic_cycle(m, 2.0, 1.0)
@@ -196,10 +196,7 @@ def test_heaviside_cycle_sample_saturates():
     assert np.max(np.abs(np.asarray(U, float) - expected)) <= 1e-14
 
 
-NON_HEAVISIDE = ("linear", "power", "power_int", "sin2")   # Heaviside: see the xfail test above
-
-
-@given(m=materials(kinds=NON_HEAVISIDE), gr=gammas, om=omegas)
+@given(m=materials(), gr=gammas, om=omegas)
 @settings(max_examples=_examples(1.0))
 def test_cycle_invariants(m, gr, om):
     """Periodicity, U(t+T/2) = -U(t), fixed point of the half-cycle map, energy = loop area."""
