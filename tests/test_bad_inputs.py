@@ -107,6 +107,17 @@ ROWS = [
     ("strain_history-nan", "stitch", lambda m: m.strain_history(_yf(), [0.0, NAN])),
     ("strain_history-nan-U0", "stitch", lambda m: m.strain_history(_yf(), [0.0, 1.0], U0=NAN)),
     ("strain_history-str", "stitch", lambda m: m.strain_history(_yf(), "0,1")),
+    ("strain_history-None", "stitch", lambda m: m.strain_history(_yf(), [0.0, None])),
+    ("strain_history-U0-None", "stitch", lambda m: m.strain_history(_yf(), [0.0, 1.0], U0=None)),
+    ("strain_history-U0-word", "stitch", lambda m: m.strain_history(_yf(), [0.0, 1.0], U0="abc")),
+    ("strain_history-point-word", "stitch", lambda m: m.strain_history(_yf(), [0.0, "abc"])),
+    ("leg-U0-None", "shear", lambda m: m.leg(_yf(), None, 1.0)),
+    ("leg-inc-None", "shear", lambda m: m.leg(_yf(), 0.0, None)),
+    ("moduli-gamma-None", "oscillation", lambda m: m.moduli(_mat(), None)),
+    ("moduli-gamma-2d-nan", "oscillation", lambda m: m.moduli(_mat(), [[1.0, NAN]])),
+    ("moduli-omega-str-word", "oscillation", lambda m: m.moduli(_mat(), 1.0, "fast")),
+    ("creep-times-None", "creep", lambda m: m.creep(_heav(), 2.0, None)),
+    ("creep-sigma-None", "creep", lambda m: m.creep(_heav(), None, [1.0])),
     # oscillation
     ("moduli-gamma-zero", "oscillation", lambda m: m.moduli(_mat(), 0.0)),
     ("moduli-gamma-neg", "oscillation", lambda m: m.moduli(_mat(), -1.0)),
@@ -237,6 +248,11 @@ KNOWN = {
     "yield_expression-bad": "symbolic.yield_expression raises a plain ValueError, not InvalidParameter",
     "derive-bad": "symbolic.derive raises a plain ValueError, not InvalidParameter",
     "weissenberg-nan": "phase.weissenberg(material, nan) returns nan silently",
+    "strain_history-None": "stitch.strain_history calls float(p) before check_real: TypeError for None",
+    "strain_history-U0-None": "stitch.strain_history calls float(U0) before check_real: TypeError for None",
+    "strain_history-U0-word": "stitch.strain_history passes a str U0 to ctx.convert unchecked: ValueError",
+    "strain_history-point-word": "stitch.strain_history passes str turning points to ctx.convert unchecked: "
+                                 "ValueError",
 }
 
 
