@@ -168,6 +168,32 @@ def test_bad_sampling_parameters(kw, part):
         waveform(MATERIALS["linear"], 1.0, 1.0, **kw)
 
 
+def test_bad_inputs_of_the_checking_tools(tmp_path):
+    t = np.arange(8) * 2 * math.pi / 8
+    with pytest.raises(InvalidParameter, match="at least 4"):
+        fft_harmonics([], [], 1.0, 1.0)
+    with pytest.raises(InvalidParameter, match="equal length"):
+        fft_harmonics(t, t[:5], 1.0, 1.0)
+    with pytest.raises(InvalidParameter, match="whole number of periods"):
+        fft_harmonics(t[:6], t[:6], 1.0, 1.0)
+    with pytest.raises(InvalidParameter, match="equally spaced"):
+        fft_harmonics(t ** 2, t, 1.0, 1.0)
+    with pytest.raises(InvalidParameter, match="Nyquist"):
+        fft_harmonics(t, np.sin(t), 1.0, 1.0, n_max=5)
+    with pytest.raises(InvalidParameter, match="gamma"):
+        fft_harmonics(t, np.sin(t), 1.0, 0.0)
+    for reader in (read_laos, read_waveform_csv):
+        with pytest.raises(InvalidParameter, match="cannot be read"):
+            reader(tmp_path / "missing")
+    bad = tmp_path / "bad.laos"
+    bad.write_text("omega=1;gamma=1;\ntime gamma sigma\n0 0 1\n1 x 2\n")
+    with pytest.raises(InvalidParameter, match="line 4"):
+        read_laos(bad)
+    bad.write_text("t,strain,stress\n0,0,1\n1,2\n")
+    with pytest.raises(InvalidParameter, match="line 3"):
+        read_waveform_csv(bad)
+
+
 def test_bad_scene_parameters():
     with pytest.raises(InvalidParameter, match="gamma"):
         waveform(MATERIALS["linear"], -1.0)

@@ -275,13 +275,33 @@ def fft_harmonics(t, stress, omega, gamma, n_max=15):
     Returns (k, Gp_k, Gpp_k) with sigma ~ gamma sum_k [G'_k sin(k w t) + G''_k cos(k w t)],
     k = 1, 3, ..., n_max.
     """
-    t = np.asarray(t, dtype=float)
-    s = np.asarray(stress, dtype=float)
+    from .errors import check_positive
+
+    try:
+        t = np.asarray(t, dtype=float)
+        s = np.asarray(stress, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidParameter("t and stress must be arrays of real numbers") from None
+    if t.ndim != 1 or s.shape != t.shape:
+        raise InvalidParameter(f"t and stress must be 1-d arrays of equal length (shapes {t.shape}, {s.shape})")
+    if t.size < 4:
+        raise InvalidParameter(f"fft_harmonics needs at least 4 samples, got {t.size}")
+    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(s))):
+        raise InvalidParameter("t and stress must be finite")
+    check_positive("omega", omega)
+    check_positive("gamma", gamma)
+    n_max = int(n_max)
+    if n_max < 1:
+        raise InvalidParameter(f"n_max={n_max} must be >= 1")
+    dt = np.diff(t)
+    if not np.all(dt > 0) or np.max(np.abs(dt - dt[0])) > 1e-9 * abs(dt[0]) * t.size:
+        raise InvalidParameter("t must be equally spaced and increasing")
     M = s.size
     period = 2 * math.pi / float(omega)
-    ncyc = int(round((t[-1] - t[0] + (t[1] - t[0])) / period))
-    if ncyc < 1:
-        raise InvalidParameter("the samples must cover at least one period")
+    span = (t[-1] - t[0] + (t[1] - t[0])) / period
+    ncyc = int(round(span))
+    if ncyc < 1 or abs(span - ncyc) > 1e-6:
+        raise InvalidParameter(f"the samples must cover a whole number of periods (they cover {span:.6g})")
     c = np.fft.rfft(s) * 2.0 / M
     # phase of the first sample time
     ks = np.arange(1, n_max + 1, 2)
@@ -302,6 +322,8 @@ def read_laos(path):
             lines = fh.read().splitlines()
     except OSError as exc:
         raise InvalidParameter(f"{p}: cannot be read ({exc.strerror})") from None
+    except UnicodeDecodeError:
+        raise InvalidParameter(f"{p}: not a UTF-8 text file") from None
     if not lines:
         raise InvalidParameter(f"{p}: empty file")
     params = {}
@@ -317,12 +339,15 @@ def read_laos(path):
         f = ln.split()
         if not f or ln.lstrip().startswith("#"):
             continue
+        if f[:3] == ["time", "gamma", "sigma"]:
+            continue
         try:
-            rows.append([float(x) for x in f[:3]])
+            vals = [float(x) for x in f[:3]]
         except ValueError:
-            if f[:3] == ["time", "gamma", "sigma"]:
-                continue
             raise InvalidParameter(f"{p}: line {no}: {ln!r} is not numeric") from None
+        if len(vals) < 3:
+            raise InvalidParameter(f"{p}: line {no}: {len(vals)} fields, need 3 (time, strain, stress)")
+        rows.append(vals)
     a = np.array(rows, dtype=float).reshape(-1, 3)
     return params, a[:, 0], a[:, 1], a[:, 2]
 
@@ -330,10 +355,15 @@ def read_laos(path):
 def read_waveform_csv(path):
     """Read a waveform CSV written by :meth:`Waveform.write`: (metadata dict, t, strain, stress)."""
     p = os.fspath(path)
-    with open(p, encoding="utf-8") as fh:
-        lines = fh.read().splitlines()
+    try:
+        with open(p, encoding="utf-8") as fh:
+            lines = fh.read().splitlines()
+    except OSError as exc:
+        raise InvalidParameter(f"{p}: cannot be read ({exc.strerror})") from None
+    except UnicodeDecodeError:
+        raise InvalidParameter(f"{p}: not a UTF-8 text file") from None
     meta, rows = {}, []
-    for ln in lines:
+    for no, ln in enumerate(lines, start=1):
         if ln.startswith("#"):
             body = ln[1:].strip()
             if "=" in body and not body.startswith("harmonic"):
@@ -343,6 +373,13 @@ def read_waveform_csv(path):
         if ln.startswith("t,"):
             continue
         if ln.strip():
-            rows.append([float(x) for x in ln.split(",")])
+            f = ln.split(",")
+            try:
+                vals = [float(x) for x in f]
+            except ValueError:
+                raise InvalidParameter(f"{p}: line {no}: {ln!r} is not numeric") from None
+            if len(vals) != 3:
+                raise InvalidParameter(f"{p}: line {no}: {len(vals)} fields, need 3 (t, strain, stress)")
+            rows.append(vals)
     a = np.array(rows, dtype=float).reshape(-1, 3)
     return meta, a[:, 0], a[:, 1], a[:, 2]
