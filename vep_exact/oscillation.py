@@ -372,13 +372,13 @@ class _PowerNS(_SParam):
     graded geometrically towards s = 0.
     """
 
-    graded_top = True
+    graded_top = 0.0
 
     def __init__(self, yf, ctx):
         super().__init__(yf, ctx)
         self.n = yf._n(ctx)
         self.b = 1 / self.n
-        self.graded_top = float(yf.n) != round(float(yf.n))
+        self.graded_top = float(yf.n) if float(yf.n) != round(float(yf.n)) else 0.0
 
     def _xzvq(self, s):
         ctx = self.ctx
@@ -636,11 +636,12 @@ def cycle_amplitude(material, gamma, ctx=None, *, dps=None):
 _T_EDGES = (0.0, 0.25, 0.75, 1.75, 3.75, 7.75, 15.75, 31.75, 47.75, 63.75, 79.75, 95.75, 111.75, 127.75)
 
 
-def _panels(sm, Sstar, ctx, graded_top=False):
+def _panels(sm, Sstar, ctx, graded_top=0.0):
     """Panel edges on [max(sm, -S*), 0] graded towards both ends; bool: bottom end is the singular s_m.
 
-    ``graded_top``: add 12 geometrically shrinking panels (ratio 2) towards s = 0
-    for integrands that are not analytic there (power law with non-integer n).
+    ``graded_top`` (> 0: the exponent n of a power law with non-integer n, whose
+    integrands are not analytic at s = 0): add geometrically shrinking panels
+    (ratio 2) towards s = 0, 12 in float64, about 3.3 (dps + 3)/(n + 1) in mp.
     Returns (lo, hi, singular) arrays of shape (N, P).
     """
     N = len(sm)
@@ -652,7 +653,8 @@ def _panels(sm, Sstar, ctx, graded_top=False):
     if graded_top:
         # panels [-h 2^-(k), -h 2^-(k+1)] inside the first fixed panel, h = min(half, 0.25)
         h0 = ctx.where(half < 0.25, half, 0.25 + 0 * half)
-        K = 12 if not ctx.is_mp else int(1.7 * ctx.dps) + 4
+        # the singular part ~ (-s)^(n+2) of the smallest panel is below the working precision
+        K = 12 if not ctx.is_mp else int(3.33 * (ctx.dps + 3) / (graded_top + 1)) + 2
         lo_ = -h0 * ctx.convert(2) ** (-K)
         los.append(lo_)
         his.append(0 * h0)
@@ -706,11 +708,28 @@ def _rules(ctx):
     """Two Gauss-Legendre rules on [0, 1] (the second, coarser, gives the error estimate)."""
     if not ctx.is_mp:
         return ctx.gauss_legendre(24), ctx.gauss_legendre(16)
-    n_needed = 0.9 * ctx.dps + 8
+    n_needed = 0.5 * ctx.dps + 6
     degree = 1
     while 3 * 2 ** (degree - 1) < n_needed:
         degree += 1
     return _mp_nodes(ctx, degree), _mp_nodes(ctx, degree - 1)
+
+
+def _rule_error(q, q2, ctx):
+    """Error estimate of the fine rule from its difference with the coarse one.
+
+    The panel rules converge geometrically, so the error of the fine rule is
+    about the coarse error raised to the ratio of node counts: 24/16 = 1.5 in
+    float64, 2 in mp; estimate 10 |d| (|d|/|q|)^(ratio - 1) with d = q - q2
+    (the QUADPACK-style heuristic), never below 4 ulp of q.
+    """
+    d = np.abs(np.asarray(ctx.to_float(q - q2), dtype=float))
+    qa = np.abs(np.asarray(ctx.to_float(q), dtype=float))
+    p = 1.0 if ctx.is_mp else 0.5
+    with np.errstate(all="ignore"):
+        rel = np.where(qa > 0, d / np.where(qa > 0, qa, 1.0), 1.0)
+        est = 10 * d * np.minimum(rel, 1.0) ** p
+    return np.maximum(est, 4 * float(ctx.eps) * qa)
 
 
 def _gprime_plastic(st, ctx):
@@ -729,7 +748,7 @@ def _gprime_plastic(st, ctx):
     digits = 17.0 if not ctx.is_mp else ctx.dps + 3.0
     Sstar_f = digits * math.log(10) + 4 + 0.5 * np.log(np.maximum(ratio, 1.0))
     Sstar = ctx.array(Sstar_f)
-    lo, hi, sing = _panels(sm, Sstar, ctx, getattr(sp, "graded_top", False))
+    lo, hi, sing = _panels(sm, Sstar, ctx, getattr(sp, "graded_top", 0.0))
     width = hi - lo
 
     def integrand(s, gg, smm, Umm):
@@ -757,7 +776,7 @@ def _gprime_plastic(st, ctx):
     q, q2 = results
     gam2 = g * g
     val = 2 * q / (ctx.pi * gam2)
-    e_quad = np.abs(np.asarray(ctx.to_float(q - q2), dtype=float)) * 2 / (math.pi * np.asarray(ctx.to_float(gam2), dtype=float))
+    e_quad = _rule_error(q, q2, ctx) * 2 / (math.pi * np.asarray(ctx.to_float(gam2), dtype=float))
     # tail beyond S*: int sqrt(D E) w ds <= 2 gamma a e^{-S*}
     tail = 2 * 2 * float(sp.a) * np.exp(-Sstar_f) / (math.pi * np.asarray(ctx.to_float(g), dtype=float))
     out[idx] = val
@@ -787,7 +806,7 @@ def _gsecond_quad(st, ctx):
     Sstar_f = digits * math.log(10) + 6 + np.log(np.maximum(ratio, 1.0))
     Sstar = ctx.array(Sstar_f)
     trunc = np.asarray(sm <= -Sstar, dtype=bool)
-    lo, hi, sing = _panels(sm, Sstar, ctx, getattr(sp, "graded_top", False))
+    lo, hi, sing = _panels(sm, Sstar, ctx, getattr(sp, "graded_top", 0.0))
     width = hi - lo
     results = []
     for (x, wts) in _rules(ctx):
@@ -802,7 +821,7 @@ def _gsecond_quad(st, ctx):
     q, q2 = results
     byparts = Um * Lpm - (Um * Um - sp.Uy * sp.Uy) / 2 - q
     out[idx] = ctx.where(trunc, byparts, q)
-    e = np.abs(np.asarray(ctx.to_float(q - q2), dtype=float))
+    e = _rule_error(q, q2, ctx)
     tail = (Sstar_f + 2) * np.exp(-Sstar_f) * float(sp.a) * float(sp.a) * 4
     err[idx] = e + np.where(trunc, tail, 0.0) + np.where(trunc, 8 * float(ctx.eps) * np.abs(
         np.asarray(ctx.to_float(Um * Lpm), dtype=float)), 0.0)
@@ -932,8 +951,8 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None) -> ModuliResult:
     loss = mu * g2 + eta * om
     scale = float(mu)
     # quadrature estimate + rounding of the closed forms (a few ulp of the values)
-    e1 = np.asarray(e1, dtype=float) * scale + 8 * float(ctx.eps) * np.abs(np.asarray(ctx.to_float(storage), dtype=float))
-    e2 = np.asarray(e2, dtype=float) * scale + 8 * float(ctx.eps) * np.abs(np.asarray(ctx.to_float(loss), dtype=float))
+    e1 = np.asarray(e1, dtype=float) * scale + 32 * float(ctx.eps) * np.abs(np.asarray(ctx.to_float(storage), dtype=float))
+    e2 = np.asarray(e2, dtype=float) * scale + 32 * float(ctx.eps) * np.abs(np.asarray(ctx.to_float(loss), dtype=float))
     err = np.maximum(e1, e2)
     if shape == ():
         return ModuliResult(g[0], om, storage[0], loss[0], err.reshape(()), Um[0], ctx,

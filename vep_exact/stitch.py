@@ -111,9 +111,11 @@ def strain_history(yield_function, turning_points, U0=0, ctx=None, *, dps=None) 
         raise InvalidParameter("turning_points must hold at least two strains (a start and one turning point)")
     for i, p in enumerate(pts):
         if not isinstance(p, str):
-            check_real(f"turning_points[{i}]", p)
+            check_real(f"turning_points[{i}]", float(p))
     pts = [ctx.convert(p) for p in pts]
-    U = ctx.convert(U0 if isinstance(U0, str) else check_real("U0", U0))
+    if not isinstance(U0, str):
+        check_real("U0", float(U0))
+    U = ctx.convert(U0)  # the value itself, not its float (mp states keep all digits)
     prev_dir = 0
     segs = []
     for i in range(1, len(pts)):
@@ -171,6 +173,6 @@ def half_cycle_map(yield_function, gamma, U_start, ctx):
 
     (An equation of the cycle: the periodic state solves half_cycle_map(-U_m) = U_m.)
     """
-    from .shear import leg
-
-    return leg(yield_function, U_start, 2 * gamma, ctx)
+    ctx = as_context(ctx)
+    g = ctx.convert(gamma)
+    return strain_history(yield_function, [-g, g], U0=U_start, ctx=ctx).segments[-1].U1
