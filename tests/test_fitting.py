@@ -268,6 +268,16 @@ def test_fit_fixed_parameters_weights_and_relative_residuals():
     assert not math.isfinite(fit_w.stderr["eta"]) or fit_w.stderr["eta"] > 100 * fit.stderr["mu"]
 
 
+def test_fit_of_a_sweep_that_stops_early_needs_U_Y():
+    mu, eta, UY = 100.0, 15.0, 0.2
+    g = UY * np.geomspace(1e-2, 1.5, 30)  # hardly beyond the yield: no power-law tail for the recipe
+    gp, gpp = model_moduli("heaviside", mu, eta, UY, g, 1.0, model=heaviside_closed_form)
+    with pytest.raises(InvalidParameter, match="give a starting value"):
+        fit_sweep(g, gp, gpp, model=heaviside_closed_form)
+    fit = fit_sweep(g, gp, gpp, model=heaviside_closed_form, start={"U_Y": 0.15})
+    assert fit.params["U_Y"] == pytest.approx(UY, rel=1e-8) and "recipe not applicable" in fit.start.notes[0]
+
+
 def test_fit_bad_inputs():
     g, gp, gpp = _sweep("heaviside", 1.0, 0.1, 0.1, model=heaviside_closed_form)
     m = heaviside_closed_form

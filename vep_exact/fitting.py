@@ -577,9 +577,23 @@ def fit_sweep(sweep, Gp=None, Gpp=None, *, omega=1.0, yield_function="heaviside"
 
     # starting point: the recipe, then the user's start, then the fixed values
     q0 = fix.get("U_y", None)
-    rec = recipe(sw, omega=omega, yield_function=kind,
-                 U_y_ratio=U_y_ratio if q0 is None or "U_Y" not in fix else q0 / fix["U_Y"],
-                 n=fix.get("n", n))
+    ratio = U_y_ratio if q0 is None or "U_Y" not in fix else q0 / fix["U_Y"]
+    try:
+        rec = recipe(sw, omega=omega, yield_function=kind, U_y_ratio=ratio, n=fix.get("n", n))
+    except InvalidParameter as exc:
+        UY_given = fix.get("U_Y", (start or {}).get("U_Y"))
+        if UY_given is None:
+            raise InvalidParameter(f"{exc}; give a starting value start={{'U_Y': ...}} or fix U_Y") from None
+        # start from the lowest-amplitude points and the given U_Y
+        C = asymptotic_coefficient(kind, **({"U_y_ratio": ratio} if kind == "linear" else
+                                            {"n": fix.get("n", n)} if kind == "power" else {}))
+        k = min(3, len(sw))
+        mu0 = float(np.exp(np.mean(np.log(sw.Gp[:k]))))
+        eta0 = float(np.exp(np.mean(np.log((sw.Gpp / w_om)[:k]))))
+        UYg = float(UY_given)
+        gc = UYg * C ** (2.0 / 3.0)
+        rec = RecipeResult(mu0, eta0, UYg, C, gc, mu0 * gc ** 1.5, np.arange(k), np.arange(0), kind, {},
+                           (f"recipe not applicable ({exc}); started from the given U_Y",))
     p0 = {"mu": rec.mu, "eta": rec.eta, "U_Y": rec.U_Y}
     if kind == "linear":
         p0["U_y"] = float(U_y_ratio) * rec.U_Y
