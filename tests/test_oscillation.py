@@ -375,3 +375,60 @@ def test_bad_inputs(bad):
 def test_not_a_material():
     with pytest.raises(InvalidParameter, match="Material"):
         moduli(Linear(1.0, 0.1), 1.0)
+
+
+# ----------------------------------------------------------------------------- CLI
+def _run_cli(argv, capsys):
+    from vep_exact.cli import main
+
+    rc = main(argv)
+    cap = capsys.readouterr()
+    return rc, cap.out, cap.err
+
+
+def test_cli_moduli_json(capsys):
+    import json
+
+    rc, out, err = _run_cli(["moduli", "--yield", "heaviside", "--U_Y", "1", "--mu", "2", "--eta", "0.5",
+                             "--omega", "3", "--gamma", "0.5,2", "--json"], capsys)
+    assert rc == 0, err
+    rec = json.loads(out)
+    assert [r["gamma"] for r in rec] == [0.5, 2.0]
+    assert abs(rec[0]["storage_modulus"] - 2.0) < 1e-15 and abs(rec[0]["loss_modulus"] - 1.5) < 1e-15
+    # gamma = 2 U_Y: G' = mu (x - sin x)/(2 pi), x = pi; G'' = 4 mu (1/2)(1/2)/pi + eta omega
+    assert abs(rec[1]["storage_modulus"] - 2 * 0.5) < 1e-15
+    assert abs(rec[1]["loss_modulus"] - (2 / math.pi + 1.5)) < 1e-14
+    assert all("error_estimate" in r for r in rec)
+
+
+def test_cli_moduli_mp_csv(capsys):
+    rc, out, err = _run_cli(["moduli", "--yield", "linear", "--U_Y", "1", "--U_y", "0.5", "--gamma", "0.1:10:3:log",
+                             "--dps", "30", "--csv"], capsys)
+    assert rc == 0, err
+    lines = out.strip().splitlines()
+    assert lines[0].startswith("gamma,storage_modulus,loss_modulus,error_estimate")
+    assert len(lines) == 4
+    assert len(lines[2].split(",")[1]) > 25  # all digits kept
+
+
+def test_cli_cycle(capsys, tmp_path):
+    rc, out, err = _run_cli(["cycle", "--yield", "power", "--U_Y", "1", "--n", "2", "--gamma", "1.8",
+                             "--points", "8"], capsys)
+    assert rc == 0, err
+    assert "# U_m" in out and "harmonic 3" in out and "LAOS" in out
+    rows = [l for l in out.splitlines() if l and not l.startswith("#")]
+    assert len(rows) == 9  # header + 8 samples
+
+
+@pytest.mark.parametrize("argv", [
+    ["moduli", "--yield", "linear", "--U_Y", "1", "--gamma", "0"],
+    ["moduli", "--yield", "linear", "--U_Y", "1", "--gamma", "inf"],
+    ["moduli", "--yield", "linear", "--U_Y", "1", "--gamma", "1", "--omega", "-1"],
+    ["moduli", "--yield", "linear", "--U_Y", "1", "--gamma", "1", "--dps", "12"],
+    ["cycle", "--yield", "linear", "--U_Y", "1", "--gamma", "-2"],
+    ["cycle", "--yield", "linear", "--U_Y", "1", "--gamma", "1", "--points", "1"],
+])
+def test_cli_bad_input(argv, capsys):
+    rc, out, err = _run_cli(argv, capsys)
+    assert rc == 2
+    assert err.startswith("vep: error:") and len(err.strip().splitlines()) == 1

@@ -1,0 +1,66 @@
+"""The exact periodic cycle of eps = gamma sin(omega t): time, strain, U, stress, and its harmonics.
+
+Prints ``--points`` samples over one period (from t = 0), then (in the table
+format) the cycle amplitude U_m, the switch times, the first-harmonic moduli
+and the odd harmonics with the Chebyshev LAOS measures.  ``--plot FILE``
+writes the Lissajous-Bowditch curves (needs matplotlib).
+
+Example::
+
+    vep cycle --yield linear --U_Y 1 --U_y 0.5 --gamma 1.8 --points 16
+"""
+
+from __future__ import annotations
+
+HELP = "the exact periodic cycle (t, strain, U, stress) and its harmonics"
+
+
+def add_arguments(p):
+    from ..cli import _int_arg, add_material_options, add_output_options
+
+    add_material_options(p)
+    p.add_argument("--gamma", required=True, help="strain amplitude (> 0)")
+    p.add_argument("--omega", default="1", help="pulsation in rad/s (> 0, default 1)")
+    p.add_argument("--points", type=_int_arg("points"), default=32, help="samples per period (default 32)")
+    p.add_argument("--harmonics", type=_int_arg("harmonics"), default=9, help="highest odd harmonic (default 9)")
+    p.add_argument("--plot", default=None, metavar="FILE", help="write the Lissajous curves to FILE (matplotlib)")
+    add_output_options(p)
+
+
+def run(args):
+    import sys
+
+    from ..cli import _number, context_from_args, emit, format_number, material_from_args
+    from ..errors import InvalidParameter
+    from ..laos import harmonics, laos_measures, plot_lissajous
+    from ..oscillation import moduli, periodic_cycle
+
+    material = material_from_args(args)
+    ctx = context_from_args(args)
+    gamma = _number("gamma", args.gamma)
+    omega = _number("omega", args.omega)
+    if args.points < 2 or args.points > 10_000_000:
+        raise InvalidParameter(f"--points={args.points} must be between 2 and 1e7")
+    if args.harmonics < 1:
+        raise InvalidParameter(f"--harmonics={args.harmonics} must be >= 1")
+    c = periodic_cycle(material, gamma, omega=omega, ctx=ctx)
+    emit(c.records(args.points), args, ctx, columns=["t", "strain", "U", "stress"])
+    if args.plot:
+        try:
+            plot_lissajous(c, args.plot, points=max(args.points, 256))
+        except OSError as exc:
+            raise InvalidParameter(f"--plot {args.plot!r}: {exc.strerror}") from None
+    if args.json or args.csv:
+        return 0
+    out = sys.stdout
+    r = moduli(material, gamma, omega=omega, ctx=ctx)
+    f = lambda x: format_number(x, ctx)  # noqa: E731
+    out.write(f"# U_m = {f(c.U_m)}\n")
+    out.write("# switch times = " + ", ".join(f(t) for t in c.switch_times) + "\n")
+    out.write(f"# G' = {f(r.storage)}  G'' = {f(r.loss)}  (error estimate {float(r.error_estimate):.2e})\n")
+    h = harmonics(c, nmax=args.harmonics)
+    for k, a, b in zip(h.n, h.storage, h.loss):
+        out.write(f"# harmonic {int(k)}: G'_n = {format_number(a, None)}  G''_n = {format_number(b, None)}\n")
+    ex = laos_measures(c)
+    out.write("# LAOS (exact): " + "  ".join(f"{k} = {f(v)}" for k, v in ex.items()) + "\n")
+    return 0

@@ -1,0 +1,37 @@
+"""Storage and loss moduli G'(gamma), G''(gamma) of the exact periodic cycle (paper eq. G''integral).
+
+The cycle of eps = gamma sin(omega t) is found as the fixed point of the
+half-cycle map; G' and G'' are its first harmonic (closed forms for
+Heaviside, quadrature with an error estimate otherwise).  omega enters only
+through the viscous term eta*omega of G''.
+
+Example::
+
+    vep moduli --yield power --U_Y 0.045 --n 2 --mu 1700 --eta 30 --gamma 1e-4:1:9:log --json
+"""
+
+from __future__ import annotations
+
+HELP = "storage and loss moduli G', G'' against the strain amplitude"
+
+
+def add_arguments(p):
+    from ..cli import add_material_options, add_output_options
+
+    add_material_options(p)
+    p.add_argument("--gamma", required=True, help="LIST_OR_RANGE of strain amplitudes (> 0)")
+    p.add_argument("--omega", default="1", help="pulsation in rad/s (> 0, default 1)")
+    add_output_options(p)
+
+
+def run(args):
+    from ..cli import _number, context_from_args, emit, material_from_args, parse_list_or_range
+    from ..oscillation import moduli
+
+    material = material_from_args(args)
+    ctx = context_from_args(args)
+    gamma = parse_list_or_range("gamma", args.gamma, ctx)
+    omega = _number("omega", args.omega)
+    res = moduli(material, gamma, omega=omega, ctx=ctx)
+    emit(res.records(), args, ctx, columns=["gamma", "storage_modulus", "loss_modulus", "error_estimate", "U_m"])
+    return 0
