@@ -71,13 +71,72 @@ def test_fft_of_written_samples_gives_the_exact_moduli(name, fmt, tmp_path):
         k, gp, gpp = fft_harmonics(t, stress, om, g, n_max=7)
         smax = float(np.max(np.abs(stress)))
         e = max(abs(gp[0] - float(w.storage)), abs(gpp[0] - float(w.loss)))
+        if w.harmonics:  # the exact odd harmonics 1..7 (vep_exact.laos)
+            hk = list(w.harmonics["k"])
+            idx = [hk.index(kk) for kk in k]
+            e = max(e, np.max(np.abs(gp - w.harmonics["Gp_k"][idx])), np.max(np.abs(gpp - w.harmonics["Gpp_k"][idx])))
         errs.append(e)
         assert e <= 40 * smax / N ** 2, (N, e, smax)
         # even harmonics vanish by the half-period antisymmetry sigma(t + T/2) = -sigma(t)
         c = np.fft.rfft(stress) / stress.size
         assert np.max(np.abs(c[4:2 * 7:4])) < 1e-12 * smax
-    print(f"{name} {fmt}: first-harmonic errors at N = 128, 512, 2048: {errs}")
+    print(f"{name} {fmt}: harmonic (1..7) errors at N = 128, 512, 2048: {errs}")
     assert errs[2] < errs[0] / 4 or errs[2] < 1e-11 * smax
+
+
+@pytest.mark.parametrize("name", list(MATERIALS))
+def test_harmonics_present_and_higher_harmonics_by_fft(name):
+    pytest.importorskip("vep_exact.laos")
+    mat, g, om = MATERIALS[name], GAMMA[name], 1.0
+    w = waveform(mat, g, om, points_per_cycle=4096, cycles=1, n_harmonics=9)
+    assert list(w.harmonics["k"]) == [1, 3, 5, 7, 9]
+    assert w.harmonics["Gp_k"][0] == pytest.approx(float(w.storage), rel=1e-10)
+    assert w.harmonics["Gpp_k"][0] == pytest.approx(float(w.loss), rel=1e-10)
+    k, gp, gpp = fft_harmonics(w.t, w.stress, om, g, n_max=9)
+    scale = float(np.max(np.abs(w.stress))) / g
+    assert np.max(np.abs(gp - w.harmonics["Gp_k"])) < 1e-5 * scale
+    assert np.max(np.abs(gpp - w.harmonics["Gpp_k"])) < 1e-5 * scale
+    assert abs(w.harmonics["Gp_k"][1]) > 1e-2 * scale  # a genuinely non-linear signal
+    text = w.csv_text()
+    assert "# harmonic 9:" in text and "LAOS measures (exact)" in text
+
+
+@pytest.mark.parametrize("name", ["linear", "sin2", "heaviside"])
+def test_chebyshev_coefficients_rebuild_the_elastic_and_viscous_stresses(name):
+    """Ewoldt et al. (2008): sigma'(x) = gamma sum e_n T_n(x), x = strain/gamma, and
+    sigma''(y) = gamma omega sum v_n T_n(y), y = rate/(gamma omega); sigma' and sigma'' are
+    rebuilt from the samples alone (mean and half-difference at equal strain, opposite rate)."""
+    pytest.importorskip("vep_exact.laos")
+    from numpy.polynomial import chebyshev as C
+
+    mat, g, om = MATERIALS[name], GAMMA[name], 1.3
+    N = 2048
+    w = waveform(mat, g, om, points_per_cycle=N, cycles=1, n_harmonics=61)
+    s = np.asarray(w.stress, dtype=float)
+    th = om * np.asarray(w.t, dtype=float)
+    # the sample at T/2 - t has the same strain and the opposite rate; at -t the same rate, opposite strain
+    j = np.arange(N)
+    mirror_strain = (N // 2 - j) % N
+    mirror_rate = (-j) % N
+    sig_el = 0.5 * (s + s[mirror_strain])      # elastic stress as a function of strain
+    sig_visc = 0.5 * (s + s[mirror_rate])      # viscous stress as a function of rate
+    x = np.sin(th)
+    y = np.cos(th)
+    e = np.zeros(62)
+    v = np.zeros(62)
+    e[w.chebyshev["k"]] = w.chebyshev["e_k"]
+    v[w.chebyshev["k"]] = w.chebyshev["v_k"]
+    scale = float(np.max(np.abs(s)))
+    err_e = np.max(np.abs(g * C.chebval(x, e) - sig_el)) / scale
+    err_v = np.max(np.abs(g * om * C.chebval(y, v) - sig_visc)) / scale
+    # without the (-1)^((n-1)/2) factor the reconstruction is wrong
+    bad = np.zeros(62)
+    bad[w.harmonics["k"]] = w.harmonics["Gp_k"]
+    err_bad = np.max(np.abs(g * C.chebval(x, bad) - sig_el)) / scale
+    print(f"{name}: Chebyshev reconstruction errors (61 terms): elastic {err_e:.2e}, viscous {err_v:.2e}; "
+          f"with G'_n instead of e_n: {err_bad:.2e}")
+    assert err_e < 2e-2 and err_v < 2e-2
+    assert err_bad > 10 * err_e
 
 
 @pytest.mark.parametrize("name", list(MATERIALS))
@@ -114,7 +173,7 @@ def test_custom_yield_function_waveform(tmp_path):
 def test_mp_waveform_agrees_with_float64():
     mat = Material("100", "15", Linear("0.2", "0.1"))
     w64 = waveform(mat, 1.0, 2.0, points_per_cycle=16, cycles=1)
-    wmp = waveform(mat, "1.0", "2.0", points_per_cycle=16, cycles=1, dps=30)
+    wmp = waveform(mat, "1.0", "2.0", points_per_cycle=16, cycles=1, dps=30, n_harmonics=3)
     assert wmp.ctx.is_mp
     a = np.array([float(x) for x in wmp.stress])
     assert np.allclose(a, np.asarray(w64.stress, dtype=float), rtol=0, atol=1e-12 * 100)

@@ -151,8 +151,18 @@ class Waveform:
         if not h or "k" not in h:
             return []
         out = []
+        c = self.chebyshev
         for i, k in enumerate(h["k"]):
-            out.append(f"# harmonic {int(k)}: G'_{int(k)}={self._fmt(h['Gp_k'][i])} G''_{int(k)}={self._fmt(h['Gpp_k'][i])}")
+            line = (f"# harmonic {int(k)}: G'_{int(k)}={self._fmt(h['Gp_k'][i])} Pa "
+                    f"G''_{int(k)}={self._fmt(h['Gpp_k'][i])} Pa")
+            if c and "e_k" in c:
+                line += f" e_{int(k)}={self._fmt(c['e_k'][i])} Pa v_{int(k)}={self._fmt(c['v_k'][i])} Pa.s"
+            out.append(line)
+        names = {"G_M": ("G'_M", " Pa"), "G_L": ("G'_L", " Pa"), "eta_M": ("eta'_M", " Pa.s"),
+                 "eta_L": ("eta'_L", " Pa.s"), "S": ("S", ""), "T": ("T", "")}
+        meas = [f"{label}={self._fmt(c[k])}{unit}" for k, (label, unit) in names.items() if c and k in c]
+        if meas:
+            out.append("# LAOS measures (exact): " + " ".join(meas))
         return out
 
     def write(self, dest, format="csv"):
@@ -263,8 +273,21 @@ def _scalar(x):
     return x
 
 
-def _laos_adapter(laos, material, gamma, omega, nh, ctx, cyc):  # filled in against the actual laos API
-    return {}, {}
+def _laos_adapter(laos, material, gamma, omega, nh, ctx, cyc):
+    """Harmonics and Chebyshev coefficients from :func:`vep_exact.laos.harmonics` and
+    :func:`vep_exact.laos.laos_measures` (exact closed forms of G'_M, G'_L, eta'_M, eta'_L, S, T)."""
+    h = laos.harmonics(cyc, nmax=nh)
+    Gs = np.asarray(h.storage, dtype=float)
+    Gl = np.asarray(h.loss, dtype=float)
+    mag = np.hypot(Gs, Gl)
+    harm = {"k": np.asarray(h.n), "Gp_k": Gs, "Gpp_k": Gl,
+            "intensity": mag / mag[0] if mag[0] > 0 else np.zeros_like(mag)}
+    cheb = {"k": np.asarray(h.n), "e_k": np.asarray(h.e, dtype=float), "v_k": np.asarray(h.v, dtype=float)}
+    try:
+        cheb.update(laos.laos_measures(cyc))
+    except (AttributeError, TypeError):  # pragma: no cover - older laos
+        pass
+    return harm, cheb
 
 
 # ---------------------------------------------------------------------------- checking tools
