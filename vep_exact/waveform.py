@@ -57,12 +57,16 @@ class Waveform:
     storage, loss : numbers
         Exact first-harmonic moduli G', G'' (Pa).
     harmonics : dict
-        Exact odd harmonics of the stress: ``k`` (orders), ``Gp_k``, ``Gpp_k``
-        (sigma = gamma sum_k [G'_k sin(k omega t) + G''_k cos(k omega t)]), and
-        ``intensity`` = |G*_k| / |G*_1|.
+        Exact odd harmonics of the stress (:func:`vep_exact.laos.harmonics`, Gauss-Legendre
+        on the smooth pieces of the cycle; float64 numbers even in mp): ``k`` (orders),
+        ``Gp_k``, ``Gpp_k`` (sigma = gamma sum_k [G'_k sin(k omega t) + G''_k cos(k omega t)]),
+        and ``intensity`` = |G*_k| / |G*_1|.  Empty with ``analysis=False``.
     chebyshev : dict
-        Exact Chebyshev coefficients ``e_k`` (Pa) and ``v_k`` (Pa s) of the elastic and
-        viscous stresses (Ewoldt et al. 2008), k odd.
+        Chebyshev coefficients ``e_k`` (Pa) and ``v_k`` (Pa s) of the elastic and viscous
+        stresses (Ewoldt, Hosoi & McKinley 2008: sigma'(x) = gamma sum e_k T_k(x),
+        x = strain/gamma; sigma''(y) = gamma omega sum v_k T_k(y), y = rate/(gamma omega)),
+        and the exact LAOS measures ``G_M``, ``G_L``, ``eta_M``, ``eta_L``, ``S``, ``T``
+        (:func:`vep_exact.laos.laos_measures`).
     ctx : context
     """
 
