@@ -44,7 +44,7 @@ __all__ = ["register_section", "registered_sections", "document_sections", "plai
            "DEFAULT_DOCUMENT"]
 
 #: modules imported before building the full document (each may call register_section)
-CONTRIBUTOR_MODULES: list = []
+CONTRIBUTOR_MODULES: list = ["vep_exact.moduli_symbolic"]
 
 #: the checked-in document of the built-in yield functions, relative to the repository root
 DEFAULT_DOCUMENT = os.path.join("derivations", "vep_derivations.tex")
