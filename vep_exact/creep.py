@@ -130,14 +130,20 @@ class Segment:
     rate_inf: object = 0.0          # strain rate as t -> inf on this segment (last segment only)
 
 
-def _elastic_segment(ctx, kind, t0, u_s, P, d, mu, eta, dur, u_end):
-    """Elastic segment in the frame of direction d: u = u_s + P (1 - exp(-tau/lambda))."""
+def _elastic_segment(ctx, kind, t0, u_s, P, d, mu, eta, dur, u_end, sp):
+    """Elastic segment in the frame of direction d: u = u_s + P (1 - exp(-tau/lambda)) = s - P exp(-tau/lambda).
+
+    The first form is used near the start (x < log 2), the second further on, so
+    that U keeps its relative accuracy both near U_s and near the asymptote s
+    (e.g. recovery towards s = 0).
+    """
 
     def evaluate(tau):
         x = ctx.array(tau) * mu / eta
         em = -ctx.expm1(-x)              # 1 - e^-x, accurate for small x
-        u = u_s + P * em
-        rate = P * ctx.exp(-x) * mu / eta
+        ex = ctx.exp(-x)
+        u = ctx.where(x < 0.6931471805599453, u_s + P * em, sp - P * ex)
+        rate = P * ex * mu / eta
         return d * u, d * rate, d * P * em
 
     t1 = t0 + dur if not _is_inf(ctx, dur) else ctx.inf
@@ -194,6 +200,19 @@ def _kappa_inverse(ctx, fr, kappa):
     return w, delta
 
 
+def _log_w0_over_w(ctx, fr, kappa):
+    """log(w0/w) = g kappa + log1p(w0 kappa R(g kappa)): finite even where w underflows."""
+    x = fr.g * kappa
+    return x + ctx.log1p(fr.w0 * kappa * _R(ctx, x))
+
+
+def _log1p_delta_over(ctx, fr, c, w, delta, kappa):
+    """log1p(Delta/(c + w)) = log((c + w0)/(c + w)); c is c1 or c2 (0 or g)."""
+    if c == 0:
+        return _log_w0_over_w(ctx, fr, kappa)
+    return ctx.log1p(delta / (c + w))
+
+
 def _linear_plastic(ctx, fr, a, d, mu, eta, t0):
     """Plastic segment of Linear (slope 1/a of h) / PowerLaw n = 1 (a = U_Y)."""
 
@@ -202,7 +221,7 @@ def _linear_plastic(ctx, fr, a, d, mu, eta, t0):
         w, delta = _kappa_inverse(ctx, fr, kappa)
         u = fr.v0 + delta
         rate = (fr.c1 + w) * mu / eta
-        strain = a * ctx.log1p(delta / (fr.c2 + w))
+        strain = a * _log1p_delta_over(ctx, fr, fr.c2, w, delta, kappa)
         return d * u, d * rate, d * strain
 
     return Segment("plastic", t0, ctx.inf, d * fr.v0, evaluate, rate_inf=d * fr.c1 * mu / eta)
@@ -215,8 +234,8 @@ def _power2_plastic(ctx, fr, d, mu, eta, t0):
     cY = Y / (2 * (sp + Y))          # gamma * U_Y^2
     tol = 8 * ctx.eps
 
-    def extra(w, delta):
-        return ctx.log1p(delta / (fr.c1 + w)) + ctx.log1p(delta / (Y + fr.v0))
+    def extra(w, delta, k):
+        return _log1p_delta_over(ctx, fr, fr.c1, w, delta, k) + ctx.log1p(delta / (Y + fr.v0))
 
     def evaluate(tau):
         T = ctx.array(tau) * mu / eta        # t / lambda
@@ -225,9 +244,10 @@ def _power2_plastic(ctx, fr, d, mu, eta, t0):
         k = hi
         for _ in range(200):
             w, delta = _kappa_inverse(ctx, fr, k)
-            F = half * k + cY * extra(w, delta) - T
+            F = half * k + cY * extra(w, delta, k) - T
             u = fr.v0 + delta
-            dF = half + cY * w * (w + fr.g) * (1 / (fr.c1 + w) + 1 / (Y + u))
+            a1 = (w + fr.g) if fr.c1 == 0 else w * (w + fr.g) / (fr.c1 + w)   # w(w+g)/(c1+w), no 0*inf
+            dF = half + cY * (a1 + w * (w + fr.g) / (Y + u))
             lo = ctx.where(F < 0, k, lo)
             hi = ctx.where(F > 0, k, hi)
             kn = k - F / dF
@@ -242,7 +262,7 @@ def _power2_plastic(ctx, fr, d, mu, eta, t0):
         w, delta = _kappa_inverse(ctx, fr, k)
         u = fr.v0 + delta
         rate = (fr.c1 + w) * mu / eta
-        strain = half * (ctx.log1p(delta / (Y + fr.v0)) + ctx.log1p(delta / (fr.c2 + w)))
+        strain = half * (ctx.log1p(delta / (Y + fr.v0)) + _log1p_delta_over(ctx, fr, fr.c2, w, delta, k))
         return d * u, d * rate, d * strain
 
     return Segment("plastic", t0, ctx.inf, d * fr.v0, evaluate, rate_inf=d * fr.c1 * mu / eta)
@@ -317,6 +337,9 @@ class _Generic:
             self._k = yf._k(ctx)
         if isinstance(yf, PowerLaw):
             self._n = yf._n(ctx)
+        # the integrand is not analytic at U = 0 (z = z0) for h = U^n with non-integer n
+        self._rough0 = not (isinstance(yf, Sin2) or (isinstance(yf, PowerLaw) and float(yf.n).is_integer()))
+        self._rough0 = self._rough0 and fr.v0 == 0
         if isinstance(yf, Linear):
             self._a = yf.U_Y_in(ctx) - yf.U_y_in(ctx)
 
@@ -364,7 +387,11 @@ class _Generic:
         ctx = self.ctx
         if ctx.is_mp:
             m = ctx.mp
-            return tuple(m.quad(lambda z, i=i: self._integrands_mp(z)[i], [za, zb]) for i in which)
+            # Gauss-Legendre on smooth panels; tanh-sinh where the panel ends at U = 0 for a
+            # power law (h = U^n is not analytic there)
+            method = "tanh-sinh" if (self._rough0 and zb == self.z0) else "gauss-legendre"
+            return tuple(m.quad(lambda z, i=i: self._integrands_mp(z)[i], [za, zb], method=method)
+                         for i in which)
         lo, wt = _tanh_sinh()
         width = zb - za
         # nodes measured from the nearer endpoint
@@ -372,9 +399,20 @@ class _Generic:
         vals = self.integrands(nodes)
         return tuple(width * float(np.dot(wt, vals[i])) for i in which)
 
+    def _next_width(self):
+        """Panel width in z: 1, doubled (up to 64) while dt/dz is flat (simple-pole regime)."""
+        if len(self.zs) < 3:
+            return self.delta_z
+        wprev = self.zs[-2] - self.zs[-1]
+        c1 = self.integrands(self.zs[-1])[0]
+        c0 = self.integrands(self.zs[-2])[0]
+        if 0.95 < c1 / c0 < 1.05:
+            return min(2 * wprev, 64)
+        return self.delta_z
+
     def extend_to(self, tmax):
         while self.T[-1] < tmax and self.zs[-1] > self.zmin:
-            za = self.zs[-1] - self.delta_z
+            za = self.zs[-1] - self._next_width()
             It, Ie = self.integrate(za, self.zs[-1])
             self.zs.append(za)
             self.T.append(self.T[-1] + It)
@@ -433,9 +471,10 @@ class _Generic:
         ctx = self.ctx
         zJ = self.zs[-1]
         ct, ce = self.integrands(zJ)
-        ct1, ce1 = self.integrands(zJ + self.delta_z)
-        bt = ctx.log(ct / ct1) / self.delta_z      # growth rate of dt/dz towards -z
-        be = ctx.log(ce / ce1) / self.delta_z if ce1 != 0 and ce != 0 else 0 * ct
+        dzl = self.zs[-2] - zJ if len(self.zs) > 1 else self.delta_z
+        ct1, ce1 = self.integrands(zJ + dzl)
+        bt = ctx.log(ct / ct1) / dzl      # growth rate of dt/dz towards -z
+        be = ctx.log(ce / ce1) / dzl if ce1 != 0 and ce != 0 else 0 * ct
         dt = tau - self.T[-1]
         if ctx.fabs(bt) < 1e-3:
             dz = dt / ct
@@ -561,12 +600,12 @@ def creep_segments(material: Material, sigma, U0, ctx, t0=0):
     if u0 < 0:                                         # elastic unloading towards s
         if sp > 0:
             dur = lam * ctx.log1p(-u0 / sp)
-            segs.append(_elastic_segment(ctx, "unloading", t, u0, P, d, mu, eta, dur, 0 * u0))
+            segs.append(_elastic_segment(ctx, "unloading", t, u0, P, d, mu, eta, dur, 0 * u0, sp))
             t = t + dur
             u0 = 0 * u0
             P = sp
         else:
-            segs.append(_elastic_segment(ctx, "unloading", t, u0, P, d, mu, eta, ctx.inf, None))
+            segs.append(_elastic_segment(ctx, "unloading", t, u0, P, d, mu, eta, ctx.inf, None, sp))
             return segs, info
     Uy, Y = yf.U_y_in(ctx), yf.U_Y_in(ctx)
     v0 = u0
@@ -574,11 +613,11 @@ def creep_segments(material: Material, sigma, U0, ctx, t0=0):
         Ey = d * stress_difference(ctx, sigma, mu_raw, d * Uy) / mu      # s - U_y
         if Ey > 0:
             dur = lam * ctx.log1p((Uy - u0) / Ey)
-            segs.append(_elastic_segment(ctx, "elastic", t, u0, P, d, mu, eta, dur, Uy))
+            segs.append(_elastic_segment(ctx, "elastic", t, u0, P, d, mu, eta, dur, Uy, sp))
             t = t + dur
             v0 = Uy
         else:
-            segs.append(_elastic_segment(ctx, "elastic", t, u0, P, d, mu, eta, ctx.inf, None))
+            segs.append(_elastic_segment(ctx, "elastic", t, u0, P, d, mu, eta, ctx.inf, None, sp))
             return segs, info
     info.onset_time = t
     EY = d * stress_difference(ctx, sigma, mu_raw, d * Y) / mu           # s - U_Y
