@@ -11,7 +11,8 @@ the paper's eq. ``eq-evol-u-smooth`` reads dU/d(eps) = 1 - h(U), hence
 
 * its inverse U(u0, delta) after a loading strain delta (Table I, eq.
   ``finite_Um``) where sympy can solve for U,
-* the hardening modulus K = 1/h - 1 (section "Elastic, plastic, viscous model"),
+* the hardening modulus in units of mu, K/mu = 1/h - 1 (section "Elastic, plastic, viscous model";
+  the paper prints K = 1/h - 1 without the factor mu),
 * the creep time t(U)/lambda = int_{u0}^{U} dV / ((s - V)(1 - h(V))) at a
   constant applied stress sigma = mu s (section "Creep"; eta dU/dt =
   (sigma - mu U)(1 - h(U)) on a loading branch), by partial fractions,
@@ -94,7 +95,7 @@ class BranchSolution:
     loading : U(u0, delta), the inverse (Table I, eq. finite_Um), or None where not closed
     strain_from_rest : eps(U) from U = 0 (elastic part U_y included)
     from_rest : U(eps) from rest (Table I column), or None
-    hardening : K(U) = 1/h - 1
+    hardening : K(U)/mu = 1/h - 1 (K = d sigma/d eps_P = mu (1/h - 1))
     creep : t(U)/lambda from u0 at constant s = sigma/mu, or None where no closed form is derived
     cycle_equation : sympy Eq for U_m(gamma)
     cycle_solution : U_m(gamma) where closed, else None
@@ -121,7 +122,7 @@ class BranchSolution:
         """(text, expression) pairs, in the order of the derivation document."""
         out = [
             ("Yield function $h(U)$ for $U \\ge 0$:", sp.Eq(sp.Symbol("h"), self.h)),
-            ("Hardening modulus $K = 1/h - 1$ on the plastic branch:", sp.Eq(sp.Symbol("K"), self.hardening)),
+            ("Hardening modulus $K = d\\sigma/d\\varepsilon_P = \\mu (1/h - 1)$ on the plastic branch (the paper omits $\\mu$):", sp.Eq(sp.Symbol("K") / sp.Symbol("mu"), self.hardening)),
         ]
         if self.strain is not None:
             integral = sp.Integral(1 / (1 - self.h_branch.subs(U, V)), (V, u0, U))
