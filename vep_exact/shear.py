@@ -34,16 +34,15 @@ def _yield_of(obj) -> YieldFunction:
 
 
 def _finite_array(name, values, ctx):
-    arr = np.asarray(values, dtype=object if ctx.is_mp else float) if not isinstance(values, str) else None
-    if arr is None:
-        raise InvalidParameter(f"{name}={values!r} must be a number or an array of numbers")
+    """``values`` (number, str, list or array) as numbers of ``ctx``, or InvalidParameter if not finite reals."""
     try:
-        f = np.asarray(ctx.to_float(ctx.array(values)), dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InvalidParameter(f"{name} must hold real numbers ({exc})") from None
+        arr = ctx.array(values)
+        f = np.asarray(ctx.to_float(arr), dtype=float)
+    except (TypeError, ValueError, ArithmeticError) as exc:
+        raise InvalidParameter(f"{name}={values!r} must be a real number or an array of real numbers ({exc})") from None
     if not np.all(np.isfinite(f)):
         raise InvalidParameter(f"{name} must be finite (got {values!r})")
-    return ctx.array(values)
+    return arr
 
 
 def leg(yield_function, U0, increment, ctx=None, *, dps=None):
