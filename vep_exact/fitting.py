@@ -405,7 +405,7 @@ class FitResult:
         Weighted residuals of G' (row 0) and G'' (row 1).
     rss, aic, bic : float
         Residual sum of squares, and AIC = N ln(RSS/N) + 2p, BIC = N ln(RSS/N) + p ln N,
-        N = 2m residuals, p free parameters.
+        N = number of residuals with non-zero weight (2m without weights), p free parameters.
     start : RecipeResult
         The recipe the fit started from.
     success : bool
@@ -439,6 +439,7 @@ class FitResult:
 
     @property
     def n_data(self):
+        """Number of residuals (2 per point, including any of zero weight)."""
         return 2 * self.gamma.size
 
     @property
@@ -787,9 +788,11 @@ def fit_sweep(sweep, Gp=None, Gpp=None, *, omega=1.0, yield_function="heaviside"
     p = to_params(z)
     r = resid(z)
     rss = float(r @ r)
-    N = 2 * m
+    N = int(np.count_nonzero(W))  # residuals that carry information (zero weights do not count)
     k_free = len(free)
-    s2 = rss / max(N - k_free, 1)
+    if N <= k_free:
+        raise InvalidParameter(f"{N} residuals with non-zero weight: too few for {k_free} free parameters")
+    s2 = rss / (N - k_free)
     # covariance in internal coordinates, then delta method
     at_bound = tuple(k for k, v, a, b in zip(free, z, lo, hi) if (np.isfinite(a) and abs(v - a) < 1e-9 * max(1, abs(a)))
                      or (np.isfinite(b) and abs(v - b) < 1e-9 * max(1, abs(b))))
