@@ -16,3 +16,13 @@ def test_import_is_light():
 def test_all_exports_resolve():
     for name in vep_exact.__all__:
         assert getattr(vep_exact, name) is not None, name
+
+
+def test_no_export_is_shadowed_by_a_submodule():
+    import importlib
+    import pkgutil
+
+    modules = {m.name for m in pkgutil.iter_modules(vep_exact.__path__)}
+    assert not modules & set(vep_exact._EXPORTS), "an exported name is also a submodule name"
+    for name in modules:
+        importlib.import_module(f"vep_exact.{name}")

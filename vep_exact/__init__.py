@@ -31,8 +31,29 @@ _EXPORTS = {
     # imposed shear
     "leg": "shear", "elastic_strain": "shear", "imposed_shear": "shear",
     "startup": "shear", "flow_curve": "shear", "ShearResult": "shear",
+    # strain histories and oscillating shear
+    "Segment": "segments", "Path": "segments", "strain_history": "stitch",
+    "moduli": "oscillation", "storage_modulus": "oscillation", "loss_modulus": "oscillation",
+    "ModuliResult": "oscillation", "periodic_cycle": "oscillation", "PeriodicCycle": "oscillation",
+    "cycle_amplitude": "oscillation", "transient_cycles": "oscillation",
+    "harmonics": "laos", "laos_measures": "laos", "lissajous": "laos", "srfs": "laos",
+    # stress-controlled scenes
+    "CreepResult": "creep", "yield_time": "creep", "long_time_rate": "creep",
+    "effective_viscosity": "creep", "recovery": "stress_history",
+    "phase_trajectory": "phase", "crossover_lines": "phase", "weissenberg": "phase",
+    # the independent numerical reference (needs scipy)
+    "strain_history_reference": "reference", "oscillation_reference": "reference",
+    "moduli_reference": "reference", "stress_history_reference": "reference", "creep_reference": "reference",
+    # data: amplitude sweeps, fits, LAOS waveforms
+    "Sweep": "sweepio", "read_sweep": "sweepio", "write_sweep": "sweepio",
+    "recipe": "fitting", "fit_sweep": "fitting", "compare_yield_functions": "fitting", "FitResult": "fitting",
+    "Waveform": "waveform",
+    # custom yield functions
+    "parse_formula": "custom",
 }
 
+# Functions named like their module (creep.creep, stress_history.stress_history, waveform.waveform)
+# are not exported here: a submodule import would shadow them.  Import them from their modules.
 __all__ = sorted(_EXPORTS) + ["__version__"]
 
 
