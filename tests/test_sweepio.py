@@ -164,3 +164,32 @@ def test_sweep_validation():
         Sweep(np.array([0.0, 2.0]), np.array([1.0, 1.0]), np.array([1.0, 2.0]))
     with pytest.raises(InvalidParameter, match="omega"):
         Sweep(np.array([1.0]), np.array([1.0]), np.array([1.0])).omega_or(-1)
+
+
+# --------------------------------------------------------------------------- property: write then read
+from hypothesis import given, strategies as st  # noqa: E402
+
+_pos = st.floats(min_value=1e-300, max_value=1e300, allow_nan=False, allow_infinity=False)
+
+
+_strain = st.floats(min_value=1e-300, max_value=1e200, allow_nan=False, allow_infinity=False)
+
+
+@given(st.lists(st.tuples(_strain, _pos, _pos, _pos), min_size=1, max_size=30), st.booleans(),
+       st.sampled_from(["abs", "percent"]))
+def test_write_read_round_trip(rows, with_omega, unit):
+    a = np.array(rows)
+    sw = Sweep(a[:, 0], a[:, 1], a[:, 2], a[:, 3] if with_omega else None)
+    buf = io.StringIO()
+    write_sweep(buf, sw, strain_unit=unit)
+    back = read_sweep_text(buf.getvalue())
+    # moduli and frequencies are exact (repr); percent strain goes through *100 and /100
+    assert back.Gp.tolist() == sw.Gp.tolist() and back.Gpp.tolist() == sw.Gpp.tolist()
+    if with_omega:
+        assert back.omega.tolist() == sw.omega.tolist()
+    else:
+        assert back.omega is None
+    if unit == "abs":
+        assert back.gamma.tolist() == sw.gamma.tolist()
+    else:
+        assert np.allclose(back.gamma, sw.gamma, rtol=4e-16, atol=0)
