@@ -24,5 +24,5 @@ def test_no_export_is_shadowed_by_a_submodule():
 
     modules = {m.name for m in pkgutil.iter_modules(vep_exact.__path__)}
     assert not modules & set(vep_exact._EXPORTS), "an exported name is also a submodule name"
-    for name in modules:
+    for name in modules - {"__main__"}:
         importlib.import_module(f"vep_exact.{name}")
