@@ -396,3 +396,29 @@ def test_cli_fit_library(tmp_path, capsys):
         out = tmp_path / "p.png"
         assert main(["fit", str(p), "--yield", "sin2", "--plot", str(out)]) == 0
         assert out.stat().st_size > 1000
+
+
+# ----------------------------------------------------------------------------- properties
+from hypothesis import given, strategies as st  # noqa: E402
+
+
+@given(st.floats(1e-2, 1e6), st.floats(1e-3, 1.0), st.floats(1e-4, 0.5), st.floats(0.1, 100.0))
+def test_noise_free_fit_recovers_the_parameters(mu, eta_rel, UY, omega):
+    """Heaviside closed form, no noise: the fit returns the truth (any scale of mu, U_Y, omega)."""
+    eta = eta_rel * mu / omega
+    g = UY * np.geomspace(1e-2, 30, 25)
+    gp, gpp = model_moduli("heaviside", mu, eta, UY, g, omega, model=heaviside_closed_form)
+    fit = fit_sweep(g, gp, gpp, omega=omega, model=heaviside_closed_form)
+    for k, v in (("mu", mu), ("eta", eta), ("U_Y", UY)):
+        assert fit.params[k] == pytest.approx(v, rel=1e-6), (k, fit.params, fit.start.params())
+
+
+@given(st.floats(1e-3, 1e3), st.floats(1e-3, 1e3))
+def test_recipe_is_scale_equivariant(c, a):
+    """Moduli times c -> mu, eta times c; amplitudes times a -> U_Y times a."""
+    g, gp, gpp = _sweep("heaviside", 10.0, 1.0, 0.1, model=heaviside_closed_form)
+    r0 = recipe(g, gp, gpp)
+    r1 = recipe(a * g, c * gp, c * gpp)
+    assert r1.mu == pytest.approx(c * r0.mu, rel=1e-12)
+    assert r1.eta == pytest.approx(c * r0.eta, rel=1e-12)
+    assert r1.U_Y == pytest.approx(a * r0.U_Y, rel=1e-12)
