@@ -390,6 +390,9 @@ def test_cli_fit_library(tmp_path, capsys):
     for k, v in (("mu", mu), ("eta", eta), ("U_Y", UY)):
         assert abs(doc["params"][k] - v) < 3 * doc["stderr"][k], (k, doc)
     assert doc["free"] == ["mu", "eta", "U_Y"] and doc["params"]["n"] == 2.0
+    cur = doc["curves"]
+    assert len(cur) == g.size and cur[0]["gamma"] == pytest.approx(g[0], rel=1e-15)
+    assert abs(math.log(cur[-1]["Gp_fit"] / cur[-1]["Gp"]) - cur[-1]["residual_Gp"]) < 1e-12
     assert main(["fit", str(p), "--yield", "power", "--fix", "n=2"]) == 0
     assert "U_Y" in capsys.readouterr().out
     if pytest.importorskip("matplotlib"):

@@ -146,7 +146,12 @@ def run(args):
                                                                       for k, v in f.stderr.items()},
                 "free": list(f.free), "at_bound": list(f.at_bound), "rss": f.rss, "aic": f.aic, "bic": f.bic,
                 "points": int(f.gamma.size), "residuals": f.residual_kind, "success": f.success,
-                "message": f.message, "recipe": f.start.params()}
+                "message": f.message, "recipe": f.start.params(),
+                "curves": [{"gamma": float(a), "omega": float(o), "Gp": float(b), "Gpp": float(c),
+                            "Gp_fit": float(d), "Gpp_fit": float(e), "residual_Gp": float(r1),
+                            "residual_Gpp": float(r2)}
+                           for a, o, b, c, d, e, r1, r2 in zip(f.gamma, f.omega, f.Gp, f.Gpp, f.Gp_fit, f.Gpp_fit,
+                                                              f.residuals[0], f.residuals[1])]}
 
     if args.json:
         if table is None:
