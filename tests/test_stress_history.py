@@ -160,3 +160,66 @@ def test_bad_input(steps, times, match):
 def test_recovery_bad_t_load():
     with pytest.raises(InvalidParameter, match="t_load"):
         recovery(Material(1.0, 1.0, Heaviside(1.0)), 1.0, 0.0, [1.0])
+
+
+# ---------------------------------------------------------------- stress-controlled oscillation
+from vep_exact.stress_history import stress_oscillation  # noqa: E402
+
+
+@pytest.mark.parametrize("mu, eta, omega", [(2.0, 1.0, 1.0), (1.0, 3.0, 0.2), (5.0, 0.01, 40.0)])
+def test_oscillation_below_yield_is_kelvin_voigt(mu, eta, omega):
+    """sigma0 < mu U_Y: sigma = mu eps + eta epsdot, J* = 1/(mu + i omega eta)."""
+    r = stress_oscillation(Material(mu, eta, Heaviside(1.0)), 0.9 * mu, omega, dps=30)
+    M = r.ctx.mp
+    d = M.mpf(mu) ** 2 + (M.mpf(omega) * M.mpf(eta)) ** 2
+    assert abs(r.J1 - M.mpf(mu) / d) < 1e-27 * abs(M.mpf(mu) / d)
+    assert abs(r.J2 - M.mpf(omega) * M.mpf(eta) / d) < 1e-27 * abs(M.mpf(mu) / d)
+    assert abs(r.G1 - mu) < 1e-26 and abs(r.G2 - M.mpf(omega) * M.mpf(eta)) < 1e-26 * (1 + omega * eta)
+
+
+@pytest.mark.parametrize("s0, omega", [(2.0, 1.0), (1.3, 3.0), (4.0, 0.5)])
+def test_oscillation_against_reference_integration(s0, omega):
+    from vep_exact.reference import stress_history_reference
+
+    m = Material(1.0, 1.0, Heaviside(1.0))
+    r = stress_oscillation(m, s0, omega)
+    T = 2 * math.pi / omega
+    n = int(math.ceil(36 / T)) + 1            # transients decay like exp(-t/lambda)
+    tt = np.linspace(n * T, (n + 1) * T, 13)
+    ref = stress_history_reference(m, [0, (n + 1) * T], lambda t: s0 * math.sin(omega * t), t_eval=tt, rtol=1e-12)
+    U, R, E = r.evaluate(tt)
+    assert np.max(np.abs(np.asarray(ref.U, float) - np.asarray(U, float))) < 1e-8
+    assert np.max(np.abs(np.asarray(ref.strain_rate, float) - np.asarray(R, float))) < 1e-8
+    de_ref = np.asarray(ref.strain, float) - float(ref.strain[0])
+    de = np.asarray(E, float) - float(E[0])
+    assert np.max(np.abs(de_ref - de)) < 1e-7 * (1 + np.max(np.abs(de)))
+
+
+def test_oscillation_fp_vs_mp_and_periodicity():
+    m = Material(1.0, 0.5, Heaviside(0.8))
+    a = stress_oscillation(m, 1.7, 2.0)
+    b = stress_oscillation(m, 1.7, 2.0, dps=40)
+    for x, y in ((a.J1, b.J1), (a.J2, b.J2), (a.U0, b.U0)):
+        assert abs(float(x) - float(y)) <= 1e-13 * abs(float(y))
+    M = b.ctx.mp
+    T = 2 * M.pi / 2
+    U, _, E = b.evaluate([0, T / 2, T, M.mpf("0.3"), M.mpf("0.3") + T])
+    assert abs(U[0] + U[1]) < 1e-35 and abs(U[0] - U[2]) < 1e-35
+    assert abs(E[3] - E[4]) < 1e-35
+    # J'' from the dissipated energy: W = int sigma d eps over a cycle = pi sigma0^2 J''
+    w = M.mpf(2)
+    sw = [x for x, _ in b.switches]
+    pts = sw + [x + T / 2 for x in sw] + [T]          # split at the kinks of the strain rate
+    W = M.quad(lambda t: 1.7 * M.sin(w * t) * b.evaluate([t])[1][0], pts)
+    assert abs(W - M.pi * M.mpf(1.7) ** 2 * b.J2) < 1e-30
+
+
+def test_oscillation_bad_input():
+    with pytest.raises(InvalidParameter, match="Heaviside"):
+        stress_oscillation(Material(1.0, 1.0, Sin2(1.0)), 1.0, 1.0)
+    with pytest.raises(InvalidParameter, match="eta"):
+        stress_oscillation(Material(1.0, 0.0, Heaviside(1.0)), 1.0, 1.0)
+    with pytest.raises(InvalidParameter, match="omega"):
+        stress_oscillation(Material(1.0, 1.0, Heaviside(1.0)), 1.0, -1.0)
+    with pytest.raises(InvalidParameter, match="sigma0"):
+        stress_oscillation(Material(1.0, 1.0, Heaviside(1.0)), float("nan"), 1.0)

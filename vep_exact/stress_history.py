@@ -24,7 +24,8 @@ from .context import as_context
 from .creep import _check_material, _check_stress, _check_times, creep_segments, evaluate_segments
 from .errors import InvalidParameter, check_real
 
-__all__ = ["stress_history", "recovery", "StressHistoryResult", "StepInfo"]
+__all__ = ["stress_history", "recovery", "StressHistoryResult", "StepInfo", "stress_oscillation",
+           "StressOscillationResult"]
 
 
 @dataclass(frozen=True)
@@ -200,3 +201,243 @@ def recovery(material, sigma_app, t_load, times, U0=0, ctx=None, dps=None) -> St
     if t_load_f <= 0:
         raise InvalidParameter(f"t_load={t_load!r} must be > 0")
     return stress_history(material, [(0, t_load, sigma_app)], times, U0=U0, ctx=ctx, dps=dps)
+
+
+# ============================================================================ stress-controlled oscillation
+@dataclass(frozen=True)
+class StressOscillationResult:
+    """Periodic response to the stress sigma0 sin(omega t) (Heaviside yield function).
+
+    Attributes
+    ----------
+    U0 : U at t = 0 (mod T) in the periodic cycle (U(t + T/2) = -U(t)).
+    switches : times in [0, T/2) where the half-period changes regime, with the regime
+        that starts there ('elastic' or 'plastic').
+    J1, J2 : first-harmonic storage and loss compliances, strain =
+        sigma0 (J' sin(omega t) - J'' cos(omega t)) + higher harmonics (1/Pa).
+    G1, G2 : the moduli G' + i G'' = 1/(J' - i J'').
+    strain_offset : mean strain of the cycle.
+    """
+
+    sigma0: object
+    omega: object
+    U0: object
+    switches: tuple
+    J1: object
+    J2: object
+    G1: object
+    G2: object
+    strain_offset: object
+    ctx: object = field(repr=False, default=None)
+    _half: object = field(repr=False, default=None)
+
+    def evaluate(self, times):
+        """(U, strain_rate, strain) of the periodic cycle at ``times`` (strain with zero mean)."""
+        ctx = self.ctx
+        t = ctx.array(times)
+        T = 2 * ctx.pi / ctx.convert(self.omega)
+        flat = t.reshape(-1)
+        U = ctx.zeros_like(flat)
+        R = ctx.zeros_like(flat)
+        E = ctx.zeros_like(flat)
+        for i, ti in enumerate(flat):
+            k = int(math.floor(float(ti / (T / 2))))
+            tau = ti - k * (T / 2)
+            if tau < 0:
+                tau, k = tau + T / 2, k - 1
+            sgn = -1 if k % 2 else 1
+            u, r, e = self._half(tau)
+            # U(t + T/2) = -U(t); the centred strain is antisymmetric in the same way
+            U[i], R[i], E[i] = sgn * u, sgn * r, sgn * (e - self.strain_offset)
+        sh = t.shape
+        return U.reshape(sh), R.reshape(sh), E.reshape(sh)
+
+
+def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOscillationResult:
+    """Periodic cycle under the imposed stress sigma0 sin(omega t), eta > 0 (Heaviside yield function).
+
+    Elastic segments solve the linear ODE lambda dU/dt = s0 sin(omega t) - U in
+    closed form, U = U_p(t) + (U_a - U_p(t_a)) exp(-(t - t_a)/lambda) with
+    U_p = s0 (sin(omega t) - omega lambda cos(omega t)) / (1 + omega^2 lambda^2);
+    plastic segments stay at U = +-U_Y while s(t) exceeds U_Y in magnitude.  The
+    switch times (U reaching U_Y; s(t) falling back to U_Y) are found to the
+    working precision, and the periodic state is the fixed point U(T/2) = -U(0)
+    of the half-period map, found by bracketed root finding.  First-harmonic
+    compliances by quadrature over the segments.
+
+    Only the Heaviside yield function is implemented: for a smooth h the plastic
+    segment ODE (s(t) - U)(1 - h(U)) has no closed form (not implemented yet).
+
+    >>> from vep_exact import Material, Heaviside
+    >>> r = stress_oscillation(Material(2.0, 1.0, Heaviside(1.0)), 1.0, 1.0)   # below yield
+    >>> round(float(r.J1), 12), round(float(r.J2), 12)          # Kelvin-Voigt: mu/(mu^2+w^2 eta^2), w eta/(...)
+    (0.4, 0.2)
+    """
+    from .yielding import Heaviside
+
+    _check_material(material)
+    ctx = as_context(ctx, dps)
+    if not isinstance(material.yield_function, Heaviside):
+        raise InvalidParameter("stress_oscillation: only the Heaviside yield function is implemented "
+                               f"(got {material.yield_function.kind})")
+    if float(material.eta) <= 0:
+        raise InvalidParameter("stress_oscillation needs eta > 0")
+    s0f = check_real("sigma0", sigma0)
+    if s0f <= 0:
+        raise InvalidParameter(f"sigma0={sigma0!r} must be > 0")
+    wf = check_real("omega", omega)
+    if wf <= 0:
+        raise InvalidParameter(f"omega={omega!r} must be > 0")
+    mu, eta = material.params(ctx)
+    lam = eta / mu
+    w = ctx.convert(omega)
+    sig0 = ctx.convert(sigma0)
+    s0 = sig0 / mu
+    Y = material.yield_function.U_Y_in(ctx)
+    T2 = ctx.pi / w
+    wl = w * lam
+    den = 1 + wl * wl
+    sin, cos, exp = ctx.sin, ctx.cos, ctx.exp
+
+    def Up(t):
+        return s0 * (sin(w * t) - wl * cos(w * t)) / den
+
+    def elastic_U(ta, Ua, t):
+        return Up(t) + (Ua - Up(ta)) * exp(-(t - ta) / lam)
+
+    plastic = s0 > Y                      # s(t) exceeds U_Y during part of the half period
+    if plastic:
+        a = ctx.asin(Y / s0)
+        t1 = a / w                          # s(t) = U_Y rising
+        t2 = (ctx.pi - a) / w               # s(t) = U_Y falling
+    tol = 8 * ctx.eps
+
+    def first_hit(ta, Ua, tb):
+        """First time in (ta, tb) where the elastic U reaches +U_Y (None if it does not)."""
+        n = 64
+        h = (tb - ta) / n
+        prev_t, prev_g = ta, Ua - Y
+        for k in range(1, n + 1):
+            tk = ta + k * h if k < n else tb
+            gk = elastic_U(ta, Ua, tk) - Y
+            if gk >= 0 and prev_g < 0:
+                lo, hi = prev_t, tk
+                x = hi
+                for _ in range(200):
+                    gx = elastic_U(ta, Ua, x) - Y
+                    if gx >= 0:
+                        hi = x
+                    else:
+                        lo = x
+                    dg = (s0 * sin(w * x) - (gx + Y)) / lam
+                    xn = x - gx / dg if dg != 0 else (lo + hi) / 2
+                    if not (lo <= xn <= hi):
+                        xn = (lo + hi) / 2
+                    if ctx.fabs(xn - x) <= tol * ctx.fabs(xn) or hi - lo <= tol * ctx.fabs(hi):
+                        return xn
+                    x = xn
+                return x
+            prev_t, prev_g = tk, gk
+        return None
+
+    def half(u0):
+        """Segments over [0, T/2] from U(0) = u0: list of (kind, ta, tb, Ua)."""
+        segs = []
+        if not plastic:
+            return [("elastic", 0 * T2, T2, u0)]
+        tY = first_hit(0 * T2, u0, t2) if u0 < Y else 0 * T2
+        if tY is None:
+            return [("elastic", 0 * T2, T2, u0)]
+        if tY > 0:
+            segs.append(("elastic", 0 * T2, tY, u0))
+        segs.append(("plastic", tY, t2, Y))
+        segs.append(("elastic", t2, T2, Y))
+        return segs
+
+    def end_U(segs):
+        kind, ta, tb, Ua = segs[-1]
+        return elastic_U(ta, Ua, tb) if kind == "elastic" else Ua
+
+    # periodic state: F(u) = U(T/2; u) + u = 0, F increasing, F(-Y) <= 0 <= F(Y)
+    bound = Y if plastic else s0 + 0 * Y
+    lo, hi = -bound, bound
+    Flo, Fhi = end_U(half(lo)) + lo, end_U(half(hi)) + hi
+    side = 0
+    u = lo
+    for _ in range(400):
+        if Fhi == Flo:
+            u = (lo + hi) / 2
+        else:
+            u = hi - Fhi * (hi - lo) / (Fhi - Flo)
+            if not (lo < u < hi):
+                u = (lo + hi) / 2
+        Fu = end_U(half(u)) + u
+        if Fu == 0 or hi - lo <= tol * bound:
+            break
+        if Fu < 0:
+            lo, Flo = u, Fu
+            if side == -1:
+                Fhi = Fhi / 2
+            side = -1
+        else:
+            hi, Fhi = u, Fu
+            if side == 1:
+                Flo = Flo / 2
+            side = 1
+    segs = half(u)
+
+    def seg_eval(seg, t):
+        kind, ta, tb, Ua = seg
+        if kind == "elastic":
+            U = elastic_U(ta, Ua, t)
+            return U, (s0 * sin(w * t) - U) / lam, U - Ua
+        r = (s0 * sin(w * t) - Y) / lam
+        e = (s0 * (cos(w * ta) - cos(w * t)) / w - Y * (t - ta)) / lam
+        return Y + 0 * t, r, e
+
+    offsets = [0 * T2]
+    for seg in segs[:-1]:
+        offsets.append(offsets[-1] + seg_eval(seg, seg[2])[2])
+
+    def half_eval(tau):
+        for k in range(len(segs) - 1, -1, -1):
+            if tau >= segs[k][1] or k == 0:
+                U, r, e = seg_eval(segs[k], tau)
+                return U, r * mu / mu, offsets[k] + e
+        raise AssertionError  # pragma: no cover
+
+    # first harmonics: over a full period the second half is the negated first half
+    # int_0^T eps sin = 2 int_0^{T/2} (eps - c) sin with c the mean; same for cos
+    def quad(f, a, b):
+        if ctx.is_mp:
+            return ctx.mp.quad(f, [a, b])
+        x, wt = ctx.gauss_legendre(48)
+        vals = np.array([float(f(a + (b - a) * xi)) for xi in x])
+        return (b - a) * float(np.dot(wt, vals))
+
+    Is = Ic = Im = 0 * T2
+    for k, seg in enumerate(segs):
+        a_, b_ = seg[1], seg[2]
+        if not b_ > a_:
+            continue
+        Is = Is + quad(lambda t, k=k, seg=seg: (offsets[k] + seg_eval(seg, t)[2]) * sin(w * t), a_, b_)
+        Ic = Ic + quad(lambda t, k=k, seg=seg: (offsets[k] + seg_eval(seg, t)[2]) * cos(w * t), a_, b_)
+        Im = Im + quad(lambda t, k=k, seg=seg: offsets[k] + seg_eval(seg, t)[2], a_, b_)
+    # eps(t + T/2) = c - (eps(t) - c)  with c = eps(T/2)/2 (antisymmetry about the mean)
+    eT2 = half_eval(T2)[2]
+    c = eT2 / 2
+    # int_0^{T/2} sin = 2/w, int_0^{T/2} cos = 0
+    Is_c = Is - c * 2 / w
+    Ic_c = Ic
+    # full-period integrals: 2 * half-period of the centred strain; J' = (2/(sig0 T)) int eps sin
+    T = 2 * T2
+    J1 = 2 * (2 * Is_c) / (sig0 * T)
+    J2 = -2 * (2 * Ic_c) / (sig0 * T)
+    mod2 = J1 * J1 + J2 * J2
+    sw = tuple((seg[1], seg[0]) for seg in segs)
+
+    def half_rate(tau):
+        U, r, e = half_eval(tau)
+        return U, r, e
+
+    return StressOscillationResult(sig0, w, u, sw, J1, J2, J1 / mod2, J2 / mod2, c, ctx, half_rate)
