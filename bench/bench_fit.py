@@ -102,7 +102,7 @@ def main(argv=None):
         f"Machine: {platform.machine()}, Python {platform.python_version()}, numpy {np.__version__}, "
         f"{os.cpu_count()} CPUs; measured {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}.",
         "",
-        "| case | time (s) | model evaluations | fitted parameters (value +/- 1 sigma) |",
+        "| case | time (s) | residual evaluations (least_squares nfev; each Jacobian adds one model evaluation per nonlinear parameter) | fitted parameters (value +/- 1 sigma) |",
         "|---|---:|---:|---|",
     ]
     for label, t, nfev, pars in rows:
