@@ -357,3 +357,82 @@ def test_bad_input(kwargs, match):
 def test_bad_material():
     with pytest.raises(InvalidParameter, match="material"):
         creep("foam", 1.0, [1.0])
+
+
+# ---------------------------------------------------------------- the numerical reference (ODE with events)
+@pytest.mark.parametrize("name", ["heaviside", "linear", "power2", "power3.5", "sin2"])
+@pytest.mark.parametrize("ratio, U0", [(0.7, 0.0), (1.6, 0.0), (-1.4, 0.5)])
+def test_against_reference_ode(name, ratio, U0):
+    from vep_exact.reference import creep_reference
+
+    mat = Material(2.0, 1.0, YIELDS[name])
+    times = [0.0, 0.1, 0.4, 1.0, 2.5, 6.0]
+    ref = creep_reference(mat, 2.0 * ratio, times, U0=U0, rtol=1e-12)
+    r = creep(mat, 2.0 * ratio, times, U0=U0)
+    scale = max(abs(ratio), 1.0)
+    assert np.max(np.abs(np.asarray(ref.U, float) - np.asarray(r.U, float))) < 1e-8 * scale
+    assert np.max(np.abs(np.asarray(ref.strain_rate, float) - np.asarray(r.strain_rate, float))) < 1e-7 * scale
+    assert np.max(np.abs(np.asarray(ref.strain, float) - np.asarray(r.strain, float))) < 1e-7 * (1 + 6 * scale)
+
+
+# ---------------------------------------------------------------- phase diagram
+def test_phase_trajectory_lies_on_the_stress_line():
+    from vep_exact.phase import crossover_lines, phase_trajectory
+
+    mat = Material(2.0, 0.5, Linear(1.0, 0.4))
+    r = creep(mat, 3.0, np.linspace(0, 5, 41))
+    tr = phase_trajectory(mat, r)
+    # sigma = mu U + eta rate  <=>  Wi_M = sigma/mu - U
+    assert np.max(np.abs(tr.Wi - (1.5 - tr.U))) < 1e-14
+    lines = crossover_lines(mat, [0.0, 1.0, 8.0])
+    assert np.allclose(lines["U_elastic_fluid"], [0.0, 0.25, 2.0])
+    assert lines["rate_plastic_fluid"] == 4.0          # eta rate = mu U_Y
+    # the final state (plastic flow at U_Y, Wi_M = 0.5) is on the plastic side of Wi_M = U_Y
+    assert abs(tr.U[-1] - 1.0) < 1e-6 and abs(tr.Wi[-1] - 0.5) < 1e-6
+
+
+def test_plot_phase_if_matplotlib():
+    pytest.importorskip("matplotlib")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from vep_exact.phase import plot_phase
+
+    mat = Material(1.0, 1.0, Heaviside(1.0))
+    ax = plot_phase(mat, creep(mat, 2.0, np.linspace(0, 3, 20)), creep(mat, 0.5, np.linspace(0, 3, 20)))
+    assert len(ax.lines) >= 4
+
+
+# ---------------------------------------------------------------- CLI
+def test_cli_creep_json(capsys):
+    import json
+
+    from vep_exact.cli import main
+
+    rc = main(["creep", "--yield", "heaviside", "--U_Y", "0.05", "--mu", "100", "--eta", "10",
+               "--stress", "7", "--time", "0:2:5", "--json"])
+    assert rc == 0
+    out = json.loads(capsys.readouterr().out)
+    assert abs(out["yield_time"] - (-0.1 * math.log(1 - 5 / 7))) < 1e-15
+    assert abs(out["effective_viscosity"] - 10 / (1 - 5 / 7)) < 1e-12
+    assert [set(r) for r in out["records"]] == [{"time", "U", "strain_rate", "strain"}] * 5
+    assert abs(out["records"][-1]["strain_rate"] - 0.2) < 1e-15
+    rc = main(["creep", "--yield", "linear", "--U_Y", "1", "--U_y", "0.5", "--eta", "1", "--stress", "0.8",
+               "--time", "1,10", "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert out["yield_time"] is None and out["effective_viscosity"] == "inf" and out["long_time_rate"] == 0.0
+
+
+def test_cli_creep_dps_and_errors(capsys):
+    from vep_exact.cli import main
+
+    assert main(["creep", "--yield", "power", "--U_Y", "1", "--n", "2", "--eta", "1", "--stress", "1.5",
+                 "--time", "1", "--dps", "30", "--csv"]) == 0
+    text = capsys.readouterr().out
+    assert text.splitlines()[0] == "time,U,strain_rate,strain"
+    assert "# effective_viscosity=3.0" in text
+    for bad in (["--stress", "nan", "--time", "1"], ["--stress", "1", "--time", "2,1"],
+                ["--stress", "1", "--time", "-1"], ["--stress", "x", "--time", "1"]):
+        assert main(["creep", "--yield", "heaviside", "--U_Y", "1", "--eta", "1"] + bad) == 2
+        err = capsys.readouterr().err
+        assert err.startswith("vep: error:") and len(err.strip().splitlines()) == 1

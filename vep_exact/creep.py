@@ -788,6 +788,8 @@ def creep(material: Material, sigma_app, times, U0=0, ctx=None, dps=None) -> Cre
     check_real("U0", U0)
     t = _check_times(times, ctx)
     segs, info = creep_segments(material, sigma, U0, ctx)
+    if info.long_time_rate == 0:
+        info.long_time_rate = ctx.convert(0)      # +0, whatever the direction
     U, rate, strain = evaluate_segments(segs, t, ctx)
     return CreepResult(t, U, rate, strain, info.yield_time, info.onset_time, info.long_time_rate,
                        _eta_eff(ctx, sigma, info.long_time_rate), ctx)
@@ -813,7 +815,7 @@ def long_time_rate(material: Material, sigma_app, U0=0, ctx=None, dps=None):
     _check_material(material)
     ctx = as_context(ctx, dps)
     _, info = creep_segments(material, _check_stress("sigma_app", sigma_app), check_real("U0", U0), ctx)
-    return info.long_time_rate
+    return info.long_time_rate if info.long_time_rate != 0 else ctx.convert(0)
 
 
 def effective_viscosity(material: Material, sigma_app, U0=0, ctx=None, dps=None):
