@@ -89,6 +89,8 @@ class Waveform:
     def _fmt(self, x):
         from .cli import format_number
 
+        if isinstance(x, (float, np.floating)):  # a float64 number (e.g. harmonics): its own digits only
+            return format_number(float(x), None)
         return format_number(x, self.ctx)
 
     def metadata(self):
