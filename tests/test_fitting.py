@@ -171,8 +171,17 @@ def test_recipe_every_yield_function(kind, shape):
     kw = {"U_y_ratio": shape["U_y"]} if kind == "linear" else dict(shape)
     rec = recipe(g, gp, gpp, yield_function=kind, **kw)
     err = {k: rec.params()[k] / v - 1 for k, v in (("mu", mu), ("eta", eta), ("U_Y", UY))}
-    print(f"{kind} {shape} recipe relative errors:", {k: f"{v:+.2%}" for k, v in err.items()})
+    print(f"{kind} {shape} recipe relative errors:", {k: f"{v:+.2%}" for k, v in err.items()},
+          f"large-amplitude slope {rec.slope:.3f}")
     assert max(abs(e) for e in err.values()) < 0.10
+    assert abs(rec.slope + 1.5) < 0.1 and not rec.notes
+
+
+def test_recipe_flags_a_wrong_power_law():
+    g = np.geomspace(1e-3, 10, 40)
+    gp = 100.0 / (1 + (g / 0.05) ** 2)  # slope -2 at large amplitude: not this model
+    rec = recipe(g, gp, np.full_like(g, 5.0))
+    assert rec.slope == pytest.approx(-2.0, abs=0.05) and "slope" in rec.notes[-1]
 
 
 def test_recipe_eta_from_min_and_bad_inputs():

@@ -192,6 +192,9 @@ class RecipeResult:
     shape : dict
         The shape parameters assumed (U_y or n).
     notes : tuple of str
+    slope : float
+        Diagnostic: the log-log slope of G' fitted freely on the power-law points
+        (the model predicts -3/2 at large amplitude; a note is added when it is off by more than 0.25).
     """
 
     mu: float
@@ -205,6 +208,7 @@ class RecipeResult:
     yield_kind: str = "heaviside"
     shape: dict = field(default_factory=dict)
     notes: tuple = ()
+    slope: float = -1.5
 
     def params(self):
         """The parameters as a dict (mu, eta, U_Y and the shape parameters)."""
@@ -333,9 +337,15 @@ def recipe(sweep, Gp=None, Gpp=None, *, omega=1.0, yield_function="heaviside", U
     if gc <= sw.gamma[k - 1]:
         notes.append("the estimated crossing lies inside the points averaged for the plateau")
     U_Y = gc / C ** (2.0 / 3.0)
+    if sel.size >= 2 and np.ptp(np.log(sw.gamma[sel])) > 0:
+        slope = float(np.polyfit(np.log(sw.gamma[sel]), np.log(sw.Gp[sel]), 1)[0])
+    else:
+        slope = -1.5
+    if abs(slope + 1.5) > 0.25:
+        notes.append(f"the large-amplitude slope of G' is {slope:.2f}, not the model's -3/2")
     if yield_function == "linear":
         shape = {"U_y": float(U_y_ratio) * U_Y}
-    return RecipeResult(mu, eta, U_Y, C, gc, A, low, sel, yield_function, shape, tuple(notes))
+    return RecipeResult(mu, eta, U_Y, C, gc, A, low, sel, yield_function, shape, tuple(notes), slope)
 
 
 # ----------------------------------------------------------------------------- the model

@@ -110,7 +110,7 @@ def run(args):
         for kind in kinds:
             rec = recipe(sweep, omega=omega, yield_function=kind, eta_from=args.eta_from, **shape_kw(kind))
             out.append({"yield": kind, **rec.params(), "coefficient": rec.coefficient, "crossing": rec.crossing,
-                        "notes": list(rec.notes)})
+                        "slope": rec.slope, "notes": list(rec.notes)})
         if args.json:
             json.dump(out if len(out) > 1 else out[0], sys.stdout, indent=1)
             sys.stdout.write("\n")
@@ -120,6 +120,7 @@ def run(args):
                 for k in ("mu", "eta", "U_Y", "U_y", "n"):
                     if k in r:
                         print(f"  {k:>4} = {r[k]:.6g}")
+                print(f"  large-amplitude slope of G': {r['slope']:.3f} (model: -1.5)")
                 for n_ in r["notes"]:
                     print(f"  note: {n_}")
         return 0
