@@ -365,6 +365,9 @@ OBSERVATIONS = [
 ]
 
 
+SLOW_DPS = 20   # digits of the mp value for the rows whose mp path is slow (Case.slow_mp)
+
+
 def write_accuracy(path, cmd, dps=50):
     spec = importlib.util.spec_from_file_location("vep_test_extremes", os.path.join(ROOT, "tests", "test_extremes.py"))
     tx = importlib.util.module_from_spec(spec)
@@ -377,7 +380,8 @@ def write_accuracy(path, cmd, dps=50):
         a = c.run(FLOAT64)
         t_f = time.perf_counter() - t0
         t0 = time.perf_counter()
-        b = c.run(mp(dps))
+        d_used = SLOW_DPS if c.slow_mp else dps
+        b = c.run(mp(d_used))
         t_m = time.perf_counter() - t0
         e = tx.rel_errors(a, b, c.floor)
         ref_e, ref_note = None, ""
@@ -389,7 +393,7 @@ def write_accuracy(path, cmd, dps=50):
                 ref_note = f"{time.perf_counter() - t0:.2f} s"
             except Exception as exc:  # noqa: BLE001 - reported in the table
                 ref_note = f"{type(exc).__name__}: {str(exc)[:70]}"
-        rows.append(dict(case=c, err=e, ref=ref_e, ref_note=ref_note, t_f=t_f, t_m=t_m))
+        rows.append(dict(case=c, err=e, ref=ref_e, ref_note=ref_note, t_f=t_f, t_m=t_m, dps=d_used))
         print(f"{c.id:40s} {e:9.2e} {ref_e if ref_e is not None else ref_note}", flush=True)
     elapsed = time.perf_counter() - t_all
     lines = [
@@ -400,6 +404,10 @@ def write_accuracy(path, cmd, dps=50):
         f"{dps} digits, and of the numerical reference (`vep_exact.reference`, LSODA, rtol 1e-10 for the moduli, "
         "1e-12 for legs and creep) against the same values.  Inputs are floats and reach the mp path exactly "
         "(their binary value), so the error is the algorithm's, not the decimal rounding of the inputs.",
+        "",
+        f"Rows marked † use mp at {SLOW_DPS} digits instead: the mp path of the general-n power law takes "
+        "15 s at 15 digits and 45 s at 20 digits for a single amplitude on this machine, minutes at 50 digits "
+        "(reported to the owner of vep_exact/oscillation.py); 20 digits still resolve the float64 error.",
         "",
         "*stated* is the float64 relative accuracy the test requires (`Case.tol`); *meets* says whether the "
         "float64 path meets it.  A row that does not is also an `xfail(strict=True)` test with the reason.",
@@ -423,9 +431,10 @@ def write_accuracy(path, cmd, dps=50):
             group = c.group
             lines += ["", f"## {group}", "",
                       "| case | scene | float64 error | stated | meets | reference error | float64 time | "
-                      f"mp {dps} time |", "|---|---|---|---|---|---|---|---|"]
+                      "mp time |", "|---|---|---|---|---|---|---|---|"]
         ref_cell = _fmt_err(r["ref"]) if r["ref"] is not None else (r["ref_note"] or "—")
-        lines.append(f"| `{c.id}` | {c.scene} | {_fmt_err(r['err'])} | {c.tol:.0e} | "
+        dag = " †" if r["dps"] != dps else ""
+        lines.append(f"| `{c.id}`{dag} | {c.scene} | {_fmt_err(r['err'])} | {c.tol:.0e} | "
                      f"{'yes' if r['err'] <= c.tol else '**NO**'} | {ref_cell} | {_fmt_t(r['t_f'])} | "
                      f"{_fmt_t(r['t_m'])} |")
     lines += ["", "## Notes", ""] + ACCURACY_NOTES
