@@ -61,6 +61,18 @@ def test_explicit_mapping_by_index_and_name(tmp_path):
     assert np.allclose(read_sweep(p, strain_unit="percent").gamma, GAMMA, rtol=1e-15)
 
 
+def test_instrument_export_with_units_line():
+    text = "Osc. strain\tStorage modulus\tLoss modulus\tFrequency\n%\tPa\tPa\tHz\n" + "".join(
+        f"{100 * g}\t{a}\t{b}\t1.0\n" for g, a, b in zip(GAMMA, GP, GPP))
+    sw = read_sweep_text(text)
+    assert np.allclose(sw.gamma, GAMMA, rtol=1e-15) and sw.Gp.tolist() == GP
+    assert np.allclose(sw.omega, 2 * math.pi)
+    assert sw.lines.tolist() == [3, 4, 5, 6, 7]
+    # a non-numeric line further down is still an error, with its line number
+    with pytest.raises(InvalidParameter, match="line 4"):
+        read_sweep_text("strain G' G''\n- Pa Pa\n1 2 3\nx y z\n")
+
+
 def test_bom_and_crlf(tmp_path):
     p = tmp_path / "win.csv"
     p.write_bytes(("\ufeffstrain,G',G''\r\n" + _rows(",").replace("\n", "\r\n")).encode("utf-8"))

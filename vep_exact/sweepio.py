@@ -37,12 +37,16 @@ File format
 
   A unit in brackets or parentheses after the name is ignored for matching
   (``Strain (%)``, ``G' [Pa]``).
+* Units line: a line directly under the header whose fields are all
+  non-numeric (instrument exports such as ``%  Pa  Pa  rad/s``) is read as
+  the units of the columns, not as data.
 * Units: strain amplitude absolute (``strain_unit="abs"``) or in percent
   (``"percent"``; divided by 100).  With ``strain_unit=None`` (the default) the
-  unit is percent when the strain header carries ``%`` and absolute otherwise.
+  unit is percent when the strain header (or its units line) carries ``%`` and
+  absolute otherwise.
   Moduli are in Pa.  Frequency in rad/s (``frequency_unit="rad/s"``) or Hz
-  (``"Hz"``, multiplied by 2 pi); with ``frequency_unit=None`` a header carrying
-  ``Hz`` means Hz, and otherwise rad/s.
+  (``"Hz"``, multiplied by 2 pi); with ``frequency_unit=None`` a header (or units
+  line) carrying ``Hz`` means Hz, and otherwise rad/s.
 * Values: every mapped field must be a finite number > 0 (strain amplitudes,
   G', G'' and frequencies; the fits work on log scales, so a zero is an error
   too).  Any violation raises
@@ -289,6 +293,12 @@ def read_sweep_text(text, columns=None, strain_unit=None, frequency_unit=None, d
                 header = _split(first, delim)
     else:
         rows = content
+    units_row = None
+    if header is not None and rows:
+        f2 = _split(rows[0][1], delim)
+        if f2 and not any(_is_number(f) for f in f2):
+            units_row = f2  # a units line under the header (instrument exports: "%  Pa  Pa")
+            rows = rows[1:]
     if not rows:
         raise InvalidParameter(f"{source}: a header (line {first_no}) but no data rows")
 
@@ -340,13 +350,17 @@ def read_sweep_text(text, columns=None, strain_unit=None, frequency_unit=None, d
                                        f"{len(header)} header columns")
             names[role] = header[j]
 
-    # units
+    # units: from the header names, or from the units line when there is one
+    unit_text = {}
+    for role, j in index.items():
+        unit_text[role] = names.get(role, "") + " " + (units_row[j] if units_row is not None and j < len(units_row)
+                                                        else "")
     su = strain_unit
     if su is None:
-        su = "percent" if "%" in names.get("strain", "") else "abs"
+        su = "percent" if "%" in unit_text.get("strain", "") else "abs"
     fu = frequency_unit
     if fu is None:
-        fu = "Hz" if "hz" in names.get("omega", "").lower() else "rad/s"
+        fu = "Hz" if "hz" in unit_text.get("omega", "").lower() else "rad/s"
     fu = "Hz" if fu.lower() == "hz" else "rad/s"
 
     need = max(index.values()) + 1
