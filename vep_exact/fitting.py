@@ -705,7 +705,13 @@ def fit_sweep(sweep, Gp=None, Gpp=None, *, omega=1.0, yield_function="heaviside"
         p = to_params(z)
         if kind == "linear" and not p["U_y"] < p["U_Y"]:
             return np.full(2 * m, 1e3)
-        p, f1, f2 = unit(z)
+        try:
+            p, f1, f2 = unit(z)
+        except NoConvergence as exc:
+            # a trial point where the model cannot be evaluated: a large residual makes the
+            # trust-region step be rejected (the start and the solution are checked separately)
+            failed_points.append(str(exc))
+            return np.full(2 * m, 1e3)
         gp, gpp = p["mu"] * f1, p["mu"] * f2 + p["eta"] * w_om
         if residuals == "log":
             with np.errstate(divide="ignore", invalid="ignore"):
@@ -714,6 +720,7 @@ def fit_sweep(sweep, Gp=None, Gpp=None, *, omega=1.0, yield_function="heaviside"
             r = np.vstack([(gp - sw.Gp) / sw.Gp, (gpp - sw.Gpp) / sw.Gpp])
         return (sqW * r).ravel()
 
+    failed_points = []
     H = 1e-7  # forward-difference step for the nonlinear parameters (the moduli are exact to ~1e-15)
 
     def jac(z):
@@ -734,7 +741,13 @@ def fit_sweep(sweep, Gp=None, Gpp=None, *, omega=1.0, yield_function="heaviside"
                 step = H if k != "U_y" else (H if z[i] + H <= Q_MAX else -H)
                 z2 = z.copy()
                 z2[i] += step
-                p2, g1, g2 = unit(z2)
+                try:
+                    p2, g1, g2 = unit(z2)
+                except NoConvergence:
+                    step = -step
+                    z2 = z.copy()
+                    z2[i] += step
+                    p2, g1, g2 = unit(z2)
                 J[0, :, i] = s1 * p["mu"] * (g1 - f1) / step
                 J[1, :, i] = s2 * p["mu"] * (g2 - f2) / step
         return (sqW[:, :, None] * J).reshape(2 * m, len(free))
@@ -766,6 +779,7 @@ def fit_sweep(sweep, Gp=None, Gpp=None, *, omega=1.0, yield_function="heaviside"
         best_sol, nfev, failures = None, 0, []
         for zs in starts:
             try:
+                unit(zs)  # the start itself must be computable
                 sol = least_squares(resid, zs, jac=jac, bounds=(lo, hi), method="trf", x_scale=1.0,
                                     max_nfev=max_nfev)
             except NoConvergence as exc:
