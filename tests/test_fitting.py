@@ -287,6 +287,32 @@ def test_fit_of_a_sweep_that_stops_early_needs_U_Y():
     assert fit.params["U_Y"] == pytest.approx(UY, rel=1e-8) and "recipe not applicable" in fit.start.notes[0]
 
 
+def test_fit_survives_model_failures_away_from_the_start():
+    """A model that cannot be evaluated at a trial point or a Jacobian step (NoConvergence) does not abort
+    the fit: the step is rejected or taken the other way."""
+    from vep_exact.errors import NoConvergence
+
+    calls = {"n": 0}
+
+    def flaky(material, x):
+        calls["n"] += 1
+        if calls["n"] in (2, 4, 7):  # never the start (call 1)
+            raise NoConvergence("flaky model")
+        return heaviside_closed_form(material, x)
+
+    mu, eta, UY = 100.0, 15.0, 0.2
+    g, gp, gpp = _sweep("heaviside", mu, eta, UY, model=heaviside_closed_form)
+    fit = fit_sweep(g, gp, gpp, model=flaky, start={"U_Y": 0.3})
+    assert calls["n"] > 7
+    assert fit.params["U_Y"] == pytest.approx(UY, rel=1e-6) and fit.params["mu"] == pytest.approx(mu, rel=1e-6)
+
+    def broken(material, x):
+        raise NoConvergence("always")
+
+    with pytest.raises(NoConvergence, match="always"):
+        fit_sweep(g, gp, gpp, model=broken)
+
+
 def test_fit_bad_inputs():
     g, gp, gpp = _sweep("heaviside", 1.0, 0.1, 0.1, model=heaviside_closed_form)
     m = heaviside_closed_form
