@@ -651,12 +651,13 @@ def fit_sweep(sweep, Gp=None, Gpp=None, *, omega=1.0, yield_function="heaviside"
         p = dict(p0)
         q = None
         for k, v in zip(free, z):
+            v = float(v)
             if k == "mu":
-                p["mu"] = math.exp(v)
+                p["mu"] = math.exp(min(max(v, -700.0), 700.0))
             elif k == "eta":
                 p["eta"] = v * eta_scale
             elif k == "U_Y":
-                p["U_Y"] = math.exp(v)
+                p["U_Y"] = math.exp(min(max(v, -700.0), 700.0))
             elif k == "U_y":
                 q = v
             elif k == "n":
@@ -707,7 +708,7 @@ def fit_sweep(sweep, Gp=None, Gpp=None, *, omega=1.0, yield_function="heaviside"
             return np.full(2 * m, 1e3)
         try:
             p, f1, f2 = unit(z)
-        except NoConvergence as exc:
+        except (NoConvergence, InvalidParameter, OverflowError, FloatingPointError) as exc:
             # a trial point where the model cannot be evaluated: a large residual makes the
             # trust-region step be rejected (the start and the solution are checked separately)
             failed_points.append(str(exc))
@@ -743,7 +744,7 @@ def fit_sweep(sweep, Gp=None, Gpp=None, *, omega=1.0, yield_function="heaviside"
                 z2[i] += step
                 try:
                     p2, g1, g2 = unit(z2)
-                except NoConvergence:
+                except (NoConvergence, InvalidParameter, OverflowError, FloatingPointError):
                     step = -step
                     z2 = z.copy()
                     z2[i] += step
@@ -807,6 +808,8 @@ def fit_sweep(sweep, Gp=None, Gpp=None, *, omega=1.0, yield_function="heaviside"
         z, J, success, message = sol.x, sol.jac, bool(sol.success), str(sol.message)
         if failures:
             message += f" ({len(failures)} of {len(starts)} starts failed: {failures[0]})"
+        if failed_points:
+            message += f" ({len(failed_points)} trial points could not be evaluated and were rejected)"
     else:
         z, J, success, message, nfev = z0, np.zeros((2 * m, 0)), True, "nothing to fit", 1
     p = to_params(z)
