@@ -215,11 +215,36 @@ def test_oscillation_fp_vs_mp_and_periodicity():
 
 
 def test_oscillation_bad_input():
-    with pytest.raises(InvalidParameter, match="Heaviside"):
-        stress_oscillation(Material(1.0, 1.0, Sin2(1.0)), 1.0, 1.0)
+    with pytest.raises(InvalidParameter, match="analytic"):
+        stress_oscillation(Material(1.0, 1.0, PowerLaw(1.0, 3.5)), 1.5, 1.0, dps=20)
     with pytest.raises(InvalidParameter, match="eta"):
         stress_oscillation(Material(1.0, 0.0, Heaviside(1.0)), 1.0, 1.0)
     with pytest.raises(InvalidParameter, match="omega"):
         stress_oscillation(Material(1.0, 1.0, Heaviside(1.0)), 1.0, -1.0)
     with pytest.raises(InvalidParameter, match="sigma0"):
         stress_oscillation(Material(1.0, 1.0, Heaviside(1.0)), float("nan"), 1.0)
+
+
+@pytest.mark.parametrize("yf, s0, omega", [(Sin2(1.0), 1.5, 1.0), (Linear(1.0, 0.5), 1.3, 2.0),
+                                           (PowerLaw(1.0, 2), 0.8, 0.5), (PowerLaw(1.0, 3.5), 2.0, 1.0)])
+def test_smooth_oscillation_against_reference_integration(yf, s0, omega):
+    from vep_exact.reference import stress_history_reference
+
+    m = Material(1.0, 1.0, yf)
+    r = stress_oscillation(m, s0, omega)
+    T = 2 * math.pi / omega
+    n = int(math.ceil(36 / T)) + 1
+    tt = np.linspace(n * T, (n + 1) * T, 13)
+    ref = stress_history_reference(m, [0, (n + 1) * T], lambda t: s0 * math.sin(omega * t), t_eval=tt, rtol=1e-12)
+    U, R, E = r.evaluate(tt)
+    assert np.max(np.abs(np.asarray(ref.U, float) - np.asarray(U, float))) < 1e-9
+    assert np.max(np.abs(np.asarray(ref.strain_rate, float) - np.asarray(R, float))) < 1e-9
+    de_ref = np.asarray(ref.strain, float) - float(ref.strain[0])
+    assert np.max(np.abs(de_ref - (np.asarray(E, float) - float(E[0])))) < 1e-8
+    # J'' from the dissipated energy per cycle, W = pi sigma0^2 J''
+    from scipy.integrate import quad
+
+    sw = [float(x) for x, _ in r.switches] + [float(x) + T / 2 for x, _ in r.switches] + [T]
+    W = sum(quad(lambda t: s0 * math.sin(omega * t) * float(r.evaluate([t])[1][0]), a, b, epsabs=1e-13)[0]
+            for a, b in zip(sw[:-1], sw[1:]))
+    assert abs(W - math.pi * s0 ** 2 * float(r.J2)) < 1e-9

@@ -22,7 +22,7 @@ import numpy as np
 
 from .context import as_context
 from .creep import _check_material, _check_stress, _check_times, creep_segments, evaluate_segments
-from .errors import InvalidParameter, check_real
+from .errors import InvalidParameter, NoConvergence, check_real
 
 __all__ = ["stress_history", "recovery", "StressHistoryResult", "StepInfo", "stress_oscillation",
            "StressOscillationResult"]
@@ -206,7 +206,7 @@ def recovery(material, sigma_app, t_load, times, U0=0, ctx=None, dps=None) -> St
 # ============================================================================ stress-controlled oscillation
 @dataclass(frozen=True)
 class StressOscillationResult:
-    """Periodic response to the stress sigma0 sin(omega t) (Heaviside yield function).
+    """Periodic response to the stress sigma0 sin(omega t).
 
     Attributes
     ----------
@@ -265,8 +265,14 @@ def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOsc
     of the half-period map, found by bracketed root finding.  First-harmonic
     compliances by quadrature over the segments.
 
-    Only the Heaviside yield function is implemented: for a smooth h the plastic
-    segment ODE (s(t) - U)(1 - h(U)) has no closed form (not implemented yet).
+    For a smooth yield function the plastic (loading) segment ODE
+    lambda dU/dt = (s(t) - U)(1 - h(U)) has no closed form: it is integrated by
+    DOP853 (scipy, rtol 1e-13) in float64 -- about 1e-13 relative on J', J'' --
+    and by mpmath's Taylor-series odefun in an mp context (analytic branch formulas
+    only: Sin2, Linear, PowerLaw with integer n; slow, ~10 s at 20 digits).  The
+    elastic pieces stay in closed form; segment ends (U = 0, rate reversal,
+    |U| = U_y, end of loading) are bracketed on a grid of 64 points per piece and
+    bisected to the working precision.
 
     >>> from vep_exact import Material, Heaviside
     >>> r = stress_oscillation(Material(2.0, 1.0, Heaviside(1.0)), 1.0, 1.0)   # below yield
@@ -277,9 +283,7 @@ def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOsc
 
     _check_material(material)
     ctx = as_context(ctx, dps)
-    if not isinstance(material.yield_function, Heaviside):
-        raise InvalidParameter("stress_oscillation: only the Heaviside yield function is implemented "
-                               f"(got {material.yield_function.kind})")
+    heaviside = isinstance(material.yield_function, Heaviside)
     if float(material.eta) <= 0:
         raise InvalidParameter("stress_oscillation needs eta > 0")
     s0f = check_real("sigma0", sigma0)
@@ -358,8 +362,15 @@ def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOsc
         kind, ta, tb, Ua = segs[-1]
         return elastic_U(ta, Ua, tb) if kind == "elastic" else Ua
 
+    if not heaviside:
+        def half(u0):
+            return _smooth_oscillation_half(material, ctx, s0, w, lam, u0, T2)
+
+        def end_U(segs):
+            ta, tb, ev, kind = segs[-1]
+            return ev(tb)[0]
     # periodic state: F(u) = U(T/2; u) + u = 0, F increasing, F(-Y) <= 0 <= F(Y)
-    bound = Y if plastic else s0 + 0 * Y
+    bound = (Y if plastic else s0 + 0 * Y) if heaviside else (Y if s0 > Y else s0 + 0 * Y)
     lo, hi = -bound, bound
     Flo, Fhi = end_U(half(lo)) + lo, end_U(half(hi)) + hi
     side = 0
@@ -372,7 +383,7 @@ def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOsc
             if not (lo < u < hi):
                 u = (lo + hi) / 2
         Fu = end_U(half(u)) + u
-        if Fu == 0 or hi - lo <= tol * bound:
+        if Fu == 0 or hi - lo <= (tol if heaviside or ctx.is_mp else 1e-13) * bound:
             break
         if Fu < 0:
             lo, Flo = u, Fu
@@ -385,8 +396,16 @@ def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOsc
                 Flo = Flo / 2
             side = 1
     segs = half(u)
+    if not heaviside:
+        gsegs = segs
 
-    def seg_eval(seg, t):
+        def seg_eval(seg, t):
+            U, e = seg[3](t)
+            return U, (s0 * sin(w * t) - U) / lam, e
+
+        segs = [(kind, ta, tb, ev) for ta, tb, ev, kind in gsegs]
+
+    def seg_eval_h(seg, t):
         kind, ta, tb, Ua = seg
         if kind == "elastic":
             U = elastic_U(ta, Ua, t)
@@ -395,6 +414,8 @@ def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOsc
         e = (s0 * (cos(w * ta) - cos(w * t)) / w - Y * (t - ta)) / lam
         return Y + 0 * t, r, e
 
+    if heaviside:
+        seg_eval = seg_eval_h
     offsets = [0 * T2]
     for seg in segs[:-1]:
         offsets.append(offsets[-1] + seg_eval(seg, seg[2])[2])
@@ -441,3 +462,143 @@ def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOsc
         return U, r, e
 
     return StressOscillationResult(sig0, w, u, sw, J1, J2, J1 / mod2, J2 / mod2, c, ctx, half_rate)
+
+
+# ---------------------------------------------------------------------------- smooth yield functions
+def _branch_h(yf, ctx):
+    """h on the loading branch in the loading frame (u = |U| >= U_y), as an analytic formula."""
+    from .yielding import Linear, PowerLaw, Sin2
+
+    Y = yf.U_Y_in(ctx)
+    if ctx.is_mp:
+        m = ctx.mp
+        if isinstance(yf, Sin2):
+            k = yf._k(ctx)
+            return lambda u: m.sin(k * u) ** 2 if u < Y else m.one
+        if isinstance(yf, PowerLaw):
+            n = yf._n(ctx)
+            if not float(yf.n).is_integer():
+                return None
+            ni = int(yf.n)
+            return lambda u: (u / Y) ** ni
+        if isinstance(yf, Linear):
+            Uy, a = yf.U_y_in(ctx), Y - yf.U_y_in(ctx)
+            return lambda u: (u - Uy) / a
+        return None
+    return lambda u: float(yf.h(u, ctx))
+
+
+def _smooth_oscillation_half(material, ctx, s0, w, lam, u0, T2):
+    """Segments of [0, T/2] from U(0) = u0 under s(t) = s0 sin(w t) for a smooth yield function.
+
+    Returns a list of (ta, tb, evaluator) with evaluator(t) -> (U, strain increment since ta).
+    Elastic pieces in closed form; plastic (loading) pieces by DOP853 (float64, rtol 1e-13)
+    or mpmath odefun (mp, analytic h only).
+    """
+    yf = material.yield_function
+    Uy = yf.U_y_in(ctx)
+    hb = _branch_h(yf, ctx)
+    if hb is None:
+        raise InvalidParameter(f"stress_oscillation at dps: the {yf.kind} yield function is not analytic "
+                               "on its branch (use float64)")
+    sin, cos, exp = ctx.sin, ctx.cos, ctx.exp
+    wl = w * lam
+    den = 1 + wl * wl
+
+    def s(t):
+        return s0 * sin(w * t)
+
+    def Up(t):
+        return s0 * (sin(w * t) - wl * cos(w * t)) / den
+
+    def el(ta, Ua):
+        c = Ua - Up(ta)
+        return lambda t: (Up(t) + c * exp(-(t - ta) / lam))
+
+    tol = 16 * ctx.eps
+
+    def refine(g, lo, hi):
+        glo = g(lo)
+        for _ in range(300):
+            mid = (lo + hi) / 2
+            gm = g(mid)
+            if (gm > 0) == (glo > 0) and gm != 0:
+                lo, glo = mid, gm
+            else:
+                hi = mid
+            if hi - lo <= tol * (1 + ctx.fabs(hi)):
+                break
+        return hi
+
+    def scan(g, ta, tb, n=64):
+        """First sign change of g on (ta, tb] away from a zero at ta; None if none."""
+        h = (tb - ta) / n
+        prev = g(ta + h * 1e-6) if g(ta) == 0 else g(ta)
+        tp = ta
+        for k in range(1, n + 1):
+            tk = ta + k * h if k < n else tb
+            gk = g(tk)
+            if (gk > 0) != (prev > 0) or gk == 0:
+                return refine(g, tp, tk)
+            tp, prev = tk, gk
+        return None
+
+    segs = []
+    t, U = 0 * T2, u0
+    rtol_ev = 1e-11 if not ctx.is_mp else ctx.eps * 1e4
+    for _guard in range(60):
+        if not t < T2:
+            break
+        r = s(t) - U
+        if ctx.fabs(r) <= rtol_ev * s0:
+            r = s0 * w * cos(w * t)           # at a rate reversal: the direction just after t
+        d = 1 if r > 0 else -1
+        loading = d * U >= 0
+        if loading and d * U >= Uy:
+            # plastic loading: lambda U' = (s - U)(1 - h(d U)), until s - U changes sign
+            if ctx.is_mp:
+                m = ctx.mp
+                F = lambda tt, y, d=d: [(s0 * m.sin(w * tt) - y[0]) * (1 - hb(d * y[0])) / lam,  # noqa: E731
+                                        (s0 * m.sin(w * tt) - y[0]) / lam]
+                sol = m.odefun(F, t, [U, 0 * U])
+                g = lambda tt, d=d, sol=sol: d * (s0 * m.sin(w * tt) - sol(tt)[0])  # noqa: E731
+                te = scan(g, t, T2)
+                tb = T2 if te is None else te
+                ev = lambda tt, sol=sol: tuple(sol(tt))  # noqa: E731
+            else:
+                from scipy.integrate import solve_ivp
+
+                def F(tt, y, d=d):
+                    r_ = (s0 * math.sin(w * tt) - y[0]) / lam
+                    return [r_ * (1 - hb(d * y[0])), r_]
+
+                def ev_fn(tt, y, d=d):
+                    return d * (s0 * math.sin(w * tt) - y[0])
+                ev_fn.terminal = True
+                ev_fn.direction = -1
+                sol = solve_ivp(F, (float(t), float(T2)), [float(U), 0.0], method="DOP853", rtol=1e-13,
+                                atol=[1e-16 * max(abs(float(s0)), 1e-300), 1e-16 * max(abs(float(s0)), 1e-300)],
+                                dense_output=True, events=ev_fn)
+                tb = sol.t_events[0][0] if len(sol.t_events[0]) else float(T2)
+                ev = lambda tt, sol=sol: tuple(sol.sol(float(tt)))  # noqa: E731
+            segs.append((t, tb, ev, "plastic"))
+            U1 = ev(tb)[0]
+            t, U = tb, U1
+            continue
+        # elastic: closed form; ends at U = 0 while unloading, |U| = U_y while loading,
+        # or when s - U changes sign at |U| >= U_y (unloading turns into plastic loading)
+        f = el(t, U)
+        cands = []
+        for g in (lambda tt: f(tt),                              # U crosses 0
+                  lambda tt, d=d: d * (s(tt) - f(tt)),           # the strain rate changes sign
+                  lambda tt: ctx.fabs(f(tt)) - Uy):              # |U| reaches U_y
+            te = scan(g, t, T2)
+            if te is not None and te > t:
+                cands.append(te)
+        tb = min(cands) if cands else T2
+        ev = lambda tt, f=f, Ua=U: (f(tt), f(tt) - Ua)  # noqa: E731
+        segs.append((t, tb, ev, "elastic"))
+        t, U = tb, f(tb)
+    else:
+        raise NoConvergence("stress_oscillation: too many regime changes in a half period")
+    return segs
