@@ -75,6 +75,20 @@ def _material(material):
 
 
 def _gamma_array(gamma, ctx):
+    if not ctx.is_mp and not isinstance(gamma, (str, bool)):
+        try:
+            arr = np.asarray(gamma)
+        except Exception:  # pragma: no cover
+            arr = None
+        if arr is not None and arr.dtype.kind in "fiu" and arr.size:
+            f = arr.astype(float).ravel()
+            if not np.all(np.isfinite(f)):
+                bad = f[~np.isfinite(f)][0]
+                raise InvalidParameter(f"gamma={bad!r} must be finite")
+            if np.any(f <= 0):
+                bad = f[f <= 0][0]
+                raise InvalidParameter(f"gamma={bad!r} must be > 0 (a strain amplitude)")
+            return f, (() if arr.ndim == 0 else arr.shape)
     if isinstance(gamma, str):
         vals = [gamma]
         scalar = True
@@ -123,6 +137,17 @@ def _isnum(text):
 def _x_minus_sin(x, ctx):
     """x - sin(x) without cancellation (series below x = 1), x >= 0, vectorised."""
     x = ctx.array(x)
+    if not ctx.is_mp:
+        out = x - np.sin(x)
+        small = x < 1
+        if np.any(small):
+            xs = x[small]
+            y = xs * xs
+            acc = np.zeros_like(xs)
+            for k in range(11, 0, -1):  # sum_{k>=1} (-1)^(k+1) x^(2k+1)/(2k+1)!, 11 terms: 1/25! < 1e-25
+                acc = acc * y + ((-1.0) ** (k + 1)) / math.factorial(2 * k + 1)
+            out[small] = acc * xs * y
+        return out
     small = x < 1
     xs = ctx.where(small, x, 0 * x)
     x2 = xs * xs
@@ -732,6 +757,46 @@ def _rule_error(q, q2, ctx):
     return np.maximum(est, 4 * float(ctx.eps) * qa)
 
 
+def _panel_sums(lo, hi, sing, f, ctx):
+    """Sums over the panels of each amplitude with the two rules of :func:`_rules`.
+
+    ``f(s_nodes, rows)`` evaluates the integrand at nodes of shape (R, k, n) for
+    the amplitudes ``rows``.  Panels of zero width are compacted away: the
+    amplitudes are grouped by their number of active panels (singular panels:
+    s = lo + width tau^2).
+    """
+    N = lo.shape[0]
+    width = hi - lo
+    active = np.asarray(width > 0, dtype=bool)
+    order = np.argsort(~active, axis=1, kind="stable")
+    lo = np.take_along_axis(lo, order, axis=1)
+    width = np.take_along_axis(width, order, axis=1)
+    sing = np.take_along_axis(sing, order, axis=1)
+    counts = active.sum(axis=1)
+    out = []
+    for (x, wts) in _rules(ctx):
+        x = ctx.array(x) if ctx.is_mp else x
+        tot = ctx.zeros_like(np.zeros(N))
+        for k in np.unique(counts):
+            rows = np.nonzero(counts == k)[0]
+            if k == 0:
+                continue
+            tau = x[None, None, :]
+            sg = sing[rows, :k, None]
+            W = width[rows, :k, None]
+            L0 = lo[rows, :k, None]
+            if np.any(sg):
+                s_nodes = ctx.where(sg, L0 + W * tau * tau, L0 + W * tau)
+                jac = ctx.where(sg, 2 * W * tau, W + 0 * tau)
+            else:
+                s_nodes = L0 + W * tau
+                jac = W
+            vals = f(s_nodes, rows)
+            tot[rows] = np.sum(vals * jac * wts[None, None, :], axis=(1, 2))
+        out.append(tot)
+    return out
+
+
 def _gprime_plastic(st, ctx):
     """(2/(pi gamma^2)) int_{U_y}^{U_m} sqrt(gamma^2 - eps_up^2) dU over the plastic amplitudes, and its error."""
     sp = st.sp
@@ -759,20 +824,10 @@ def _gprime_plastic(st, ctx):
             val = ctx.sqrt(ctx.where(D > 0, D, 0 * D) * E) * w
         return val
 
-    results = []
-    for (x, wts) in _rules(ctx):
-        x = ctx.array(x) if ctx.is_mp else x
-        # nodes: shape (N, P, n); singular panels use s = lo + width tau^2
-        tau = x[None, None, :]
-        sg = sing[:, :, None]
-        W = width[:, :, None]
-        L0 = lo[:, :, None]
-        s_nodes = ctx.where(sg, L0 + W * tau * tau, L0 + W * tau)
-        jac = ctx.where(sg, 2 * W * tau, W + 0 * tau)
-        gg = g[:, None, None]
-        f = integrand(s_nodes, gg, sm[:, None, None], Um[:, None, None])
-        tot = np.sum(f * jac * wts[None, None, :], axis=(1, 2))
-        results.append(tot)
+    def f(s_nodes, rows):
+        return integrand(s_nodes, None, sm[rows][:, None, None], Um[rows][:, None, None])
+
+    results = _panel_sums(lo, hi, sing, f, ctx)
     q, q2 = results
     gam2 = g * g
     val = 2 * q / (ctx.pi * gam2)
@@ -808,16 +863,13 @@ def _gsecond_quad(st, ctx):
     trunc = np.asarray(sm <= -Sstar, dtype=bool)
     lo, hi, sing = _panels(sm, Sstar, ctx, getattr(sp, "graded_top", 0.0))
     width = hi - lo
-    results = []
-    for (x, wts) in _rules(ctx):
-        x = ctx.array(x) if ctx.is_mp else x
-        tau = x[None, None, :]
-        s_nodes = lo[:, :, None] + width[:, :, None] * tau
+    def f(s_nodes, rows):
         with np.errstate(all="ignore"):
             direct = sp.U(s_nodes, ctx) * sp.r(s_nodes, ctx)
             parts = sp.Lp(s_nodes, ctx) * sp.a * ctx.exp(s_nodes)
-        f = ctx.where(trunc[:, None, None], parts, direct)
-        results.append(np.sum(f * width[:, :, None] * wts[None, None, :], axis=(1, 2)))
+        return ctx.where(trunc[rows][:, None, None], parts, direct)
+
+    results = _panel_sums(lo, hi, np.zeros_like(sing), f, ctx)
     q, q2 = results
     byparts = Um * Lpm - (Um * Um - sp.Uy * sp.Uy) / 2 - q
     out[idx] = ctx.where(trunc, byparts, q)
