@@ -227,8 +227,11 @@ def import_time(repeats=7):
             cum = int(parts[1]) / 1e6
         if len(parts) == 3 and parts[2].strip().split(".")[0] in ("scipy", "sympy", "mpmath", "matplotlib"):
             heavy.append(parts[2].strip())
+    first_use = wall("import vep_exact; vep_exact.Material; vep_exact.Linear")
+    osc = wall("from vep_exact.oscillation import moduli")
     return dict(python_startup=base, with_import=full, import_only=full - base, importtime_cumulative=cum,
-                heavy_modules=sorted(set(h.split(".")[0] for h in heavy)))
+                heavy_modules=sorted(set(h.split(".")[0] for h in heavy)),
+                first_use=first_use - base, oscillation=osc - base)
 
 
 # ----------------------------------------------------------------------------- pages
@@ -319,10 +322,11 @@ def write_performance(rows, mem, imp, path, cmd, elapsed):
         fast9 = min(fast9, key=lambda r: r["time"]) if fast9 else None
         s = (f"* {name}: float64 exact {_fmt_err(f64['error'])} in {_fmt_t(f64['time'])}")
         if best:
-            s += (f"; most accurate reference {best['method']} {best['setting']}: {_fmt_err(best['error'])} "
+            s += (f"; most accurate {best['method']} {best['setting']}: {_fmt_err(best['error'])} "
                   f"in {_fmt_t(best['time'])}")
         if fast9:
-            s += f"; fastest reference within 1e-9: {fast9['method']} {fast9['setting']} {_fmt_t(fast9['time'])}"
+            s += (f"; fastest reference within 1e-9: {fast9['method']} {fast9['setting']} {_fmt_t(fast9['time'])} "
+                  f"({fast9['time'] / f64['time']:.0f} times the float64 time)")
         stalled = [r for r in rows if r["scene"] == name and r["status"] != "ok"]
         if stalled:
             s += "; " + ", ".join(f"{r['method']} {r['setting']} {r['status']}" for r in stalled)
@@ -343,26 +347,65 @@ def write_performance(rows, mem, imp, path, cmd, elapsed):
         f"`python -c \"import vep_exact\"`: {imp['with_import'] * 1e3:.0f} ms wall (median of 7), of which "
         f"{imp['python_startup'] * 1e3:.0f} ms is the interpreter's start-up (`python -c pass`): "
         f"**{imp['import_only'] * 1e3:.0f} ms** for the import. "
-        + (f"`python -X importtime`: {imp['importtime_cumulative'] * 1e3:.0f} ms cumulative for vep_exact (numpy "
-           "included). " if imp['importtime_cumulative'] is not None else "")
+        + (f"`python -X importtime`: {imp['importtime_cumulative'] * 1e3:.1f} ms cumulative for the package itself "
+           "(its `__init__` is lazy: numpy and the modules load on first use of a name). "
+           if imp['importtime_cumulative'] is not None else "")
+        + (f"First use, `vep_exact.Material; vep_exact.Linear` (loads numpy, material, yielding): "
+           f"{imp['first_use'] * 1e3:.0f} ms; `from vep_exact.oscillation import moduli`: "
+           f"{imp['oscillation'] * 1e3:.0f} ms (start-up subtracted). " if 'first_use' in imp else "")
         + ("Heavy modules imported: " + ", ".join(imp["heavy_modules"]) + "." if imp["heavy_modules"]
            else "No scipy, sympy, mpmath or matplotlib is imported."))
     lines += ["", "## Observations", ""]
-    lines += OBSERVATIONS
+    lines += observations(rows, mem)
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
 
 
-OBSERVATIONS = [
-    "* The float64 exact path is at rounding level (about 1e-16 to 1e-15 relative) in every scene, and it is "
-    "faster than any reference setting by two to four orders of magnitude.",
-    "* The mp path's error follows its digits (about 10^-d); its time grows with the digits and is dominated by "
-    "the quadratures of the plastic part of G' (Gauss-Legendre at working precision).",
-    "* The reference's error follows rtol only roughly; at rtol = 1e-12 it reaches 1e-11 to 1e-13 at best. "
-    "The moduli reference integrates several periods to find the periodic cycle, hence its cost.",
-    "* The general-n power law is left out of these scenes: its mp path takes 15 to 30 s per amplitude at 20 to 50 "
-    "digits (see accuracy.md and the final report).",
-]
+def observations(rows, mem):
+    """Statements computed from the measurements (nothing typed in by hand)."""
+    out = []
+    names = list(dict.fromkeys(r["scene"] for r in rows))
+    f64 = {n: [r for r in rows if r["scene"] == n and r["method"] == "exact float64"][0] for n in names}
+    worst = max(r["error"] for r in f64.values())
+    out.append(f"* The float64 exact path's largest relative error over all scenes is {worst:.1e}.")
+    ratios = []
+    for n in names:
+        refs = [r for r in rows if r["scene"] == n and r["method"].startswith("reference") and r["status"] == "ok"]
+        if refs:
+            ratios.append(min(r["time"] for r in refs) / f64[n]["time"])
+    if ratios:
+        out.append(f"* The fastest reference setting of a scene (whatever its error) takes {min(ratios):.0f} to "
+                   f"{max(ratios):.0f} times the float64 exact time.")
+    for d in MP_DPS:
+        mps = [r for r in rows if r["method"] == "exact mp" and r["setting"] == f"{d} digits"]
+        if mps:
+            out.append(f"* mp at {d} digits: largest error {max(r['error'] for r in mps):.1e}, time "
+                       f"{_fmt_t(min(r['time'] for r in mps))} to {_fmt_t(max(r['time'] for r in mps))}.")
+    for rt in RTOLS:
+        rs = [r for r in rows if r["method"].startswith("reference") and r["setting"] == f"rtol={rt:g}"
+              and r["status"] == "ok"]
+        if rs:
+            out.append(f"* reference at rtol={rt:g}: errors {min(r['error'] for r in rs):.1e} to "
+                       f"{max(r['error'] for r in rs):.1e}.")
+    out.append("* The moduli reference integrates several periods to reach the periodic cycle and adds a "
+               "quadrature, so its error is not bounded by rtol (up to ~100 rtol here).")
+    stalled = [r for r in rows if r["status"] != "ok"]
+    if stalled:
+        out.append(f"* Stalled under the {TIME_LIMIT:g} s limit (per call, i.e. per amplitude): " + ", ".join(f"{r['scene']} / {r['method']} {r['setting']}"
+                                                              for r in stalled) + ".")
+    if "error" not in mem:
+        lin = [r for r in rows if r["scene"] == "Linear moduli" and r["method"] == "exact float64"]
+        per = f" ({lin[0]['time'] / 3 * 1e6:.0f} µs per amplitude in the 3-amplitude Linear scene)" if lin else ""
+        out.append(f"* The 10^6-amplitude float64 sweep costs {mem.get('time_untraced', mem['time']) / mem['n'] * 1e6:.0f} "
+                   f"µs per amplitude{per}, so the vectorised path gains nothing from a long array, and it holds "
+                   f"{mem['tracemalloc_peak_MB'] * 2**20 / mem['n'] / 1024:.1f} kB per amplitude at its peak "
+                   f"({mem['tracemalloc_peak_MB'] / 1024:.1f} GB in all): reported to the owner of the moduli code "
+                   "(chunking the amplitudes would bound the memory).")
+    out.append("* The general-n power law is left out of these scenes: its mp path takes 15 s (15 digits) to "
+               "minutes (50 digits) per amplitude (see accuracy.md).")
+    return out
+
+
 
 
 SLOW_DPS = 20   # digits of the mp value for the rows whose mp path is slow (Case.slow_mp)
@@ -471,7 +514,8 @@ def main(argv=None):
     if args.from_json:
         with open(args.from_json) as f:
             saved = json.load(f)
-        rows, mem, imp, elapsed = saved["rows"], saved["memory"], saved["import"], saved["elapsed"]
+        rows, mem, elapsed = saved["rows"], saved["memory"], saved["elapsed"]
+        imp = import_time()    # cheap: measured afresh
     else:
         rows = run_performance(args.quick)
         if args.quick:
