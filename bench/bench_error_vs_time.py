@@ -387,8 +387,11 @@ def observations(rows, mem):
         if rs:
             out.append(f"* reference at rtol={rt:g}: errors {min(r['error'] for r in rs):.1e} to "
                        f"{max(r['error'] for r in rs):.1e}.")
-    out.append("* The moduli reference integrates several periods to reach the periodic cycle and adds a "
-               "quadrature, so its error is not bounded by rtol (up to ~100 rtol here).")
+    mods = [r for r in rows if r["method"].startswith("reference") and r["status"] == "ok" and "moduli" in r["scene"]]
+    if mods:
+        worst = max(r["error"] / float(r["setting"].split("=")[1]) for r in mods)
+        out.append("* The moduli reference integrates several periods to reach the periodic cycle and adds a "
+                   f"quadrature, so its error is not bounded by rtol (up to {worst:.0f} rtol here).")
     stalled = [r for r in rows if r["status"] != "ok"]
     if stalled:
         out.append(f"* Stalled under the {TIME_LIMIT:g} s limit (per call, i.e. per amplitude): " + ", ".join(f"{r['scene']} / {r['method']} {r['setting']}"
