@@ -455,16 +455,16 @@ def write_accuracy(path, cmd, dps=50):
         "15 s at 15 digits and 45 s at 20 digits for a single amplitude on this machine, minutes at 50 digits "
         "(reported to the owner of vep_exact/oscillation.py); 20 digits still resolve the float64 error.",
         "",
-        "*stated* is the float64 relative accuracy the test requires (`Case.tol`); *meets* says whether the "
+        "*required* is the float64 relative accuracy the test requires (`Case.tol`, below the library's own error estimates); *meets* says whether the "
         "float64 path meets it.  A row that does not is also an `xfail(strict=True)` test with the reason.",
         "",
     ]
     not_met = [r for r in rows if r["err"] > r["case"].tol]
     if not_met:
-        lines.append("**Rows where float64 does NOT meet its stated accuracy:** " +
+        lines.append("**Rows where float64 does NOT meet its required accuracy:** " +
                      ", ".join(f"`{r['case'].id}` ({r['err']:.1e})" for r in not_met) + ".")
     else:
-        lines.append("**Every float64 row meets its stated accuracy.**")
+        lines.append("**Every float64 row meets its required accuracy.**")
     ref_fail = [r for r in rows if r["case"].reference is not None and r["ref"] is None]
     if ref_fail:
         lines.append("")
@@ -476,7 +476,7 @@ def write_accuracy(path, cmd, dps=50):
         if c.group != group:
             group = c.group
             lines += ["", f"## {group}", "",
-                      "| case | scene | float64 error | stated | meets | reference error | float64 time | "
+                      "| case | scene | float64 error | required | meets | reference error | float64 time | "
                       "mp time |", "|---|---|---|---|---|---|---|---|"]
         ref_cell = _fmt_err(r["ref"]) if r["ref"] is not None else (r["ref_note"] or "—")
         dag = " †" if r["dps"] != dps else ""
