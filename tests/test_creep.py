@@ -161,7 +161,7 @@ def test_float64_vs_mp50_closed(name, lam):
 def test_float64_vs_mp50_generic(name):
     lam = 1e-3
     mat = Material(1.0, lam, YIELDS[name])
-    times = [x * lam for x in (0.0, 1e-3, 0.3, 3.0, 1e3, 1e6)]
+    times = [x * lam for x in (0.0, 1e-9, 1e-3, 0.3, 3.0, 1e3, 1e6)]
     for ratio in (0.5, 1 - 1e-12, 1 + 1e-12, 2.0):
         a = creep(mat, ratio, times)
         b = creep(mat, ratio, times, dps=50)
@@ -436,3 +436,15 @@ def test_cli_creep_dps_and_errors(capsys):
         assert main(["creep", "--yield", "heaviside", "--U_Y", "1", "--eta", "1"] + bad) == 2
         err = capsys.readouterr().err
         assert err.startswith("vep: error:") and len(err.strip().splitlines()) == 1
+
+
+def test_custom_yield_uses_the_quadrature_route():
+    from vep_exact.custom import CustomYield
+
+    custom = Material(1.0, 1.0, CustomYield("Min(1, (Abs(U)/0.8)**3)"))
+    power = Material(1.0, 1.0, PowerLaw(0.8, 3))
+    t = [0.0, 0.5, 2.0, 10.0]
+    for s in (0.6, 1.2):
+        a, b = creep(custom, s, t), creep(power, s, t)
+        assert _rel(a.U, b.U) < 1e-12 and _rel(a.strain_rate[:-1], b.strain_rate[:-1]) < 1e-9
+        assert _rel(a.strain, b.strain) < 1e-9

@@ -308,8 +308,9 @@ def _tanh_sinh(hstep=1.0 / 8, tmax=3.3):
         # (1 + x)/2 and (1 - x)/2 without cancellation
         e = np.exp(-2 * np.abs(u))
         small = e / (1 + e)
-        lo = np.where(u < 0, small, 1 - small)
-        _TS_CACHE[key] = (lo, wt / 2)
+        # distance of each node from the upper end, as a fraction of the interval
+        from_hi = np.where(u > 0, small, 1 - small)
+        _TS_CACHE[key] = (from_hi, wt / 2)
     return _TS_CACHE[key]
 
 
@@ -327,6 +328,7 @@ class _Generic:
         self.ctx, self.yf, self.fr, self.lam = ctx, yf, fr, lam
         self.z0 = ctx.log(fr.w0)
         self.zs = [self.z0]
+        self.D = [0 * fr.w0]          # z0 - z_j, exact sums of the panel widths
         self.T = [0 * fr.w0]
         self.E = [0 * fr.w0]
         self.delta_z = 1
@@ -382,21 +384,22 @@ class _Generic:
         ew = w / f
         return self.lam * ew / (fr.c1 + w), ew
 
-    def integrate(self, za, zb, which=(0, 1)):
-        """Integrals over [za, zb] (za < zb) of dt/dz (index 0) and deps/dz (index 1)."""
+    def integrate(self, zb, width, which=(0, 1)):
+        """Integrals over [zb - width, zb] of dt/dz (index 0) and deps/dz (index 1).
+
+        The width is passed, not the lower end, so that short intervals keep their
+        relative accuracy (zb - width would be rounded).
+        """
         ctx = self.ctx
         if ctx.is_mp:
             m = ctx.mp
             # Gauss-Legendre on smooth panels; tanh-sinh where the panel ends at U = 0 for a
             # power law (h = U^n is not analytic there)
             method = "tanh-sinh" if (self._rough0 and zb == self.z0) else "gauss-legendre"
-            return tuple(m.quad(lambda z, i=i: self._integrands_mp(z)[i], [za, zb], method=method)
+            return tuple(m.quad(lambda x, i=i: self._integrands_mp(zb - x)[i], [0, width], method=method)
                          for i in which)
-        lo, wt = _tanh_sinh()
-        width = zb - za
-        # nodes measured from the nearer endpoint
-        nodes = np.where(lo < 0.5, za + width * lo, zb - width * (1 - lo))
-        vals = self.integrands(nodes)
+        from_hi, wt = _tanh_sinh()
+        vals = self.integrands(zb - width * from_hi)
         return tuple(width * float(np.dot(wt, vals[i])) for i in which)
 
     def _next_width(self):
@@ -412,8 +415,10 @@ class _Generic:
 
     def extend_to(self, tmax):
         while self.T[-1] < tmax and self.zs[-1] > self.zmin:
-            za = self.zs[-1] - self._next_width()
-            It, Ie = self.integrate(za, self.zs[-1])
+            width = self._next_width()
+            za = self.zs[-1] - width
+            It, Ie = self.integrate(self.zs[-1], width)
+            self.D.append(self.D[-1] + width)
             self.zs.append(za)
             self.T.append(self.T[-1] + It)
             self.E.append(self.E[-1] + Ie)
@@ -435,36 +440,40 @@ class _Generic:
             j -= 1
         if j == len(T) - 1:
             return self._tail(tau)
-        za, zb = self.zs[j + 1], self.zs[j]
-        lo, hi = za, zb
-        # linear interpolation start
-        z = zb - (za - zb) * 0 - (tau - T[j]) / (T[j + 1] - T[j]) * (zb - za)
+        zb = self.zs[j]
+        # Newton in the distance zeta = zb - z >= 0 (relative accuracy near the start of the
+        # segment, where U - U_start = w0 (1 - exp(-D)) with D = D_j + zeta is tiny)
+        width = self.D[j + 1] - self.D[j]
+        lo, hi = 0 * width, width              # F(lo) <= 0 <= F(hi)
+        zeta = (tau - T[j]) / (T[j + 1] - T[j]) * width
         tol = 8 * ctx.eps
         for _ in range(100):
-            It = self.integrate(z, zb, (0,))[0] if z < zb else 0 * z
+            It = self.integrate(zb, zeta, (0,))[0] if zeta > 0 else 0 * zeta
             F = T[j] + It - tau
-            dF = -self.integrands(z)[0]
-            if F > 0:
-                lo = z
-            elif F < 0:
-                hi = z
+            dF = self.integrands(zb - zeta)[0]
+            if F < 0:
+                lo = zeta
+            elif F > 0:
+                hi = zeta
             else:
                 break
-            zn = z - F / dF
-            if ctx.fabs(zn - z) <= tol * (1 + ctx.fabs(z)):
-                z = zn
+            zn = zeta - F / dF
+            D = self.D[j] + zeta
+            if ctx.fabs(zn - zeta) <= tol * D:
+                zeta = zn
                 break
             if not (lo <= zn <= hi):
                 zn = (lo + hi) / 2
-            if hi - lo <= tol * (1 + ctx.fabs(z)):
-                z = zn
+            if hi - lo <= tol * D:
+                zeta = zn
                 break
-            z = zn
+            zeta = zn
         else:
             raise NoConvergence("creep: Newton on the quadrature of t(U) did not converge")
-        Ie = self.integrate(z, zb, (1,))[0] if z < zb else 0 * z
-        w = ctx.exp(z)
-        delta = fr.w0 * (-ctx.expm1(z - self.z0))
+        Ie = self.integrate(zb, zeta, (1,))[0] if zeta > 0 else 0 * zeta
+        D = self.D[j] + zeta
+        w = fr.w0 * ctx.exp(-D)
+        delta = fr.w0 * (-ctx.expm1(-D))
         return w, delta, self.E[j] + Ie
 
     def _tail(self, tau):
@@ -480,13 +489,13 @@ class _Generic:
             dz = dt / ct
         else:
             dz = ctx.log1p(bt * dt / ct) / bt
-        z = zJ - dz
         if ctx.fabs(be) < 1e-3:
             Ie = ce * dz
         else:
             Ie = ce * ctx.expm1(be * dz) / be
-        w = ctx.exp(z)
-        delta = self.fr.w0 * (-ctx.expm1(z - self.z0))
+        D = self.D[-1] + dz
+        w = self.fr.w0 * ctx.exp(-D)
+        delta = self.fr.w0 * (-ctx.expm1(-D))
         return w, delta, self.E[-1] + Ie
 
 
