@@ -242,9 +242,6 @@ ROWS = [
 #: rows that show a bug in the module (xfail strict, listed in the report)
 KNOWN = {
     "h-nan": "yielding: Heaviside.h(nan) returns nan silently",
-    "fft_harmonics-empty": "waveform.fft_harmonics([], [], ...) raises IndexError",
-    "read_waveform_csv-missing": "waveform.read_waveform_csv on a missing file raises FileNotFoundError "
-                                 "(read_sweep and read_laos raise InvalidParameter)",
     "yield_expression-bad": "symbolic.yield_expression raises a plain ValueError, not InvalidParameter",
     "derive-bad": "symbolic.derive raises a plain ValueError, not InvalidParameter",
     "weissenberg-nan": "phase.weissenberg(material, nan) returns nan silently",
