@@ -448,3 +448,18 @@ def test_custom_yield_uses_the_quadrature_route():
         a, b = creep(custom, s, t), creep(power, s, t)
         assert _rel(a.U, b.U) < 1e-12 and _rel(a.strain_rate[:-1], b.strain_rate[:-1]) < 1e-9
         assert _rel(a.strain, b.strain) < 1e-9
+
+
+def test_approach_to_saturation_is_not_on_the_time_scale_lambda():
+    """Paper: U 'saturates to U_Y ... over a characteristic time lambda'.  For the Linear h
+    the distance U_Y - U decays like exp(-t (s - U_Y) / (lambda (U_Y - U_y))) (derived from
+    the partial fractions), i.e. on a time scale that diverges at the yield stress; for the
+    Heaviside h, U_Y is reached in the finite time -lambda log(1 - mu U_Y/sigma)."""
+    mat = Material(1.0, 2.0, Linear(1.0, 0.75))          # lambda = 2, a = 0.25
+    for s in (1.1, 1.5):
+        t1 = 25 / ((s - 1) / 0.5)                          # (U_Y - U) ~ e^-25: well resolved at 60 digits
+        r = creep(mat, s, [t1, t1 + 1.0], dps=60)
+        M = r.ctx.mp
+        rate = M.log((1 - r.U[0]) / (1 - r.U[1]))
+        expected = (M.mpf(s) - 1) / (2 * M.mpf("0.25"))
+        assert abs(rate - expected) < 1e-9 * expected     # corrections are O(e^-25)
