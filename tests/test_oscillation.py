@@ -432,3 +432,36 @@ def test_cli_bad_input(argv, capsys):
     rc, out, err = _run_cli(argv, capsys)
     assert rc == 2
     assert err.startswith("vep: error:") and len(err.strip().splitlines()) == 1
+
+
+# ----------------------------------------------------------------------------- asymptotes
+@pytest.mark.parametrize("yf", [Heaviside(1.0), Linear(1.0, 0.0), Linear(2.0, 1.0), PowerLaw(1.0, 2),
+                                PowerLaw(1.0, 1.5), Sin2(1.0)], ids=repr)
+def test_asymptotes_against_exact_moduli(yf):
+    """The derived expansions (moduli_asymptotes) against the exact moduli far out in gamma."""
+    from vep_exact.oscillation import moduli_asymptotes
+
+    a = moduli_asymptotes(yf, dps=20)
+    UY = yf.U_Y
+    g = 1e6 * UY
+    r = moduli(Material(1.0, 0.0, yf), g)
+    x = UY / g
+    tolA = 1e-5 if not isinstance(yf, Sin2) else 2e-3
+    assert abs(r.storage / x ** 1.5 / a["large"]["A"] - 1) < tolA
+    if a["large"]["B"] is not None:
+        assert abs((r.loss - 4 / math.pi * x) / x ** 2 / a["large"]["B"] - 1) < 1e-4
+    if a["small"] is not None:
+        n = a["small"]["n"]
+        gs = 1e-5 * UY
+        rs = moduli(Material(1.0, 0.0, yf), gs)
+        assert abs((1 - rs.storage) / gs ** n / a["small"]["storage"] - 1) < 1e-3
+        assert abs(rs.loss / gs ** n / a["small"]["loss"] - 1) < 1e-3
+
+
+def test_paper_large_amplitude_coefficient_is_a_slip():
+    """Paper eq. Gsecondhigh prints G' ~ (4/pi) mu (U_Y/gamma)^(3/2); derived: 16/(3 pi)."""
+    from vep_exact.oscillation import moduli_asymptotes
+
+    A = moduli_asymptotes(Heaviside(1.0), dps=20)["large"]["A"]
+    assert abs(A - 16 / (3 * math.pi)) < 1e-15
+    assert abs(A / (4 / math.pi) - 4 / 3) < 1e-14

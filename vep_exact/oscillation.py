@@ -61,7 +61,7 @@ from .errors import InvalidParameter, NoConvergence, check_positive
 
 __all__ = [
     "storage_modulus", "loss_modulus", "moduli", "ModuliResult",
-    "periodic_cycle", "PeriodicCycle", "cycle_amplitude", "transient_cycles",
+    "periodic_cycle", "PeriodicCycle", "cycle_amplitude", "transient_cycles", "moduli_asymptotes",
 ]
 
 
@@ -1145,3 +1145,96 @@ def transient_cycles(material, gamma, n_half_cycles=20, ctx=None, *, dps=None):
     Um = cycle_amplitude(material, g, ctx)
     h = material.yield_function.h(Um, ctx)
     return amps, -(1 - ctx.array(h)[()])
+
+
+# ----------------------------------------------------------------------------- asymptotes
+@lru_cache(maxsize=1)
+def _small_amplitude_symbolic():
+    """sympy: B_n = int_0^1 t^(n+2)/sqrt(1-t^2) dt and the first-order small-amplitude coefficients."""
+    import sympy as sp_
+
+    n_, c0_, t_ = sp_.symbols("n c0 t", positive=True)
+    Bn = sp_.simplify(sp_.integrate(t_ ** (n_ + 2) / sp_.sqrt(1 - t_ ** 2), (t_, 0, 1)))
+    return n_, c0_, Bn, 2 * c0_ * Bn / (sp_.pi * (n_ + 1)), 2 * c0_ / (sp_.pi * (n_ + 2))
+
+
+def moduli_asymptotes(yield_function, dps=30):
+    """Small- and large-amplitude expansions of G'/mu and G''/mu (paper eqs. G-low-amplitude, Gsecondhigh).
+
+    Derived here (tests compare them with the exact moduli):
+
+    Small amplitude, yield functions with U_y = 0 and h ~ c0 |U|^n at U -> 0
+    (power law: c0 = U_Y^-n; Sin2: c0 = (pi/(2 U_Y))^2, n = 2).  To first
+    order in h, U_m = gamma - c0 gamma^(n+1)/(2(n+1)) and
+
+        G'/mu  = 1 - (2 c0 B_n/(pi (n+1))) gamma^n,  B_n = int_0^1 t^(n+2)/sqrt(1-t^2) dt
+                                                       = sqrt(pi) Gamma((n+3)/2)/(2 Gamma(n/2+2)),
+        G''/mu = (2 c0/(pi (n+2))) gamma^n            (+ eta omega/mu).
+
+    (U_y > 0: the cycle is exactly elastic for gamma <= U_y, G' = mu, G'' = eta omega.)
+
+    Large amplitude (gamma >> U_Y), every yield function:
+
+        G'/mu  ~ A (U_Y/gamma)^(3/2),
+        A = U_Y^(-3/2) [ (16/(3 pi)) ((U_Y + U_y)/2)^(3/2)
+                         + (2 sqrt 2/pi) int_{U_y}^{U_Y} sqrt(U_Y + U_y + Lp(U)) dU ],
+        G''/mu ~ (4/pi)(U_Y/gamma) + B (U_Y/gamma)^2,
+        B = -(2/pi) U_Y^-2 [ U_Y (U_Y + U_y) + (U_Y^2 - U_y^2)/2 + int_{U_y}^{U_Y} Lp(U) dU ]
+
+    (Lp: plastic loading strain from U_y).  Heaviside: A = 16/(3 pi) ~ 1.698, where
+    the paper prints 4/pi ~ 1.273 (docs/errata.md), and B = -4/pi.  For Sin2
+    int Lp dU diverges (Lp ~ 1/(k^2 (U_Y - U))): B carries a log(gamma) term and
+    is returned as None.
+
+    Returns
+    -------
+    dict with ``small`` (None or dict(n, storage, loss): G'/mu ~ 1 - storage gamma^n,
+    G''/mu ~ loss gamma^n), ``large`` (dict(A, B)), ``symbolic`` (sympy expressions
+    of the small-amplitude coefficients in n and c0).
+    """
+    import mpmath
+    import sympy as sp_
+
+    from .yielding import Heaviside, Linear, PowerLaw, Sin2
+
+    yf = yield_function.yield_function if hasattr(yield_function, "yield_function") else yield_function
+    n_, c0_, Bn, storage_sym, loss_sym = _small_amplitude_symbolic()
+    small = None
+    if isinstance(yf, PowerLaw) or (isinstance(yf, Linear) and yf.U_y == 0) or isinstance(yf, Sin2):
+        if isinstance(yf, PowerLaw):
+            n, c0 = sp_.Rational(str(yf.n_value)) if isinstance(yf.n_value, str) else sp_.nsimplify(yf.n), \
+                1 / sp_.nsimplify(yf.U_Y) ** sp_.nsimplify(yf.n)
+        elif isinstance(yf, Linear):
+            n, c0 = sp_.Integer(1), 1 / sp_.nsimplify(yf.U_Y)
+        else:
+            n, c0 = sp_.Integer(2), (sp_.pi / (2 * sp_.nsimplify(yf.U_Y))) ** 2
+        small = {"n": float(n),
+                 "storage": float(storage_sym.subs({n_: n, c0_: c0}).evalf(20)),
+                 "loss": float(loss_sym.subs({n_: n, c0_: c0}).evalf(20))}
+    m = mpmath.MPContext()
+    m.dps = int(dps)
+    ctx = as_context(dps=int(dps))
+    UY = m.mpf(yf.U_Y_in(ctx))
+    Uy = m.mpf(yf.U_y_in(ctx))
+
+    spz = _sparam(yf, ctx)
+    a = m.mpf(spz.a)
+
+    def Lp_s(s):  # plastic strain at U = U_y - a expm1(s), accurate as s -> -inf
+        v = spz.Lp(ctx.array([s]), ctx)[0]
+        return m.mpf(v)
+
+    if isinstance(yf, Heaviside):
+        A = m.mpf(16) / (3 * m.pi)
+        B = -4 / m.pi
+    else:
+        cuts = [-m.inf, -40, -10, -3, -1, 0]
+        I = m.quad(lambda s: m.sqrt(UY + Uy + Lp_s(s)) * a * m.exp(s), cuts)
+        A = (16 / (3 * m.pi) * ((UY + Uy) / 2) ** m.mpf(1.5) + 2 * m.sqrt(2) / m.pi * I) / UY ** m.mpf(1.5)
+        if isinstance(yf, Sin2):
+            B = None
+        else:
+            J = m.quad(lambda s: Lp_s(s) * a * m.exp(s), cuts)
+            B = -2 / m.pi * (UY * (UY + Uy) + (UY ** 2 - Uy ** 2) / 2 + J) / UY ** 2
+    return {"small": small, "large": {"A": float(A), "B": None if B is None else float(B)},
+            "symbolic": {"B_n": Bn, "storage": storage_sym, "loss": loss_sym}}
