@@ -658,7 +658,17 @@ def cycle_amplitude(material, gamma, ctx=None, *, dps=None):
 
 
 # ----------------------------------------------------------------------------- quadrature of G'
-_T_EDGES = (0.0, 0.25, 0.75, 1.75, 3.75, 7.75, 15.75, 31.75, 47.75, 63.75, 79.75, 95.75, 111.75, 127.75)
+def _edges(hmax, ctx):
+    """Distances of the panel edges from an end of the interval: widths 0.25, 0.75, 2.25, ... (ratio 3,
+    so that a singularity just outside the interval stays a panel half-width away), then constant
+    (30 in float64, 8 in mp, where the Gauss rules are shorter relative to the digits), up to hmax."""
+    cap = 30.0 if not ctx.is_mp else 8.0
+    out = [0.0, 0.25]
+    w = 0.75
+    while out[-1] < hmax:
+        out.append(out[-1] + min(w, cap))
+        w *= 3
+    return tuple(out)
 
 
 def _panels(sm, Sstar, ctx, graded_top=0.0):
@@ -673,7 +683,8 @@ def _panels(sm, Sstar, ctx, graded_top=0.0):
     L = ctx.where(sm > -Sstar, -sm, Sstar + 0 * sm)
     has_sing = np.asarray(sm > -Sstar, dtype=bool)
     half = ctx.where(has_sing, L / 2, L)
-    tops = [t for t in _T_EDGES]
+    edges = _edges(float(np.max(np.asarray(ctx.to_float(half), dtype=float))), ctx)
+    tops = list(edges)
     los, his, sing = [], [], []
     if graded_top:
         # panels [-h 2^-(k), -h 2^-(k+1)] inside the first fixed panel, h = min(half, 0.25)
@@ -688,7 +699,7 @@ def _panels(sm, Sstar, ctx, graded_top=0.0):
             los.append(-h0 * ctx.convert(2) ** (-(k - 1)))
             his.append(-h0 * ctx.convert(2) ** (-k))
             sing.append(np.zeros(N, dtype=bool))
-        tops = [t for t in _T_EDGES[1:]]
+        tops = list(edges[1:])
         # first fixed panel now starts at -h0: make the top sequence start there
         tops[0] = 0.25
     # upper half: panels [-min(t_{j+1}, half), -min(t_j, half)]
@@ -699,7 +710,7 @@ def _panels(sm, Sstar, ctx, graded_top=0.0):
         his.append(hi_)
         sing.append(np.zeros(N, dtype=bool))
     # lower half (only when s_m is inside): panels [sm + min(t_j, half), sm + min(t_{j+1}, half)]
-    for j, (t0, t1) in enumerate(zip(_T_EDGES[:-1], _T_EDGES[1:])):
+    for j, (t0, t1) in enumerate(zip(edges[:-1], edges[1:])):
         lo_ = ctx.where(has_sing, sm + ctx.where(half < t0, half, t0 + 0 * half), 0 * sm)
         hi_ = ctx.where(has_sing, sm + ctx.where(half < t1, half, t1 + 0 * half), 0 * sm)
         los.append(lo_)
@@ -782,17 +793,22 @@ def _panel_sums(lo, hi, sing, f, ctx):
             if k == 0:
                 continue
             tau = x[None, None, :]
-            sg = sing[rows, :k, None]
+            sg = sing[rows, :k]
             W = width[rows, :k, None]
             L0 = lo[rows, :k, None]
+            s_nodes = L0 + W * tau
             if np.any(sg):
-                s_nodes = ctx.where(sg, L0 + W * tau * tau, L0 + W * tau)
-                jac = ctx.where(sg, 2 * W * tau, W + 0 * tau)
+                jac = W + 0 * tau
+                Ws = width[rows, :k][sg][:, None]
+                s_nodes[sg] = lo[rows, :k][sg][:, None] + Ws * (x * x)[None, :]
+                jac[sg] = 2 * Ws * x[None, :]
+                vals = f(s_nodes, rows) * jac
             else:
-                s_nodes = L0 + W * tau
-                jac = W
-            vals = f(s_nodes, rows)
-            tot[rows] = np.sum(vals * jac * wts[None, None, :], axis=(1, 2))
+                vals = f(s_nodes, rows) * W
+            if ctx.is_mp:
+                tot[rows] = np.sum(vals * wts[None, None, :], axis=(1, 2))
+            else:
+                tot[rows] = np.sum(vals @ wts, axis=1)
         out.append(tot)
     return out
 
