@@ -463,3 +463,25 @@ def test_approach_to_saturation_is_not_on_the_time_scale_lambda():
         rate = M.log((1 - r.U[0]) / (1 - r.U[1]))
         expected = (M.mpf(s) - 1) / (2 * M.mpf("0.25"))
         assert abs(rate - expected) < 1e-9 * expected     # corrections are O(e^-25)
+
+
+@pytest.mark.parametrize("yf", [Linear(1.0, 0.5), PowerLaw(1.0, 1)])
+@pytest.mark.parametrize("sigma, U0", [(2.0, 1.3), (-2.0, -1.3), (1.2, 1.5)])
+def test_from_above_saturation_against_reference_ode(yf, sigma, U0):
+    """h > 1 above U_Y (Linear, PowerLaw n=1): U relaxes back to U_Y while loading."""
+    from vep_exact.reference import creep_reference
+
+    mat = Material(1.0, 1.0, yf)
+    t = [0.0, 0.1, 0.5, 2.0, 6.0]
+    ref = creep_reference(mat, sigma, t, U0=U0, rtol=1e-12)
+    r = creep(mat, sigma, t, U0=U0)
+    assert np.max(np.abs(np.asarray(ref.U, float) - np.asarray(r.U, float))) < 1e-9
+    assert np.max(np.abs(np.asarray(ref.strain, float) - np.asarray(r.strain, float))) < 1e-9
+    b = creep(mat, sigma, t, U0=U0, dps=40)
+    for fa, fb in ((r.U, b.U), (r.strain_rate, b.strain_rate), (r.strain, b.strain)):
+        assert _rel(fa, fb, floor=1e-300) <= 1e-13
+
+
+def test_from_above_saturation_unsupported():
+    with pytest.raises(InvalidParameter, match="above"):
+        creep(Material(1.0, 1.0, PowerLaw(1.0, 2)), 2.0, [1.0], U0=1.2)

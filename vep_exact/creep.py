@@ -30,6 +30,9 @@ closed form or by an implicit closed form t(U):
    * PowerLaw n = 2: 1/((s-U)(U_Y-U)(U_Y+U)) = (1/2U_Y) 1/((s-U)(U_Y-U))
      + gamma [1/(s-U) + 1/(U_Y+U)], gamma = 1/(2 U_Y (s + U_Y)): the same
      kappa plus a bounded term, solved by safeguarded Newton in kappa;
+   * Linear / PowerLaw n = 1 from a state above saturation (h > 1 there): U
+     relaxes back to U_Y in closed form (see ``_linear_above``); other
+     non-clipped yield functions prepared above U_Y raise InvalidParameter;
    * any other yield function (Sin2, PowerLaw with general n, CustomYield):
      t(w) and eps(w) by quadrature in z = log w (tanh-sinh panels in float64,
      mpmath quad at working precision), inverted by safeguarded Newton.
@@ -225,6 +228,28 @@ def _linear_plastic(ctx, fr, a, d, mu, eta, t0):
         return d * u, d * rate, d * strain
 
     return Segment("plastic", t0, ctx.inf, d * fr.v0, evaluate, rate_inf=d * fr.c1 * mu / eta)
+
+
+def _linear_above(ctx, w0, gp, Y, a, d, mu, eta, t0):
+    """Linear h (slope 1/a) from a state above saturation, u0 = U_Y + w0 < s (h > 1 there).
+
+    u relaxes back to U_Y while the material flows: with w = u - U_Y and g' = s - U_Y > w0,
+    t/(lambda a) = int_w^w0 dw'/(w'(g' - w')), so w = g' w0 e^-x / (g' + w0 expm1(-x)),
+    x = g' t/(lambda a); the strain is a log(w0/w) = a (x + log1p(w0 expm1(-x)/g')).
+    """
+
+    def evaluate(tau):
+        x = gp * ctx.array(tau) * mu / (eta * a)
+        em = ctx.expm1(-x)
+        den = gp + w0 * em
+        w = gp * w0 * ctx.exp(-x) / den
+        delta = w0 * (-em) * (gp - w0) / den           # w0 - w, without cancellation
+        u = Y + w0 - delta
+        rate = (gp - w) * mu / eta
+        strain = a * (x + ctx.log1p(w0 * em / gp))
+        return d * u, d * rate, d * strain
+
+    return Segment("plastic", t0, ctx.inf, d * (Y + w0), evaluate, rate_inf=d * gp * mu / eta)
 
 
 def _power2_plastic(ctx, fr, d, mu, eta, t0):
@@ -628,12 +653,19 @@ def creep_segments(material: Material, sigma, U0, ctx, t0=0):
         else:
             segs.append(_elastic_segment(ctx, "elastic", t, u0, P, d, mu, eta, ctx.inf, None, sp))
             return segs, info
+    from .yielding import Linear, PowerLaw
+
     info.onset_time = t
     EY = d * stress_difference(ctx, sigma, mu_raw, d * Y) / mu           # s - U_Y
     if v0 >= Y and (yf.clipped or v0 == Y):
         info.yield_time = t
         ex = d * stress_difference(ctx, sigma, mu_raw, d * v0)           # |sigma - mu v0|
         seg = _flow_segment(ctx, t, v0, ex, d, eta)
+        info.long_time_rate = seg.rate_inf
+        segs.append(seg)
+        return segs, info
+    if v0 > Y and (isinstance(yf, Linear) or (isinstance(yf, PowerLaw) and yf.n == 1.0)):
+        seg = _linear_above(ctx, v0 - Y, EY, Y, (Y - Uy) if isinstance(yf, Linear) else Y, d, mu, eta, t)
         info.long_time_rate = seg.rate_inf
         segs.append(seg)
         return segs, info
@@ -648,7 +680,6 @@ def creep_segments(material: Material, sigma, U0, ctx, t0=0):
         # s - v0: from the initial state (P) or from U_y (computed with one rounding)
         w0 = P if v0 == u0 else d * stress_difference(ctx, sigma, mu_raw, d * v0) / mu
     fr = _Frame(ctx, sp, Y, EY, v0, w0)
-    from .yielding import Linear, PowerLaw
 
     if isinstance(yf, Linear):
         seg = _linear_plastic(ctx, fr, Y - Uy, d, mu, eta, t)
