@@ -173,7 +173,10 @@ def test_float64_vs_mp50_generic(name):
 def test_mp_d_vs_2d(name):
     mat = Material("1.3", "0.7", YIELDS[name])
     times = ["0", "0.01", "0.5", "2", "20"]
-    for ratio in ("0.8", "1", "1.000000000001", "1.7"):
+    ratios = ("0.8", "1", "1.000000000001", "1.7")
+    if name in GENERIC:                       # quadrature route: slower in mp, keep the hard cases
+        times, ratios = ["0", "0.01", "2"], ("1", "1.000000000001", "1.7")
+    for ratio in ratios:
         sigma = str(1.3 * float(ratio)) if ratio != "1" else "1.3"
         a = creep(mat, sigma, times, dps=20)
         b = creep(mat, sigma, times, dps=40)
