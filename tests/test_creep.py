@@ -488,3 +488,17 @@ def test_from_above_saturation_against_reference_ode(yf, sigma, U0):
 def test_from_above_saturation_unsupported():
     with pytest.raises(InvalidParameter, match="above"):
         creep(Material(1.0, 1.0, PowerLaw(1.0, 2)), 2.0, [1.0], U0=1.2)
+
+
+def test_phase_trajectory_of_a_pair_and_bad_input():
+    from vep_exact.phase import phase_trajectory
+    from vep_exact.stress_history import stress_oscillation
+
+    mat = Material(1.0, 1.0, Heaviside(1.0))
+    osc = stress_oscillation(mat, 2.0, 1.0)
+    U, R, _ = osc.evaluate(np.linspace(0, 2 * math.pi, 30))
+    tr = phase_trajectory(mat, (R, U))
+    assert np.max(np.abs(tr.U)) <= 1.0 + 1e-15        # the cycle stays within |U| <= U_Y
+    assert np.all(np.abs(tr.Wi + tr.U - 2.0 * np.sin(np.linspace(0, 2 * math.pi, 30))) < 1e-12)
+    with pytest.raises(InvalidParameter, match="strain_rate"):
+        phase_trajectory(mat, object())

@@ -48,7 +48,8 @@ def weissenberg(material: Material, strain_rate):
 
 
 def phase_trajectory(material: Material, result) -> PhaseTrajectory:
-    """The trajectory of a result that has ``strain_rate`` and ``U`` (creep, stress history, ...).
+    """The trajectory of a result that has ``strain_rate`` and ``U`` (creep, stress history, ...),
+    or of a pair (strain_rate, U) (e.g. from ``StressOscillationResult.evaluate``).
 
     >>> from vep_exact import Material, Heaviside
     >>> from vep_exact.creep import creep
@@ -57,11 +58,17 @@ def phase_trajectory(material: Material, result) -> PhaseTrajectory:
     >>> [float(x) for x in tr.U], [float(x) for x in tr.Wi]
     ([0.0, 1.0], [2.0, 1.0])
     """
-    try:
-        rate = np.asarray(result.strain_rate, dtype=float)
-        U = np.asarray(result.U, dtype=float)
-    except AttributeError:
-        raise InvalidParameter("result must have strain_rate and U arrays") from None
+    if isinstance(result, (tuple, list)) and len(result) == 2:
+        rate, U = (np.asarray(np.asarray(x, dtype=object).astype(float), dtype=float) for x in result)
+    else:
+        try:
+            rate = np.asarray(np.asarray(result.strain_rate, dtype=object).astype(float))
+            U = np.asarray(np.asarray(result.U, dtype=object).astype(float))
+        except AttributeError:
+            raise InvalidParameter("result must have strain_rate and U arrays, "
+                                   "or be a pair (strain_rate, U)") from None
+    if rate.shape != U.shape:
+        raise InvalidParameter(f"strain_rate and U must have the same shape ({rate.shape} != {U.shape})")
     return PhaseTrajectory(rate, U, weissenberg(material, rate))
 
 
