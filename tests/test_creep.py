@@ -206,6 +206,9 @@ def test_heaviside_yield_time_long_time_rate_eta_eff_sympy():
     eeff = effective_viscosity(m2, "3", dps=40)
     printed = sp.N((eta / (1 - mu * UY / sig)).subs({eta: 5, mu: 2, UY: sp.Rational(9, 10), sig: 3}), 45)
     assert abs(M.mpf(eeff) - M.mpf(str(printed))) < M.mpf(10) ** -37
+    # negative stress: the printed form holds with |sigma| (eta_eff > 0, rate < 0)
+    assert abs(M.mpf(effective_viscosity(m2, "-3", dps=40)) - M.mpf(str(printed))) < M.mpf(10) ** -37
+    assert long_time_rate(m2, "-3", dps=40) == -rate
     assert effective_viscosity(m2, 1.8) == math.inf          # sigma = mu U_Y exactly: flow stops
     assert effective_viscosity(m2, 1.0) == math.inf
     assert yield_time(m2, 1.8) is None
