@@ -40,14 +40,17 @@ _EXPORTS = {
     # stress-controlled scenes
     "CreepResult": "creep", "yield_time": "creep", "long_time_rate": "creep",
     "effective_viscosity": "creep", "recovery": "stress_history",
+    "stress_oscillation": "stress_history", "StressOscillationResult": "stress_history",
+    "StressHistoryResult": "stress_history",
     "phase_trajectory": "phase", "crossover_lines": "phase", "weissenberg": "phase",
     # the independent numerical reference (needs scipy)
     "strain_history_reference": "reference", "oscillation_reference": "reference",
     "moduli_reference": "reference", "stress_history_reference": "reference", "creep_reference": "reference",
     # data: amplitude sweeps, fits, LAOS waveforms
     "Sweep": "sweepio", "read_sweep": "sweepio", "write_sweep": "sweepio",
+    "read_sweep_text": "sweepio", "asymptotic_coefficient": "fitting", "RecipeResult": "fitting",
     "recipe": "fitting", "fit_sweep": "fitting", "compare_yield_functions": "fitting", "FitResult": "fitting",
-    "Waveform": "waveform",
+    "Waveform": "waveform", "fft_harmonics": "waveform", "read_laos": "waveform",
     # custom yield functions
     "parse_formula": "custom",
 }
