@@ -45,6 +45,19 @@ Moduli (first harmonic, eq. ``G''integral``)
 
     At large amplitude G' ~ (16/(3 pi)) mu (U_Y/gamma)^(3/2) (the paper prints
     4/pi, eq. ``Gsecondhigh``) and G'' ~ (4/pi) mu U_Y/gamma + eta omega.
+
+Accuracy and speed (bench/bench_moduli.py, docs/performance_moduli.md)
+    float64 agrees with the mp context at 50 digits to a few 1e-16 relative
+    for gamma/U_Y in 1e-6..1e8 (tests); mp at d digits agrees with 2d digits
+    to better than 10^-(d-3).  Speed on the 2-core machine: Heaviside a few
+    1e6 amplitudes/s (target 1e7 not reached), the other built-ins a few 1e4/s
+    in float64 (target 1e5 not reached), 20-150 ms per amplitude at 30 digits
+    (target 50 ms met by Heaviside and Linear only).  Known limit: the power
+    law with non-integer n in mp evaluates phi by series at every node
+    (seconds to tens of seconds per amplitude); float64 is fast and accurate.
+    CustomYield (and any other yield function) goes through its
+    loading_strain in U: accurate while U_Y - U_m >> eps U_Y (its error
+    estimate says so), not in deep saturation.
 """
 
 from __future__ import annotations
@@ -419,57 +432,50 @@ class _PowerNS(_SParam):
         v = ctx.where(small, 1 - z, self.n * es * qB)
         return x, z, v, qB, es, small
 
-    def _T_mp(self, c, v):
+    def _T(self, c, v):
+        """T(c, v) = int_0^v ((1-s)^(c-1) - 1)/s ds = sum_{k>=1} (1-c)_k v^k/(k k!), 0 <= v <= 1/2."""
         ctx = self.ctx
-        m = ctx.mp
-        cm = m.mpf(c)
+        term = 0 * v + 1  # (1-c)_k v^k / k!
+        tot = 0 * v
+        for k in range(1, 100000):
+            term = term * (k - c) * v / k
+            add = term / k
+            tot = tot + add
+            if np.all(np.asarray(ctx.fabs(add) <= ctx.eps * 0.25 * ctx.fabs(tot) + (tot == 0), dtype=bool)):
+                return tot
+        raise NoConvergence("series T(c, v) did not converge")  # pragma: no cover
 
-        def one(vv):
-            if vv == 0:
-                return m.zero
-            tot = m.zero
-            term = m.one  # (1-c)_k v^k / k!
-            k = 0
-            while True:
-                k += 1
-                term = term * (k - cm) * vv / k
-                add = term / k
-                tot += add
-                if abs(add) <= m.eps * abs(tot) * 0.25 or k > 100000:
-                    return tot
-        return np.frompyfunc(one, 1, 1)(v)
-
-    def _Q_mp(self, b, y):
+    def _Q(self, b, y):
+        """Q(b, y) = int_{ln 2}^{y} (1 - e^-t)^(b-1) dt = (y - ln 2) + sum_k (1-b)_k/k! (2^-k - e^-ky)/k."""
         ctx = self.ctx
-        m = ctx.mp
-        bm = m.mpf(b)
-        ln2 = m.log(2)
-
-        def one(yy):
-            tot = yy - ln2
-            term = m.one  # (1-b)_k / k!
-            k = 0
-            ey = m.exp(-yy)
-            while True:
-                k += 1
-                term = term * (k - bm) / k
-                add = term * (m.mpf(2) ** (-k) - ey ** k) / k
-                tot += add
-                if abs(add) <= m.eps * abs(tot) * 0.25 or k > 100000:
-                    return tot
-        return np.frompyfunc(one, 1, 1)(y)
+        ey = ctx.exp(-y)
+        half = ctx.convert(0.5)
+        term = 0 * y + 1
+        p2 = 0 * y + 1
+        pe = 0 * y + 1
+        tot = 0 * y
+        for k in range(1, 100000):
+            term = term * (k - b) / k
+            p2 = p2 * half
+            pe = pe * ey
+            add = term * (p2 - pe) / k
+            tot = tot + add
+            if np.all(np.asarray(ctx.fabs(add) <= ctx.eps * 0.25 * (ctx.fabs(tot) + 1e-300), dtype=bool)):
+                break
+        return (y - ctx.log(2 + 0 * y)) + tot
 
     def _phi_B(self, y, v):
-        from .yielding import _phi_B, _series_A
+        """phi in region B: b [y - psi(b) - gamma_E - T(b, v)] (b <= 1), phi(2^-b) + b Q(b, y) (b > 1)."""
+        from .yielding import _series_A
 
         ctx = self.ctx
-        if not ctx.is_mp:
-            return _phi_B(y, v, self.b, self.n, ctx)
         b, n = self.b, self.n
         if float(b) > 1:
-            x_h = ctx.exp(-b * ctx.log(2 + 0 * v))
-            return _series_A(x_h, 0.5 + 0 * v, n, ctx) + b * self._Q_mp(b, y)
-        return b * (y - ctx.digamma(b + 0 * v) - ctx.euler - self._T_mp(b, v))
+            x_h = ctx.exp(-b * ctx.log(ctx.convert(2)))
+            phi_h = _series_A(ctx.array([x_h]), ctx.array([ctx.convert(0.5)]), n, ctx)[0]
+            return phi_h + b * self._Q(b, y)
+        psi_b = ctx.digamma(ctx.array([b]))[0]
+        return b * (y - psi_b - ctx.euler - self._T(b, v))
 
     def Lp(self, s, M):
         from .yielding import _series_A
