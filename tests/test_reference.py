@@ -374,6 +374,19 @@ def test_exact_creep_agrees_with_reference(yf, s):
     np.testing.assert_allclose(np.asarray(ex.strain, dtype=float), ref.strain, atol=1e-10)
 
 
+@given(yf=YIELDS, mu=st.floats(0.5, 2.0), eta=st.floats(0.1, 2.0), s=st.floats(-3.0, 3.0),
+       U0=st.floats(-0.99, 0.99), T=st.floats(0.5, 10.0))
+def test_exact_creep_agrees_with_reference_random(yf, mu, eta, s, U0, T):
+    from vep_exact import creep
+    mat = Material(mu, eta, yf)
+    t = np.linspace(0.0, T, 5)
+    ref = creep_reference(mat, s, t, U0=U0, method="DOP853", rtol=1e-12)
+    ex = creep.creep(mat, s, t, U0=U0)
+    np.testing.assert_allclose(np.asarray(ex.U, dtype=float), ref.U, atol=1e-9)
+    scale = max(1.0, float(np.max(np.abs(ref.strain))))
+    np.testing.assert_allclose(np.asarray(ex.strain, dtype=float), ref.strain, atol=1e-9 * scale)
+
+
 def test_stress_elastic_sine_is_the_linear_ode_solution():
     # |U| < U_y: eta dU/dt = A sin t - mu U  =>  U = A/(mu(1 + l^2)) (sin t - l cos t + l e^{-t/l}), l = eta/mu
     mu, eta, A = 1.0, 0.5, 1.5

@@ -435,6 +435,10 @@ def _float_engine_body(prob, breaks, U0, *, method, rtol, atol_vec, max_step, ti
 
     pieces, switches = [], []
     y = np.array([float(U0), 0.0] + [0.0] * len(extra), dtype=float)
+    # the solver works on y / scale (scale = atol / rtol: each component O(1)), so
+    # that tiny amplitudes (gamma = 1e-300) keep their relative accuracy
+    # (floored at 1e-300: a subnormal scale or tolerance stalls the step-size control)
+    scale = np.maximum(np.asarray(atol_vec, dtype=float) / rtol, 1e-300)
     mode = None
     sign = 0
     stalled = 0
@@ -482,8 +486,8 @@ def _float_engine_body(prob, breaks, U0, *, method, rtol, atol_vec, max_step, ti
             now = _immediate_event(specs, m, s, y[0], prob.rate, ta, tb, Uy, UY, tiny, 4 * atol_vec[0])
             if now is None:
                 try:
-                    sol = solve_ivp(fun, (ta, tb), y, method=method, rtol=rtol, atol=atol_vec,
-                                    events=evfuns, dense_output=True, max_step=max_step)
+                    sol = _scaled_solve_ivp(solve_ivp, fun, (ta, tb), y, scale, method=method, rtol=rtol,
+                                            atol=atol_vec, events=evfuns, max_step=max_step)
                 except ValueError as exc:
                     if "different signs" not in str(exc):
                         raise
@@ -546,6 +550,48 @@ def _float_engine_body(prob, breaks, U0, *, method, rtol, atol_vec, max_step, ti
             y = y_end
             break
     return pieces, switches, nfev[0], y
+
+
+class _ScaledDense:
+    """Dense output of the scaled solution, returned in the original units."""
+
+    def __init__(self, dense, scale):
+        self._dense = dense
+        self._scale = scale
+        self.ts = dense.ts
+
+    def __call__(self, t):
+        z = self._dense(t)
+        return z * (self._scale if np.ndim(z) == 1 else self._scale[:, None])
+
+
+class _ScaledSolution:
+    def __init__(self, sol, scale):
+        self.status = sol.status
+        self.message = sol.message
+        self.t = sol.t
+        self.y = sol.y * scale[:, None]
+        self.t_events = sol.t_events
+        self.sol = _ScaledDense(sol.sol, scale) if sol.sol is not None else None
+
+
+def _scaled_solve_ivp(solve_ivp, fun, span, y0, scale, *, method, rtol, atol, events, max_step):
+    """solve_ivp on z = y / scale; results in the units of y."""
+    def fz(t, z):
+        return np.asarray(fun(t, z * scale), dtype=float) / scale
+
+    evz = []
+    for ev in events:
+        def e(t, z, ev=ev):
+            return ev(t, z * scale)
+        e.terminal = ev.terminal
+        e.direction = ev.direction
+        evz.append(e)
+    sol = solve_ivp(fz, span, np.asarray(y0, dtype=float) / scale, method=method, rtol=rtol,
+                    atol=np.maximum(np.asarray(atol, dtype=float) / scale, 1e-6 * rtol), events=evz,
+                    dense_output=True,
+                    max_step=max_step)
+    return _ScaledSolution(sol, scale)
 
 
 def _missed_event(sol, specs, sign, rate, ta, t_end, Uy, UY, tiny, per_step=4):
