@@ -38,6 +38,11 @@ where h > 1 above U_Y) U_Y is a smooth fixed point, not a switch.
 
 The strain is integrated along with U (d eps/dt = epsdot) so that the step-size
 control resolves the imposed history even where dU/dt = 0 (saturated pieces).
+scipy sees an event only as a sign change between the ends of a step; the dense
+output is also sampled inside every step, so that a double crossing within one
+step (U dipping through 0 and back) is caught too.  The solver works on the
+state divided by its scale (atol / rtol), so tiny amplitudes keep their relative
+accuracy.
 
 The periodic cycle of :func:`moduli_reference` is found by iterating the
 numerical period map with Steffensen acceleration; every value comes from the
