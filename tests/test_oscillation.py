@@ -465,3 +465,19 @@ def test_paper_large_amplitude_coefficient_is_a_slip():
     A = moduli_asymptotes(Heaviside(1.0), dps=20)["large"]["A"]
     assert abs(A - 16 / (3 * math.pi)) < 1e-15
     assert abs(A / (4 / math.pi) - 4 / 3) < 1e-14
+
+
+def test_custom_yield_goes_through_the_generic_route():
+    """CustomYield (user formula) through loading_strain agrees with the built-in power law below saturation,
+    and deep saturation raises a clear NoConvergence instead of a silent inf."""
+    custom = pytest.importorskip("vep_exact.custom")
+    from vep_exact.errors import NoConvergence
+
+    cy = custom.CustomYield("Min(1, (Abs(U)/0.2)**3)")
+    g = [0.05, 0.3]
+    a = moduli(Material(1.0, 0.0, cy), g)
+    b = moduli(Material(1.0, 0.0, PowerLaw(0.2, 3)), g)
+    np.testing.assert_allclose(a.storage, b.storage, rtol=1e-11)
+    np.testing.assert_allclose(a.loss, b.loss, rtol=1e-11)
+    with pytest.raises(NoConvergence, match="saturation"):
+        moduli(Material(1.0, 0.0, cy), 2.0)

@@ -642,6 +642,15 @@ def _cycle_state(yf, gamma, ctx):
     c = ctx.where(elastic, 0 * gamma + sp.a, 2 * (gamma - Uy))
     sm = _solve_sm(sp, c, ctx)
     sm = ctx.where(elastic, 0 * gamma, sm)
+    if not sp.exact:
+        floor = math.log(64 * float(ctx.eps))
+        deep = (~elastic) & np.asarray(np.asarray(ctx.to_float(sm), dtype=float) <= floor, dtype=bool)
+        if np.any(deep):
+            bad = float(np.asarray(ctx.to_float(gamma), dtype=float)[deep][0])
+            raise NoConvergence(
+                f"gamma={bad!r}: U_m is within 64 ulp of U_Y, deeper in saturation than this precision resolves "
+                f"for a {type(sp.yf).__name__} (no closed-form s parametrisation); use more digits (dps) "
+                "or a smaller amplitude")
     Um = ctx.where(elastic, gamma, sp.U(sm, ctx))
     Lpm = ctx.where(elastic, 0 * gamma, sp.Lp(sm, ctx))
     return _CycleState(gamma, Um, sm, Lpm, elastic, sp)
