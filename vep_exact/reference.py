@@ -849,7 +849,7 @@ def oscillation_reference(material, gamma, omega, cycles=3, points_per_cycle=200
         breaks = [Tm * k for k in range(cycles + 1)]
         te = [Tm * k / points_per_cycle for k in range(cycles * points_per_cycle + 1)]
         return _mp_strain(material, breaks, te, lambda x: gm * m.sin(wm * x), lambda x: gm * wm * m.cos(wm * x),
-                          0, dps, 16, time_limit, 1 / wm, None)
+                          0, dps, 64, time_limit, 1 / wm, None)
     return strain_history_reference(material, breaks, lambda x: g * math.sin(w * x),
                                     lambda x: g * w * math.cos(w * x), 0.0, method, rtol, atol,
                                     t_eval=te, time_limit=time_limit)
