@@ -215,6 +215,19 @@ def _tan_series_coeffs(nterms):
 
 
 # ----------------------------------------------------------------------------- s-parametrisations
+def _c(value, ctx):
+    """A constant for array arithmetic: in mp a 0-d object array, so that constant * array stays a
+    numpy operation (an mpf on the left would first try, slowly, to convert the array)."""
+    if ctx.is_mp:
+        return np.array(value, dtype=object)
+    return value
+
+
+def _s(value):
+    """The scalar inside a constant made by :func:`_c`."""
+    return value[()] if isinstance(value, np.ndarray) else value
+
+
 class _SParam:
     """A plastic loading branch parametrised by s = log(w/a), w = U_Y - U, a = U_Y - U_y (s in (-inf, 0]).
 
@@ -230,9 +243,9 @@ class _SParam:
     def __init__(self, yf, ctx):
         self.yf = yf
         self.ctx = ctx
-        self.UY = yf.U_Y_in(ctx)
-        self.Uy = yf.U_y_in(ctx)
-        self.a = self.UY - self.Uy
+        self.UY = _c(yf.U_Y_in(ctx), ctx)
+        self.Uy = _c(yf.U_y_in(ctx), ctx)
+        self.a = _c(yf.U_Y_in(ctx) - yf.U_y_in(ctx), ctx)
 
     def U(self, s, M):
         return self.Uy - self.a * M.expm1(s)
@@ -334,7 +347,7 @@ class _Sin2S(_SParam):
 
     def __init__(self, yf, ctx):
         super().__init__(yf, ctx)
-        self.k = ctx.pi / (2 * self.UY)
+        self.k = _c(ctx.pi / (2 * yf.U_Y_in(ctx)), ctx)
 
     def _cot(self, s, M):
         w = self.UY * M.exp(s)
@@ -414,8 +427,8 @@ class _PowerNS(_SParam):
 
     def __init__(self, yf, ctx):
         super().__init__(yf, ctx)
-        self.n = yf._n(ctx)
-        self.b = 1 / self.n
+        self.n = _c(yf._n(ctx), ctx)
+        self.b = _c(1 / yf._n(ctx), ctx)
         self.graded_top = float(yf.n) if float(yf.n) != round(float(yf.n)) else 0.0
 
     def _xzvq(self, s):
@@ -469,7 +482,7 @@ class _PowerNS(_SParam):
         from .yielding import _series_A
 
         ctx = self.ctx
-        b, n = self.b, self.n
+        b, n = _s(self.b), _s(self.n)
         if float(b) > 1:
             x_h = ctx.exp(-b * ctx.log(ctx.convert(2)))
             phi_h = _series_A(ctx.array([x_h]), ctx.array([ctx.convert(0.5)]), n, ctx)[0]
@@ -482,7 +495,7 @@ class _PowerNS(_SParam):
 
         ctx = self.ctx
         x, z, v, q, es, inA = self._xzvq(s)
-        A = _series_A(ctx.where(inA, x, 0 * x), ctx.where(inA, z, 0 * z), self.n, ctx)
+        A = _series_A(ctx.where(inA, x, 0 * x), ctx.where(inA, z, 0 * z), _s(self.n), ctx)
         y = -s - ctx.log(self.n + 0 * s) - ctx.log(q)
         yB = ctx.where(inA, 0.6931471805599453 + 0 * y, y)
         vB = ctx.where(inA, 0.5 + 0 * v, v)
@@ -1249,7 +1262,7 @@ def moduli_asymptotes(yield_function, dps=30):
     Uy = m.mpf(yf.U_y_in(ctx))
 
     spz = _sparam(yf, ctx)
-    a = m.mpf(spz.a)
+    a = m.mpf(np.asarray(spz.a, dtype=object)[()])
 
     def Lp_s(s):  # plastic strain at U = U_y - a expm1(s), accurate as s -> -inf
         v = spz.Lp(ctx.array([s]), ctx)[0]
