@@ -510,8 +510,11 @@ def test_mp_refuses_a_low_precision_history():
 
 def test_time_limit_stops_with_no_convergence():
     mat = Material(1.0, 0.5, PowerLaw(1.0, 0.5))
-    with pytest.raises(NoConvergence, match="stalled"):
-        oscillation_reference(mat, 2.0, 1.0, cycles=100000, points_per_cycle=2, time_limit=0.2)
+    for method in ("LSODA", "RK45", "Radau"):          # LSODA calls back from Fortran
+        for limit in (0.05, 0.2, 0.35):
+            with pytest.raises(NoConvergence, match="stalled"):
+                oscillation_reference(mat, 2.0, 1.0, cycles=100000, points_per_cycle=2, method=method,
+                                      time_limit=limit)
     with pytest.raises(NoConvergence, match="stalled"):
         moduli_reference(mat, 2.0, 1.0, time_limit=1e-6)
 

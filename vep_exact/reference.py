@@ -434,8 +434,11 @@ def _float_engine_body(prob, breaks, U0, *, method, rtol, atol_vec, max_step, ti
 
     where = [float(breaks[0])]
 
+    timed_out = [False]
+
     def check_clock():
-        if time_limit is not None and time.monotonic() - t_start_wall > time_limit:
+        if timed_out[0] or (time_limit is not None and time.monotonic() - t_start_wall > time_limit):
+            timed_out[0] = True
             raise _Stalled(where[0])
 
     pieces, switches = [], []
@@ -460,9 +463,16 @@ def _float_engine_body(prob, breaks, U0, *, method, rtol, atol_vec, max_step, ti
 
             def fun(t, yy, m=m, s=s):
                 nfev[0] += 1
-                if time_limit is not None and (nfev[0] & 63) == 0:
-                    where[0] = t
-                    check_clock()
+                if time_limit is not None and (timed_out[0] or (nfev[0] & 63) == 0):
+                    where[0] = t if not timed_out[0] else where[0]
+                    if method == "LSODA":
+                        # never raise through LSODA's Fortran callback (its state survives the
+                        # exception and corrupts the next run): return NaN, LSODA then fails
+                        if timed_out[0] or time.monotonic() - t_start_wall > time_limit:
+                            timed_out[0] = True
+                            return [math.nan] * (2 + len(extra))
+                    else:
+                        check_clock()
                 U = yy[0]
                 r = prob.rate(t, U)
                 if m == PLASTIC:
@@ -491,9 +501,19 @@ def _float_engine_body(prob, breaks, U0, *, method, rtol, atol_vec, max_step, ti
             now = _immediate_event(specs, m, s, y[0], prob.rate, ta, tb, Uy, UY, tiny, 4 * atol_vec[0])
             if now is None:
                 try:
-                    sol = _scaled_solve_ivp(solve_ivp, fun, (ta, tb), y, scale, method=method, rtol=rtol,
-                                            atol=atol_vec, events=evfuns, max_step=max_step)
+                    try:
+                        sol = _scaled_solve_ivp(solve_ivp, fun, (ta, tb), y, scale, method=method, rtol=rtol,
+                                                atol=atol_vec, events=evfuns, max_step=max_step)
+                    finally:
+                        # LSODA calls fun from Fortran: an exception raised there may come
+                        # back as another error, or be swallowed
+                        if timed_out[0]:
+                            raise _Stalled(where[0])
                 except ValueError as exc:
+                    if "strictly increasing" in str(exc):   # seen with LSODA at very tight atol
+                        raise NoConvergence(
+                            f"solve_ivp ({method}) took zero-length steps on the {m} branch from t={ta!r}; "
+                            f"try another method or a larger atol") from None
                     if "different signs" not in str(exc):
                         raise
                     now = _immediate_event(specs, m, s, y[0], prob.rate, ta, tb, Uy, UY, tiny, math.inf)
@@ -686,7 +706,8 @@ def _evaluate_pieces(pieces, t_out):
 
 def strain_history_reference(material, times, strain_fn, strain_rate_fn, U0=0.0, method="LSODA",
                              rtol=1e-10, atol=None, t_eval=None, *, max_step=np.inf,
-                             time_limit=None, dps=None, scan_points=64, time_scale=None, degree=None):
+                             time_limit=None, dps=None, scan_points=64, time_scale=None, degree=None,
+                             strain_scale=None):
     """Reference solution of an imposed strain history, by ODE integration with events.
 
     Integrates eq. ``eq-evol-u-smooth``, dU/dt = epsdot (1 - h(U) H(U epsdot)),
@@ -708,6 +729,8 @@ def strain_history_reference(material, times, strain_fn, strain_rate_fn, U0=0.0,
     method : one of :data:`METHODS` (scipy ``solve_ivp``), default "LSODA".
     rtol, atol : tolerances (atol default: rtol times the scale of U, min(U_Y, strain travel),
         and rtol times the strain travel for the strain component).
+    strain_scale : typical strain excursion (default: estimated by sampling ``strain_fn``
+        at the given times and at 64 incommensurate points); sets the default atol.
     t_eval : optional output times within [times[0], times[-1]].
     max_step : largest solver step (default unbounded).
     time_limit : wall-clock seconds; beyond, :class:`NoConvergence` ("... stalled ...").
@@ -771,7 +794,8 @@ def strain_history_reference(material, times, strain_fn, strain_rate_fn, U0=0.0,
     if not (np.all(np.isfinite(eps_probe)) and np.all(np.isfinite(r_probe))):
         raise InvalidParameter("strain_fn and strain_rate_fn must return finite numbers")
     prob = _FloatProblem(material, rate)
-    travel = float(np.max(np.abs(eps_probe - eps_probe[0])))
+    travel = float(np.max(np.abs(eps_probe - eps_probe[0]))) if strain_scale is None else \
+        check_positive("strain_scale", strain_scale)
     scale_U = max(min(prob.UY, travel), abs(U0f)) or prob.UY
     atol_vec = _atol_vec(atol, rtol, scale_U, max(travel, scale_U))
     pieces, switches, nfev, _ = _float_engine(prob, t, U0f, method=method, rtol=rtol, atol_vec=atol_vec,
@@ -789,9 +813,13 @@ def strain_history_reference(material, times, strain_fn, strain_rate_fn, U0=0.0,
     return ReferenceResult(te, strain, U, stress, srate, tuple(switches), nfev, tuple(pieces))
 
 
-def _probe_times(t, n=32):
-    """The given times and n interior points: where the history is sampled to set tolerances."""
-    return np.union1d(t, np.linspace(t[0], t[-1], n + 1))
+def _probe_times(t, n=64):
+    """Where the history is sampled to set tolerances: the given times (at most 1000 of them)
+    and n interior points at golden-ratio fractions of the span (incommensurate with any
+    period, so that a periodic history is not sampled at one phase only)."""
+    frac = np.mod(np.arange(1, n + 1) * 0.6180339887498949, 1.0)
+    given = t if len(t) <= 1000 else t[np.linspace(0, len(t) - 1, 1000).astype(int)]
+    return np.union1d(given, t[0] + (t[-1] - t[0]) * frac)
 
 
 def _atol_vec(atol, rtol, scale_U, scale_eps, n_extra=0, extra_scale=1.0):
@@ -852,7 +880,7 @@ def oscillation_reference(material, gamma, omega, cycles=3, points_per_cycle=200
                           0, dps, 64, time_limit, 1 / wm, None)
     return strain_history_reference(material, breaks, lambda x: g * math.sin(w * x),
                                     lambda x: g * w * math.cos(w * x), 0.0, method, rtol, atol,
-                                    t_eval=te, time_limit=time_limit)
+                                    t_eval=te, time_limit=time_limit, strain_scale=2 * g)
 
 
 def moduli_reference(material, gamma, omega, method="LSODA", rtol=1e-10, atol=None, *, tol=None,
