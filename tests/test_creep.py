@@ -505,3 +505,14 @@ def test_phase_trajectory_of_a_pair_and_bad_input():
     assert np.all(np.abs(tr.Wi + tr.U - 2.0 * np.sin(np.linspace(0, 2 * math.pi, 30))) < 1e-12)
     with pytest.raises(InvalidParameter, match="strain_rate"):
         phase_trajectory(mat, object())
+
+
+def test_subnormal_stress_from_a_prepared_state():
+    """sigma = -5e-324 from U0 = 0.5: elastic relaxation through 0 towards -5e-324 (no overflow in the duration)."""
+    from vep_exact import Heaviside, Material
+    from vep_exact.creep import creep
+
+    m = Material(1.0, 1.0, Heaviside(1.0))
+    r = creep(m, -5e-324, [0.0, 1.0, 800.0], U0=0.5)
+    assert float(r.U[1]) == pytest.approx(0.5 * math.exp(-1.0), rel=1e-14)
+    assert float(r.strain[2]) == pytest.approx(-0.5, rel=1e-14)

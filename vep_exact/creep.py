@@ -576,7 +576,7 @@ def _instant_segments(ctx, yf, mu, sigma, U0, t0):
         if start >= Y and yf.clipped:
             final, above = start, True
         elif start > Y:
-            raise InvalidParameter(f"|U0|={float(U0)!r} above U_Y={yf.U_Y!r} is not supported for "
+            raise InvalidParameter(f"|U0|={abs(float(U0))!r} above U_Y={yf.U_Y!r} is not supported for "
                                    f"{yf.kind} creep with eta = 0")
         elif EY > 0:
             final, above = Y, True
@@ -633,7 +633,8 @@ def creep_segments(material: Material, sigma, U0, ctx, t0=0):
     t = t0
     if u0 < 0:                                         # elastic unloading towards s
         if sp > 0:
-            dur = lam * ctx.log1p(-u0 / sp)
+            # log(1 - u0/s); the ratio overflows for a subnormal s, the difference of logs does not
+            dur = lam * (ctx.log1p(-u0 / sp) if -u0 <= sp else ctx.log(sp - u0) - ctx.log(sp))
             segs.append(_elastic_segment(ctx, "unloading", t, u0, P, d, mu, eta, dur, 0 * u0, sp))
             t = t + dur
             u0 = 0 * u0
@@ -671,7 +672,7 @@ def creep_segments(material: Material, sigma, U0, ctx, t0=0):
         return segs, info
     if v0 > Y:
         raise InvalidParameter(
-            f"|U0|={float(U0)!r} above U_Y={yf.U_Y!r}: creep from above saturation is not implemented "
+            f"|U0|={abs(float(U0))!r} above U_Y={yf.U_Y!r}: creep from above saturation is not implemented "
             f"for the {yf.kind} yield function")
     above = EY > 0
     if above:
@@ -711,7 +712,7 @@ def evaluate_segments(segments, times, ctx, strain0=0):
             U[mask] = u
             rate[mask] = r
             strain[mask] = offset + e
-        if not last:
+        if not last and seg.strain1 is not None:
             offset = offset + seg.strain1
     return U, rate, strain
 
