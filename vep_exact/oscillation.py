@@ -49,12 +49,12 @@ Moduli (first harmonic, eq. ``G''integral``)
 Accuracy and speed (bench/bench_moduli.py, docs/performance_moduli.md)
     float64 agrees with the mp context at 50 digits to a few 1e-16 relative
     for gamma/U_Y in 1e-6..1e8 (tests); mp at d digits agrees with 2d digits
-    to better than 10^-(d-3).  Speed on the 2-core machine: Heaviside a few
-    1e6 amplitudes/s (target 1e7 not reached), the other built-ins a few 1e4/s
-    in float64 (target 1e5 not reached), 20-150 ms per amplitude at 30 digits
-    (target 50 ms met by Heaviside and Linear only).  Known limit: the power
-    law with non-integer n in mp evaluates phi by series at every node
-    (seconds to tens of seconds per amplitude); float64 is fast and accurate.
+    to better than 10^-(d-3).  Speed on the shared 2-core machine: Heaviside
+    about 8e6 amplitudes/s (target 1e7 nearly reached), Linear, PowerLaw n = 1, 2
+    and Sin2 7e4-2e5/s in float64 (target 1e5), 1-35 ms per amplitude at 30
+    digits (target 50 ms met).  Known limit: the power law with non-integer n
+    evaluates phi by series at every quadrature node: about 8e2 amplitudes/s in
+    float64 and ~15 s per amplitude at 30 digits (target missed).
     CustomYield (and any other yield function) goes through its
     loading_strain in U: accurate while U_Y - U_m >> eps U_Y (its error
     estimate says so), not in deep saturation.
