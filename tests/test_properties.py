@@ -292,7 +292,11 @@ def test_moduli_mp_d_against_2d(m, gr):
 creep_mod = pytest.importorskip("vep_exact.creep")
 
 
-@given(m=materials(min_eta=0.01), sr=st.floats(-3.0, 3.0), u0=st.floats(-0.9, 0.9),
+# stress levels: 0 or |sigma| >= 1e-6 mu U_Y (tinier stresses: see the xfail tests below)
+levels_s = st.one_of(st.just(0.0), st.floats(1e-6, 3.0), st.floats(-3.0, -1e-6))
+
+
+@given(m=materials(min_eta=0.01), sr=levels_s, u0=st.floats(-0.9, 0.9),
        tmax=st.floats(0.1, 20.0))
 @settings(max_examples=_examples(0.8))
 def test_creep_against_reference(m, sr, u0, tmax):
@@ -315,7 +319,7 @@ sh_mod = pytest.importorskip("vep_exact.stress_history")
 
 
 @given(m=materials(kinds=("heaviside", "linear", "power_int", "sin2"), min_eta=0.05),
-       levels=st.lists(st.floats(-2.5, 2.5), min_size=1, max_size=3))
+       levels=st.lists(levels_s, min_size=1, max_size=3))
 @settings(max_examples=_examples(0.4))
 def test_stress_history_against_reference(m, levels):
     """Piecewise-constant stress steps: exact step-by-step = integrated, restarted at every step."""
@@ -336,6 +340,34 @@ def test_stress_history_against_reference(m, levels):
         return sig[max(k, 0)]
     R = ref.stress_history_reference(m, breaks, stress_fn, rtol=1e-11, t_eval=times, time_limit=30)
     assert np.max(np.abs(np.asarray(res.U, float) - R.U)) <= 1e-8 * UY
+
+
+@pytest.mark.xfail(strict=True, reason="reference.stress_history_reference: a 'saturation' event at t = 0 "
+                   "sets U = U_Y under a stress of 3.4e-160 Pa (Sin2, three steps)")
+def test_reference_tiny_stress_step():
+    """Found by the thorough profile: the reference must keep U ~ 0 under a vanishing stress."""
+    m = Material(227.50866818365617, 2.9309194478909846, Sin2(1.23361134549282))
+    mu, UY, lam = float(m.mu), m.U_Y, m.relaxation_time
+    sig = [x * mu * UY for x in (1.2186907826595532e-162, -2.166542260689791, 1.2186907826595532e-162)]
+    starts = [k * 2.0 * lam for k in range(3)]
+    times = np.linspace(0, 6 * lam, 7)
+
+    def stress_fn(t):
+        return sig[max(int(np.searchsorted(starts, t, side="right")) - 1, 0)]
+    R = ref.stress_history_reference(m, starts + [6 * lam], stress_fn, rtol=1e-11, t_eval=times)
+    exact = sh_mod.stress_history(m, list(zip(starts, sig)), times)
+    assert np.max(np.abs(np.asarray(exact.U, float) - R.U)) <= 1e-8 * UY
+
+
+@pytest.mark.xfail(strict=True, reason="creep returns nan (silently) for Sin2 under sigma = 1e-300 Pa; "
+                   "stress_history raises NoConvergence at 2.2e-309")
+def test_creep_vanishing_stress():
+    m = Material(375.47878386477765, 0.18295628962120242, Sin2(1.1302704590948784))
+    lam = m.relaxation_time
+    for s in (1e-300, 2.225073858507203e-309):
+        c = creep_mod.creep(m, s, [0.1])
+        expected = s / float(m.mu) * -math.expm1(-0.1 / lam)   # h ~ 0: elastic loading towards sigma/mu
+        assert abs(float(c.U[0]) - expected) <= 1e-6 * expected
 
 
 # ----------------------------------------------------------------------------- random CustomYield
