@@ -436,3 +436,11 @@ def test_creep_mp_against_mp_reference(sr, kind):
     R = ref.creep_reference(m, repr(sr), [1.0, 3.0], dps=25)
     for a, b in zip(c.U, R.U):
         assert abs(float(a - b)) <= 1e-20
+
+
+@pytest.mark.xfail(strict=True, reason="custom: leg of a non-clipped CustomYield from U = U_Y with a tiny "
+                   "increment (1e-100) returns inf (Linear returns U_Y)")
+def test_custom_leg_tiny_increment_at_saturation():
+    yf = custom.CustomYield("Piecewise((0, Abs(U) <= 0.0), ((Abs(U) - 0.0)/(0.05 - 0.0), True))")
+    for d in (1e-300, 1e-100):
+        assert float(leg(yf, 0.05, d)) == pytest.approx(float(leg(Linear(0.05, 0.0), 0.05, d)), rel=1e-14)
