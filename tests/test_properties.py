@@ -391,7 +391,10 @@ def test_custom_piecewise_linear_equals_linear(UY, r, u0, inc):
     assert abs(a - b) <= 1e-12 * UY
 
 
-@given(UY=st.floats(0.05, 2.0), n=st.floats(0.5, 5.0), u0=st.floats(-1.0, 1.0), inc=st.floats(-5.0, 5.0))
+# U_Y with 3 decimals and n a multiple of 1/4: CustomYield hangs or overflows on long decimals in
+# powers (see test_custom_long_decimal_power below)
+@given(UY=st.integers(50, 2000).map(lambda k: k / 1000), n=st.integers(2, 20).map(lambda k: k / 4),
+       u0=st.floats(-1.0, 1.0), inc=st.floats(-5.0, 5.0))
 @settings(max_examples=_examples(0.3), phases=NO_SHRINK)
 def test_custom_clipped_power_against_reference(UY, n, u0, inc):
     """A random clipped power Min(1, (|U|/U_Y)^n) CustomYield against the ODE reference."""
@@ -444,3 +447,27 @@ def test_custom_leg_tiny_increment_at_saturation():
     yf = custom.CustomYield("Piecewise((0, Abs(U) <= 0.0), ((Abs(U) - 0.0)/(0.05 - 0.0), True))")
     for d in (1e-300, 1e-100):
         assert float(leg(yf, 0.05, d)) == pytest.approx(float(leg(Linear(0.05, 0.0), 0.05, d)), rel=1e-14)
+
+
+_LONG_POWER = "Min(1, (Abs(U)/0.5205726772698942)**1.213585244081103)"
+
+
+@pytest.mark.xfail(strict=True, reason="custom.parse_formula turns decimals into exact Rationals: "
+                   f"CustomYield({_LONG_POWER!r}) hangs in sympy (Rational**Rational); with the exponent "
+                   "1.214 it raises ValueError (4300-digit integer), not InvalidParameter")
+def test_custom_long_decimal_power():
+    """Found by the thorough profile: a clipped power with full-precision decimals must build in seconds."""
+    import subprocess
+    import sys
+
+    code = f"from vep_exact import CustomYield; CustomYield({_LONG_POWER!r}).h(0.3)"
+    try:
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, timeout=15)
+    except subprocess.TimeoutExpired:
+        pytest.fail("CustomYield construction did not finish within 15 s")
+    assert out.returncode == 0, out.stderr.decode()[-300:]
+    from vep_exact.errors import InvalidParameter
+    try:
+        custom.CustomYield("Min(1, (Abs(U)/0.5205726772698942)**1.214)")
+    except InvalidParameter:
+        pass
