@@ -495,8 +495,9 @@ ACCURACY_NOTES = [
     "* The reference is an ODE integration: its error is set by rtol, not by the extremes, except where the "
     "ODE becomes stiff or overflows (n = 1000: h = (U/U_Y)^1000 overflows when a step overshoots U_Y).",
     "* Known failures outside this table (tests marked xfail in tests/): `stitch.strain_history` and "
-    "`oscillation.periodic_cycle` reject U_y/U_Y below about 1e-16 (a zero-length elastic segment); "
-    "`PeriodicCycle.sample` is wrong for Heaviside above U_Y (U exceeds U_Y).  `moduli` itself is right there.",
+    "`oscillation.periodic_cycle` reject U_y/U_Y below about 1e-16 (a zero-length elastic segment; "
+    "`moduli` itself is right there); `creep` returns NaN for Sin2 under sigma = 1e-300 Pa; the reference "
+    "jumps to U_Y under a stress step of 3e-160 Pa.",
 ]
 
 
