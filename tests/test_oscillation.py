@@ -268,6 +268,14 @@ def test_general_power_law_float64_against_mp():
     assert abs(r.storage - float(r25.storage)) <= 1e-13 * float(r25.storage)
     assert abs(r.loss - float(r25.loss)) <= 1e-13 * float(r25.loss)
     assert float(r25.error_estimate) < 1e-22
+    # d digits against 2d digits, and the error estimate bounds the observed error
+    for n in ["0.5", "1.5"]:
+        m = Material(1, 0, PowerLaw("1", n))
+        a = moduli(m, "2.5", dps=20)
+        b = moduli(m, "2.5", dps=40)
+        assert abs(a.storage - b.storage) <= a.storage_error
+        assert abs(a.loss - b.loss) <= a.loss_error
+        assert a.error_estimate < 1e-17
 
 
 @pytest.mark.parametrize("yf", [Linear("1", "0.25"), PowerLaw("1", "2"), Sin2("1"), Heaviside("1")],

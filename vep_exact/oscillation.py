@@ -704,7 +704,7 @@ def _panels(sm, Sstar, ctx, graded_top=0.0):
 
     ``graded_top`` (> 0: the exponent n of a power law with non-integer n, whose
     integrands are not analytic at s = 0): add geometrically shrinking panels
-    (ratio 2) towards s = 0, 12 in float64, about 3.3 (dps + 3)/(n + 1) in mp.
+    (ratio 2) towards s = 0, 12 in float64, about 3.3 (dps + 3)/(n + 2) in mp.
     Returns (lo, hi, singular) arrays of shape (N, P).
     """
     N = len(sm)
@@ -718,7 +718,7 @@ def _panels(sm, Sstar, ctx, graded_top=0.0):
         # panels [-h 2^-(k), -h 2^-(k+1)] inside the first fixed panel, h = min(half, 0.25)
         h0 = ctx.where(half < 0.25, half, 0.25 + 0 * half)
         # the singular part ~ (-s)^(n+2) of the smallest panel is below the working precision
-        K = 12 if not ctx.is_mp else int(3.33 * (ctx.dps + 3) / (graded_top + 1)) + 2
+        K = 12 if not ctx.is_mp else int(3.33 * (ctx.dps + 3) / (graded_top + 2)) + 3
         lo_ = -h0 * ctx.convert(2) ** (-K)
         los.append(lo_)
         his.append(0 * h0)
@@ -1042,7 +1042,19 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None) -> ModuliResult:
     g, shape = _gamma_array(gamma, ctx)
     om = _omega(omega, ctx)
     mu, eta = material.params(ctx)
-    g1, g2, (e1, e2), Um = _normalised_moduli(material.yield_function, g, ctx)
+    yf = material.yield_function
+    if ctx.is_mp and isinstance(_sparam(yf, ctx), _PowerNS):
+        # non-integer power law: phi's region-B forms lose a few hundred ulp in mp (observed up to
+        # ~1e4 eps at 30 digits); work with 8 guard digits, then round to the caller's context
+        from .context import mp as _mpctx
+
+        wctx = _mpctx(ctx.dps + 8)
+        res = _normalised_moduli(yf, wctx.convert(g), wctx)
+        g1, g2 = ctx.convert(res[0]), ctx.convert(res[1])
+        e1, e2 = res[2]
+        Um = ctx.convert(res[3])
+    else:
+        g1, g2, (e1, e2), Um = _normalised_moduli(yf, g, ctx)
     storage = mu * g1
     loss = mu * g2 + eta * om
     scale = float(mu)
