@@ -54,7 +54,7 @@ Accuracy and speed (bench/bench_moduli.py, docs/performance_moduli.md)
     and Sin2 7e4-2e5/s in float64 (target 1e5), 1-35 ms per amplitude at 30
     digits (target 50 ms met).  Known limit: the power law with non-integer n
     evaluates phi by series at every quadrature node: about 8e2 amplitudes/s in
-    float64 and ~15 s per amplitude at 30 digits (target missed).
+    float64 and 15-30 s per amplitude at 30 digits (8 guard digits; target missed).
     CustomYield (and any other yield function) goes through its
     loading_strain in U: accurate while U_Y - U_m >> eps U_Y (its error
     estimate says so), not in deep saturation.
