@@ -114,3 +114,10 @@ def test_leg_float64_matches_mp(yf, u0, inc):
     a = float(leg(yf, u0 * yf.U_Y, inc * yf.U_Y))
     b = float(leg(yf, MP50.convert(u0 * yf.U_Y), MP50.convert(inc * yf.U_Y), MP50))
     assert abs(a - b) <= 1e-14 * max(abs(b), 1e-300) + 1e-300
+
+
+def test_mp_initial_state_keeps_its_digits():
+    U0 = MP50.mpf(1) / 3
+    u = leg(PowerLaw(1.0, 2), U0, MP50.convert("0.25"), MP50)
+    t = MP50.mp.tanh(MP50.mpf("0.25"))
+    assert abs(u - (t + U0) / (1 + t * U0)) < MP50.mpf(10) ** -48

@@ -71,7 +71,8 @@ def leg(yield_function, U0, increment, ctx=None, *, dps=None):
     """
     yf = _yield_of(yield_function)
     ctx = as_context(ctx, dps)
-    U0 = ctx.convert(check_real("U0", U0) if not isinstance(U0, str) else U0)
+    check_real("U0", U0)      # validates; the value itself is converted as given (an mpf keeps its digits)
+    U0 = ctx.convert(U0)
     inc = _finite_array("increment", increment, ctx)
     d = ctx.where(inc < 0, -1 + 0 * inc, 1 + 0 * inc)
     u0 = d * U0                      # state in the frame of the leg's direction
