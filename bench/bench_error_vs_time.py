@@ -335,10 +335,11 @@ def write_performance(rows, mem, imp, path, cmd, elapsed):
     if "error" in mem:
         lines.append(f"The sweep failed: `{mem['error']}`.")
     else:
+        traced = (f" ({mem['time']:.2f} s under tracemalloc), tracemalloc peak {mem['tracemalloc_peak_MB']:.0f} MB "
+                  "(allocations during the call)" if mem.get("tracemalloc_peak_MB") else "")
         lines.append(
             f"`moduli(Material(1, 0.1, Linear(1, 0.3)), np.logspace(-2, 3, 10**6))` in a fresh process: "
-            f"run time {mem.get('time_untraced', mem['time']):.2f} s (untraced; {mem['time']:.2f} s under tracemalloc), "
-            f"tracemalloc peak {mem['tracemalloc_peak_MB']:.0f} MB (allocations during the call), "
+            f"run time {mem.get('time_untraced', mem['time']):.2f} s{traced}, "
             f"maximum resident set {mem.get('maxrss_untraced_MB', mem['maxrss_MB']):.0f} MB "
             f"(process, of which {mem['maxrss_before_MB']:.0f} MB before the call); all values finite: "
             f"{mem['finite']}.")
@@ -346,7 +347,9 @@ def write_performance(rows, mem, imp, path, cmd, elapsed):
     lines.append(
         f"`python -c \"import vep_exact\"`: {imp['with_import'] * 1e3:.0f} ms wall (median of 7), of which "
         f"{imp['python_startup'] * 1e3:.0f} ms is the interpreter's start-up (`python -c pass`): "
-        f"**{imp['import_only'] * 1e3:.0f} ms** for the import. "
+        + (f"**{imp['import_only'] * 1e3:.0f} ms** for the import. " if imp['import_only'] > 1e-3 else
+           "the import itself is below the noise of this measurement (< 1 ms). ")
+        
         + (f"`python -X importtime`: {imp['importtime_cumulative'] * 1e3:.1f} ms cumulative for the package itself "
            "(its `__init__` is lazy: numpy and the modules load on first use of a name). "
            if imp['importtime_cumulative'] is not None else "")
@@ -397,15 +400,20 @@ def observations(rows, mem):
         out.append(f"* Stalled under the {TIME_LIMIT:g} s limit (per call, i.e. per amplitude): " + ", ".join(f"{r['scene']} / {r['method']} {r['setting']}"
                                                               for r in stalled) + ".")
     if "error" not in mem:
+        peak_MB = mem.get("tracemalloc_peak_MB") or mem.get("maxrss_untraced_MB", mem["maxrss_MB"])
         lin = [r for r in rows if r["scene"] == "Linear moduli" and r["method"] == "exact float64"]
         per = f" ({lin[0]['time'] / 3 * 1e6:.0f} µs per amplitude in the 3-amplitude Linear scene)" if lin else ""
-        out.append(f"* The 10^6-amplitude float64 sweep costs {mem.get('time_untraced', mem['time']) / mem['n'] * 1e6:.0f} "
-                   f"µs per amplitude{per}, so the vectorised path gains nothing from a long array, and it holds "
-                   f"{mem['tracemalloc_peak_MB'] * 2**20 / mem['n'] / 1024:.1f} kB per amplitude at its peak "
-                   f"({mem['tracemalloc_peak_MB'] / 1024:.1f} GB in all): reported to the owner of the moduli code "
+        per_sweep = mem.get('time_untraced', mem['time']) / mem['n']
+        gain = (lin and per_sweep < 0.5 * lin[0]['time'] / 3)
+        out.append(f"* The 10^6-amplitude float64 sweep costs {per_sweep * 1e6:.0f} "
+                   f"µs per amplitude{per}" + (", so vectorisation pays" if gain else
+                                               ", so the vectorised path gains little from a long array")
+                   + ", and it holds "
+                   f"{peak_MB * 2**20 / mem['n'] / 1024:.1f} kB per amplitude at its peak "
+                   f"({peak_MB / 1024:.1f} GB in all): reported to the owner of the moduli code "
                    "(chunking the amplitudes would bound the memory).")
-    out.append("* The general-n power law is left out of these scenes: its mp path takes 15 s (15 digits) to "
-               "minutes (50 digits) per amplitude (see accuracy.md).")
+    out.append("* The general-n power law is left out of these scenes: its mp path took 10 s (20 digits) and 90 s "
+               "(50 digits) for one amplitude (PowerLaw(1, 0.7), gamma = 1.5; timed separately at the end of the run).")
     return out
 
 
