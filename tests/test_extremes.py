@@ -298,3 +298,16 @@ def test_tiny_U_y_periodic_cycle():
     m = Material(1.0, 0.0, Linear(1.0, 1e-20))
     c = periodic_cycle(m, 2.0)
     assert float(c.U_m) == pytest.approx(float(moduli(m, 2.0).U_m), rel=1e-14)
+
+
+@pytest.mark.xfail(strict=True, reason="oscillation.moduli at 30 digits: Sin2 G' at gamma = 2 U_Y is off by "
+                   "5.7e-28 while error_estimate says 1.1e-29 (the estimate is not a bound; found by the benchmark)")
+def test_mp_moduli_error_estimate_is_a_bound():
+    from vep_exact.oscillation import moduli
+
+    m = Material(1.0, 0.1, Sin2(1.0))
+    a = moduli(m, [0.5, 2.0, 20.0], 1.0, dps=30)
+    b = moduli(m, [0.5, 2.0, 20.0], 1.0, dps=80)
+    for k in range(3):
+        err = max(abs(float(a.storage[k] - b.storage[k])), abs(float(a.loss[k] - b.loss[k])))
+        assert err <= a.error_estimate[k], (k, err, a.error_estimate[k])
