@@ -459,8 +459,9 @@ def write_accuracy(path, cmd, dps=50):
         "1e-12 for legs and creep) against the same values.  Inputs are floats and reach the mp path exactly "
         "(their binary value), so the error is the algorithm's, not the decimal rounding of the inputs.",
         "",
-        f"Rows marked † use mp at {SLOW_DPS} digits instead: the mp path of the general-n power law takes "
-        "15 s at 15 digits and 45 s at 20 digits for a single amplitude on this machine, minutes at 50 digits "
+        f"Rows marked † use mp at {SLOW_DPS} digits instead: the mp path of the general-n power law took "
+        "about 10 s at 20 digits and 90 s at 50 digits for a single amplitude (PowerLaw(1, 0.7), gamma = 1.5, timed "
+        "separately) "
         "(reported to the owner of vep_exact/oscillation.py); 20 digits still resolve the float64 error.",
         "",
         "*required* is the float64 relative accuracy the test requires (`Case.tol`, below the library's own error estimates); *meets* says whether the "
