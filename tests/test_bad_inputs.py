@@ -240,16 +240,7 @@ ROWS = [
 ]
 
 #: rows that show a bug in the module (xfail strict, listed in the report)
-KNOWN = {
-    "h-nan": "yielding: Heaviside.h(nan) returns nan silently",
-    "yield_expression-bad": "symbolic.yield_expression raises a plain ValueError, not InvalidParameter",
-    "derive-bad": "symbolic.derive raises a plain ValueError, not InvalidParameter",
-    "weissenberg-nan": "phase.weissenberg(material, nan) returns nan silently",
-    "strain_history-None": "stitch.strain_history calls float(p) before check_real: TypeError for None",
-    "strain_history-U0-None": "stitch.strain_history calls float(U0) before check_real: TypeError for None",
-    "strain_history-U0-word": "stitch.strain_history passes a str U0 to ctx.convert unchecked: ValueError",
-    "strain_history-point-word": "stitch.strain_history passes str turning points to ctx.convert unchecked: "
-                                 "ValueError",
+KNOWN = {  # row id -> reason, for a bug still open (xfail strict: a fix shows up as XPASS)
 }
 
 
@@ -339,8 +330,6 @@ CLI_ROWS = [
     ("creep-missing-stress", ["creep", *MAT, "--time", "0:1:3"]),
     ("creep-stress-nan", ["creep", *MAT, "--stress", "nan", "--time", "0:1:3"]),
     ("creep-stress-word", ["creep", *MAT, "--stress", "big", "--time", "0:1:3"]),
-    ("creep-eta-zero", ["creep", "--yield", "heaviside", "--U_Y", "0.1", "--mu", "100", "--eta", "0",
-                        "--stress", "20", "--time", "0:1:3"]),
     ("creep-time-neg", ["creep", *MAT, "--stress", "20", "--time", "-1,0,1"]),
     ("creep-time-decreasing", ["creep", *MAT, "--stress", "20", "--time", "3,2,1"]),
     ("creep-time-empty", ["creep", *MAT, "--stress", "20", "--time", ""]),
@@ -385,9 +374,7 @@ CLI_ROWS = [
     ("paper-bad-format", ["paper", "--quick", "--format", "docx", "--out", "/tmp/vep_bad_paper"]),
 ]
 
-CLI_KNOWN = {
-    "creep-eta-zero": "creep._instant_segments (eta = 0) divides by the raw material.mu: TypeError "
-                      "traceback when mu is a str (as the CLI passes it)",
+CLI_KNOWN = {  # row id -> reason, for a bug still open
 }
 
 
@@ -420,8 +407,6 @@ def test_cli_bad_input(argv, sweep_files, capsys):
     assert lines[0].startswith("vep: error:"), lines[0]
 
 
-@pytest.mark.xfail(strict=True, reason="creep with eta = 0 and str material parameters: TypeError "
-                   "(creep._instant_segments uses material.mu instead of material.params(ctx))")
 def test_creep_eta_zero_str_parameters():
     """A valid input: eta = 0, sigma below yield -> U jumps to sigma/mu and stays (no flow)."""
     from vep_exact import Heaviside, Material
@@ -429,3 +414,17 @@ def test_creep_eta_zero_str_parameters():
 
     r = creep(Material("100", "0", Heaviside("0.1")), 5.0, [1.0])
     assert float(r.U[0]) == pytest.approx(0.05, rel=1e-15)
+
+
+def test_cli_creep_eta_zero_is_valid(capsys):
+    """eta = 0 is the instantaneous limit, not a bad input: above yield the flow is instantaneous (rate inf)."""
+    import json
+
+    from vep_exact.cli import main
+
+    code = main(["creep", "--yield", "heaviside", "--U_Y", "0.1", "--mu", "100", "--eta", "0",
+                 "--stress", "20", "--time", "0:1:3", "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert code == 0
+    assert out["long_time_rate"] == "inf" and out["effective_viscosity"] == 0.0
+    assert out["records"][-1]["U"] == pytest.approx(0.1, rel=1e-15)

@@ -359,8 +359,8 @@ def test_reference_tiny_stress_step():
     assert np.max(np.abs(np.asarray(exact.U, float) - R.U)) <= 1e-8 * UY
 
 
-@pytest.mark.xfail(strict=True, reason="creep returns nan (silently) for Sin2 under sigma = 1e-300 Pa; "
-                   "stress_history raises NoConvergence at 2.2e-309")
+@pytest.mark.xfail(strict=True, reason="creep cannot resolve Sin2 under sigma = 1e-300 Pa: it raises NoConvergence "
+                   "(formerly a silent NaN); stress_history raises NoConvergence at 2.2e-309")
 def test_creep_vanishing_stress():
     m = Material(375.47878386477765, 0.18295628962120242, Sin2(1.1302704590948784))
     lam = m.relaxation_time
@@ -442,7 +442,7 @@ def test_creep_mp_against_mp_reference(sr, kind):
 
 
 @pytest.mark.xfail(strict=True, reason="custom: leg of a non-clipped CustomYield from U = U_Y with a tiny "
-                   "increment (1e-100) returns inf (Linear returns U_Y)")
+                   "increment (1e-100) is not resolved: leg raises NoConvergence (formerly inf; Linear gives U_Y)")
 def test_custom_leg_tiny_increment_at_saturation():
     yf = custom.CustomYield("Piecewise((0, Abs(U) <= 0.0), ((Abs(U) - 0.0)/(0.05 - 0.0), True))")
     for d in (1e-300, 1e-100):

@@ -557,6 +557,7 @@ class _CreepInfo:
 def _instant_segments(ctx, yf, mu, sigma, U0, t0):
     """eta = 0: U jumps at t0 to its final state; the strain jumps by the loading strain."""
     D = stress_difference(ctx, sigma, mu, U0)
+    mu_raw, mu = mu, ctx.convert(mu)   # the raw value for the one-rounding differences, a number for the rest
     info = _CreepInfo()
     if D == 0:
         return [_stationary_segment(ctx, t0, U0)], info
@@ -564,7 +565,7 @@ def _instant_segments(ctx, yf, mu, sigma, U0, t0):
     sp = d * ctx.convert(sigma) / mu
     u0 = d * U0
     Y = yf.U_Y_in(ctx)
-    EY = stress_difference(ctx, sigma, mu, d * Y) * d
+    EY = stress_difference(ctx, sigma, mu_raw, d * Y) * d
     jump = 0 * sp
     start = u0
     if u0 < 0:
@@ -832,8 +833,18 @@ def creep(material: Material, sigma_app, times, U0=0, ctx=None, dps=None) -> Cre
     if info.long_time_rate == 0:
         info.long_time_rate = ctx.convert(0)      # +0, whatever the direction
     U, rate, strain = evaluate_segments(segs, t, ctx)
+    _no_silent_nan(ctx, U=U, strain_rate=rate, strain=strain)
     return CreepResult(t, U, rate, strain, info.yield_time, info.onset_time, info.long_time_rate,
                        _eta_eff(ctx, sigma, info.long_time_rate), ctx)
+
+
+def _no_silent_nan(ctx, **arrays):
+    """Raise NoConvergence instead of returning a NaN (a case the segment solvers did not resolve)."""
+    for name, a in arrays.items():
+        f = np.asarray(ctx.to_float(a), dtype=float)
+        if np.isnan(f).any():
+            raise NoConvergence(f"creep: {name} could not be resolved at this stress/state (NaN at "
+                                f"{int(np.isnan(f).sum())} of {f.size} times); try an mp context (dps=...)")
 
 
 def yield_time(material: Material, sigma_app, U0=0, ctx=None, dps=None):

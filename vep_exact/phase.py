@@ -43,7 +43,12 @@ def weissenberg(material: Material, strain_rate):
     """
     if not isinstance(material, Material):
         raise InvalidParameter(f"material={material!r} must be a Material")
-    r = np.asarray(strain_rate, dtype=float)
+    try:
+        r = np.asarray(strain_rate, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidParameter(f"strain_rate={strain_rate!r} must be real numbers") from None
+    if not np.all(np.isfinite(r)):
+        raise InvalidParameter(f"strain_rate={strain_rate!r} must be finite")
     return float(material.eta) * r / float(material.mu)
 
 

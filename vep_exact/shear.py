@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .context import as_context
-from .errors import InvalidParameter, check_positive, check_real
+from .errors import InvalidParameter, NoConvergence, check_positive, check_real
 from .material import Material
 from .yielding import YieldFunction
 
@@ -86,6 +86,9 @@ def leg(yield_function, U0, increment, ctx=None, *, dps=None):
     loaded = yf.loading(load_from, load_size, ctx)
     u = ctx.where(stays_unloading, u0 + size, loaded)
     out = d * u
+    if not np.all(np.isfinite(np.asarray(ctx.to_float(out), dtype=float))):
+        raise NoConvergence(f"leg: the loading branch of {yf!r} could not be resolved from U0={U0!r} "
+                            "(a non-finite U); try an mp context (dps=...)")
     return out[()] if isinstance(out, np.ndarray) and out.ndim == 0 else out
 
 

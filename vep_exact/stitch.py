@@ -110,11 +110,9 @@ def strain_history(yield_function, turning_points, U0=0, ctx=None, *, dps=None) 
     if pts is None or len(pts) < 2:
         raise InvalidParameter("turning_points must hold at least two strains (a start and one turning point)")
     for i, p in enumerate(pts):
-        if not isinstance(p, str):
-            check_real(f"turning_points[{i}]", float(p))
+        check_real(f"turning_points[{i}]", p)
     pts = [ctx.convert(p) for p in pts]
-    if not isinstance(U0, str):
-        check_real("U0", float(U0))
+    check_real("U0", U0)
     U = ctx.convert(U0)  # the value itself, not its float (mp states keep all digits)
     prev_dir = 0
     segs = []

@@ -41,6 +41,8 @@ to the context), so that evaluation never reads the global ``mpmath.mp``.
 
 from __future__ import annotations
 
+from .errors import InvalidParameter
+
 import types
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -173,7 +175,7 @@ def yield_expression(kind):
     if kind == "sin2_paper":
         hb = sp.sin(U / U_Y) ** 2
         return hb, hb, sp.Integer(0), sp.pi * U_Y / 2
-    raise ValueError(f"kind={kind!r} must be one of {BUILTIN_KINDS}")
+    raise InvalidParameter(f"kind={kind!r} must be one of {BUILTIN_KINDS}")
 
 
 # ----------------------------------------------------------------- helpers
@@ -515,7 +517,7 @@ def loading_residual(kind):
     """(residual of U(u0, delta) in dU/d(delta) = 1 - h(U), U(u0, 0) - u0), simplified; both 0."""
     sol = derive(kind)
     if sol.loading is None:
-        raise ValueError(f"{kind}: no closed-form loading branch")
+        raise InvalidParameter(f"{kind}: no closed-form loading branch")
     Ul = sol.loading
     if kind == "heaviside":
         # below U_Y: dU/d delta = 1 = 1 - h; at U_Y the branch stays (h = 1)
@@ -567,7 +569,7 @@ def runtime_forms(kind):
         kd = k * delta
         return {"loading": u0 + sp.atan(kd / (1 + T0 * (T0 + kd))) / k,
                 "strain": sp.sin(k * (U - u0)) / (k * sp.cos(k * u0) * sp.cos(k * U))}
-    raise ValueError(f"kind={kind!r} has no closed-form run-time branch")
+    raise InvalidParameter(f"kind={kind!r} has no closed-form run-time branch")
 
 
 def runtime_form_difference(kind, which):

@@ -71,6 +71,14 @@ class YieldFunction:
     def U_y(self) -> float:
         return float(self.U_y_value)
 
+    @staticmethod
+    def _U(U, ctx):
+        """U as an array of ctx; NaN raises (h(NaN) would be a silent NaN)."""
+        U = ctx.array(U)
+        if not ctx.is_mp and np.isnan(U).any():
+            raise InvalidParameter(f"U={U!r} must not be NaN")
+        return U
+
     # -- to be provided
     def h(self, U, ctx=FLOAT64):  # pragma: no cover - abstract
         raise NotImplementedError
@@ -142,7 +150,7 @@ class Heaviside(YieldFunction):
         return self.U_Y_value
 
     def h(self, U, ctx=FLOAT64):
-        U = ctx.array(U)
+        U = self._U(U, ctx)
         return ctx.where(ctx.fabs(U) >= self.U_Y_in(ctx), 1 + 0 * U, 0 * U)
 
     def _plastic(self, v0, delta, ctx):
@@ -179,7 +187,7 @@ class Linear(YieldFunction):
         return self.U_Y_in(ctx) - self.U_y_in(ctx)
 
     def h(self, U, ctx=FLOAT64):
-        U = ctx.fabs(ctx.array(U))
+        U = ctx.fabs(self._U(U, ctx))
         Uy = self.U_y_in(ctx)
         return ctx.where(U <= Uy, 0 * U, (U - Uy) / self._a(ctx))
 
@@ -224,7 +232,7 @@ class Sin2(YieldFunction):
         return ctx.pi / (2 * self.U_Y_in(ctx))
 
     def h(self, U, ctx=FLOAT64):
-        U = ctx.fabs(ctx.array(U))
+        U = ctx.fabs(self._U(U, ctx))
         s = ctx.sin(self._k(ctx) * ctx.where(U < self.U_Y_in(ctx), U, 0 * U))
         return ctx.where(U < self.U_Y_in(ctx), s * s, 1 + 0 * U)
 
@@ -286,7 +294,7 @@ class PowerLaw(YieldFunction):
         return ctx.convert(self.n_value)
 
     def h(self, U, ctx=FLOAT64):
-        U = ctx.fabs(ctx.array(U))
+        U = ctx.fabs(self._U(U, ctx))
         x = U / self.U_Y_in(ctx)
         return ctx.power(x, self._n(ctx))
 
