@@ -410,8 +410,8 @@ def observations(rows, mem):
                                                ", so the vectorised path gains little from a long array")
                    + ", and it holds "
                    f"{peak_MB * 2**20 / mem['n'] / 1024:.1f} kB per amplitude at its peak "
-                   f"({peak_MB / 1024:.1f} GB in all): reported to the owner of the moduli code "
-                   "(chunking the amplitudes would bound the memory).")
+                   f"({peak_MB / 1024:.1f} GB in all) "
+                   "(chunking the amplitudes would bound the memory; not done yet).")
     out.append("* The general-n power law is left out of these scenes: its mp path took 10 s (20 digits) and 90 s "
                "(50 digits) for one amplitude (PowerLaw(1, 0.7), gamma = 1.5; timed separately at the end of the run).")
     return out
@@ -462,7 +462,7 @@ def write_accuracy(path, cmd, dps=50):
         f"Rows marked † use mp at {SLOW_DPS} digits instead: the mp path of the general-n power law took "
         "about 10 s at 20 digits and 90 s at 50 digits for a single amplitude (PowerLaw(1, 0.7), gamma = 1.5, timed "
         "separately) "
-        "(reported to the owner of vep_exact/oscillation.py); 20 digits still resolve the float64 error.",
+        "; 20 digits still resolve the float64 error.",
         "",
         "*required* is the float64 relative accuracy the test requires (`Case.tol`, below the library's own error estimates); *meets* says whether the "
         "float64 path meets it.  A row that does not is also an `xfail(strict=True)` test with the reason.",

@@ -106,7 +106,7 @@ def main(argv=None):
         lines.append(f"| {name} | {rate:.3g} | {err:.1e}{note} | {ms30:.1f} | {refe} | {reft} |")
     lines += [
         "",
-        "Targets (brief): Heaviside float64 >= 1e7/s; other built-ins >= 1e5/s; 30 digits < 50 ms per amplitude;",
+        "Targets: Heaviside float64 >= 1e7/s; other built-ins >= 1e5/s; 30 digits < 50 ms per amplitude;",
         "float64 relative error <= 1e-13 for gamma/U_Y in 1e-6..1e8.  Rows that miss a target are stated in",
         "docs and in the module docstring of vep_exact.oscillation (mp general-n power law is slow: its",
         "plastic strain phi needs a series per node).",
