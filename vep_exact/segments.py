@@ -163,8 +163,8 @@ class Path:
         idx = np.searchsorted(b, a, side="right") - 1
         return np.clip(idx, 0, len(self.segments) - 1)
 
-    def U_at_arc(self, arc):
-        """Elastic strain at arc length(s) ``arc`` in [0, total_length]."""
+    def _on_segments(self, arc, value):
+        """value(segment, eps) at arc length(s) ``arc``, each point on the segment that holds it."""
         ctx = self.ctx
         arc = ctx.array(arc)
         idx = np.atleast_1d(self.segment_index(arc))
@@ -172,22 +172,17 @@ class Path:
         out = ctx.zeros_like(flat)
         for k in np.unique(idx):
             m = idx == k
-            s = self.segments[k]
-            eps = s.eps0 + s.direction * (flat[m] - self.breakpoints[k])
-            out[m] = s.U(eps, self.yield_function, ctx)
+            seg = self.segments[k]
+            out[m] = value(seg, seg.eps0 + seg.direction * (flat[m] - self.breakpoints[k]))
         return out.reshape(np.shape(arc)) if np.ndim(arc) else out[0]
 
+    def U_at_arc(self, arc):
+        """Elastic strain at arc length(s) ``arc`` in [0, total_length]."""
+        return self._on_segments(arc, lambda seg, eps: seg.U(eps, self.yield_function, self.ctx))
+
     def strain_at_arc(self, arc):
-        ctx = self.ctx
-        arc = ctx.array(arc)
-        idx = np.atleast_1d(self.segment_index(arc))
-        flat = np.atleast_1d(arc)
-        out = ctx.zeros_like(flat)
-        for k in np.unique(idx):
-            m = idx == k
-            s = self.segments[k]
-            out[m] = s.eps0 + s.direction * (flat[m] - self.breakpoints[k])
-        return out.reshape(np.shape(arc)) if np.ndim(arc) else out[0]
+        """Strain at arc length(s) ``arc`` in [0, total_length]."""
+        return self._on_segments(arc, lambda seg, eps: eps)
 
     def switch_points(self):
         """(eps, U) at every joint between segments (reversals and elastic/plastic switches)."""
