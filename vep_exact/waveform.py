@@ -343,16 +343,21 @@ def fft_harmonics(t, stress, omega, gamma, n_max=15):
     return ks, -ck.imag / float(gamma), ck.real / float(gamma)
 
 
-def read_laos(path):
-    """Read a ``.laos`` file (RepTate format): (parameters dict, time, strain, stress) float arrays."""
+def _read_text_lines(path):
+    """(path as str, its lines) of a UTF-8 text file, or InvalidParameter naming the file."""
     p = os.fspath(path)
     try:
         with open(p, encoding="utf-8") as fh:
-            lines = fh.read().splitlines()
+            return p, fh.read().splitlines()
     except OSError as exc:
         raise InvalidParameter(f"{p}: cannot be read ({exc.strerror})") from None
     except UnicodeDecodeError:
         raise InvalidParameter(f"{p}: not a UTF-8 text file") from None
+
+
+def read_laos(path):
+    """Read a ``.laos`` file (RepTate format): (parameters dict, time, strain, stress) float arrays."""
+    p, lines = _read_text_lines(path)
     if not lines:
         raise InvalidParameter(f"{p}: empty file")
     params = {}
@@ -383,14 +388,7 @@ def read_laos(path):
 
 def read_waveform_csv(path):
     """Read a waveform CSV written by :meth:`Waveform.write`: (metadata dict, t, strain, stress)."""
-    p = os.fspath(path)
-    try:
-        with open(p, encoding="utf-8") as fh:
-            lines = fh.read().splitlines()
-    except OSError as exc:
-        raise InvalidParameter(f"{p}: cannot be read ({exc.strerror})") from None
-    except UnicodeDecodeError:
-        raise InvalidParameter(f"{p}: not a UTF-8 text file") from None
+    p, lines = _read_text_lines(path)
     meta, rows = {}, []
     for no, ln in enumerate(lines, start=1):
         if ln.startswith("#"):
