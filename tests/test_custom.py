@@ -188,7 +188,7 @@ def test_h_evaluates_in_both_contexts(linear_pair):
     ctx = mp(30)
     got = c.h(ctx.array(["0.45"]), ctx)
     assert abs(got[0] - ctx.mp.mpf("0.5")) < ctx.mp.mpf(10) ** -29
-    hm = c.hardening_modulus(np.array([0.1, 0.45]))
+    hm = c.hardening_ratio(np.array([0.1, 0.45]))
     assert math.isinf(hm[0]) and abs(hm[1] - 1.0) < 1e-14
 
 

@@ -128,8 +128,6 @@ class YieldFunction:
         with np.errstate(divide="ignore"):
             return ctx.where(hv == 0, ctx.inf + 0 * hv, 1 / ctx.where(hv == 0, 1 + 0 * hv, hv) - 1)
 
-    hardening_modulus = hardening_ratio  # K in units of mu; kept for callers of the first API
-
     def describe(self) -> str:
         return repr(self)
 
