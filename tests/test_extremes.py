@@ -280,24 +280,102 @@ def test_float64_against_mp(case):
 
 
 # ----------------------------------------------------------------------------- bugs found at the extremes
-@pytest.mark.xfail(strict=True, reason="stitch.leg_segments builds a zero-length elastic segment when "
-                   "U_y is below the rounding of the strain (Path rejects it)")
-def test_tiny_U_y_strain_history():
-    """U_y/U_Y = 1e-20: reversing at eps = 1 must still give a valid Path (the elastic piece has length ~U_y)."""
+TINY_U_y = [1e-17, 1e-20, 1e-300, 5e-324]   # U_y/U_Y below the rounding of the strain (5e-324: subnormal)
+TINY_DPS = [None, 30]
+
+
+def _check_path(path, yf, ctx):
+    """Joints exactly continuous, no zero-length piece, each closed form ends at its stored end value."""
+    segs = path.segments
+    assert all(s.length > 0 for s in segs)
+    assert np.all(np.diff(np.asarray(path.breakpoints, dtype=float)) >= 0)
+    for a, b in zip(segs[:-1], segs[1:]):
+        assert a.eps1 == b.eps0 and a.U1 == b.U0
+    for s in segs:
+        assert abs(float(s.U(s.eps1, yf, ctx) - s.U1)) <= 8 * float(ctx.eps) * max(1.0, abs(float(s.eps1)))
+
+
+@pytest.mark.parametrize("dps", TINY_DPS)
+@pytest.mark.parametrize("ratio", TINY_U_y)
+@pytest.mark.parametrize("pts", [[0.0, 1.0, 0.0], [0.0, 1.0, -1.0, 1.0], [0.0, -1.0, 1.0, -1.0], [5.0, 6.0, -3.0]],
+                         ids=["up-down", "up-down-up", "down-up-down", "offset"])
+def test_tiny_U_y_strain_history(pts, ratio, dps):
+    """U_y/U_Y tiny: a reversal must still give a valid Path (the elastic piece up to U_y is shorter than
+    the rounding of the strain); U at every turning point and along every leg equals shear.leg's."""
+    from vep_exact.context import as_context
+    from vep_exact.stitch import evaluate, strain_history, turning_states
+
+    ctx = as_context(None, dps)
+    yf = Linear(1.0, ratio)
+    p = strain_history(yf, pts, ctx=ctx)
+    _check_path(p, yf, ctx)
+    tol = 8 * float(ctx.eps)
+    U = ctx.convert(0)
+    for k, (a, b) in enumerate(zip(pts[:-1], pts[1:])):
+        a, b = ctx.convert(a), ctx.convert(b)
+        eps = [a + (b - a) * j / 5 for j in range(5)] + [b]
+        got = evaluate(p, ctx.array(eps), leg=k)
+        for e, g in zip(eps, got):
+            assert abs(float(g - leg(yf, U, e - a, ctx))) <= tol * max(1.0, abs(float(e)))
+        U = leg(yf, U, b - a, ctx)
+        assert abs(float(turning_states(p)[k + 1] - U)) <= tol
+    assert abs(float(p.segments[-1].U1 - U)) <= tol
+    # the same history with U_y = 0 differs by at most U_y (the path is the U_y -> 0 limit)
+    p0 = strain_history(Linear(1.0, 0.0), pts, ctx=ctx)
+    assert abs(float(p.segments[-1].U1 - p0.segments[-1].U1)) <= 4 * ratio + tol
+
+
+@pytest.mark.parametrize("dps", TINY_DPS)
+@pytest.mark.parametrize("pts, U0", [([1.0, 2.0], -1e-300), ([1.0, 0.0], 1e-300), ([1.0, 2.0], 1e-25),
+                                     ([1.0, 2.0, 0.0], 0.0)],
+                         ids=["unload-tiny-up", "unload-tiny-down", "below-U_y", "from-offset"])
+def test_tiny_U_y_leg_starting_within_rounding(pts, U0, dps):
+    """A leg whose elastic pieces (unloading |U0|, loading to U_y) are both shorter than the rounding of
+    the strain starts plastic from U0 itself: U continuous with the previous state, ends at shear.leg's U."""
+    from vep_exact.context import as_context
     from vep_exact.stitch import strain_history
 
-    p = strain_history(Linear(1.0, 1e-20), [0.0, 1.0, 0.0])
-    assert abs(float(p.segments[-1].U1) - float(leg(Linear(1.0, 1e-20), float(p.segments[0].U0), 1.0)) + 1.0) < 2
+    ctx = as_context(None, dps)
+    yf = Linear(1.0, 1e-20 if U0 != 1e-25 else 1e-24)
+    p = strain_history(yf, pts, U0=U0, ctx=ctx)
+    _check_path(p, yf, ctx)
+    assert p.segments[0].U0 == ctx.convert(U0)
+    U = ctx.convert(U0)
+    for a, b in zip(pts[:-1], pts[1:]):
+        U = leg(yf, U, ctx.convert(b) - ctx.convert(a), ctx)
+    assert abs(float(p.segments[-1].U1 - U)) <= 8 * float(ctx.eps)
 
 
-@pytest.mark.xfail(strict=True, reason="oscillation.periodic_cycle fails (zero-length segment) for "
-                   "U_y/U_Y = 1e-20, although moduli() handles it")
-def test_tiny_U_y_periodic_cycle():
+@pytest.mark.parametrize("dps", TINY_DPS)
+@pytest.mark.parametrize("ratio", TINY_U_y)
+def test_tiny_U_y_periodic_cycle(ratio, dps):
+    """periodic_cycle with U_y/U_Y tiny: the same U_m as moduli, a valid closed path, U(t + T/2) = -U(t)."""
+    from vep_exact.context import as_context
     from vep_exact.oscillation import moduli, periodic_cycle
+    from vep_exact.stitch import evaluate, turning_states
 
-    m = Material(1.0, 0.0, Linear(1.0, 1e-20))
-    c = periodic_cycle(m, 2.0)
-    assert float(c.U_m) == pytest.approx(float(moduli(m, 2.0).U_m), rel=1e-14)
+    ctx = as_context(None, dps)
+    tol = 16 * float(ctx.eps)
+    m = Material(1.0, 0.0, Linear(1.0, ratio))
+    c = periodic_cycle(m, 2.0, ctx=ctx)
+    Um = moduli(m, 2.0, ctx=ctx).U_m
+    assert abs(float(c.U_m - Um)) <= tol * abs(float(Um))
+    _check_path(c.path, m.yield_function, ctx)
+    # the up-leg from -U_m ends at +U_m, the down-leg back at -U_m
+    start, top, end = turning_states(c.path)
+    assert start == -c.U_m and abs(float(top - c.U_m)) <= tol and abs(float(end + c.U_m)) <= tol
+    T = c.period
+    ts = [T * k / 7 for k in range(7)]
+    _, eps, U, _ = c.sample(ctx.array(ts))
+    _, _, U_half, _ = c.sample(ctx.array([t + T / 2 for t in ts]))
+    for u, v in zip(U, U_half):
+        assert abs(float(u + v)) <= tol
+    # the closed forms of sample() agree with the stitched path on the up-leg (t in [-T/4, T/4])
+    t_up = [T * (k / 10 - 0.2) for k in range(5)]
+    _, eps_up, U_up, _ = c.sample(ctx.array(t_up))
+    got = evaluate(c.path, eps_up, leg=0)
+    for g, u in zip(got, U_up):
+        assert abs(float(g - u)) <= tol * 2
 
 
 @pytest.mark.xfail(strict=True, reason="oscillation.moduli at 30 digits: Sin2 G' at gamma = 2 U_Y is off by "

@@ -11,7 +11,9 @@ of pieces, each with a closed form in eps:
 ``PLASTIC``
     loading at d*U >= U_y: dU/d(eps) = 1 - h(U), so
     U = d * loading(d*U0, d*(eps - eps0)) (the yield function's closed form of
-    eq. ``gamma_(U)`` inverted).
+    eq. ``gamma_(U)`` inverted).  It may start just below U_y when the elastic
+    piece up to U_y is shorter than the rounding of the strain and was left
+    out (``loading`` goes elastically up to U_y first).
 
 A :class:`Path` owns its breakpoints (the design of scipy's ``OdeSolution``):
 they are positions along the *arc length* of the strain path,

@@ -10,10 +10,13 @@ the chain (paper eq. ``eq-evol-u-smooth``, H(U epsdot) selecting the branch):
 3. plastic loading from d*U = max(d*U, U_y), closed form ``yield_function.loading``.
 
 The switch points are exact: U = 0 is reached after the strain |U_a|, and U_y
-after the strain U_y - d*U.  A Heaviside material (U_y = U_Y) stays at U_Y on
-its plastic piece.  A state prepared above U_Y with a non-clipped yield
-function (h > 1, e.g. Linear, PowerLaw) relaxes on its plastic piece back
-towards U_Y (the loading closed forms cover it).
+after the strain U_y - d*U.  An elastic piece shorter than the rounding of the
+strain (e.g. U_y/U_Y = 1e-20 in float64) is left out, and the next piece
+starts where it would have started (see :func:`leg_segments`).  A Heaviside
+material (U_y = U_Y) stays at U_Y on its plastic piece.  A state prepared
+above U_Y with a non-clipped yield function (h > 1, e.g. Linear, PowerLaw)
+relaxes on its plastic piece back towards U_Y (the loading closed forms cover
+it).
 
 >>> from vep_exact.yielding import Heaviside
 >>> p = strain_history(Heaviside(1.0), [0.0, 2.0, -0.5])
@@ -50,6 +53,14 @@ def leg_segments(yield_function, eps_a, U_a, eps_b, ctx):
 
     Returns a list of :class:`Segment` (elastic unloading, elastic loading,
     plastic loading; empty pieces are left out).
+
+    An elastic piece whose strain length rounds to zero in ``ctx`` (U_y, or the
+    |U_a| left to unload, below the rounding of the strain: U_y/U_Y = 1e-20 in
+    float64) is left out too, and the next piece starts where it would have
+    started: both closed forms cover it (elastic is dU = d eps; the plastic
+    piece's ``loading`` goes elastically up to U_y first), so no piece has
+    zero length and U is continuous at every joint (equal end and start
+    values).
     """
     yf = yield_function
     d = 1 if eps_b > eps_a else -1
@@ -57,25 +68,26 @@ def leg_segments(yield_function, eps_a, U_a, eps_b, ctx):
         raise InvalidParameter("a strain leg must have non-zero length")
     Uy = yf.U_y_in(ctx)
     segs = []
-    e, U = eps_a, U_a
-    u = d * U
-    zero = 0 * U
-    if u < 0:  # 1. elastic unloading to U = 0
-        e_sw = e - U
+    e0, U0 = eps_a, U_a  # start of the next piece
+    zero = 0 * U_a
+    if d * U_a < 0:  # 1. elastic unloading to U = 0
+        e_sw = e0 - U0
         if d * (eps_b - e_sw) <= 0:
-            return [Segment(ELASTIC, d, e, U, eps_b, U + (eps_b - e))]
-        segs.append(Segment(ELASTIC, d, e, U, e_sw, zero))
-        e, U, u = e_sw, zero, zero
-    if u < Uy:  # 2. elastic loading up to U_y
-        e_sw = e + d * (Uy - u)
+            return [Segment(ELASTIC, d, e0, U0, eps_b, U0 + (eps_b - e0))]
+        if d * (e_sw - e0) > 0:
+            segs.append(Segment(ELASTIC, d, e0, U0, e_sw, zero))
+            e0, U0 = e_sw, zero
+    if d * U0 < Uy:  # 2. elastic loading up to U_y (from U0, or from U_a when piece 1 was left out)
+        e_sw = e0 + d * (Uy - d * U0)
         if d * (eps_b - e_sw) <= 0:
-            segs.append(Segment(ELASTIC, d, e, U, eps_b, U + (eps_b - e)))
+            segs.append(Segment(ELASTIC, d, e0, U0, eps_b, U0 + (eps_b - e0)))
             return segs
-        segs.append(Segment(ELASTIC, d, e, U, e_sw, d * Uy))
-        e, U, u = e_sw, d * Uy, Uy
-    # 3. plastic loading
-    U_end = d * yf.loading(u, d * (eps_b - e), ctx)
-    segs.append(Segment(PLASTIC, d, e, U, eps_b, U_end))
+        if d * (e_sw - e0) > 0:
+            segs.append(Segment(ELASTIC, d, e0, U0, e_sw, d * Uy))
+            e0, U0 = e_sw, d * Uy
+    # 3. plastic loading (from d*U0 = U_y, or just below it when piece 2 was left out)
+    U_end = d * yf.loading(d * U0, d * (eps_b - e0), ctx)
+    segs.append(Segment(PLASTIC, d, e0, U0, eps_b, U_end))
     return segs
 
 
