@@ -257,6 +257,10 @@ class _SParam:
     def G2(self, sm, ctx):
         return None
 
+    def DE(self, smm, Lpm, Umm, s):
+        """(D, E) of the G' integrand sqrt(D E): D = Lp(s_m) - Lp(s), E = U_m + U_y + Lp(s)."""
+        return self.dLp(smm, s, self.ctx), Umm + self.Uy + self.Lp(s, self.ctx)
+
 
 class _LinearS(_SParam):
     """h = (U - U_y)/(U_Y - U_y): Lp = -a s (also PowerLaw n = 1 with U_y = 0)."""
@@ -411,107 +415,44 @@ class _Sin2S(_SParam):
 
 
 class _PowerNS(_SParam):
-    """h = (U/U_Y)^n, any real n: Lp = U_Y phi(x), phi(x) = int_0^x dt/(1 - t^n) (eq. gamma_(U)).
+    """h = (U/U_Y)^n, any real n: Lp = U_Y f0(s), f0 = phi(x) = int_0^x dt/(1 - t^n) (eq. gamma_(U)).
 
-    x = -expm1(s), z = x^n.  Region A (z <= 1/2): the power series of phi.
-    Region B (z > 1/2) from s directly: v = 1 - z = -expm1(n log1p(-e^s)),
-    y = -log v = -s - log n - log q with q = v/(n e^s), so nothing underflows
-    as s -> -inf; phi = b [y - psi(b) - gamma_E - T(b, v)] (b = 1/n <= 1) or
-    phi(2^-b) + b Q(b, y) (b > 1) (the forms of vep_exact.yielding; in mp
-    T and Q are summed here as series in v <= 1/2 and 2^-k).
-    Non-integer n: h is not analytic at U = 0 (s = 0), so the panels are
-    graded geometrically towards s = 0.
+    phi and the loss integral int_0^U U' h/(1-h) dU' = U_Y^2 f1 come from the per-(n, context)
+    Chebyshev representation of :mod:`vep_exact.power_strain` (no series per quadrature node);
+    G'' is then a closed form in s_m.  Non-integer n: h is not analytic at U = 0 (s = 0), so the
+    G' panels are graded geometrically towards s = 0.
     """
 
     graded_top = 0.0
 
     def __init__(self, yf, ctx):
+        from .power_strain import power_strain
+
         super().__init__(yf, ctx)
         self.n = _c(yf._n(ctx), ctx)
-        self.b = _c(1 / yf._n(ctx), ctx)
+        self.ps = power_strain(yf.n_value, ctx)
         self.graded_top = float(yf.n) if float(yf.n) != round(float(yf.n)) else 0.0
 
-    def _xzvq(self, s):
-        ctx = self.ctx
-        es = ctx.exp(s)
-        x = -ctx.expm1(s)
-        pos = np.asarray(x > 0, dtype=bool)
-        z = ctx.where(pos, ctx.exp(self.n * ctx.log(ctx.where(pos, x, 1 + 0 * x))), 0 * x)
-        ok = np.asarray(es > 1e-300, dtype=bool) & pos
-        esg = ctx.where(ok, es, 0.5 + 0 * es)
-        qB = -ctx.expm1(self.n * ctx.log1p(-esg)) / (self.n * esg)
-        qB = ctx.where(ok, qB, ctx.where(pos, 1 + 0 * es, 1 / self.n + 0 * es))
-        small = np.asarray(z <= 0.5, dtype=bool)
-        v = ctx.where(small, 1 - z, self.n * es * qB)
-        return x, z, v, qB, es, small
-
-    def _T(self, c, v):
-        """T(c, v) = int_0^v ((1-s)^(c-1) - 1)/s ds = sum_{k>=1} (1-c)_k v^k/(k k!), 0 <= v <= 1/2."""
-        ctx = self.ctx
-        term = 0 * v + 1  # (1-c)_k v^k / k!
-        tot = 0 * v
-        for k in range(1, 100000):
-            term = term * (k - c) * v / k
-            add = term / k
-            tot = tot + add
-            if np.all(np.asarray(ctx.fabs(add) <= ctx.eps * 0.25 * ctx.fabs(tot) + (tot == 0), dtype=bool)):
-                return tot
-        raise NoConvergence("series T(c, v) did not converge")  # pragma: no cover
-
-    def _Q(self, b, y):
-        """Q(b, y) = int_{ln 2}^{y} (1 - e^-t)^(b-1) dt = (y - ln 2) + sum_k (1-b)_k/k! (2^-k - e^-ky)/k."""
-        ctx = self.ctx
-        ey = ctx.exp(-y)
-        half = ctx.convert(0.5)
-        term = 0 * y + 1
-        p2 = 0 * y + 1
-        pe = 0 * y + 1
-        tot = 0 * y
-        for k in range(1, 100000):
-            term = term * (k - b) / k
-            p2 = p2 * half
-            pe = pe * ey
-            add = term * (p2 - pe) / k
-            tot = tot + add
-            if np.all(np.asarray(ctx.fabs(add) <= ctx.eps * 0.25 * (ctx.fabs(tot) + 1e-300), dtype=bool)):
-                break
-        return (y - ctx.log(2 + 0 * y)) + tot
-
-    def _phi_B(self, y, v):
-        """phi in region B: b [y - psi(b) - gamma_E - T(b, v)] (b <= 1), phi(2^-b) + b Q(b, y) (b > 1)."""
-        from .yielding import _series_A
-
-        ctx = self.ctx
-        b, n = _s(self.b), _s(self.n)
-        if float(b) > 1:
-            x_h = ctx.exp(-b * ctx.log(ctx.convert(2)))
-            phi_h = _series_A(ctx.array([x_h]), ctx.array([ctx.convert(0.5)]), n, ctx)[0]
-            return phi_h + b * self._Q(b, y)
-        psi_b = ctx.digamma(ctx.array([b]))[0]
-        return b * (y - psi_b - ctx.euler - self._T(b, v))
-
     def Lp(self, s, M):
-        from .yielding import _series_A
-
-        ctx = self.ctx
-        x, z, v, q, es, inA = self._xzvq(s)
-        A = _series_A(ctx.where(inA, x, 0 * x), ctx.where(inA, z, 0 * z), _s(self.n), ctx)
-        y = -s - ctx.log(self.n + 0 * s) - ctx.log(q)
-        yB = ctx.where(inA, 0.6931471805599453 + 0 * y, y)
-        vB = ctx.where(inA, 0.5 + 0 * v, v)
-        B = self._phi_B(yB, vB)
-        return self.UY * ctx.where(inA, A, B)
+        return self.ps.f0(s) * _s(self.UY)
 
     def dLp(self, sm, s, M):
         return self.Lp(sm, M) - self.Lp(s, M)
 
+    def DE(self, smm, Lpm, Umm, s):
+        L = self.Lp(s, self.ctx)
+        return Lpm - L, Umm + L
+
     def dLp_ds(self, s, M):
-        x, z, v, q, es, inA = self._xzvq(s)
-        return ctx_where(self.ctx, inA, -self.UY * es / v, -self.UY / (self.n * q))
+        st = self.ps.state(s)
+        return -(st["w"] / st["v"]) * _s(self.UY)
 
     def r(self, s, M):
-        x, z, v, q, es, inA = self._xzvq(s)
-        return ctx_where(self.ctx, inA, z * self.UY * es / v, z * self.UY / (self.n * q))
+        st = self.ps.state(s)
+        return (st["z"] * st["w"] / st["v"]) * _s(self.UY)
+
+    def G2(self, sm, ctx):
+        return self.ps.f1(sm) * (_s(self.UY) * _s(self.UY))
 
     def guess(self, c, ctx):
         big = c > self.UY
@@ -860,16 +801,17 @@ def _gprime_plastic(st, ctx):
     lo, hi, sing = _panels(sm, Sstar, ctx, getattr(sp, "graded_top", 0.0))
     width = hi - lo
 
-    def integrand(s, gg, smm, Umm):
-        D = sp.dLp(smm, s, ctx)
-        E = Umm + Uy + sp.Lp(s, ctx)
+    Lpm_all = st.Lpm[idx]
+
+    def integrand(s, smm, Lpm, Umm):
+        D, E = sp.DE(smm, Lpm, Umm, s)
         w = sp.a * ctx.exp(s)
         with np.errstate(all="ignore"):
             val = ctx.sqrt(ctx.where(D > 0, D, 0 * D) * E) * w
         return val
 
     def f(s_nodes, rows):
-        return integrand(s_nodes, None, sm[rows][:, None, None], Um[rows][:, None, None])
+        return integrand(s_nodes, sm[rows][:, None, None], Lpm_all[rows][:, None, None], Um[rows][:, None, None])
 
     results = _panel_sums(lo, hi, sing, f, ctx)
     q, q2 = results
@@ -1043,18 +985,7 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None) -> ModuliResult:
     om = _omega(omega, ctx)
     mu, eta = material.params(ctx)
     yf = material.yield_function
-    if ctx.is_mp and isinstance(_sparam(yf, ctx), _PowerNS):
-        # non-integer power law: phi's region-B forms lose a few hundred ulp in mp (observed up to
-        # ~1e4 eps at 30 digits); work with 8 guard digits, then round to the caller's context
-        from .context import mp as _mpctx
-
-        wctx = _mpctx(ctx.dps + 8)
-        res = _normalised_moduli(yf, wctx.convert(g), wctx)
-        g1, g2 = ctx.convert(res[0]), ctx.convert(res[1])
-        e1, e2 = res[2]
-        Um = ctx.convert(res[3])
-    else:
-        g1, g2, (e1, e2), Um = _normalised_moduli(yf, g, ctx)
+    g1, g2, (e1, e2), Um = _normalised_moduli(yf, g, ctx)
     storage = mu * g1
     loss = mu * g2 + eta * om
     scale = float(mu)

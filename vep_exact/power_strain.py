@@ -1,0 +1,387 @@
+"""Power-law plastic strain phi_n and its loss integral as Chebyshev representations, one per (n, precision).
+
+For h(U) = (U/U_Y)^n (paper eq. ``eq:hpowerlaw``), x = U/U_Y, z = x^n, b = 1/n, the two functions
+
+    f0(x) = phi(x) = int_0^x dt/(1 - t^n)            plastic loading strain from 0, in units of U_Y
+                                                      (paper eq. ``gamma_(U)``)
+    f1(x) = int_0^x t^(n+1)/(1 - t^n) dt              int_0^U U' h/(1 - h) dU' / U_Y^2, the integral of
+                                                      the loss modulus (eq. ``G''integral``)
+
+are both f(x) = int_0^x t^(alpha-1)/(1 - t^n) dt (alpha = 1 and alpha = n + 2).  With c = alpha b,
+v = 1 - z and y = -log v:
+
+    f = x^alpha sum_{k>=0} z^k/(alpha + n k)                       (z <= 1/2, every term positive)
+    f = b [y - psi(c) - gamma_E - T(c, v)],  df/dy = b (1 - e^-y)^(c-1) > 0     (z >= 1/2)
+
+(the logarithmic case of 2F1(1, c; 1 + c; z) at z -> 1, DLMF 15.8.10; T(c, v) =
+int_0^v ((1-s)^(c-1) - 1)/s ds).  Evaluating those series at every node of a
+quadrature is what made the general power law slow; here each function is held as
+
+    A   z in [0, 1/2]:  f = x^alpha F(z), F a Chebyshev series in z (samples from the positive series);
+    B1  y in [ln 2, Y1] (only when c > 1): Chebyshev pieces in y on [2^j ln 2, 2^(j+1) ln 2], each the
+        exact integral of the Chebyshev series of the positive derivative b (1 - e^-y)^(c-1), chained from
+        f(z = 1/2), so no term cancels;
+    B2  y >= Y1:  f = b y + G(v), G a Chebyshev series in v on [0, e^-Y1], the integral of
+        G'(v) = -b expm1((c - 1) log1p(-v))/v.  For c <= 1, G >= 0 and Y1 = ln 2; for c > 1,
+        Y1 >= 2 (psi(c) + gamma_E), so |G| <= b y / 2 and the sum loses at most one bit.
+
+The pieces keep every singularity (z = 1 at y = inf, the branch point z = 0 at y = 0)
+at least one piece half-width away, so the series converge geometrically (ratio
+<= 1/5.8); the degree is chosen by the decay of the coefficients to the target
+precision (float64: 2^-53; mp at d digits: 10^-(d+2)).  The construction runs in
+the caller's number context (float64 needs no mpmath) and is cached per (n, context).
+``rel_error`` bounds the relative representation error (truncated coefficients).
+"""
+
+from __future__ import annotations
+
+import math
+from contextlib import nullcontext as _nullcontext
+from functools import lru_cache
+
+import numpy as np
+
+from .errors import InvalidParameter, NoConvergence
+
+__all__ = ["PowerStrain", "power_strain"]
+
+_MAX_NODES = 1024
+
+
+def _cheb_points(N, ctx):
+    """First-kind Chebyshev points cos(pi (j + 1/2)/N), j = 0..N-1, and the DCT table."""
+    if not ctx.is_mp:
+        # cos(pi k (2j+1)/(2N)) through the index k (2j+1) mod 4N: no rounding of a large angle
+        cosines = np.cos(np.pi * np.arange(4 * N) / (2 * N))
+        j = np.arange(N)
+        t = cosines[2 * j + 1]
+        table = cosines[(np.arange(N)[:, None] * (2 * j + 1)[None, :]) % (4 * N)]
+        return t, table
+    m = ctx.mp
+    four_n = 4 * N
+    cosines = [m.cos(m.pi * q / (2 * N)) for q in range(four_n)]  # cos(pi q / 2N): 4N values
+    t = np.array([cosines[2 * j + 1] for j in range(N)], dtype=object)  # cos(pi (2j+1)/(2N))
+    table = np.empty((N, N), dtype=object)
+    for k in range(N):
+        for j in range(N):
+            table[k, j] = cosines[(k * (2 * j + 1)) % four_n]
+    return t, table
+
+
+def _coefficients(values, table, ctx):
+    """a_k = (2/N) sum_j f(t_j) T_k(t_j): f ~ a_0/2 + sum_{k>=1} a_k T_k."""
+    N = len(values)
+    if not ctx.is_mp:
+        return table @ values * (2.0 / N)
+    return table.dot(values) * (ctx.mp.mpf(2) / N)
+
+
+def _chebfit(f, ctx, tol, N0=16):
+    """Chebyshev coefficients (a_0 full) of f on [-1, 1], N doubled until the last three are below tol * max."""
+    N = N0
+    while True:
+        t, table = _cheb_points(N, ctx)
+        a = _coefficients(f(t), table, ctx)
+        mag = np.abs(np.asarray(ctx.to_float(a), dtype=float))
+        scale = float(mag.max()) if mag.size else 0.0
+        if not math.isfinite(scale):
+            raise NoConvergence("non-finite samples while building a Chebyshev representation")
+        if scale == 0.0 or float(mag[-3:].max()) <= tol * scale:
+            return a
+        N *= 2
+        if N > _MAX_NODES:
+            raise NoConvergence(f"Chebyshev representation did not converge with {_MAX_NODES} points")
+
+
+def _integrate(a, half_width, ctx):
+    """Coefficients C (C_0 full) of an antiderivative of a_0/2 + sum a_k T_k(t), d/dt scaled by half_width."""
+    N = len(a)
+    zero = a[0] * 0
+    ext = list(a) + [zero, zero]
+    C = [zero]
+    for k in range(1, N + 1):
+        C.append(half_width * (ext[k - 1] - ext[k + 1]) / (2 * k))
+    return C
+
+
+def _trim(C, tol, ctx):
+    """Drop trailing coefficients below tol * max.
+
+    Returns (coefficients with C_0 halved, sum of |dropped|, sum of |kept|): the series changes by at
+    most the dropped sum anywhere on [-1, 1], and rounding the kept ones moves it by ~eps * their sum."""
+    mag = np.abs(np.asarray(ctx.to_float(np.array(C, dtype=object) if ctx.is_mp else np.array(C)), dtype=float))
+    scale = float(mag.max()) if mag.size else 0.0
+    keep = len(C)
+    dropped = 0.0
+    while keep > 2 and dropped + mag[keep - 1] <= tol * scale:
+        dropped += mag[keep - 1]
+        keep -= 1
+    out = list(C[:keep])
+    out[0] = out[0] / 2
+    # rounding in Clenshaw's recurrence and of the argument t: ~eps sum (1 + k^2) |C_k|
+    k = np.arange(keep)
+    kept = float(((1.0 + k[1:] ** 2) * mag[1:keep]).sum()) + 0.5 * float(mag[0])
+    return out, dropped, kept
+
+
+def _clenshaw(coefs, t, ctx):
+    """sum_k coefs[k] T_k(t) (coefs[0] already halved), vectorised; coefs: list (one series) or 2-d table rows."""
+    b1 = 0 * t
+    b2 = 0 * t
+    two_t = 2 * t
+    for c in reversed(coefs[1:]):
+        b1, b2 = two_t * b1 - b2 + c, b1
+    return t * b1 - b2 + coefs[0]
+
+
+class PowerStrain:
+    """f0 = phi and f1 (see the module docstring) for one exponent n in one number context.
+
+    Build with :func:`power_strain` (cached).  Methods take arrays of the context
+    in the variable s = log(1 - x) (s <= 0; s = 0 is U = 0, s -> -inf saturation),
+    the variable of the oscillation quadrature.
+    """
+
+    def __init__(self, n, ctx):
+        nf = float(n)
+        if not (nf > 0 and math.isfinite(nf)):
+            raise InvalidParameter(f"n={n!r} must be a positive finite exponent")
+        # build in a context with 10 more digits (mp) so that the samples' rounding stays below the
+        # target; float64 builds in float64 and accepts the rounding plateau (~ a few ulp)
+        if ctx.is_mp:
+            from .context import mp as _mp
+
+            self.ctx = _mp(ctx.dps + 10)
+            self.tol = 10.0 ** -(ctx.dps + 2)
+        else:
+            self.ctx = ctx
+            self.tol = 8 * 2.0 ** -53
+        self.u = float(ctx.eps)  # the unit roundoff of the caller's context (evaluation)
+        self.rel_error = 0.0
+        self._setup(n)
+        self.parts = [self._build(alpha_kind) for alpha_kind in (0, 1)]
+        if ctx.is_mp:  # round everything to the caller's context
+            self.ctx = ctx
+            for P in self.parts:
+                for key in ("A", "B2"):
+                    P[key] = [ctx.convert(c) for c in P[key]]
+                P["edges"] = [ctx.convert(e) for e in P["edges"]]
+                P["v1"] = ctx.convert(P["v1"])
+                if P["B1"] is not None:
+                    P["B1"] = [ctx.convert(col) for col in P["B1"]]
+            self._setup(n)
+        # Clenshaw's own rounding: a few units of eps times the coefficient sums (in ``bound``)
+        self.rel_error = max(self.rel_error, 4 * float(ctx.eps))
+
+    def _setup(self, n):
+        ctx = self.ctx
+        if ctx.is_mp:  # n with guard bits: x^n moves by |log x| dn
+            with ctx.mp.extraprec(24):
+                self.n = ctx.convert(n)
+        else:
+            self.n = ctx.convert(n)
+        self.b = 1 / self.n
+        ln2 = ctx.log(ctx.convert(2))
+        self.ln2 = ln2
+        # region boundary z = 1/2: x_h = 2^-b, s_A = log(1 - x_h)
+        self.x_h = ctx.exp(-self.b * ln2)
+        self.s_A = ctx.log(-ctx.expm1(-self.b * ln2))
+        self.s_A_f = float(self.s_A)
+
+    # ------------------------------------------------------------------ construction
+    def _series_F(self, z, alpha):
+        """F(z) = sum_k z^k/(alpha + n k), 0 <= z <= 1/2 (positive terms), vectorised."""
+        ctx = self.ctx
+        total = 0 * z + 1 / alpha
+        zk = 0 * z + 1
+        eps = float(self.tol) * 0.01
+        for k in range(1, 100000):
+            zk = zk * z
+            term = zk / (alpha + self.n * k)
+            total = total + term
+            if np.all(np.asarray(ctx.fabs(term) <= eps * ctx.fabs(total), dtype=bool)):
+                return total
+        raise NoConvergence("power-law series did not converge")  # pragma: no cover
+
+    def _build(self, kind):
+        ctx = self.ctx
+        n, b = self.n, self.b
+        alpha = 1 + 0 * n if kind == 0 else n + 2
+        c = alpha * b
+        tol = self.tol
+        # A: F(z) on z = (t + 1)/4
+        aA = _chebfit(lambda t: self._series_F((t + 1) / 4, alpha), ctx, tol)
+        CA, dA, sA = _trim(list(aA), tol * 0.1, ctx)
+        # F >= F(0) = 1/alpha: the relative bound of region A
+        bound = (sA * (tol + self.u) + dA) * float(alpha)
+        half = ctx.convert(0.5)
+        F_half = self._series_F(ctx.array([half]), alpha)[0]
+        f_half = (self.x_h * F_half) if kind == 0 else (self.x_h * self.x_h * half * F_half)
+        # B1 pieces in y (c > 1), chained from f(ln 2)
+        cf = float(c)
+        if cf > 1:
+            psi = float(ctx.digamma(ctx.array([c]))[0]) + 0.5772156649015329
+            Y1_need = max(2.0 * psi, 2 * 0.6931471805599453)
+        else:
+            Y1_need = 0.0
+        edges = [self.ln2]
+        pieces = []
+        f_left = f_half
+        # octaves [2^j ln 2, 2^(j+1) ln 2] up to Y1, each halved until f grows by at most 2 across a
+        # piece (f can grow by many decades near z = 1/2 when c is large: relative accuracy at the left end)
+        todo = []
+        y = self.ln2
+        while float(y) < Y1_need:
+            todo.append((y, 2 * y))
+            y = 2 * y
+        todo.reverse()
+        while todo:
+            y0, y1 = todo.pop()
+            Ct, d, sk, f_right = self._piece(y0, y1, f_left, b, c)
+            if float(f_right) > 2 * float(f_left) and float(y1 - y0) > 1e-3 * float(y0):
+                ym = (y0 + y1) / 2
+                todo.append((ym, y1))
+                todo.append((y0, ym))
+                continue
+            bound = max(bound, (sk * (tol + self.u) + d) / float(f_left))  # f >= f_left on the piece
+            pieces.append(Ct)
+            f_left = f_right
+            edges.append(y1)
+        Y1 = edges[-1]
+        v1 = ctx.exp(-Y1)
+        # B2: G(v) on [0, v1], G(v1) = f(Y1) - b Y1
+        hw = v1 / 2
+
+        def gderiv(t):
+            v = hw * (t + 1)
+            return -b * ctx.expm1((c - 1) * ctx.log1p(-v)) / v
+
+        a = _chebfit(gderiv, ctx, tol)
+        C = _integrate(a, hw, ctx)
+        G1 = f_left - b * Y1
+        C[0] = 2 * (G1 - sum(C[1:]))
+        CG, d, sk = _trim(C, tol * 0.1, ctx)
+        # f is increasing, so f >= f(Y1) there; the sum b y + G (|G| <= b y / 2) adds two roundings
+        bound = max(bound, (sk * (tol + self.u) + d) / float(f_left) + 2 * self.u)
+        self.rel_error = max(self.rel_error, 2 * bound)
+        y_edges = np.array([float(e) for e in edges])
+        table = None
+        if pieces:
+            width = max(len(p) for p in pieces)
+            zero = pieces[0][0] * 0
+            table = [[(p[k] if k < len(p) else zero) for p in pieces] for k in range(width)]
+            table = [np.array(col, dtype=object if ctx.is_mp else float) for col in table]
+        return {"alpha": alpha, "c": c, "A": CA, "edges": edges, "y_edges": y_edges, "B1": table,
+                "Y1": Y1, "Y1_f": float(Y1), "v1": v1, "B2": CG}
+
+    def _piece(self, y0, y1, f_left, b, c):
+        """Chebyshev coefficients of f on [y0, y1] from f(y0) and the series of f' = b (1 - e^-y)^(c-1)."""
+        ctx = self.ctx
+        mid, hw = (y0 + y1) / 2, (y1 - y0) / 2
+
+        def deriv(t):
+            y = mid + hw * t
+            return b * ctx.exp((c - 1) * ctx.log1p(-ctx.exp(-y)))
+
+        a = _chebfit(deriv, ctx, self.tol)
+        C = _integrate(a, hw, ctx)
+        # constant: F(-1) = f_left, with F(-1) = C_0/2 + sum_{k>=1} C_k (-1)^k
+        alt = sum((C[k] if k % 2 == 0 else -C[k]) for k in range(1, len(C)))
+        C[0] = 2 * (f_left - alt)
+        Ct, d, sk = _trim(C, self.tol * 0.1, ctx)
+        return Ct, d, sk, sum(Ct)
+
+    # ------------------------------------------------------------------ evaluation
+    def state(self, s):
+        """Shared quantities at s: dict with w = e^s, x, z, v = 1 - z, y = -log v and the region masks."""
+        ctx = self.ctx
+        s = ctx.array(s)
+        extra = ctx.mp.extraprec(24) if ctx.is_mp else _nullcontext()
+        with np.errstate(all="ignore"), extra:
+            # mp: 24 guard bits, so that z = exp(n log x) keeps every digit even when |log z| is large
+            w = ctx.exp(s)
+            x = -ctx.expm1(s)
+            sf = np.asarray(ctx.to_float(s), dtype=float)
+            near = sf > -0.6931471805599453  # w > 1/2: log x from x itself
+            logx = ctx.where(near, ctx.log(ctx.where(near, x, 1 + 0 * x)), ctx.log1p(-ctx.where(near, 0 * w, w)))
+            nl = logx * self.n
+            v = -ctx.expm1(nl)
+            inA = np.asarray(s >= self.s_A, dtype=bool)
+            zero_x = np.asarray(x == 0, dtype=bool)
+            # z = x^n: from log1p(-w) when x > 1/2 (error ~ ulp of z even for large n), by the power
+            # function when x <= 1/2 (error ~ n/2 ulp: the rounding of x itself)
+            zp = ctx.power(ctx.where(inA & near, x, 0 * x), self.n)
+            zl = ctx.exp(ctx.where(inA & ~near, nl, 0 * nl))
+            z = ctx.where(inA, ctx.where(near, zp, zl), 0 * x)
+            # y = -log v; where v underflows (float64, s < -700) y = -s - log n (the O(w) rest is below eps)
+            if ctx.is_mp:
+                vs = ctx.where(inA, 0.5 + 0 * v, v)
+                y = -ctx.log(vs)
+            else:
+                tiny = (~inA) & (sf < -700.0)
+                vs = np.where(inA | tiny, 0.5, v)
+                y = np.where(tiny, -sf - math.log(float(self.n)), -np.log(vs))
+        return {"s": s, "w": w, "x": x, "z": z, "v": v, "y": y, "inA": inA, "zero_x": zero_x}
+
+    def value(self, kind, st):
+        """f0 (kind 0) or f1 (kind 1) at the state ``st`` of :meth:`state` (arrays of the context)."""
+        if self.ctx.is_mp:
+            with self.ctx.mp.extraprec(24):  # the series summed with guard bits, then rounded
+                out = self._value(kind, st)
+            return out * 1
+        return self._value(kind, st)
+
+    def _value(self, kind, st):
+        ctx = self.ctx
+        P = self.parts[kind]
+        out = ctx.zeros_like(st["x"]) if ctx.is_mp else np.zeros(np.shape(st["x"]))
+        inA = st["inA"]
+        if np.any(inA):
+            z = st["z"][inA]
+            x = st["x"][inA]
+            F = _clenshaw(P["A"], 4 * z - 1, ctx)
+            out[inA] = x * F if kind == 0 else x * x * z * F
+        inB = ~inA
+        if np.any(inB):
+            y = st["y"][inB]
+            yf = np.asarray(ctx.to_float(y), dtype=float)
+            b2 = yf >= P["Y1_f"]
+            res = ctx.zeros_like(y) if ctx.is_mp else np.zeros(y.shape)
+            if np.any(b2):
+                vb = st["v"][inB][b2]
+                t = 2 * vb / P["v1"] - 1
+                res[b2] = y[b2] * self.b + _clenshaw(P["B2"], t, ctx)
+            b1 = ~b2
+            if np.any(b1):
+                yy = y[b1]
+                idx = np.clip(np.searchsorted(P["y_edges"], yf[b1], side="right") - 1, 0, len(P["y_edges"]) - 2)
+                lo = P["y_edges"][idx]
+                hi = P["y_edges"][idx + 1]
+                if ctx.is_mp:
+                    e = P["edges"]
+                    lo_m = np.array([e[i] for i in idx], dtype=object)
+                    hi_m = np.array([e[i + 1] for i in idx], dtype=object)
+                    t = (2 * yy - (lo_m + hi_m)) / (hi_m - lo_m)
+                else:
+                    t = (2 * yy - (lo + hi)) / (hi - lo)
+                coefs = [col[idx] for col in P["B1"]]
+                res[b1] = _clenshaw(coefs, t, ctx)
+            out[inB] = res
+        return out
+
+    def f0(self, s):
+        return self.value(0, self.state(s))
+
+    def f1(self, s):
+        return self.value(1, self.state(s))
+
+
+@lru_cache(maxsize=32)
+def _cached(n_key, ctx):
+    return PowerStrain(n_key, ctx)
+
+
+def power_strain(n, ctx):
+    """The cached :class:`PowerStrain` of exponent n (a number or the exact string of a PowerLaw) in ``ctx``."""
+    key = n if (isinstance(n, str) and ctx.is_mp) else float(n)
+    return _cached(key, ctx)
