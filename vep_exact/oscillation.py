@@ -258,8 +258,9 @@ class _SParam:
         return None
 
     def DE(self, smm, Lpm, Umm, s):
-        """(D, E) of the G' integrand sqrt(D E): D = Lp(s_m) - Lp(s), E = U_m + U_y + Lp(s)."""
-        return self.dLp(smm, s, self.ctx), Umm + self.Uy + self.Lp(s, self.ctx)
+        """(D, E, w) of the G' integrand sqrt(D E) w: D = Lp(s_m) - Lp(s), E = U_m + U_y + Lp(s), w = a e^s."""
+        ctx = self.ctx
+        return self.dLp(smm, s, ctx), Umm + self.Uy + self.Lp(s, ctx), self.a * ctx.exp(s)
 
 
 class _LinearS(_SParam):
@@ -375,6 +376,21 @@ class _Sin2S(_SParam):
         sw = M.sin(self.k * w)
         return -w / (sw * sw)
 
+    def DE(self, smm, Lpm, Umm, s):
+        """The G' integrand's factors with one exp, two expm1, one tan and two sin per node."""
+        ctx = self.ctx
+        k = self.k
+        w = self.UY * ctx.exp(s)
+        U = -self.UY * ctx.expm1(s)
+        near = np.asarray(U <= w, dtype=bool)
+        tq = ctx.tan(ctx.where(near, k * U, k * w))
+        L = ctx.where(near, tq, 1 / tq) / k  # tan(kU)/k = cot(kw)/k, from the smaller angle
+        skw = ctx.sin(k * w)
+        swm = ctx.sin(k * (self.UY * ctx.exp(smm)))  # per amplitude
+        dw = -w * ctx.expm1(smm - s)
+        D = ctx.sin(k * dw) / (k * swm * skw)
+        return D, Umm + L, w
+
     def r(self, s, M):
         w = self.UY * M.exp(s)
         ct = self._cot(s, M)
@@ -440,8 +456,9 @@ class _PowerNS(_SParam):
         return self.Lp(sm, M) - self.Lp(s, M)
 
     def DE(self, smm, Lpm, Umm, s):
-        L = self.Lp(s, self.ctx)
-        return Lpm - L, Umm + L
+        ctx = self.ctx
+        L = self.Lp(s, ctx)
+        return Lpm - L, Umm + L, self.a * ctx.exp(s)
 
     def dLp_ds(self, s, M):
         st = self.ps.state(s)
@@ -804,8 +821,7 @@ def _gprime_plastic(st, ctx):
     Lpm_all = st.Lpm[idx]
 
     def integrand(s, smm, Lpm, Umm):
-        D, E = sp.DE(smm, Lpm, Umm, s)
-        w = sp.a * ctx.exp(s)
+        D, E, w = sp.DE(smm, Lpm, Umm, s)
         with np.errstate(all="ignore"):
             val = ctx.sqrt(ctx.where(D > 0, D, 0 * D) * E) * w
         return val
@@ -926,7 +942,7 @@ def _normalised_moduli(yf, g, ctx):
     if isinstance(yf, Heaviside):
         g1, g2, err = _heaviside_moduli(yf, g, ctx)
         UY = yf.U_Y_in(ctx)
-        return g1, g2, (err, err), ctx.where(np.asarray(g <= UY, dtype=bool), g, UY + 0 * g)
+        return g1, g2, (err, err), ctx.where(np.asarray(g <= UY, dtype=bool), g, UY + 0 * g), None
     st = _cycle_state(yf, g, ctx)
     sp = st.sp
     el = st.elastic
@@ -944,16 +960,44 @@ def _normalised_moduli(yf, g, ctx):
         e2 = np.zeros(len(g))
     g2 = ctx.where(el, 0 * g, 2 * I2 / (ctx.pi * gp * gp))
     e2 = e2 * 2 / (math.pi * np.asarray(ctx.to_float(gp), dtype=float) ** 2)
+    if isinstance(sp, _PowerNS):
+        # G'' ~ U_m^(n+2): the rounding of s_m (a few ulp) moves it by ~(n + 2) times as much, and the
+        # representation of f1 has its own bound
+        n_f = float(_s(sp.n))
+        e2 = e2 + (4 * (n_f + 2) * float(ctx.eps) + sp.ps.rel_error) * np.abs(
+            np.asarray(ctx.to_float(g2), dtype=float))
     if not sp.exact:
         # U(s) is held as U_y - a expm1(s): near saturation w = U_Y - U keeps only eps U_Y absolutely
         w = np.asarray(ctx.to_float(sp.a * ctx.exp(st.sm)), dtype=float)
         extra = np.where(el, 0.0, float(ctx.eps) * float(sp.UY) / np.maximum(w, 1e-300)) * 1e-2
         e1 = e1 + extra
         e2 = e2 + extra
-    return g1, g2, (e1, e2), st.Um
+    return g1, g2, (e1, e2), st.Um, st.sm
 
 
-def moduli(material, gamma, omega=1, ctx=None, dps=None) -> ModuliResult:
+#: float64 sweeps are computed in blocks of this many amplitudes: the quadrature's node arrays
+#: (amplitudes x panels x nodes) then stay in cache and memory stays bounded for 10^6 amplitudes
+CHUNK = 1024
+
+
+def _chunked_moduli(yf, g, ctx):
+    """:func:`_normalised_moduli` in blocks of :data:`CHUNK` amplitudes (float64; mp in one go).
+
+    Returns (G'/mu, G''_ep/mu, (error of G'/mu, error of G''/mu), U_m, s_m or None)."""
+    N = len(g)
+    if ctx.is_mp or N <= CHUNK:
+        return _normalised_moduli(yf, g, ctx)
+    parts = [_normalised_moduli(yf, g[i:i + CHUNK], ctx) for i in range(0, N, CHUNK)]
+    g1 = np.concatenate([p[0] for p in parts])
+    g2 = np.concatenate([p[1] for p in parts])
+    e1 = np.concatenate([np.broadcast_to(np.asarray(p[2][0], dtype=float), (len(p[0]),)) for p in parts])
+    e2 = np.concatenate([np.broadcast_to(np.asarray(p[2][1], dtype=float), (len(p[0]),)) for p in parts])
+    Um = np.concatenate([p[3] for p in parts])
+    sm = None if parts[0][4] is None else np.concatenate([p[4] for p in parts])
+    return g1, g2, (e1, e2), Um, sm
+
+
+def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto") -> ModuliResult:
     """Storage and loss moduli G'(gamma, omega), G''(gamma, omega) of the periodic cycle (eq. ``G''integral``).
 
     Parameters
@@ -964,6 +1008,13 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None) -> ModuliResult:
     omega : real > 0
         Angular frequency (rad/s): enters only through the viscous term eta*omega of G''.
     ctx, dps : number context (default float64, vectorised) or decimal digits.
+    method : "auto", "direct" or "interpolated"
+        "direct": every amplitude by the exact computation.  "interpolated" (float64 only):
+        through the verified Chebyshev interpolant in log amplitude of
+        :mod:`vep_exact.amplitude_interpolant` (exact values at a few hundred points, each piece
+        checked at points it was not fitted to; its error estimate includes the measured
+        interpolation error).  "auto": interpolated for float64 sweeps of at least
+        ``amplitude_interpolant.AUTO_MIN`` amplitudes of a non-Heaviside yield function, else direct.
 
     Returns
     -------
@@ -985,7 +1036,22 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None) -> ModuliResult:
     om = _omega(omega, ctx)
     mu, eta = material.params(ctx)
     yf = material.yield_function
-    g1, g2, (e1, e2), Um = _normalised_moduli(yf, g, ctx)
+    if method not in ("auto", "direct", "interpolated"):
+        raise InvalidParameter(f"method={method!r} must be 'auto', 'direct' or 'interpolated'")
+    from .yielding import Heaviside, Linear, PowerLaw, Sin2
+
+    from . import amplitude_interpolant as _ai
+
+    builtin = isinstance(yf, (Linear, PowerLaw, Sin2))
+    if method == "interpolated" and (ctx.is_mp or not builtin):
+        raise InvalidParameter("method='interpolated' needs the float64 context and a built-in yield function "
+                               "other than Heaviside (Linear, PowerLaw, Sin2)")
+    use_interp = method == "interpolated" or (
+        method == "auto" and not ctx.is_mp and builtin and len(g) >= _ai.AUTO_MIN)
+    if use_interp:
+        g1, g2, (e1, e2), Um, _ = _ai.interpolated_moduli(yf, g, lambda gg: _chunked_moduli(yf, gg, ctx))
+    else:
+        g1, g2, (e1, e2), Um, _ = _chunked_moduli(yf, g, ctx)
     storage = mu * g1
     loss = mu * g2 + eta * om
     scale = float(mu)
