@@ -378,8 +378,6 @@ def test_tiny_U_y_periodic_cycle(ratio, dps):
         assert abs(float(g - u)) <= tol * 2
 
 
-@pytest.mark.xfail(strict=True, reason="oscillation.moduli at 30 digits: Sin2 G' at gamma = 2 U_Y is off by "
-                   "5.7e-28 while error_estimate says 1.1e-29 (the estimate is not a bound; found by the benchmark)")
 def test_mp_moduli_error_estimate_is_a_bound():
     from vep_exact.oscillation import moduli
 

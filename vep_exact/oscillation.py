@@ -573,7 +573,11 @@ def _solve_sm(sp, c, ctx):
         hi = ctx.where(f < 0, s, hi)
         step = f / dF(s)
         sn = s - step
+        # a step below the tolerance that rounding puts on an edge of the bracket is convergence, not a
+        # reason to bisect (a bisection there restarts from the bracket's midpoint, far from the root)
+        tiny = np.asarray(ctx.fabs(step) <= tol * ctx.fabs(s), dtype=bool)
         out = ~np.asarray((sn > lo) & (sn < hi), dtype=bool) | ~np.asarray(np.isfinite(ctx.to_float(sn)), dtype=bool)
+        out = out & ~tiny
         sn = ctx.where(out, (lo + hi) / 2, sn)
         ds = ctx.fabs(sn - s)
         s = sn
@@ -727,10 +731,14 @@ _mp_nodes.cache = {}
 
 
 def _rules(ctx):
-    """Two Gauss-Legendre rules on [0, 1] (the second, coarser, gives the error estimate)."""
+    """Two Gauss-Legendre rules on [0, 1] (the second, coarser, gives the error estimate).
+
+    mp: the panels converge like 3^-2n (see :func:`_rule_error`), about 0.95 digit per
+    node, so n >= (dps - 8)/log10(9) nodes keep the truncation below 10^-(dps-3)
+    (this bound takes over from 0.5 dps + 6 above 53 digits)."""
     if not ctx.is_mp:
         return ctx.gauss_legendre(24), ctx.gauss_legendre(16)
-    n_needed = 0.5 * ctx.dps + 6
+    n_needed = max(0.5 * ctx.dps + 6, (ctx.dps - 8) / math.log10(9))
     degree = 1
     while 3 * 2 ** (degree - 1) < n_needed:
         degree += 1
@@ -738,19 +746,19 @@ def _rules(ctx):
 
 
 def _rule_error(q, q2, ctx):
-    """Error estimate of the fine rule from its difference with the coarse one.
+    """Error estimate of the fine rule from its difference d = q - q2 with the coarse one.
 
-    The panel rules converge geometrically, so the error of the fine rule is
-    about the coarse error raised to the ratio of node counts: 24/16 = 1.5 in
-    float64, 2 in mp; estimate 10 |d| (|d|/|q|)^(ratio - 1) with d = q - q2
-    (the QUADPACK-style heuristic), never below 4 ulp of q.
+    :func:`_panels` keeps every singularity of the integrand at least half a panel
+    width outside its panel; the nearest is the square-root branch point at s_m seen
+    from the panel next to the t^2 panel (Bernstein ellipse parameter rho = 3).
+    Gauss-Legendre with n nodes then errs by about C n^-1.5 rho^-2n, so the fine rule
+    (n_f nodes) errs by at most |d| 3^-2(n_f - n_c) (with the margin (n_f/n_c)^1.5:
+    2.8 in mp, 1.8 in float64), never below 4 ulp of q.
     """
     d = np.abs(np.asarray(ctx.to_float(q - q2), dtype=float))
     qa = np.abs(np.asarray(ctx.to_float(q), dtype=float))
-    p = 1.0 if ctx.is_mp else 0.5
-    with np.errstate(all="ignore"):
-        rel = np.where(qa > 0, d / np.where(qa > 0, qa, 1.0), 1.0)
-        est = 10 * d * np.minimum(rel, 1.0) ** p
+    (x_fine, _), (x_coarse, _) = _rules(ctx)
+    est = d * 3.0 ** (-2 * (len(x_fine) - len(x_coarse)))
     return np.maximum(est, 4 * float(ctx.eps) * qa)
 
 
