@@ -43,9 +43,8 @@ def _bound(n, s, rel_error, eps):
 def test_float64_against_hypergeometric(n):
     P = PowerStrain(n, FLOAT64)
     s = np.array(S_VALUES)
-    st = P.state(s)
     for kind in (0, 1):
-        vals = P.value(kind, st)
+        vals = P.evaluate(kind, s)[0]
         for si, vi in zip(S_VALUES, vals):
             r = _ref(n, si, kind)
             if r == 0 or abs(r) < 1e-300:
@@ -62,9 +61,8 @@ def test_mp_against_hypergeometric(n, dps):
     P = PowerStrain(n, ctx)
     svals = S_VALUES[::3]
     s = ctx.array(svals)
-    st = P.state(s)
     for kind in (0, 1):
-        vals = P.value(kind, st)
+        vals = P.evaluate(kind, s)[0]
         for si, vi in zip(svals, vals):
             r = _ref(n, si, kind, dps=2 * dps + 20)
             err = abs((vi - r) / r)
@@ -83,7 +81,7 @@ def test_continuous_across_pieces(n):
             x = (1 - math.exp(-y)) ** (1 / float(n))
             s0 = math.log1p(-x)
             s = np.array([s0 * (1 - 1e-12), s0 * (1 + 1e-12)])
-            v = P.value(kind, P.state(s))
+            v = P.evaluate(kind, s)[0]
             assert abs(v[0] - v[1]) <= 1e-10 * abs(v[0]) + 1e-300, (n, kind, y, v)
 
 
@@ -96,8 +94,8 @@ def test_derivative_is_the_hardening_law():
         h = ctx.mpf("1e-12")
         f = P.f0(ctx.array([s - h, s + h]))
         d = (f[1] - f[0]) / (2 * h)
-        st = P.state(ctx.array([s]))
-        expected = -st["w"][0] / st["v"][0]
+        f, w, z, v = P.evaluate(0, ctx.array([s]))
+        expected = -w[0] / v[0]
         assert abs(d - expected) <= 1e-20 * abs(expected)
 
 

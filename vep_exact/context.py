@@ -182,9 +182,9 @@ class MPContext:
         self.inf = m.inf
         u = lambda f: np.frompyfunc(f, 1, 1)  # noqa: E731
         self.exp = u(m.exp)
-        self.expm1 = u(m.expm1)
+        self.expm1 = u(self._expm1)
         self.log = u(m.log)
-        self.log1p = u(m.log1p)
+        self.log1p = u(self._log1p)
         self.sqrt = u(m.sqrt)
         self.sin = u(m.sin)
         self.cos = u(m.cos)
@@ -201,6 +201,32 @@ class MPContext:
         self.power = np.frompyfunc(m.power, 2, 1)
         self.digamma = u(m.digamma)
         self.wright_omega = u(lambda x: m.lambertw(m.exp(x)) if x < 600 else self._omega_large(x))
+
+    def _expm1(self, x):
+        """exp(x) - 1: mpmath's expm1 near 0; for |x| >= 1/2 (no cancellation) exp at 10 guard bits, minus 1."""
+        m = self._mp
+        if abs(x) < 0.5:
+            return m.expm1(x)
+        prec = m.prec
+        m.prec = prec + 10
+        try:
+            r = m.exp(x) - 1
+        finally:
+            m.prec = prec
+        return +r
+
+    def _log1p(self, x):
+        """log(1 + x): mpmath's log1p near 0; for |x| >= 1/2, log of 1 + x formed exactly at 10 guard bits."""
+        m = self._mp
+        if abs(x) < 0.5:
+            return m.log1p(x)
+        prec = m.prec
+        m.prec = prec + 10
+        try:
+            r = m.log(1 + x)
+        finally:
+            m.prec = prec
+        return +r
 
     def _omega_large(self, x):
         m = self._mp

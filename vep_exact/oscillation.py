@@ -456,17 +456,17 @@ class _PowerNS(_SParam):
         return self.Lp(sm, M) - self.Lp(s, M)
 
     def DE(self, smm, Lpm, Umm, s):
-        ctx = self.ctx
-        L = self.Lp(s, ctx)
-        return Lpm - L, Umm + L, self.a * ctx.exp(s)
+        f, w, z, v = self.ps.evaluate(0, s)
+        L = f * _s(self.UY)
+        return Lpm - L, Umm + L, w * _s(self.a)
 
     def dLp_ds(self, s, M):
-        st = self.ps.state(s)
-        return -(st["w"] / st["v"]) * _s(self.UY)
+        f, w, z, v = self.ps.evaluate(0, s)
+        return -(w / v) * _s(self.UY)
 
     def r(self, s, M):
-        st = self.ps.state(s)
-        return (st["z"] * st["w"] / st["v"]) * _s(self.UY)
+        f, w, z, v = self.ps.evaluate(0, s)
+        return (z * w / v) * _s(self.UY)
 
     def G2(self, sm, ctx):
         return self.ps.f1(sm) * (_s(self.UY) * _s(self.UY))
@@ -666,7 +666,7 @@ def _panels(sm, Sstar, ctx, graded_top=0.0):
 
     ``graded_top`` (> 0: the exponent n of a power law with non-integer n, whose
     integrands are not analytic at s = 0): add geometrically shrinking panels
-    (ratio 2) towards s = 0, 12 in float64, about 3.3 (dps + 3)/(n + 2) in mp.
+    towards s = 0, with the ratios of :func:`_graded_ratios`.
     Returns (lo, hi, singular) arrays of shape (N, P).
     """
     N = len(sm)
@@ -677,17 +677,19 @@ def _panels(sm, Sstar, ctx, graded_top=0.0):
     tops = list(edges)
     los, his, sing = [], [], []
     if graded_top:
-        # panels [-h 2^-(k), -h 2^-(k+1)] inside the first fixed panel, h = min(half, 0.25)
+        # geometric panels [-a_k, -a_(k+1)] inside the first fixed panel, a_0 = h0 = min(half, 0.25),
+        # with ratios from _graded_ratios: each panel resolves the (-s)^(n+2) part to the working precision
         h0 = ctx.where(half < 0.25, half, 0.25 + 0 * half)
-        # the singular part ~ (-s)^(n+2) of the smallest panel is below the working precision
-        K = 12 if not ctx.is_mp else int(3.33 * (ctx.dps + 3) / (graded_top + 2)) + 3
-        lo_ = -h0 * ctx.convert(2) ** (-K)
-        los.append(lo_)
+        ratios = _graded_ratios(graded_top, ctx)
+        fracs = [1.0]
+        for r in ratios:
+            fracs.append(fracs[-1] / r)
+        los.append(-h0 * fracs[-1])
         his.append(0 * h0)
         sing.append(np.zeros(N, dtype=bool))
-        for k in range(K, 0, -1):
-            los.append(-h0 * ctx.convert(2) ** (-(k - 1)))
-            his.append(-h0 * ctx.convert(2) ** (-k))
+        for k in range(len(ratios) - 1, -1, -1):
+            los.append(-h0 * fracs[k])
+            his.append(-h0 * fracs[k + 1])
             sing.append(np.zeros(N, dtype=bool))
         tops = list(edges[1:])
         # first fixed panel now starts at -h0: make the top sequence start there
@@ -712,6 +714,38 @@ def _panels(sm, Sstar, ctx, graded_top=0.0):
     # drop panels that are empty for every amplitude
     keep = np.any(np.asarray(hi - lo > 0, dtype=bool), axis=0)
     return lo[:, keep], hi[:, keep], sg[:, keep]
+
+
+@lru_cache(maxsize=64)
+def _graded_ratio_cache(n, dps, nodes):
+    digits = 17.0 if dps is None else dps + 3.0
+    tol = 10.0 ** -(digits + 2)  # the (-s)^(n+2) part has a coefficient O(1) relative to the integral
+    a = 0.25
+    out = []
+    while a ** (n + 2) > tol:
+        r = 2.0
+        for cand in (64.0, 32.0, 16.0, 8.0, 4.0):
+            q = (cand + 1) / (cand - 1)
+            rho = q + math.sqrt(q * q - 1)
+            if rho ** (-2 * nodes) * a ** (n + 2) <= tol:
+                r = cand
+                break
+        out.append(r)
+        a /= r
+    return tuple(out)
+
+
+def _graded_ratios(n, ctx):
+    """Ratios a_k/a_(k+1) of the panels graded towards the non-analytic end s = 0 (power law, non-integer n).
+
+    On a panel [a/r, a] the part ~ (-s)^(n+2) of the integrand (its size a^(n+2)) is integrated by the
+    fine Gauss rule of N nodes with relative error ~ rho(r)^(-2N), rho the Bernstein parameter of the
+    singularity at s = 0 (rho = q + sqrt(q^2 - 1), q = (r + 1)/(r - 1)): the largest r in {4, ..., 64}
+    with rho^(-2N) a^(n+2) below 10^-(digits+2) is taken (2 if none), until a^(n+2) itself is below it
+    (the last panel [-a, 0] then needs no grading).
+    """
+    nodes = len(_rules(ctx)[0][0])
+    return _graded_ratio_cache(float(n), None if not ctx.is_mp else ctx.dps, nodes)
 
 
 def _mp_nodes(ctx, degree):

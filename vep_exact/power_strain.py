@@ -48,8 +48,12 @@ __all__ = ["PowerStrain", "power_strain"]
 _MAX_NODES = 1024
 
 
+@lru_cache(maxsize=64)
 def _cheb_points(N, ctx):
-    """First-kind Chebyshev points cos(pi (j + 1/2)/N), j = 0..N-1, and the DCT table."""
+    """First-kind Chebyshev points cos(pi (j + 1/2)/N), j = 0..N-1, and the DCT table (cached).
+
+    mp: the table in fixed point, Python integers scaled by 2^(prec + 20) (an integer dot product
+    is ~20x faster than one of mpf numbers)."""
     if not ctx.is_mp:
         # cos(pi k (2j+1)/(2N)) through the index k (2j+1) mod 4N: no rounding of a large angle
         cosines = np.cos(np.pi * np.arange(4 * N) / (2 * N))
@@ -57,15 +61,19 @@ def _cheb_points(N, ctx):
         t = cosines[2 * j + 1]
         table = cosines[(np.arange(N)[:, None] * (2 * j + 1)[None, :]) % (4 * N)]
         return t, table
+    from mpmath.libmp import to_fixed
+
     m = ctx.mp
+    P = m.prec + 20
     four_n = 4 * N
     cosines = [m.cos(m.pi * q / (2 * N)) for q in range(four_n)]  # cos(pi q / 2N): 4N values
+    fixed = [to_fixed(c._mpf_, P) for c in cosines]
     t = np.array([cosines[2 * j + 1] for j in range(N)], dtype=object)  # cos(pi (2j+1)/(2N))
     table = np.empty((N, N), dtype=object)
     for k in range(N):
         for j in range(N):
-            table[k, j] = cosines[(k * (2 * j + 1)) % four_n]
-    return t, table
+            table[k, j] = fixed[(k * (2 * j + 1)) % four_n]
+    return t, (table, P)
 
 
 def _coefficients(values, table, ctx):
@@ -73,11 +81,29 @@ def _coefficients(values, table, ctx):
     N = len(values)
     if not ctx.is_mp:
         return table @ values * (2.0 / N)
-    return table.dot(values) * (ctx.mp.mpf(2) / N)
+    from mpmath.libmp import to_fixed
+
+    m = ctx.mp
+    table, P = table
+    big = max(abs(v) for v in values)
+    if not big:
+        return ctx.zeros_like(values)
+    E = int(m.floor(m.log(big, 2))) + 1
+    ints = np.array([to_fixed(m.ldexp(v, -E)._mpf_, P) for v in values], dtype=object)
+    sums = table.dot(ints)
+    return np.array([m.ldexp(m.mpf(int(r)), E - 2 * P + 1) / N for r in sums], dtype=object)
 
 
-def _chebfit(f, ctx, tol, N0=16):
-    """Chebyshev coefficients (a_0 full) of f on [-1, 1], N doubled until the last three are below tol * max."""
+def _chebfit(f, ctx, tol, N0=None):
+    """Chebyshev coefficients (a_0 full) of f on [-1, 1], N doubled until the last three are below tol * max.
+
+    The pieces keep singularities at Bernstein parameter >= 5.8 (0.77 digits per coefficient), so the
+    first N is the power of 2 above 1.3 digits/0.77."""
+    if N0 is None:
+        digits = -math.log10(tol)
+        N0 = 16
+        while N0 < 1.3 * digits / 0.77:
+            N0 *= 2
     N = N0
     while True:
         t, table = _cheb_points(N, ctx)
@@ -157,16 +183,21 @@ class PowerStrain:
             self.ctx = ctx
             self.tol = 8 * 2.0 ** -53
         self.u = float(ctx.eps)  # the unit roundoff of the caller's context (evaluation)
+        # largest growth of f across a y-piece: its relative accuracy at the left end is ~ growth * u for
+        # float64; mp evaluates with the coefficients of the build precision (10 more digits), so 16
+        self._growth = 16.0 if ctx.is_mp else 2.0
+        self.u_coef = float(self.ctx.eps)  # rounding of the coefficients as they are evaluated
         self.rel_error = 0.0
         self._setup(n)
         self.parts = [self._build(alpha_kind) for alpha_kind in (0, 1)]
-        if ctx.is_mp:  # round everything to the caller's context
+        if ctx.is_mp:
+            # the fixed-point tables keep the build precision; everything else is rounded to the caller's context
+            self._fixed_tables()
             self.ctx = ctx
             for P in self.parts:
                 for key in ("A", "B2"):
                     P[key] = [ctx.convert(c) for c in P[key]]
-                P["edges"] = [ctx.convert(e) for e in P["edges"]]
-                P["v1"] = ctx.convert(P["v1"])
+                # the piece edges and v1 stay at the build precision: the fixed-point tables were fitted on them
                 if P["B1"] is not None:
                     P["B1"] = [ctx.convert(col) for col in P["B1"]]
             self._setup(n)
@@ -213,7 +244,7 @@ class PowerStrain:
         aA = _chebfit(lambda t: self._series_F((t + 1) / 4, alpha), ctx, tol)
         CA, dA, sA = _trim(list(aA), tol * 0.1, ctx)
         # F >= F(0) = 1/alpha: the relative bound of region A
-        bound = (sA * (tol + self.u) + dA) * float(alpha)
+        bound = (sA * (tol + self.u_coef) + dA) * float(alpha)
         half = ctx.convert(0.5)
         F_half = self._series_F(ctx.array([half]), alpha)[0]
         f_half = (self.x_h * F_half) if kind == 0 else (self.x_h * self.x_h * half * F_half)
@@ -227,7 +258,7 @@ class PowerStrain:
         edges = [self.ln2]
         pieces = []
         f_left = f_half
-        # octaves [2^j ln 2, 2^(j+1) ln 2] up to Y1, each halved until f grows by at most 2 across a
+        # octaves [2^j ln 2, 2^(j+1) ln 2] up to Y1, each halved until f grows by at most _growth across a
         # piece (f can grow by many decades near z = 1/2 when c is large: relative accuracy at the left end)
         todo = []
         y = self.ln2
@@ -238,12 +269,12 @@ class PowerStrain:
         while todo:
             y0, y1 = todo.pop()
             Ct, d, sk, f_right = self._piece(y0, y1, f_left, b, c)
-            if float(f_right) > 2 * float(f_left) and float(y1 - y0) > 1e-3 * float(y0):
+            if float(f_right) > self._growth * float(f_left) and float(y1 - y0) > 1e-3 * float(y0):
                 ym = (y0 + y1) / 2
                 todo.append((ym, y1))
                 todo.append((y0, ym))
                 continue
-            bound = max(bound, (sk * (tol + self.u) + d) / float(f_left))  # f >= f_left on the piece
+            bound = max(bound, (sk * (tol + self.u_coef) + d) / float(f_left))  # f >= f_left on the piece
             pieces.append(Ct)
             f_left = f_right
             edges.append(y1)
@@ -262,7 +293,7 @@ class PowerStrain:
         C[0] = 2 * (G1 - sum(C[1:]))
         CG, d, sk = _trim(C, tol * 0.1, ctx)
         # f is increasing, so f >= f(Y1) there; the sum b y + G (|G| <= b y / 2) adds two roundings
-        bound = max(bound, (sk * (tol + self.u) + d) / float(f_left) + 2 * self.u)
+        bound = max(bound, (sk * (tol + self.u_coef) + d) / float(f_left) + 2 * self.u)
         self.rel_error = max(self.rel_error, 2 * bound)
         y_edges = np.array([float(e) for e in edges])
         table = None
@@ -292,88 +323,149 @@ class PowerStrain:
         return Ct, d, sk, sum(Ct)
 
     # ------------------------------------------------------------------ evaluation
-    def state(self, s):
-        """Shared quantities at s: dict with w = e^s, x, z, v = 1 - z, y = -log v and the region masks."""
+    def _fixed_tables(self):
+        """mp: the coefficients as Python integers in fixed point (Clenshaw on integers is ~50x faster
+        than on mpf numbers); each series (and each y-piece) scaled by a power of 2 of its own."""
+        from mpmath.libmp import to_fixed
+
+        ctx = self.ctx
+        m = ctx.mp
+        P = m.prec + 40
+        self._P = P
+
+        def fix(values):
+            mags = [abs(v) for v in values]
+            big = max(mags) if mags else 0
+            E = int(m.floor(m.log(big, 2))) + 1 if big else 0
+            return [to_fixed(m.ldexp(v, -E)._mpf_, P) for v in values], E
+
+        for part in self.parts:
+            part["A_fix"] = fix(part["A"])
+            part["B2_fix"] = fix(part["B2"])
+            if part["B1"] is not None:
+                npieces = len(part["B1"][0])
+                cols = [[None] * npieces for _ in part["B1"]]
+                Es = []
+                for j in range(npieces):
+                    ints, E = fix([col[j] for col in part["B1"]])
+                    Es.append(E)
+                    for k, v in enumerate(ints):
+                        cols[k][j] = v
+                part["B1_fix"] = ([np.array(c, dtype=object) for c in cols], np.array(Es))
+        self._to_fixed = np.frompyfunc(lambda v: to_fixed(v._mpf_, P), 1, 1)
+        self._from_fixed = np.frompyfunc(lambda r, e: m.ldexp(m.mpf(r), int(e) - P), 2, 1)
+
+    def _series(self, part, key, t, idx=None):
+        """A Chebyshev series of ``part`` at t (``idx``: the y-piece of each point for the B1 table)."""
+        ctx = self.ctx
+        if not ctx.is_mp:
+            coefs = part[key] if idx is None else [col[idx] for col in part[key]]
+            return _clenshaw(coefs, t, ctx)
+        if "A_fix" not in part:
+            self._fixed_tables()
+        P = self._P
+        if idx is None:
+            ints, E = part[key + "_fix"]
+            E = np.full(len(t), E)
+        else:
+            cols, Es = part["B1_fix"]
+            ints = [col[idx] for col in cols]
+            E = Es[idx]
+        T = self._to_fixed(t)
+        b1 = T * 0
+        b2 = T * 0
+        T2 = 2 * T
+        for c in reversed(ints[1:]):
+            b1, b2 = ((T2 * b1) >> P) + c - b2, b1
+        r = ((T * b1) >> P) + ints[0] - b2
+        return self._from_fixed(r, E)
+
+    def evaluate(self, kind, s):
+        """(f, w, z, v) at s: f = f0 (kind 0) or f1 (kind 1), w = e^s, z = x^n, v = 1 - z (arrays).
+
+        Each transcendental function runs only on the points of the region that needs it.
+        mp: 24 guard bits for z, v, y (so that x^n keeps every digit even when |log z| is large)."""
         ctx = self.ctx
         s = ctx.array(s)
-        extra = ctx.mp.extraprec(24) if ctx.is_mp else _nullcontext()
-        with np.errstate(all="ignore"), extra:
-            # mp: 24 guard bits, so that z = exp(n log x) keeps every digit even when |log z| is large
-            w = ctx.exp(s)
-            x = -ctx.expm1(s)
-            sf = np.asarray(ctx.to_float(s), dtype=float)
-            near = sf > -0.6931471805599453  # w > 1/2: log x from x itself
-            logx = ctx.where(near, ctx.log(ctx.where(near, x, 1 + 0 * x)), ctx.log1p(-ctx.where(near, 0 * w, w)))
-            nl = logx * self.n
-            v = -ctx.expm1(nl)
-            inA = np.asarray(s >= self.s_A, dtype=bool)
-            zero_x = np.asarray(x == 0, dtype=bool)
-            # z = x^n: from log1p(-w) when x > 1/2 (error ~ ulp of z even for large n), by the power
-            # function when x <= 1/2 (error ~ n/2 ulp: the rounding of x itself)
-            zp = ctx.power(ctx.where(inA & near, x, 0 * x), self.n)
-            zl = ctx.exp(ctx.where(inA & ~near, nl, 0 * nl))
-            z = ctx.where(inA, ctx.where(near, zp, zl), 0 * x)
-            # y = -log v; where v underflows (float64, s < -700) y = -s - log n (the O(w) rest is below eps)
-            if ctx.is_mp:
-                vs = ctx.where(inA, 0.5 + 0 * v, v)
-                y = -ctx.log(vs)
-            else:
-                tiny = (~inA) & (sf < -700.0)
-                vs = np.where(inA | tiny, 0.5, v)
-                y = np.where(tiny, -sf - math.log(float(self.n)), -np.log(vs))
-        return {"s": s, "w": w, "x": x, "z": z, "v": v, "y": y, "inA": inA, "zero_x": zero_x}
+        if ctx.is_mp:
+            with ctx.mp.extraprec(24):
+                f, w, z, v = self._evaluate(kind, s)
+            return f * 1, w * 1, z * 1, v * 1
+        with np.errstate(all="ignore"):
+            return self._evaluate(kind, s)
 
-    def value(self, kind, st):
-        """f0 (kind 0) or f1 (kind 1) at the state ``st`` of :meth:`state` (arrays of the context)."""
-        if self.ctx.is_mp:
-            with self.ctx.mp.extraprec(24):  # the series summed with guard bits, then rounded
-                out = self._value(kind, st)
-            return out * 1
-        return self._value(kind, st)
-
-    def _value(self, kind, st):
+    def _evaluate(self, kind, s):
         ctx = self.ctx
-        P = self.parts[kind]
-        out = ctx.zeros_like(st["x"]) if ctx.is_mp else np.zeros(np.shape(st["x"]))
-        inA = st["inA"]
+        part = self.parts[kind]
+        n = self.n
+        shape = np.shape(s)
+        sf = np.asarray(ctx.to_float(s), dtype=float)
+        w = ctx.exp(s)
+        x = -ctx.expm1(s)
+        f = ctx.zeros_like(s) if ctx.is_mp else np.zeros(shape)
+        z = ctx.zeros_like(s) if ctx.is_mp else np.zeros(shape)
+        v = ctx.zeros_like(s) if ctx.is_mp else np.zeros(shape)
+        inA = sf >= self.s_A_f
+        near = sf > -0.6931471805599453  # x < 1/2
+        # region A: z = x^n by the power function where x < 1/2 (error ~ n/2 ulp: the rounding of x),
+        # from log1p(-w) where x >= 1/2 (error ~ ulp of z even for large n)
+        ia = inA & near
+        if np.any(ia):
+            z[ia] = ctx.power(x[ia], n)
+        ib = inA & ~near
+        if np.any(ib):
+            z[ib] = ctx.exp(ctx.log1p(-w[ib]) * n)
         if np.any(inA):
-            z = st["z"][inA]
-            x = st["x"][inA]
-            F = _clenshaw(P["A"], 4 * z - 1, ctx)
-            out[inA] = x * F if kind == 0 else x * x * z * F
+            zA = z[inA]
+            v[inA] = 1 - zA
+            F = self._series(part, "A", 4 * zA - 1)
+            xA = x[inA]
+            f[inA] = xA * F if kind == 0 else xA * xA * zA * F
         inB = ~inA
         if np.any(inB):
-            y = st["y"][inB]
+            nb = inB & near
+            fb = inB & ~near
+            logx = ctx.zeros_like(s) if ctx.is_mp else np.zeros(shape)
+            if np.any(nb):
+                logx[nb] = ctx.log(x[nb])
+            if np.any(fb):
+                logx[fb] = ctx.log1p(-w[fb])
+            vB = -ctx.expm1(logx[inB] * n)
+            v[inB] = vB
+            z[inB] = 1 - vB
+            if ctx.is_mp:
+                y = -ctx.log(vB)
+            else:
+                # where v underflows (s < -700) y = -s - log n (the O(w) rest is below eps)
+                tiny = sf[inB] < -700.0
+                y = np.where(tiny, -sf[inB] - math.log(float(n)), -np.log(np.where(tiny, 1.0, vB)))
             yf = np.asarray(ctx.to_float(y), dtype=float)
-            b2 = yf >= P["Y1_f"]
             res = ctx.zeros_like(y) if ctx.is_mp else np.zeros(y.shape)
+            b2 = yf >= part["Y1_f"]
             if np.any(b2):
-                vb = st["v"][inB][b2]
-                t = 2 * vb / P["v1"] - 1
-                res[b2] = y[b2] * self.b + _clenshaw(P["B2"], t, ctx)
+                t = 2 * vB[b2] / part["v1"] - 1
+                res[b2] = y[b2] * self.b + self._series(part, "B2", t)
             b1 = ~b2
             if np.any(b1):
                 yy = y[b1]
-                idx = np.clip(np.searchsorted(P["y_edges"], yf[b1], side="right") - 1, 0, len(P["y_edges"]) - 2)
-                lo = P["y_edges"][idx]
-                hi = P["y_edges"][idx + 1]
+                edges_f = part["y_edges"]
+                idx = np.clip(np.searchsorted(edges_f, yf[b1], side="right") - 1, 0, len(edges_f) - 2)
                 if ctx.is_mp:
-                    e = P["edges"]
-                    lo_m = np.array([e[i] for i in idx], dtype=object)
-                    hi_m = np.array([e[i + 1] for i in idx], dtype=object)
-                    t = (2 * yy - (lo_m + hi_m)) / (hi_m - lo_m)
+                    e = part["edges"]
+                    lo = np.array([e[i] for i in idx], dtype=object)
+                    hi = np.array([e[i + 1] for i in idx], dtype=object)
                 else:
-                    t = (2 * yy - (lo + hi)) / (hi - lo)
-                coefs = [col[idx] for col in P["B1"]]
-                res[b1] = _clenshaw(coefs, t, ctx)
-            out[inB] = res
-        return out
+                    lo, hi = edges_f[idx], edges_f[idx + 1]
+                t = (2 * yy - (lo + hi)) / (hi - lo)
+                res[b1] = self._series(part, "B1", t, idx)
+            f[inB] = res
+        return f, w, z, v
 
     def f0(self, s):
-        return self.value(0, self.state(s))
+        return self.evaluate(0, s)[0]
 
     def f1(self, s):
-        return self.value(1, self.state(s))
+        return self.evaluate(1, s)[0]
 
 
 @lru_cache(maxsize=32)
