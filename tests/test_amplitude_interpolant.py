@@ -101,10 +101,6 @@ def test_error_estimates_finite_nonnegative_and_above_rounding(name):
     assert np.array_equal(ri.error_estimate, np.maximum(ri.storage_error, ri.loss_error))
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "moduli(Material(2.5, 0, PowerLaw(1, 100)), np.logspace(-6, 8, 3000), method='interpolated'): "
-    "where G'' is a non-zero subnormal number (gamma ~ 7e-4) loss_error is 0, not >= 4 ulp: "
-    "relerr*G2 and 32*eps*|loss| underflow to 0 (method='direct' does the same)"))
 def test_error_estimates_cover_subnormal_loss_of_steep_power_law():
     ri, _, _ = _sweep("PowerLaw(100)")
     sub = (ri.loss != 0) & (np.abs(ri.loss) < TINY)
@@ -311,17 +307,21 @@ def _all_direct(mat, g):
 FALLBACK_YF = [Linear(1.0, 0.0), Linear(1.0, 0.5), PowerLaw(1.0, 1.5), Sin2(1.0)]
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "with amplitude_interpolant.TOL_LOG = 1e-30, moduli(..., np.logspace(-6, 8, 3000), "
-    "method='interpolated') still accepts ~30-40 pieces: interpolated_moduli uses "
-    "tol = max(TOL_LOG, 2*rel, 4*(p + 2)*2**-52), so TOL_LOG cannot reject a piece on its own"))
 @pytest.mark.parametrize("yf", FALLBACK_YF, ids=repr)
-def test_tiny_TOL_LOG_sends_everything_to_direct(yf, monkeypatch):
+def test_tolerance_floor_is_the_noise_of_the_exact_values(yf, monkeypatch):
+    """TOL_LOG below the rounding noise of the exact values: the acceptance test then uses the noise floor
+    max(2 * the exact path's estimate, 4 (p + 2) ulp) instead, so pieces are still accepted, and the results
+    still agree with the direct computation within their error estimates."""
     monkeypatch.setattr(ai, "TOL_LOG", 1e-30)
     monkeypatch.setattr(ai, "TOL_Q3", 1e-30)
-    stats = _all_direct(Material(MU, 0.0, yf), GAMMA)
-    assert stats["pieces"] == 0
-    assert stats["direct_amplitudes"] == int((GAMMA > float(getattr(yf, "U_y", 0.0))).sum())
+    mat = Material(MU, 0.0, yf)
+    ri = moduli(mat, GAMMA, method="interpolated")
+    rd = moduli(mat, GAMMA[::7], method="direct")
+    for a, b, ea, eb in ((ri.storage[::7], rd.storage, ri.storage_error[::7], rd.storage_error),
+                         (ri.loss[::7], rd.loss, ri.loss_error[::7], rd.loss_error)):
+        assert np.all(np.abs(a - b) <= ea + eb)
+        nz = b != 0
+        assert np.all(np.abs(a[nz] - b[nz]) <= 1e-13 * np.abs(b[nz]))
 
 
 @pytest.mark.parametrize("yf", FALLBACK_YF, ids=repr)
@@ -353,10 +353,6 @@ def test_budget_fallback_before_any_exact_evaluation(yf, monkeypatch):
 
 
 # ------------------------------------------------------------------ very large amplitudes
-@pytest.mark.xfail(strict=True, reason=(
-    "moduli(Material(2.5, 0, Linear(1, 0)), np.logspace(140, 170, 3000), method='interpolated') "
-    "above gamma ~ 1.3e154: G'' = 0 with loss_error = tiny (taken for underflow) and G' a factor "
-    "3.07 too small, inherited from the direct route, where gamma**2 overflows (oscillation.py)"))
 @pytest.mark.filterwarnings("ignore::RuntimeWarning")  # the overflow itself
 def test_very_large_amplitudes_against_mp30():
     mat = Material(MU, 0.0, Linear(1.0, 0.0))

@@ -21,7 +21,10 @@ points of pieces covering [u_min, u_max]:
   (first kind) and at 4 check points that the fit does not use;
 * it is accepted when its Chebyshev series reproduces the check points to
   2e-14 in q1, q2 (relative error of G', G'') and 1e-14 relative in q3, and
-  its last two coefficients are below that level; otherwise it is halved;
+  its last two coefficients are below that level -- or, where the exact
+  values themselves are noisier, to twice their own error estimate and
+  4 (p + 2) ulp (a steep power law's G'' moves by p ulp per ulp of U_m:
+  conditioning); otherwise it is halved;
 * a piece narrower than 1e-4 in u, or one with a non-positive or non-finite
   value (G'' underflowing at tiny amplitudes of a steep power law), is not
   interpolated: its amplitudes get the exact computation; so are the pieces

@@ -203,12 +203,17 @@ class MPContext:
         self.wright_omega = u(lambda x: m.lambertw(m.exp(x)) if x < 600 else self._omega_large(x))
 
     def _expm1(self, x):
-        """exp(x) - 1: mpmath's expm1 near 0; for |x| >= 1/2 (no cancellation) exp at 10 guard bits, minus 1."""
+        """exp(x) - 1 as exp(x) at enough guard bits, minus 1: the subtraction cancels about -log2|x| bits
+        when |x| < 1/2, so 10 + max(0, -mag(x)) guard bits keep the result to the working precision
+        (mpmath's own expm1 finds the same by repeated tries, several times slower); |x| < 2^-prec: x + x^2/2."""
         m = self._mp
-        if abs(x) < 0.5:
-            return m.expm1(x)
+        if not x:
+            return m.zero
         prec = m.prec
-        m.prec = prec + 10
+        mag = m.mag(x)
+        if mag < -prec:
+            return x + x * x / 2
+        m.prec = prec + 10 + max(0, -mag)
         try:
             r = m.exp(x) - 1
         finally:

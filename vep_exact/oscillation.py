@@ -873,9 +873,10 @@ def _gprime_plastic(st, ctx):
 
     results = _panel_sums(lo, hi, sing, f, ctx)
     q, q2 = results
-    gam2 = g * g
-    val = 2 * q / (ctx.pi * gam2)
-    e_quad = _rule_error(q, q2, ctx) * 2 / (math.pi * np.asarray(ctx.to_float(gam2), dtype=float))
+    # divide by gamma twice (gamma^2 overflows float64 above 1.3e154)
+    val = 2 * (q / g) / (ctx.pi * g)
+    gf = np.asarray(ctx.to_float(g), dtype=float)
+    e_quad = _rule_error(q, q2, ctx) / gf * 2 / (math.pi * gf)
     # tail beyond S*: int sqrt(D E) w ds <= 2 gamma a e^{-S*}
     tail = 2 * 2 * float(sp.a) * np.exp(-Sstar_f) / (math.pi * np.asarray(ctx.to_float(g), dtype=float))
     out[idx] = val
@@ -946,6 +947,8 @@ class ModuliResult:
     U_m : array
         Elastic-strain amplitude of each cycle.
     ctx : the number context.
+    method : "direct" (every amplitude computed exactly) or "interpolated" (the float64 sweep path of
+        :mod:`vep_exact.amplitude_interpolant`; the errors then include the measured interpolation error).
     """
 
     gamma: object
@@ -957,6 +960,7 @@ class ModuliResult:
     ctx: object
     storage_error: np.ndarray = None
     loss_error: np.ndarray = None
+    method: str = "direct"
 
     def records(self):
         return [{"gamma": g, "storage_modulus": s, "loss_modulus": l, "error_estimate": e, "U_m": u}
@@ -1000,8 +1004,9 @@ def _normalised_moduli(yf, g, ctx):
         I2, e2 = _gsecond_quad(st, ctx)
     else:
         e2 = np.zeros(len(g))
-    g2 = ctx.where(el, 0 * g, 2 * I2 / (ctx.pi * gp * gp))
-    e2 = e2 * 2 / (math.pi * np.asarray(ctx.to_float(gp), dtype=float) ** 2)
+    g2 = ctx.where(el, 0 * g, 2 * (I2 / gp) / (ctx.pi * gp))
+    gpf = np.asarray(ctx.to_float(gp), dtype=float)
+    e2 = e2 / gpf * 2 / (math.pi * gpf)
     if isinstance(sp, _PowerNS):
         # G'' ~ U_m^(n+2): the rounding of s_m (a few ulp) moves it by ~(n + 2) times as much, and the
         # representation of f1 has its own bound
@@ -1092,20 +1097,26 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto") -> Modul
         method == "auto" and not ctx.is_mp and builtin and len(g) >= _ai.AUTO_MIN)
     if use_interp:
         g1, g2, (e1, e2), Um, _ = _ai.interpolated_moduli(yf, g, lambda gg: _chunked_moduli(yf, gg, ctx))
+        used = "interpolated"
     else:
         g1, g2, (e1, e2), Um, _ = _chunked_moduli(yf, g, ctx)
+        used = "direct"
     storage = mu * g1
     loss = mu * g2 + eta * om
     scale = float(mu)
     # quadrature estimate + rounding of the closed forms (a few ulp of the values)
     e1 = np.asarray(e1, dtype=float) * scale + 32 * float(ctx.eps) * np.abs(np.asarray(ctx.to_float(storage), dtype=float))
     e2 = np.asarray(e2, dtype=float) * scale + 32 * float(ctx.eps) * np.abs(np.asarray(ctx.to_float(loss), dtype=float))
+    if not ctx.is_mp:
+        # a subnormal value keeps fewer than 53 bits: at least 4 of its ulps (np.spacing is exact there)
+        e1 = np.maximum(e1, 4 * np.spacing(np.abs(np.asarray(storage, dtype=float))))
+        e2 = np.maximum(e2, 4 * np.spacing(np.abs(np.asarray(loss, dtype=float))))
     err = np.maximum(e1, e2)
     if shape == ():
         return ModuliResult(g[0], om, storage[0], loss[0], err.reshape(()), Um[0], ctx,
-                            e1.reshape(()), e2.reshape(()))
+                            e1.reshape(()), e2.reshape(()), used)
     return ModuliResult(g.reshape(shape), om, storage.reshape(shape), loss.reshape(shape),
-                        err.reshape(shape), Um.reshape(shape), ctx, e1.reshape(shape), e2.reshape(shape))
+                        err.reshape(shape), Um.reshape(shape), ctx, e1.reshape(shape), e2.reshape(shape), used)
 
 
 def storage_modulus(material, gamma, omega=1, ctx=None, dps=None):

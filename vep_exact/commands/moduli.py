@@ -21,6 +21,9 @@ def add_arguments(p):
     add_material_options(p)
     p.add_argument("--gamma", required=True, help="LIST_OR_RANGE of strain amplitudes (> 0)")
     p.add_argument("--omega", default="1", help="pulsation in rad/s (> 0, default 1)")
+    p.add_argument("--method", default="auto", choices=["auto", "direct", "interpolated"],
+                   help="auto (default): float64 sweeps of >= 2000 amplitudes through the verified interpolant "
+                        "in log amplitude, else every amplitude exactly; direct: every amplitude exactly")
     add_output_options(p)
 
 
@@ -32,6 +35,6 @@ def run(args):
     ctx = context_from_args(args)
     gamma = parse_list_or_range("gamma", args.gamma, ctx)
     omega = _number("omega", args.omega)
-    res = moduli(material, gamma, omega=omega, ctx=ctx)
+    res = moduli(material, gamma, omega=omega, ctx=ctx, method=args.method)
     emit(res.records(), args, ctx, columns=["gamma", "storage_modulus", "loss_modulus", "error_estimate", "U_m"])
     return 0
