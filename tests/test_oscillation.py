@@ -239,7 +239,8 @@ def test_general_power_law_against_scipy_time_domain(n, gamma):
 
 
 # ----------------------------------------------------------------------------- float64 vs mp, precision ladder
-FAST_MP = [Heaviside(1.0), Linear(1.0, 0.0), Linear(1.0, 0.5), PowerLaw(1.0, 2), Sin2(1.0)]
+FAST_MP = [Heaviside(1.0), Linear(1.0, 0.0), Linear(1.0, 0.5), PowerLaw(1.0, 2), Sin2(1.0),
+           PowerLaw(1.0, 1.5), PowerLaw(1.0, 0.5), PowerLaw(1.0, 7.3)]
 
 
 @pytest.mark.parametrize("yf", FAST_MP, ids=lambda y: repr(y))
@@ -258,8 +259,6 @@ def test_float64_against_mp50(yf):
     assert np.all(r.storage_error <= 1e-13 * np.abs(s50))
 
 
-@pytest.mark.skipif(__import__("os").environ.get("VEP_HYPOTHESIS_PROFILE") != "thorough",
-                    reason="mp with non-integer n takes ~20 s per amplitude; runs in the thorough profile")
 def test_general_power_law_float64_against_mp():
     """Non-integer n (graded panels towards U = 0): float64 against mp at 25 digits (slow route, one amplitude)."""
     yf = PowerLaw(1.0, 1.5)
@@ -278,7 +277,8 @@ def test_general_power_law_float64_against_mp():
         assert a.error_estimate < 1e-17
 
 
-@pytest.mark.parametrize("yf", [Linear("1", "0.25"), PowerLaw("1", "2"), Sin2("1"), Heaviside("1")],
+@pytest.mark.parametrize("yf", [Linear("1", "0.25"), PowerLaw("1", "2"), Sin2("1"), Heaviside("1"),
+                                PowerLaw("1", "1.5"), PowerLaw("1", "0.3")],
                          ids=lambda y: repr(y))
 def test_mp_d_digits_against_2d(yf):
     d = 20
@@ -291,6 +291,19 @@ def test_mp_d_digits_against_2d(yf):
         assert e < 10.0 ** -(d - 3) * float(abs(y))
     for x, y in zip(a.loss, b.loss):
         assert abs(x - y) <= mp(2 * d).convert(f"1e-{d - 3}") * abs(y)
+
+
+@pytest.mark.parametrize("yf", [Linear("1", "0.25"), PowerLaw("1", "2"), Sin2("1"), PowerLaw("1", "1.5")],
+                         ids=lambda y: repr(y))
+def test_mp_100_digits_against_200(yf):
+    """The top of the precision range: 100 digits agree with 200 to 10^-97 and the estimate bounds the error."""
+    mat = Material("1.5", "0.2", yf)
+    a = moduli(mat, "7", ctx=mp(100))
+    b = moduli(mat, "7", ctx=mp(200))
+    for x, y, e in ((a.storage, b.storage, a.storage_error), (a.loss, b.loss, a.loss_error)):
+        assert abs(x - y) <= mp(200).convert("1e-97") * abs(y)
+        assert abs(x - y) <= e
+        assert e < 1e-97 * float(abs(y))
 
 
 # ----------------------------------------------------------------------------- limits and properties
