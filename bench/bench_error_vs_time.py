@@ -503,10 +503,10 @@ ACCURACY_NOTES = [
     "which is stricter where G'' is tiny (gamma just above U_Y or U_y).",
     "* The reference is an ODE integration: its error is set by rtol, not by the extremes, except where the "
     "ODE becomes stiff or overflows (n = 1000: h = (U/U_Y)^1000 overflows when a step overshoots U_Y).",
-    "* Known failures outside this table (tests marked xfail in tests/): `stitch.strain_history` and "
-    "`oscillation.periodic_cycle` reject U_y/U_Y below about 1e-16 (a zero-length elastic segment; "
-    "`moduli` itself is right there); `creep` returns NaN for Sin2 under sigma = 1e-300 Pa; the reference "
-    "jumps to U_Y under a stress step of 3e-160 Pa.",
+    "* Known failures outside this table (tests marked xfail in tests/): `creep` of Sin2 under sigma = 1e-300 Pa "
+    "raises NoConvergence (it cannot resolve that creep; no silent NaN); the reference jumps to U_Y under a stress "
+    "step of 3e-160 Pa.  (U_y/U_Y down to 5e-324 is handled by `stitch.strain_history` and "
+    "`oscillation.periodic_cycle`: an elastic piece shorter than the rounding of the strain is left out.)",
 ]
 
 

@@ -52,8 +52,8 @@ def yield_functions(draw, kinds=("heaviside", "linear", "power", "power_int", "s
     if kind == "heaviside":
         return Heaviside(UY)
     if kind == "linear":
-        # U_y below ~1e-15 U_Y: see test_extremes.py::test_tiny_U_y_strain_history (zero-length segment)
-        return Linear(UY, draw(st.one_of(st.just(0.0), st.floats(1e-6, 0.95))) * UY)
+        # tiny U_y/U_Y (an elastic piece below the rounding of the strain) is drawn too
+        return Linear(UY, draw(st.one_of(st.just(0.0), st.floats(1e-6, 0.95), st.sampled_from([1e-20, 1e-300]))) * UY)
     if kind == "power":
         return PowerLaw(UY, draw(st.floats(0.3, 6.0)))
     if kind == "power_int":
