@@ -1031,8 +1031,10 @@ def _chunked_moduli(yf, g, ctx):
     """:func:`_normalised_moduli` in blocks of :data:`CHUNK` amplitudes (float64; mp in one go).
 
     Returns (G'/mu, G''_ep/mu, (error of G'/mu, error of G''/mu), U_m, s_m or None)."""
+    from .yielding import Heaviside
+
     N = len(g)
-    if ctx.is_mp or N <= CHUNK:
+    if ctx.is_mp or N <= CHUNK or isinstance(yf, Heaviside):  # Heaviside: closed forms, no node arrays
         return _normalised_moduli(yf, g, ctx)
     parts = [_normalised_moduli(yf, g[i:i + CHUNK], ctx) for i in range(0, N, CHUNK)]
     g1 = np.concatenate([p[0] for p in parts])
