@@ -48,13 +48,23 @@ Moduli (first harmonic, eq. ``G''integral``)
 
 Accuracy and speed (bench/bench_moduli.py, docs/performance_moduli.md)
     float64 agrees with the mp context at 50 digits to a few 1e-16 relative
-    for gamma/U_Y in 1e-6..1e8 (tests); mp at d digits agrees with 2d digits
-    to better than 10^-(d-3).  Speed on the shared 2-core machine: Heaviside
-    about 8e6 amplitudes/s (target 1e7 nearly reached), Linear, PowerLaw n = 1, 2
-    and Sin2 7e4-2e5/s in float64 (target 1e5), 1-35 ms per amplitude at 30
-    digits (target 50 ms met).  Known limit: the power law with non-integer n
-    evaluates phi by series at every quadrature node: about 8e2 amplitudes/s in
-    float64 and 15-30 s per amplitude at 30 digits (8 guard digits; target missed).
+    for gamma/U_Y in 1e-6..1e8 (tests; a steep power law's G'' to ~(n + 2) ulp,
+    its conditioning); mp at d digits agrees with 2d digits to better than
+    10^-(d-3) for d up to 100 (tests), and every result carries an error
+    estimate that bounds the observed error (the panel rules converge like
+    3^-2n, so the fine rule errs by at most |d| 3^-2(n_f - n_c), d the
+    difference of the two rules).  The general power law takes phi and the
+    loss integral from the per-(n, precision) Chebyshev representation of
+    :mod:`vep_exact.power_strain`, so its G'' is a closed form in s_m and its G'
+    quadrature evaluates one short series per node.
+    Speed (2-core machine): float64, every amplitude exactly (method="direct"):
+    Heaviside ~1e7 amplitudes/s, Linear and n = 2 2e5-3e5/s, Sin2 ~1e5/s,
+    non-integer n 2e4-3e4/s; float64 sweeps of >= 2000 amplitudes (method
+    "auto") go through the verified interpolant of
+    :mod:`vep_exact.amplitude_interpolant`: 3e5-1.5e6/s for every built-in
+    other than Heaviside.  30 digits: 1-35 ms per amplitude for Heaviside,
+    Linear, n = 2 and Sin2, 40-70 ms for non-integer n after a first call of
+    ~0.2 s that builds its Chebyshev tables.
     CustomYield (and any other yield function) goes through its
     loading_strain in U: accurate while U_Y - U_m >> eps U_Y (its error
     estimate says so), not in deep saturation.
@@ -667,7 +677,8 @@ def _panels(sm, Sstar, ctx, graded_top=0.0):
     ``graded_top`` (> 0: the exponent n of a power law with non-integer n, whose
     integrands are not analytic at s = 0): add geometrically shrinking panels
     towards s = 0, with the ratios of :func:`_graded_ratios`.
-    Returns (lo, hi, singular) arrays of shape (N, P).
+    Returns (lo, hi, singular) arrays of shape (N, P) and the rule level of each panel (P,): 1 for the
+    deep graded panels that the half-size rules of :func:`_rules` resolve, else 0.
     """
     N = len(sm)
     L = ctx.where(sm > -Sstar, -sm, Sstar + 0 * sm)
@@ -675,22 +686,24 @@ def _panels(sm, Sstar, ctx, graded_top=0.0):
     half = ctx.where(has_sing, L / 2, L)
     edges = _edges(float(np.max(np.asarray(ctx.to_float(half), dtype=float))), ctx)
     tops = list(edges)
-    los, his, sing = [], [], []
+    los, his, sing, levels = [], [], [], []
     if graded_top:
         # geometric panels [-a_k, -a_(k+1)] inside the first fixed panel, a_0 = h0 = min(half, 0.25),
         # with ratios from _graded_ratios: each panel resolves the (-s)^(n+2) part to the working precision
         h0 = ctx.where(half < 0.25, half, 0.25 + 0 * half)
-        ratios = _graded_ratios(graded_top, ctx)
+        grading = _graded_ratios(graded_top, ctx)
         fracs = [1.0]
-        for r in ratios:
+        for r, _ in grading:
             fracs.append(fracs[-1] / r)
         los.append(-h0 * fracs[-1])
         his.append(0 * h0)
         sing.append(np.zeros(N, dtype=bool))
-        for k in range(len(ratios) - 1, -1, -1):
+        levels.append(grading[-1][1] if grading else 0)
+        for k in range(len(grading) - 1, -1, -1):
             los.append(-h0 * fracs[k])
             his.append(-h0 * fracs[k + 1])
             sing.append(np.zeros(N, dtype=bool))
+            levels.append(grading[k][1])
         tops = list(edges[1:])
         # first fixed panel now starts at -h0: make the top sequence start there
         tops[0] = 0.25
@@ -708,30 +721,43 @@ def _panels(sm, Sstar, ctx, graded_top=0.0):
         los.append(lo_)
         his.append(hi_)
         sing.append(has_sing & (j == 0))
+    levels += [0] * (len(los) - len(levels))
     lo = np.stack(los, axis=1)
     hi = np.stack(his, axis=1)
     sg = np.stack(sing, axis=1)
     # drop panels that are empty for every amplitude
     keep = np.any(np.asarray(hi - lo > 0, dtype=bool), axis=0)
-    return lo[:, keep], hi[:, keep], sg[:, keep]
+    return lo[:, keep], hi[:, keep], sg[:, keep], np.asarray(levels)[keep]
+
+
+def _bernstein(r):
+    q = (r + 1) / (r - 1)
+    return q + math.sqrt(q * q - 1)
 
 
 @lru_cache(maxsize=64)
-def _graded_ratio_cache(n, dps, nodes):
+def _graded_ratio_cache(n, dps, nodes, half_nodes):
     digits = 17.0 if dps is None else dps + 3.0
     tol = 10.0 ** -(digits + 2)  # the (-s)^(n+2) part has a coefficient O(1) relative to the integral
-    a = 0.25
+    a = 1.0  # in units of h0 = min(half, 0.25)
     out = []
-    while a ** (n + 2) > tol:
-        r = 2.0
-        for cand in (64.0, 32.0, 16.0, 8.0, 4.0):
-            q = (cand + 1) / (cand - 1)
-            rho = q + math.sqrt(q * q - 1)
-            if rho ** (-2 * nodes) * a ** (n + 2) <= tol:
-                r = cand
-                break
-        out.append(r)
-        a /= r
+    while (0.25 * a) ** (n + 2) > tol:
+        size = (0.25 * a) ** (n + 2)
+        # options (ratio, level): level 1 (half the nodes) only on panels at most h0/16 from s = 0, where
+        # the other end s_m is >= 32 half-widths away and the analytic part needs few nodes; among the
+        # options whose singular part passes, the fewest nodes per unit of log(a)
+        best = (2.0, 0, math.inf)
+        for level, N in ((0, nodes), (1, half_nodes)):
+            if level == 1 and a > 1 / 16:
+                continue
+            for cand in (64.0, 32.0, 16.0, 8.0, 4.0, 2.0):
+                if _bernstein(cand) ** (-2 * N) * size <= tol:
+                    cost = N / math.log(cand)
+                    if cost < best[2]:
+                        best = (cand, level, cost)
+                    break
+        out.append(best[:2])
+        a /= best[0]
     return tuple(out)
 
 
@@ -745,7 +771,8 @@ def _graded_ratios(n, ctx):
     (the last panel [-a, 0] then needs no grading).
     """
     nodes = len(_rules(ctx)[0][0])
-    return _graded_ratio_cache(float(n), None if not ctx.is_mp else ctx.dps, nodes)
+    half_nodes = len(_rules(ctx, 1)[0][0])
+    return _graded_ratio_cache(float(n), None if not ctx.is_mp else ctx.dps, nodes, half_nodes)
 
 
 def _mp_nodes(ctx, degree):
@@ -764,22 +791,24 @@ def _mp_nodes(ctx, degree):
 _mp_nodes.cache = {}
 
 
-def _rules(ctx):
-    """Two Gauss-Legendre rules on [0, 1] (the second, coarser, gives the error estimate).
+def _rules(ctx, level=0):
+    """Two Gauss-Legendre rules on [0, 1] (the second, coarser, gives the error estimate); level 1: half size.
 
     mp: the panels converge like 3^-2n (see :func:`_rule_error`), about 0.95 digit per
     node, so n >= (dps - 8)/log10(9) nodes keep the truncation below 10^-(dps-3)
     (this bound takes over from 0.5 dps + 6 above 53 digits)."""
     if not ctx.is_mp:
-        return ctx.gauss_legendre(24), ctx.gauss_legendre(16)
+        return (ctx.gauss_legendre(24), ctx.gauss_legendre(16)) if level == 0 else \
+            (ctx.gauss_legendre(12), ctx.gauss_legendre(8))
     n_needed = max(0.5 * ctx.dps + 6, (ctx.dps - 8) / math.log10(9))
     degree = 1
     while 3 * 2 ** (degree - 1) < n_needed:
         degree += 1
+    degree -= level
     return _mp_nodes(ctx, degree), _mp_nodes(ctx, degree - 1)
 
 
-def _rule_error(q, q2, ctx):
+def _rule_error(q, q2, ctx, level=0):
     """Error estimate of the fine rule from its difference d = q - q2 with the coarse one.
 
     :func:`_panels` keeps every singularity of the integrand at least half a panel
@@ -791,12 +820,12 @@ def _rule_error(q, q2, ctx):
     """
     d = np.abs(np.asarray(ctx.to_float(q - q2), dtype=float))
     qa = np.abs(np.asarray(ctx.to_float(q), dtype=float))
-    (x_fine, _), (x_coarse, _) = _rules(ctx)
+    (x_fine, _), (x_coarse, _) = _rules(ctx, level)
     est = d * 3.0 ** (-2 * (len(x_fine) - len(x_coarse)))
     return np.maximum(est, 4 * float(ctx.eps) * qa)
 
 
-def _panel_sums(lo, hi, sing, f, ctx):
+def _panel_sums(lo, hi, sing, f, ctx, level=0):
     """Sums over the panels of each amplitude with the two rules of :func:`_rules`.
 
     ``f(s_nodes, rows)`` evaluates the integrand at nodes of shape (R, k, n) for
@@ -813,7 +842,7 @@ def _panel_sums(lo, hi, sing, f, ctx):
     sing = np.take_along_axis(sing, order, axis=1)
     counts = active.sum(axis=1)
     out = []
-    for (x, wts) in _rules(ctx):
+    for (x, wts) in _rules(ctx, level):
         x = ctx.array(x) if ctx.is_mp else x
         tot = ctx.zeros_like(np.zeros(N))
         for k in np.unique(counts):
@@ -841,6 +870,18 @@ def _panel_sums(lo, hi, sing, f, ctx):
     return out
 
 
+def _level_sums(lo, hi, sing, levels, f, ctx):
+    """Panel sums of f grouped by the rule level of each panel: (sum, error estimate of the sum)."""
+    total = None
+    err = 0.0
+    for lev in np.unique(levels):
+        cols = levels == lev
+        q, q2 = _panel_sums(lo[:, cols], hi[:, cols], sing[:, cols], f, ctx, int(lev))
+        total = q if total is None else total + q
+        err = err + _rule_error(q, q2, ctx, int(lev))
+    return total, err
+
+
 def _gprime_plastic(st, ctx):
     """(2/(pi gamma^2)) int_{U_y}^{U_m} sqrt(gamma^2 - eps_up^2) dU over the plastic amplitudes, and its error."""
     sp = st.sp
@@ -857,8 +898,7 @@ def _gprime_plastic(st, ctx):
     digits = 17.0 if not ctx.is_mp else ctx.dps + 3.0
     Sstar_f = digits * math.log(10) + 4 + 0.5 * np.log(np.maximum(ratio, 1.0))
     Sstar = ctx.array(Sstar_f)
-    lo, hi, sing = _panels(sm, Sstar, ctx, getattr(sp, "graded_top", 0.0))
-    width = hi - lo
+    lo, hi, sing, levels = _panels(sm, Sstar, ctx, getattr(sp, "graded_top", 0.0))
 
     Lpm_all = st.Lpm[idx]
 
@@ -871,12 +911,11 @@ def _gprime_plastic(st, ctx):
     def f(s_nodes, rows):
         return integrand(s_nodes, sm[rows][:, None, None], Lpm_all[rows][:, None, None], Um[rows][:, None, None])
 
-    results = _panel_sums(lo, hi, sing, f, ctx)
-    q, q2 = results
+    q, e_rule = _level_sums(lo, hi, sing, levels, f, ctx)
     # divide by gamma twice (gamma^2 overflows float64 above 1.3e154)
     val = 2 * (q / g) / (ctx.pi * g)
     gf = np.asarray(ctx.to_float(g), dtype=float)
-    e_quad = _rule_error(q, q2, ctx) / gf * 2 / (math.pi * gf)
+    e_quad = e_rule / gf * 2 / (math.pi * gf)
     # tail beyond S*: int sqrt(D E) w ds <= 2 gamma a e^{-S*}
     tail = 2 * 2 * float(sp.a) * np.exp(-Sstar_f) / (math.pi * np.asarray(ctx.to_float(g), dtype=float))
     out[idx] = val
@@ -906,19 +945,17 @@ def _gsecond_quad(st, ctx):
     Sstar_f = digits * math.log(10) + 6 + np.log(np.maximum(ratio, 1.0))
     Sstar = ctx.array(Sstar_f)
     trunc = np.asarray(sm <= -Sstar, dtype=bool)
-    lo, hi, sing = _panels(sm, Sstar, ctx, getattr(sp, "graded_top", 0.0))
-    width = hi - lo
+    lo, hi, sing, levels = _panels(sm, Sstar, ctx, getattr(sp, "graded_top", 0.0))
+
     def f(s_nodes, rows):
         with np.errstate(all="ignore"):
             direct = sp.U(s_nodes, ctx) * sp.r(s_nodes, ctx)
             parts = sp.Lp(s_nodes, ctx) * sp.a * ctx.exp(s_nodes)
         return ctx.where(trunc[rows][:, None, None], parts, direct)
 
-    results = _panel_sums(lo, hi, np.zeros_like(sing), f, ctx)
-    q, q2 = results
+    q, e = _level_sums(lo, hi, np.zeros_like(sing), levels, f, ctx)
     byparts = Um * Lpm - (Um * Um - sp.Uy * sp.Uy) / 2 - q
     out[idx] = ctx.where(trunc, byparts, q)
-    e = _rule_error(q, q2, ctx)
     tail = (Sstar_f + 2) * np.exp(-Sstar_f) * float(sp.a) * float(sp.a) * 4
     err[idx] = e + np.where(trunc, tail, 0.0) + np.where(trunc, 8 * float(ctx.eps) * np.abs(
         np.asarray(ctx.to_float(Um * Lpm), dtype=float)), 0.0)
