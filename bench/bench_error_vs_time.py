@@ -98,6 +98,8 @@ def scenes(quick=False):
         Scene("PowerLaw n=2 moduli", "moduli", Material(1.0, 0.1, PowerLaw(1.0, 2)),
               {"gamma": (0.5, 2.0, 20.0), "omega": 1.0}),
         Scene("Sin2 moduli", "moduli", Material(1.0, 0.1, Sin2(1.0)), {"gamma": (0.5, 2.0, 20.0), "omega": 1.0}),
+        Scene("PowerLaw n=0.7 moduli", "moduli", Material(1.0, 0.1, PowerLaw(1.0, 0.7)),
+              {"gamma": (0.5, 2.0, 20.0), "omega": 1.0}),
         Scene("Linear creep", "creep", Material(1.0, 1.0, Linear(1.0, 0.3)), {"sigma": 1.5, "times": (0.5, 2.0, 10.0)}),
         Scene("Sin2 creep", "creep", Material(1.0, 1.0, Sin2(1.0)), {"sigma": 2.0, "times": (0.5, 2.0, 10.0)}),
     ]
@@ -169,7 +171,7 @@ def run_performance(quick=False):
     return rows
 
 
-def memory_sweep(n=10**6):
+def memory_sweep(n=10**6, method="direct"):
     """Run time and peak memory of an n-amplitude float64 moduli sweep, in a fresh subprocess."""
     code = f"""
 import resource, sys, time, tracemalloc, json
@@ -183,7 +185,7 @@ moduli(m, g[:10])
 rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 tracemalloc.start()
 t0 = time.perf_counter()
-r = moduli(m, g)
+r = moduli(m, g, method={method!r})
 dt = time.perf_counter() - t0
 cur, peak = tracemalloc.get_traced_memory()
 tracemalloc.stop()
@@ -338,11 +340,18 @@ def write_performance(rows, mem, imp, path, cmd, elapsed):
         traced = (f" ({mem['time']:.2f} s under tracemalloc), tracemalloc peak {mem['tracemalloc_peak_MB']:.0f} MB "
                   "(allocations during the call)" if mem.get("tracemalloc_peak_MB") else "")
         lines.append(
-            f"`moduli(Material(1, 0.1, Linear(1, 0.3)), np.logspace(-2, 3, 10**6))` in a fresh process: "
+            f"`moduli(Material(1, 0.1, Linear(1, 0.3)), np.logspace(-2, 3, 10**6), method=\"direct\")` in a fresh process: "
             f"run time {mem.get('time_untraced', mem['time']):.2f} s{traced}, "
             f"maximum resident set {mem.get('maxrss_untraced_MB', mem['maxrss_MB']):.0f} MB "
             f"(process, of which {mem['maxrss_before_MB']:.0f} MB before the call); all values finite: "
             f"{mem['finite']}.")
+        au = mem.get("auto") or {}
+        if "error" not in au and au:
+            lines.append("")
+            lines.append(
+                f"The same sweep with the default `method=\"auto\"` (the verified interpolant in log amplitude): "
+                f"run time {au.get('time_untraced', au['time']):.2f} s, maximum resident set "
+                f"{au.get('maxrss_untraced_MB', au['maxrss_MB']):.0f} MB; all values finite: {au['finite']}.")
     lines += ["", "## Import time", ""]
     lines.append(
         f"`python -c \"import vep_exact\"`: {imp['with_import'] * 1e3:.0f} ms wall (median of 7), of which "
@@ -410,10 +419,7 @@ def observations(rows, mem):
                                                ", so the vectorised path gains little from a long array")
                    + ", and it holds "
                    f"{peak_MB * 2**20 / mem['n'] / 1024:.1f} kB per amplitude at its peak "
-                   f"({peak_MB / 1024:.1f} GB in all) "
-                   "(chunking the amplitudes would bound the memory; not done yet).")
-    out.append("* The general-n power law is left out of these scenes: its mp path took 10 s (20 digits) and 90 s "
-               "(50 digits) for one amplitude (PowerLaw(1, 0.7), gamma = 1.5; timed separately at the end of the run).")
+                   f"({peak_MB / 1024:.2f} GB in all; the amplitudes are computed in blocks of 1024).")
     return out
 
 
@@ -534,6 +540,8 @@ def main(argv=None):
         if args.quick:
             return 0
         mem = {"error": "skipped (--no-memory)"} if args.no_memory else memory_sweep()
+        if "error" not in mem:
+            mem["auto"] = memory_sweep(method="auto")
         print(mem, flush=True)
         imp = import_time()
         print(imp, flush=True)
