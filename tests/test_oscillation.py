@@ -306,6 +306,20 @@ def test_mp_100_digits_against_200(yf):
         assert e < 1e-97 * float(abs(y))
 
 
+@pytest.mark.parametrize("n", ["30", "1000"])
+def test_steep_power_law_mp_against_60_digits(n):
+    """n > 6: phi(1 - e^s) is singular off the real s axis (x^n = 1, at Im s ~ -pi/2 for the first ones);
+    panels are split so those points stay outside each panel's Bernstein ellipse (a G' off by 1e-17 at 30
+    digits, with an estimate of 1e-23, before)."""
+    mat = Material(1, 0, PowerLaw("1", n))
+    for g in ["3", "1000"]:
+        a = moduli(mat, g, ctx=mp(30))
+        b = moduli(mat, g, ctx=mp(60))
+        for x, y, e in ((a.storage, b.storage, a.storage_error), (a.loss, b.loss, a.loss_error)):
+            assert abs(x - y) <= mp(60).convert("1e-27") * abs(y)
+            assert abs(x - y) <= e
+
+
 # ----------------------------------------------------------------------------- limits and properties
 def test_small_amplitude_limits():
     """gamma << U_Y: G' -> mu, G'' -> eta omega; power law n = 1: G'' ~ 2 mu gamma/(3 pi U_Y)."""

@@ -440,6 +440,27 @@ class _Sin2S(_SParam):
         return ctx.where(small, total, big) / (k * k)
 
 
+@lru_cache(maxsize=64)
+def _power_law_singularities(n):
+    """Singularities of phi(x(s)), x = 1 - e^s, off the real s axis: x^n = 1 on the principal branch, i.e.
+    x = e^(i theta_k), theta_k = 2 pi k/n <= pi, s_k = log(1 - e^(i theta_k))
+    = log(2 sin(theta_k/2)) + i (theta_k - pi)/2 (and conjugates).  For large n the points with small k crowd
+    at Im s = -pi/2: all k <= 64, then k growing by 2 % (a finer set than any panel resolves)."""
+    kmax = int(math.floor(n / 2))
+    if kmax < 1:
+        return np.zeros(0, dtype=complex)
+    ks = list(range(1, min(kmax, 64) + 1))
+    k = 64.0
+    while k * 1.02 < kmax:
+        k *= 1.02
+        ks.append(int(k))
+    ks.append(kmax)
+    theta = 2 * math.pi * np.unique(np.array(ks, dtype=float)) / n
+    theta = theta[theta <= math.pi]
+    s_k = np.log(2 * np.sin(theta / 2)) + 1j * (theta - math.pi) / 2
+    return s_k
+
+
 class _PowerNS(_SParam):
     """h = (U/U_Y)^n, any real n: Lp = U_Y f0(s), f0 = phi(x) = int_0^x dt/(1 - t^n) (eq. gamma_(U)).
 
@@ -457,7 +478,9 @@ class _PowerNS(_SParam):
         super().__init__(yf, ctx)
         self.n = _c(yf._n(ctx), ctx)
         self.ps = power_strain(yf.n_value, ctx)
-        self.graded_top = float(yf.n) if float(yf.n) != round(float(yf.n)) else 0.0
+        nf = float(yf.n)
+        self.graded_top = nf if nf != round(nf) else 0.0
+        self.singular_points = _power_law_singularities(nf)
 
     def Lp(self, s, M):
         return self.ps.f0(s) * _s(self.UY)
@@ -661,22 +684,93 @@ def cycle_amplitude(material, gamma, ctx=None, *, dps=None):
 def _edges(hmax, ctx):
     """Distances of the panel edges from an end of the interval: widths 0.25, 0.75, 2.25, ... (ratio 3,
     so that a singularity just outside the interval stays a panel half-width away), then constant
-    (30 in float64, 8 in mp, where the Gauss rules are shorter relative to the digits), up to hmax."""
+    (30 in float64, 8 in mp, where the Gauss rules are shorter relative to the digits; 16 in mp where
+    the decaying factor e^s makes that accurate enough), up to hmax.  The lower half of an interval
+    [s_m, 0] is at most S*/2 long, so only the upper half (distance = depth in s) reaches the width 16."""
     cap = 30.0 if not ctx.is_mp else 8.0
+    deep = math.inf
+    if ctx.is_mp:
+        # beyond a distance d from s = 0 the integrand carries the factor e^s <= e^-d, so a panel of width
+        # 16 (Gauss error ~ 8^(2N)/(2N)! relative for e^s-like integrands) is accurate enough there
+        N = len(_rules(ctx)[0][0])
+        log_err16 = 2 * N * math.log(8.0) - math.lgamma(2 * N + 1)
+        deep = (ctx.dps + 3) * math.log(10) + log_err16
     out = [0.0, 0.25]
     w = 0.75
     while out[-1] < hmax:
-        out.append(out[-1] + min(w, cap))
+        out.append(out[-1] + min(w, 16.0 if out[-1] >= deep else cap))
         w *= 3
     return tuple(out)
 
 
-def _panels(sm, Sstar, ctx, graded_top=0.0):
+def _required_rho(ctx):
+    """Bernstein parameter a singularity of the integrand must exceed for a panel: rho^-2N below the target,
+    and at least 3 (the convergence rate :func:`_rule_error` assumes)."""
+    N = len(_rules(ctx)[0][0])
+    digits = 17.0 if not ctx.is_mp else ctx.dps + 3.0
+    return max(3.0, 10.0 ** ((digits + 2) / (2 * N)))
+
+
+def _ellipse_clear(a, b, pts, rho):
+    """True where no point of ``pts`` (complex, (K,)) lies inside the Bernstein ellipse rho of [a, b] (arrays)."""
+    c = (a + b) / 2
+    h = (b - a) / 2
+    A = (rho + 1 / rho) / 2
+    B = (rho - 1 / rho) / 2
+    with np.errstate(all="ignore"):
+        X = (pts.real[None, :] - c[:, None]) / (h[:, None] * A)
+        Y = pts.imag[None, :] / (h[:, None] * B)
+        inside = X * X + Y * Y < 1
+    return ~np.any(inside & (h[:, None] > 0), axis=1)
+
+
+def _split_for_singularities(lo, hi, sg, levels, pts, ctx):
+    """Split panels (columns) into equal parts until every complex singularity ``pts`` of the integrand lies
+    outside the Bernstein ellipse of :func:`_required_rho` of each part, for every amplitude."""
+    rho = _required_rho(ctx)
+    A = (rho + 1 / rho) / 2
+    cols_lo, cols_hi, cols_sg, cols_lev = [], [], [], []
+    width = hi - lo
+    for j in range(lo.shape[1]):
+        a = np.asarray(ctx.to_float(lo[:, j]), dtype=float)
+        b = np.asarray(ctx.to_float(hi[:, j]), dtype=float)
+        ab = np.unique(np.stack([a, b], axis=1), axis=0)
+        ab = ab[ab[:, 1] > ab[:, 0]]
+        m = 1
+        if len(ab):
+            reach = float((ab[:, 1] - ab[:, 0]).max()) * A
+            near = pts[(pts.real > ab[:, 0].min() - reach) & (pts.real < ab[:, 1].max() + reach)]
+            while len(near) and m < 4096:
+                ok = True
+                for i in range(m):
+                    ai = ab[:, 0] + (ab[:, 1] - ab[:, 0]) * i / m
+                    bi = ab[:, 0] + (ab[:, 1] - ab[:, 0]) * (i + 1) / m
+                    if not np.all(_ellipse_clear(ai, bi, near, rho)):
+                        ok = False
+                        break
+                if ok:
+                    break
+                m *= 2
+        for i in range(m):
+            fa = ctx.convert(i) / m if ctx.is_mp else i / m
+            fb = ctx.convert(i + 1) / m if ctx.is_mp else (i + 1) / m
+            cols_lo.append(lo[:, j] + width[:, j] * fa)
+            cols_hi.append(lo[:, j] + width[:, j] * fb)
+            cols_sg.append(sg[:, j] & (i == 0))
+            cols_lev.append(levels[j])
+    return (np.stack(cols_lo, axis=1), np.stack(cols_hi, axis=1), np.stack(cols_sg, axis=1),
+            np.asarray(cols_lev))
+
+
+def _panels(sm, Sstar, ctx, graded_top=0.0, singular_points=None):
     """Panel edges on [max(sm, -S*), 0] graded towards both ends; bool: bottom end is the singular s_m.
 
     ``graded_top`` (> 0: the exponent n of a power law with non-integer n, whose
     integrands are not analytic at s = 0): add geometrically shrinking panels
     towards s = 0, with the ratios of :func:`_graded_ratios`.
+    ``singular_points`` (complex array): singularities of the integrand off the real axis (a power law
+    with n > 2: where x^n = 1, x = 1 - e^s); every panel is split until they lie outside its Bernstein
+    ellipse of :func:`_required_rho` (:func:`_split_for_singularities`).
     Returns (lo, hi, singular) arrays of shape (N, P) and the rule level of each panel (P,): 1 for the
     deep graded panels that the half-size rules of :func:`_rules` resolve, else 0.
     """
@@ -725,9 +819,13 @@ def _panels(sm, Sstar, ctx, graded_top=0.0):
     lo = np.stack(los, axis=1)
     hi = np.stack(his, axis=1)
     sg = np.stack(sing, axis=1)
+    levels = np.asarray(levels)
     # drop panels that are empty for every amplitude
     keep = np.any(np.asarray(hi - lo > 0, dtype=bool), axis=0)
-    return lo[:, keep], hi[:, keep], sg[:, keep], np.asarray(levels)[keep]
+    lo, hi, sg, levels = lo[:, keep], hi[:, keep], sg[:, keep], levels[keep]
+    if singular_points is not None and len(singular_points):
+        lo, hi, sg, levels = _split_for_singularities(lo, hi, sg, levels, singular_points, ctx)
+    return lo, hi, sg, levels
 
 
 def _bernstein(r):
@@ -854,18 +952,19 @@ def _panel_sums(lo, hi, sing, f, ctx, level=0):
             W = width[rows, :k, None]
             L0 = lo[rows, :k, None]
             s_nodes = L0 + W * tau
+            # sum_panels width * sum_nodes f * weight: the weights of a singular panel (s = lo + width tau^2)
+            # carry its Jacobian 2 tau, so no product per node with the width
             if np.any(sg):
-                jac = W + 0 * tau
                 Ws = width[rows, :k][sg][:, None]
                 s_nodes[sg] = lo[rows, :k][sg][:, None] + Ws * (x * x)[None, :]
-                jac[sg] = 2 * Ws * x[None, :]
-                vals = f(s_nodes, rows) * jac
+                wsing = 2 * x * wts
+                Wt = np.where(sg[:, :, None], wsing[None, None, :], wts[None, None, :])
+                per_panel = np.sum(f(s_nodes, rows) * Wt, axis=2)
+            elif ctx.is_mp:
+                per_panel = np.sum(f(s_nodes, rows) * wts[None, None, :], axis=2)
             else:
-                vals = f(s_nodes, rows) * W
-            if ctx.is_mp:
-                tot[rows] = np.sum(vals * wts[None, None, :], axis=(1, 2))
-            else:
-                tot[rows] = np.sum(vals @ wts, axis=1)
+                per_panel = f(s_nodes, rows) @ wts
+            tot[rows] = np.sum(per_panel * W[:, :, 0], axis=1)
         out.append(tot)
     return out
 
@@ -898,7 +997,8 @@ def _gprime_plastic(st, ctx):
     digits = 17.0 if not ctx.is_mp else ctx.dps + 3.0
     Sstar_f = digits * math.log(10) + 4 + 0.5 * np.log(np.maximum(ratio, 1.0))
     Sstar = ctx.array(Sstar_f)
-    lo, hi, sing, levels = _panels(sm, Sstar, ctx, getattr(sp, "graded_top", 0.0))
+    lo, hi, sing, levels = _panels(sm, Sstar, ctx, getattr(sp, "graded_top", 0.0),
+                                   getattr(sp, "singular_points", None))
 
     Lpm_all = st.Lpm[idx]
 
@@ -945,7 +1045,8 @@ def _gsecond_quad(st, ctx):
     Sstar_f = digits * math.log(10) + 6 + np.log(np.maximum(ratio, 1.0))
     Sstar = ctx.array(Sstar_f)
     trunc = np.asarray(sm <= -Sstar, dtype=bool)
-    lo, hi, sing, levels = _panels(sm, Sstar, ctx, getattr(sp, "graded_top", 0.0))
+    lo, hi, sing, levels = _panels(sm, Sstar, ctx, getattr(sp, "graded_top", 0.0),
+                                   getattr(sp, "singular_points", None))
 
     def f(s_nodes, rows):
         with np.errstate(all="ignore"):

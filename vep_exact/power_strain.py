@@ -390,7 +390,7 @@ class PowerStrain:
         if ctx.is_mp:
             with ctx.mp.extraprec(24):
                 f, w, z, v = self._evaluate(kind, s)
-            return f * 1, w * 1, z * 1, v * 1
+            return f, w, z, v  # they carry the guard bits; the caller's arithmetic rounds them
         with np.errstate(all="ignore"):
             return self._evaluate(kind, s)
 
