@@ -49,7 +49,9 @@ def rel(a, b):
 
 
 def _rate(mat, g, method, reps=3):
-    moduli(mat, g[:100], method="direct")
+    """Steady-state amplitudes per second: one untimed call on the whole array first (it pays for the
+    first touch of the result memory and for the cached per-material tables), then ``reps`` timed calls."""
+    moduli(mat, g, method=method)
     t = time.perf_counter()
     for _ in range(reps):
         moduli(mat, g, method=method)
@@ -125,7 +127,8 @@ def main(argv=None):
         lines.append(f"| {name} | {direct_rate:.3g} | {ir} | {err:.1e} / {es} | {cold30:.0f} | {ms30:.1f} | {refe} | {reft} |")
     lines += [
         "",
-        "Amplitudes log-spaced in gamma/U_Y = 1e-6..1e8 (10^6 for Heaviside, 2e4 otherwise), three runs each.",
+        "Amplitudes log-spaced in gamma/U_Y = 1e-6..1e8 (10^6 for Heaviside, 2e4 otherwise): one untimed call, then
+the mean of three timed calls.  The sweep path builds its interpolant afresh in every call (it is not cached).",
         "\"direct\": every amplitude by the exact computation (`moduli(..., method=\"direct\")`).  \"sweep\": the",
         "default for float64 sweeps of >= 2000 amplitudes, a Chebyshev interpolant in log amplitude built from",
         "exact values and checked at points it was not fitted to (vep_exact.amplitude_interpolant); its error",

@@ -792,12 +792,12 @@ def _panels(sm, Sstar, ctx, graded_top=0.0, singular_points=None):
         los.append(-h0 * fracs[-1])
         his.append(0 * h0)
         sing.append(np.zeros(N, dtype=bool))
-        levels.append(grading[-1][1] if grading else 0)
+        levels.append((grading[-1][1] if grading else 0) + _GRADED)
         for k in range(len(grading) - 1, -1, -1):
             los.append(-h0 * fracs[k])
             his.append(-h0 * fracs[k + 1])
             sing.append(np.zeros(N, dtype=bool))
-            levels.append(grading[k][1])
+            levels.append(grading[k][1] + _GRADED)
         tops = list(edges[1:])
         # first fixed panel now starts at -h0: make the top sequence start there
         tops[0] = 0.25
@@ -834,7 +834,7 @@ def _bernstein(r):
 
 
 @lru_cache(maxsize=64)
-def _graded_ratio_cache(n, dps, nodes, half_nodes):
+def _graded_ratio_cache(n, dps, nodes, half_nodes, double_nodes):
     digits = 17.0 if dps is None else dps + 3.0
     tol = 10.0 ** -(digits + 2)  # the (-s)^(n+2) part has a coefficient O(1) relative to the integral
     a = 1.0  # in units of h0 = min(half, 0.25)
@@ -845,12 +845,13 @@ def _graded_ratio_cache(n, dps, nodes, half_nodes):
         # the other end s_m is >= 32 half-widths away and the analytic part needs few nodes; among the
         # options whose singular part passes, the fewest nodes per unit of log(a)
         best = (2.0, 0, math.inf)
-        for level, N in ((0, nodes), (1, half_nodes)):
+        for level, N, evals in ((-1, double_nodes[0], sum(double_nodes)), (0, nodes[0], sum(nodes)),
+                                (1, half_nodes[0], sum(half_nodes))):
             if level == 1 and a > 1 / 16:
                 continue
             for cand in (64.0, 32.0, 16.0, 8.0, 4.0, 2.0):
                 if _bernstein(cand) ** (-2 * N) * size <= tol:
-                    cost = N / math.log(cand)
+                    cost = evals / math.log(cand)  # function evaluations per unit of log(a)
                     if cost < best[2]:
                         best = (cand, level, cost)
                     break
@@ -862,15 +863,19 @@ def _graded_ratio_cache(n, dps, nodes, half_nodes):
 def _graded_ratios(n, ctx):
     """Ratios a_k/a_(k+1) of the panels graded towards the non-analytic end s = 0 (power law, non-integer n).
 
-    On a panel [a/r, a] the part ~ (-s)^(n+2) of the integrand (its size a^(n+2)) is integrated by the
-    fine Gauss rule of N nodes with relative error ~ rho(r)^(-2N), rho the Bernstein parameter of the
-    singularity at s = 0 (rho = q + sqrt(q^2 - 1), q = (r + 1)/(r - 1)): the largest r in {4, ..., 64}
-    with rho^(-2N) a^(n+2) below 10^-(digits+2) is taken (2 if none), until a^(n+2) itself is below it
-    (the last panel [-a, 0] then needs no grading).
+    On a panel [a/r, a] the part ~ (-s)^(n+2) of the integrand (its size a^(n+2)) is integrated by a
+    Gauss rule of N nodes with relative error ~ rho(r)^(-2N), rho the Bernstein parameter of the
+    singularity at s = 0 (rho = q + sqrt(q^2 - 1), q = (r + 1)/(r - 1)).  Each panel takes, among the
+    rule levels (-1: double, 0: standard, 1: half size, the last only at most h0/16 from s = 0) and the
+    largest r in {2, ..., 64} for which rho^(-2N) a^(n+2) is below 10^-(digits+2), the choice with the
+    fewest function evaluations per unit of log(a), until a^(n+2) itself is below that (the last panel
+    [-a, 0] then needs no grading).  Returns ((r, level), ...) from s = -h0 towards 0.
     """
-    nodes = len(_rules(ctx)[0][0])
-    half_nodes = len(_rules(ctx, 1)[0][0])
-    return _graded_ratio_cache(float(n), None if not ctx.is_mp else ctx.dps, nodes, half_nodes)
+    def counts(level):
+        (xf, _), (xc, _) = _rules(ctx, level)
+        return (len(xf), len(xc))
+
+    return _graded_ratio_cache(float(n), None if not ctx.is_mp else ctx.dps, counts(0), counts(1), counts(-1))
 
 
 def _mp_nodes(ctx, degree):
@@ -890,14 +895,15 @@ _mp_nodes.cache = {}
 
 
 def _rules(ctx, level=0):
-    """Two Gauss-Legendre rules on [0, 1] (the second, coarser, gives the error estimate); level 1: half size.
+    """Two Gauss-Legendre rules on [0, 1] (the second, coarser, gives the error estimate); level 1: half
+    size, level -1: double size (both only for the panels graded towards s = 0, see _graded_ratios).
 
     mp: the panels converge like 3^-2n (see :func:`_rule_error`), about 0.95 digit per
     node, so n >= (dps - 8)/log10(9) nodes keep the truncation below 10^-(dps-3)
     (this bound takes over from 0.5 dps + 6 above 53 digits)."""
     if not ctx.is_mp:
-        return (ctx.gauss_legendre(24), ctx.gauss_legendre(16)) if level == 0 else \
-            (ctx.gauss_legendre(12), ctx.gauss_legendre(8))
+        sizes = {-1: (48, 32), 0: (24, 16), 1: (12, 8)}[level]
+        return ctx.gauss_legendre(sizes[0]), ctx.gauss_legendre(sizes[1])
     n_needed = max(0.5 * ctx.dps + 6, (ctx.dps - 8) / math.log10(9))
     degree = 1
     while 3 * 2 ** (degree - 1) < n_needed:
@@ -923,7 +929,7 @@ def _rule_error(q, q2, ctx, level=0):
     return np.maximum(est, 4 * float(ctx.eps) * qa)
 
 
-def _panel_sums(lo, hi, sing, f, ctx, level=0):
+def _panel_sums(lo, hi, sing, f, ctx, level=0, fine_only=False):
     """Sums over the panels of each amplitude with the two rules of :func:`_rules`.
 
     ``f(s_nodes, rows)`` evaluates the integrand at nodes of shape (R, k, n) for
@@ -940,7 +946,8 @@ def _panel_sums(lo, hi, sing, f, ctx, level=0):
     sing = np.take_along_axis(sing, order, axis=1)
     counts = active.sum(axis=1)
     out = []
-    for (x, wts) in _rules(ctx, level):
+    rules = _rules(ctx, level)
+    for (x, wts) in (rules[:1] if fine_only else rules):
         x = ctx.array(x) if ctx.is_mp else x
         tot = ctx.zeros_like(np.zeros(N))
         for k in np.unique(counts):
@@ -966,18 +973,38 @@ def _panel_sums(lo, hi, sing, f, ctx, level=0):
                 per_panel = f(s_nodes, rows) @ wts
             tot[rows] = np.sum(per_panel * W[:, :, 0], axis=1)
         out.append(tot)
-    return out
+    return out if not fine_only else [out[0], None]
+
+
+#: added to the rule level of the panels graded towards s = 0 (see _panels, _level_sums)
+_GRADED = 100
 
 
 def _level_sums(lo, hi, sing, levels, f, ctx):
-    """Panel sums of f grouped by the rule level of each panel: (sum, error estimate of the sum)."""
+    """Panel sums of f grouped by the rule level of each panel: (sum, error estimate of the sum).
+
+    The panels graded towards s = 0 (level + _GRADED) are summed with the fine rule only: their ratios
+    and rules were chosen (:func:`_graded_ratios`) so that the non-analytic part errs by less than
+    10^-(digits+2) of the integral on each of them, and every other singularity is at least 3 (s_m),
+    32 (level 1) or rho of :func:`_required_rho` (complex points) half-widths away; their estimate is that
+    bound, 10^-(digits+1) of the sum per panel.  The other panels get the two-rule estimate."""
     total = None
     err = 0.0
+    digits = 17.0 if not ctx.is_mp else ctx.dps + 3.0
     for lev in np.unique(levels):
         cols = levels == lev
-        q, q2 = _panel_sums(lo[:, cols], hi[:, cols], sing[:, cols], f, ctx, int(lev))
+        graded = lev >= _GRADED // 2
+        base = int(lev - _GRADED) if graded else int(lev)
+        q, q2 = _panel_sums(lo[:, cols], hi[:, cols], sing[:, cols], f, ctx, base, fine_only=graded)
         total = q if total is None else total + q
-        err = err + _rule_error(q, q2, ctx, int(lev))
+        if graded:
+            err = err + 10.0 ** -(digits + 1) * int(cols.sum()) * np.abs(np.asarray(ctx.to_float(q), dtype=float))
+        else:
+            err = err + _rule_error(q, q2, ctx, base)
+    if np.any(levels >= _GRADED // 2):
+        # the graded panels' bound is relative to the whole integral
+        err = err + 10.0 ** -(digits + 1) * int((levels >= _GRADED // 2).sum()) * np.abs(
+            np.asarray(ctx.to_float(total), dtype=float))
     return total, err
 
 
