@@ -38,6 +38,8 @@ CASES = [
     ("power n=1.5", PowerLaw(1.0, 1.5), 20_000),
     ("power n=0.5", PowerLaw(1.0, 0.5), 20_000),
     ("power n=7.3", PowerLaw(1.0, 7.3), 20_000),
+    ("power n=0.05", PowerLaw(1.0, 0.05), 20_000),
+    ("power n=100", PowerLaw(1.0, 100), 20_000),
 ]
 ACC_GAMMAS = [1e-6, 1e-3, 0.3, 0.99, 1.01, 3.0, 100.0, 1e4, 1e8]
 MP_GAMMAS = ["0.5", "3", "1e4"]
@@ -127,8 +129,8 @@ def main(argv=None):
         lines.append(f"| {name} | {direct_rate:.3g} | {ir} | {err:.1e} / {es} | {cold30:.0f} | {ms30:.1f} | {refe} | {reft} |")
     lines += [
         "",
-        "Amplitudes log-spaced in gamma/U_Y = 1e-6..1e8 (10^6 for Heaviside, 2e4 otherwise): one untimed call, then
-the mean of three timed calls.  The sweep path builds its interpolant afresh in every call (it is not cached).",
+        "Amplitudes log-spaced in gamma/U_Y = 1e-6..1e8 (10^6 for Heaviside, 2e4 otherwise): one untimed call,",
+        "then the mean of three timed calls.  The sweep path builds its interpolant afresh in every call (no cache).",
         "\"direct\": every amplitude by the exact computation (`moduli(..., method=\"direct\")`).  \"sweep\": the",
         "default for float64 sweeps of >= 2000 amplitudes, a Chebyshev interpolant in log amplitude built from",
         "exact values and checked at points it was not fitted to (vep_exact.amplitude_interpolant); its error",

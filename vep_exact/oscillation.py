@@ -57,14 +57,20 @@ Accuracy and speed (bench/bench_moduli.py, docs/performance_moduli.md)
     loss integral from the per-(n, precision) Chebyshev representation of
     :mod:`vep_exact.power_strain`, so its G'' is a closed form in s_m and its G'
     quadrature evaluates one short series per node.
-    Speed (2-core machine): float64, every amplitude exactly (method="direct"):
-    Heaviside ~1e7 amplitudes/s, Linear and n = 2 2e5-3e5/s, Sin2 ~1e5/s,
-    non-integer n 2e4-3e4/s; float64 sweeps of >= 2000 amplitudes (method
-    "auto") go through the verified interpolant of
-    :mod:`vep_exact.amplitude_interpolant`: 3e5-1.5e6/s for every built-in
-    other than Heaviside.  30 digits: 1-35 ms per amplitude for Heaviside,
-    Linear, n = 2 and Sin2, 40-70 ms for non-integer n after a first call of
-    ~0.2 s that builds its Chebyshev tables.
+    Speed (2-core machine, docs/performance_moduli.md): float64, every amplitude
+    exactly (method="direct"): Heaviside 1.3e7 amplitudes/s, Linear and n = 2
+    1.8e5-3.8e5/s, Sin2 ~9e4/s, non-integer n ~4e4/s; float64 sweeps of >= 2000
+    amplitudes (method "auto", the default) go through the verified interpolant
+    of :mod:`vep_exact.amplitude_interpolant`: 2.7e5-1.6e6/s for every built-in
+    other than Heaviside.  30 digits: 0.5-30 ms per amplitude for Heaviside,
+    Linear, n = 2 and Sin2, 35-45 ms for non-integer n (about 50 ms for n as
+    small as 0.05) after a first call of ~0.2 s that builds its Chebyshev
+    tables at that precision.
+    Panels: graded towards both ends of [s_m, 0] (the t^2 substitution at the
+    square-root end s_m); towards s = 0 for non-integer n with ratios and rule
+    sizes from :func:`_graded_ratios`; split where a power law with n > 2 has
+    complex singularities (x^n = 1) near the real axis
+    (:func:`_split_for_singularities`).
     CustomYield (and any other yield function) goes through its
     loading_strain in U: accurate while U_Y - U_m >> eps U_Y (its error
     estimate says so), not in deep saturation.
