@@ -99,7 +99,10 @@ def bench_case(name, yf, n, quick=False):
             t = time.perf_counter()
             G1, G2, _ = moduli_reference(mat, gi, 1.0, rtol=1e-10)
             times.append(time.perf_counter() - t)
-            errs.append(max(rel(G1, exact.storage), rel(G2, exact.loss) if float(exact.loss) else 0.0))
+            # the reference's error is absolute (ODE tolerances): measure it against max(|G'|, |G''|), not
+            # against a G'' that may be 1e-33 (steep power law at small amplitude)
+            scale = max(abs(float(exact.storage)), abs(float(exact.loss)))
+            errs.append(max(abs(float(G1) - float(exact.storage)), abs(float(G2) - float(exact.loss))) / scale)
         ref_col = (max(errs), 1e3 * sum(times) / len(times))
     return name, direct_rate, interp_rate, err, err_sweep, cold30, ms30, ref_col
 
@@ -118,7 +121,7 @@ def main(argv=None):
         "",
         "| yield function | float64 direct amplitudes/s | float64 sweep (auto) amplitudes/s |"
         " float64 max rel. error vs mp 50 (direct / sweep) | mp 30 digits: first call ms | mp 30 digits ms/amplitude |"
-        " reference (ODE, rtol 1e-10) max rel. error | reference ms/amplitude |",
+        " reference (ODE, rtol 1e-10) max error / max(G', G'') | reference ms/amplitude |",
         "|---|---|---|---|---|---|---|---|",
     ]
     for name, direct_rate, interp_rate, err, err_sweep, cold30, ms30, ref in rows:

@@ -369,3 +369,16 @@ def test_very_large_amplitudes_against_mp30():
     for k, i in enumerate(idx):
         for val, ref in ((ri.storage[i], r30.storage[k]), (ri.loss[i], r30.loss[k])):
             assert abs(mpmath.mpf(float(val)) - ref) <= 1e-13 * abs(ref)
+
+
+def test_pieces_without_amplitudes_are_not_fitted():
+    """Two clusters of amplitudes 7 decades apart: the empty pieces between them cost no exact evaluation."""
+    mat = Material(MU, 0.0, PowerLaw(1.0, 1.5))
+    g = np.concatenate([np.logspace(-3, -2.5, 1000), np.logspace(5, 5.5, 1000)])
+    ri = moduli(mat, g, method="interpolated")
+    stats = dict(ai.LAST_STATS)
+    n_pieces_total = int(np.ceil((np.log(g.max()) - np.log(g.min())) / ai.MAX_WIDTH))
+    assert stats["exact_points"] < n_pieces_total * (ai.NODES + len(ai.CHECK_T)) / 4
+    rd = moduli(mat, g[::37], method="direct")
+    assert np.all(np.abs(ri.storage[::37] - rd.storage) <= ri.storage_error[::37] + rd.storage_error)
+    assert np.all(np.abs(ri.loss[::37] - rd.loss) <= ri.loss_error[::37] + rd.loss_error)

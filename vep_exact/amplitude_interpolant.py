@@ -25,7 +25,7 @@ points of pieces covering [u_min, u_max]:
   values themselves are noisier, to twice their own error estimate and
   4 (p + 2) ulp (a steep power law's G'' moves by p ulp per ulp of U_m:
   conditioning); otherwise it is halved;
-* a piece narrower than 1e-4 in u, or one with a non-positive or non-finite
+* a piece narrower than 1e-4 in u, or holding fewer amplitudes than two fits cost, or one with a non-positive or non-finite
   value (G'' underflowing at tiny amplitudes of a steep power law), is not
   interpolated: its amplitudes get the exact computation; so are the pieces
   left when the exact evaluations would exceed max(4000, N/4).
@@ -158,8 +158,23 @@ def interpolated_moduli(yf, g, exact):
     fallback = []   # (left, right): exact computation of the amplitudes inside
     n_exact = 0
     budget = max(4000, N // 4)  # exact evaluations the interpolant may spend before it gives up splitting
+    u_sorted = np.sort(u)
+    per_piece = NODES + len(CHECK_T)
+
+    def count(l, r):
+        return int(np.searchsorted(u_sorted, r, side="right") - np.searchsorted(u_sorted, l, side="left"))
+
+    def split_or_fallback(l, r, nxt):
+        # halve a failed piece unless computing its own amplitudes exactly is cheaper than refitting it
+        if r - l < 2 * MIN_WIDTH or count(l, r) <= 2 * per_piece:
+            fallback.append((l, r))
+        else:
+            m = (l + r) / 2
+            nxt.extend([(l, m), (m, r)])
+
+    todo = [pc for pc in todo if count(*pc) > 0]  # pieces without amplitudes are never fitted
     while todo:
-        if n_exact + len(todo) * (NODES + len(CHECK_T)) > budget:
+        if n_exact + len(todo) * per_piece > budget:
             fallback.extend(todo)
             break
         t_all = np.concatenate([_CHEB_T, CHECK_T])
@@ -178,8 +193,7 @@ def interpolated_moduli(yf, g, exact):
                 # increases with gamma there): G'' = 0 on the piece, interpolate G' and s_m only
                 qi[1] = 0.0
             if not np.all(np.isfinite(qi)):
-                (fallback if r - l < 4 * MIN_WIDTH else nxt).extend(
-                    [(l, r)] if r - l < 4 * MIN_WIDTH else [(l, (l + r) / 2), ((l + r) / 2, r)])
+                split_or_fallback(l, r, nxt)
                 continue
             C = qi[:, :NODES] @ _DCT.T  # (3, NODES)
             check = _clenshaw(C, np.broadcast_to(CHECK_T, (3, len(CHECK_T))).T).T  # (3, checks)
@@ -194,12 +208,9 @@ def interpolated_moduli(yf, g, exact):
             if ok:
                 err = float(rel[i].max()) + 2 * float(max(dev[0].max(), dev[1].max())) + 4 * 2.0 ** -52
                 accepted.append((l, r, C, err, g2_zero))
-            elif r - l < 2 * MIN_WIDTH:
-                fallback.append((l, r))
             else:
-                m = (l + r) / 2
-                nxt.extend([(l, m), (m, r)])
-        todo = nxt
+                split_or_fallback(l, r, nxt)
+        todo = [pc for pc in nxt if count(*pc) > 0]
     stats = {"pieces": len(accepted), "fallback_pieces": len(fallback), "exact_points": n_exact}
     # evaluate: amplitudes in accepted pieces by their series, the rest exactly
     out = np.zeros((3, len(gp)))
