@@ -27,6 +27,7 @@ from hypothesis import Phase, assume, given, settings
 from hypothesis import strategies as st
 
 from vep_exact import Heaviside, Linear, Material, PowerLaw, Sin2, leg, mp
+from vep_exact.errors import NoConvergence
 from vep_exact.stitch import strain_history
 
 ref = pytest.importorskip("vep_exact.reference")
@@ -471,3 +472,36 @@ def test_custom_long_decimal_power():
         custom.CustomYield("Min(1, (Abs(U)/0.5205726772698942)**1.214)")
     except InvalidParameter:
         pass
+
+
+# ----------------------------------------------------------------------------- found by the thorough profile
+@pytest.mark.xfail(strict=True, raises=NoConvergence, reason="reference.creep_reference at a state exactly at rest (U0 = sigma/mu on an "
+                   "unloading branch, rate ~1e-17): scipy cannot bracket the rate event at t = 0 and the reference "
+                   "raises NoConvergence (it used to jump to U = 0, a wrong number); the exact creep keeps U = U0")
+def test_creep_reference_at_rest():
+    m = Material(0.1, 1.0, Sin2(1.7065107788508171))
+    UY, mu = m.U_Y, 0.1
+    sigma, U0 = -0.46875 * mu * UY, -0.46875 * UY
+    times = list(np.linspace(0, 2.0 * m.relaxation_time, 6))
+    c = creep_mod.creep(m, sigma, times, U0=U0)
+    assert np.max(np.abs(np.asarray(c.U, float) - U0)) <= 1e-15  # at rest: U stays where it is
+    R = ref.creep_reference(m, sigma, times, U0=U0, rtol=1e-11, time_limit=30)
+    assert np.max(np.abs(np.asarray(c.U, float) - R.U)) <= 1e-8 * UY
+
+
+@pytest.mark.xfail(strict=True, raises=NoConvergence, reason="reference.stress_history_reference with LSODA: "
+                   "'Unexpected istate' at "
+                   "t = 9 (the unloading after a step from 1.25 mu U_Y to 0 of PowerLaw n = 2, eta/mu = 4.5) raises "
+                   "NoConvergence")
+def test_stress_history_reference_lsoda_step_to_zero():
+    m = Material(1.5, 6.75, PowerLaw(1.0, 2))
+    lam = m.relaxation_time
+    sig = [1.25 * 1.5, 0.0]
+    starts = [0.0, 2.0 * lam]
+    times = np.linspace(0, 4.0 * lam, 7)
+    res = sh_mod.stress_history(m, list(zip(starts, sig)), times)
+
+    def stress_fn(t):
+        return sig[0] if t < starts[1] else sig[1]
+    R = ref.stress_history_reference(m, starts + [4.0 * lam], stress_fn, rtol=1e-11, t_eval=times, time_limit=30)
+    assert np.max(np.abs(np.asarray(res.U, float) - R.U)) <= 1e-8

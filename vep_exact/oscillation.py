@@ -851,8 +851,9 @@ def _graded_ratio_cache(n, dps, nodes, half_nodes, double_nodes):
         # the other end s_m is >= 32 half-widths away and the analytic part needs few nodes; among the
         # options whose singular part passes, the fewest nodes per unit of log(a)
         best = (2.0, 0, math.inf)
-        for level, N, evals in ((-1, double_nodes[0], sum(double_nodes)), (0, nodes[0], sum(nodes)),
-                                (1, half_nodes[0], sum(half_nodes))):
+        # graded panels are summed with the fine rule only (_level_sums), so a panel costs N evaluations
+        for level, N, evals in ((-1, double_nodes[0], double_nodes[0]), (0, nodes[0], nodes[0]),
+                                (1, half_nodes[0], half_nodes[0])):
             if level == 1 and a > 1 / 16:
                 continue
             for cand in (64.0, 32.0, 16.0, 8.0, 4.0, 2.0):

@@ -400,8 +400,22 @@ class PowerStrain:
         n = self.n
         shape = np.shape(s)
         sf = np.asarray(ctx.to_float(s), dtype=float)
-        w = ctx.exp(s)
-        x = -ctx.expm1(s)
+        # w = e^s and x = 1 - w from one transcendental function: x = -expm1(s) near s = 0 (then w = 1 - x
+        # has no cancellation), w = exp(s) below s = -1/2 (then x = 1 - w >= 0.39 has none)
+        if ctx.is_mp:
+            w = ctx.zeros_like(s)
+            x = ctx.zeros_like(s)
+            top = sf > -0.5
+            if np.any(top):
+                x[top] = -ctx.expm1(s[top])
+                w[top] = 1 - x[top]
+            deep = ~top
+            if np.any(deep):
+                w[deep] = ctx.exp(s[deep])
+                x[deep] = 1 - w[deep]
+        else:
+            w = ctx.exp(s)
+            x = -ctx.expm1(s)
         f = ctx.zeros_like(s) if ctx.is_mp else np.zeros(shape)
         z = ctx.zeros_like(s) if ctx.is_mp else np.zeros(shape)
         v = ctx.zeros_like(s) if ctx.is_mp else np.zeros(shape)

@@ -516,7 +516,10 @@ def _float_engine_body(prob, breaks, U0, *, method, rtol, atol_vec, max_step, ti
                             f"try another method or a larger atol") from None
                     if "different signs" not in str(exc):
                         raise
-                    now = _immediate_event(specs, m, s, y[0], prob.rate, ta, tb, Uy, UY, tiny, math.inf)
+                    # scipy could not bracket an event at the start of the piece: accept a U-threshold only
+                    # if U is within the integration noise of it (any farther one would be a wrong jump)
+                    now = _immediate_event(specs, m, s, y[0], prob.rate, ta, tb, Uy, UY, tiny,
+                                           1e3 * 4 * atol_vec[0])
                     if now is None:
                         raise NoConvergence(f"event location failed near t={ta!r}: {exc}") from None
             if now is not None:
