@@ -425,9 +425,6 @@ def observations(rows, mem):
 
 
 
-SLOW_DPS = 20   # digits of the mp value for the rows whose mp path is slow (Case.slow_mp)
-
-
 def write_accuracy(path, cmd, dps=50):
     spec = importlib.util.spec_from_file_location("vep_test_extremes", os.path.join(ROOT, "tests", "test_extremes.py"))
     tx = importlib.util.module_from_spec(spec)
@@ -440,7 +437,7 @@ def write_accuracy(path, cmd, dps=50):
         a = c.run(FLOAT64)
         t_f = time.perf_counter() - t0
         t0 = time.perf_counter()
-        d_used = SLOW_DPS if c.slow_mp else dps
+        d_used = dps
         b = c.run(mp(d_used))
         t_m = time.perf_counter() - t0
         e = tx.rel_errors(a, b, c.floor)
@@ -464,11 +461,6 @@ def write_accuracy(path, cmd, dps=50):
         f"{dps} digits, and of the numerical reference (`vep_exact.reference`, LSODA, rtol 1e-10 for the moduli, "
         "1e-12 for legs and creep) against the same values.  Inputs are floats and reach the mp path exactly "
         "(their binary value), so the error is the algorithm's, not the decimal rounding of the inputs.",
-        "",
-        f"Rows marked † use mp at {SLOW_DPS} digits instead: the mp path of the general-n power law took "
-        "about 10 s at 20 digits and 90 s at 50 digits for a single amplitude (PowerLaw(1, 0.7), gamma = 1.5, timed "
-        "separately) "
-        "; 20 digits still resolve the float64 error.",
         "",
         "*required* is the float64 relative accuracy the test requires (`Case.tol`, below the library's own error estimates); *meets* says whether the "
         "float64 path meets it.  A row that does not is also an `xfail(strict=True)` test with the reason.",

@@ -44,7 +44,6 @@ class Case:
     tol: float = 1e-12
     reference: object = None
     xfail: str = None
-    slow_mp: bool = False       # mp path too slow for the default test run: TEST_DPS -> 20
     floor: float = 0.0          # absolute error floor (units of the values)
     test_dps: int = None        # digits of the mp comparison in the test run (default TEST_DPS)
     marks: list = field(default_factory=list)
@@ -154,7 +153,7 @@ def _build_cases():
             refr = _moduli_ref(m, [g]) if 0.3 <= e <= 3 else None
             cases.append(Case(f"amp-{name}-1e{e:g}", "gamma/U_Y from 1e-12 to 1e12",
                               f"{name}: G', G'' at gamma/U_Y = 1e{e:g}", run, reference=refr,
-                              slow_mp=name == "PowerLaw(n=0.7)"))
+                              ))
     # 2. gamma -> U_Y (Heaviside: elastic/plastic switch of the cycle) and gamma -> U_y (Linear)
     for side, sgn in (("below", -1), ("above", 1)):
         for k in (4, 8, 12):
@@ -181,7 +180,7 @@ def _build_cases():
                           _leg_case(yf, 0.0, [0.5, 2.0, 20.0]), reference=_leg_ref(yf, 0.0, [0.5, 2.0, 20.0])))
         run, m = _moduli_case(yf, [2.0])
         cases.append(Case(f"n-{n:g}-moduli", "n -> 0 (0.05) and n up to 1000",
-                          f"PowerLaw n={n:g}: G', G'' at gamma = 2 U_Y", run, slow_mp=n < 100,
+                          f"PowerLaw n={n:g}: G', G'' at gamma = 2 U_Y", run,
                           test_dps=20, reference=_moduli_ref(m, [2.0])))
     # 5. eta / mu from 1e-8 to 1e8 (moduli and creep)
     for q in (1e-8, 1e8):
@@ -219,7 +218,7 @@ def _build_cases():
                                   "t/lambda = 1, 10, 50",
                                   _creep_case(mc, s, ts),
                                   reference=_creep_ref(mc, s, ts) if k == 6 else None,
-                                  slow_mp=name == "Sin2"))
+                                  ))
     # 8. long times
     for name, yf in (("Heaviside", Heaviside(1.0)), ("Linear(U_y=0.3)", Linear(1.0, 0.3)),
                      ("PowerLaw(n=2)", PowerLaw(1.0, 2))):
@@ -258,20 +257,8 @@ def _params():
     return out
 
 
-SLOW = os.environ.get("VEP_SLOW_TESTS", "") not in ("", "0")
-
-
 @pytest.mark.parametrize("case", _params())
 def test_float64_against_mp(case):
-    if case.slow_mp and not SLOW:
-        # the mp path of these rows takes 5-30 s: the default run holds float64 against the
-        # numerical reference instead (VEP_SLOW_TESTS=1 runs the mp comparison; the table has both)
-        if case.reference is None:
-            pytest.skip("mp path slow; set VEP_SLOW_TESTS=1")
-        a, r = case.run(FLOAT64), case.reference()
-        assert rel_errors(a, r, max(case.floor, 1e-300)) <= 1e-7 or \
-            max(abs(_f(x) - _f(y)) for x, y in zip(a, r)) <= 1e-8 * max(abs(_f(y)) for y in r)
-        return
     a, b = evaluate_case(case, case.test_dps or TEST_DPS)
     assert len(a) == len(b)
     assert all(math.isfinite(_f(x)) or math.isinf(_f(y)) for x, y in zip(a, b))
