@@ -16,7 +16,6 @@ The same CASES list generates docs/accuracy.md:  python bench/accuracy_table.py
 from __future__ import annotations
 
 import math
-import os
 from dataclasses import dataclass, field
 
 import numpy as np

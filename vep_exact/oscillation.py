@@ -1026,7 +1026,6 @@ def _gprime_plastic(st, ctx):
     g = st.gamma[idx]
     sm = st.sm[idx]
     Um = st.Um[idx]
-    Uy = sp.Uy
     ratio = np.asarray(ctx.to_float(g), dtype=float) / float(sp.UY)
     digits = 17.0 if not ctx.is_mp else ctx.dps + 3.0
     Sstar_f = digits * math.log(10) + 4 + 0.5 * np.log(np.maximum(ratio, 1.0))
@@ -1259,9 +1258,8 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto") -> Modul
     yf = material.yield_function
     if method not in ("auto", "direct", "interpolated"):
         raise InvalidParameter(f"method={method!r} must be 'auto', 'direct' or 'interpolated'")
-    from .yielding import Heaviside, Linear, PowerLaw, Sin2
-
     from . import amplitude_interpolant as _ai
+    from .yielding import Linear, PowerLaw, Sin2
 
     builtin = isinstance(yf, (Linear, PowerLaw, Sin2))
     if method == "interpolated" and (ctx.is_mp or not builtin):

@@ -36,7 +36,6 @@ the caller's number context (float64 needs no mpmath) and is cached per (n, cont
 from __future__ import annotations
 
 import math
-from contextlib import nullcontext as _nullcontext
 from functools import lru_cache
 
 import numpy as np
