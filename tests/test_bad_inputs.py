@@ -5,8 +5,7 @@ NaN, never a bare TypeError/ZeroDivisionError from deep inside).  CLI (through
 :func:`vep_exact.cli.main`): exit status 2, exactly one stderr line starting
 with ``vep: error:``, no traceback.
 
-Rows whose module does not exist yet are skipped; a row that shows a bug is
-marked ``xfail(strict=True)`` with the reason (and listed in the report).
+A row that shows a bug is marked ``xfail(strict=True)`` with the reason (and listed in the report).
 """
 
 from __future__ import annotations
@@ -23,10 +22,7 @@ NAN, INF = float("nan"), float("inf")
 
 
 def _mod(name):
-    try:
-        return importlib.import_module(f"vep_exact.{name}")
-    except ModuleNotFoundError:
-        pytest.skip(f"vep_exact.{name} does not exist yet")
+    return importlib.import_module(f"vep_exact.{name}")
 
 
 def _yf():
@@ -393,10 +389,6 @@ def _cli_rows():
 def test_cli_bad_input(argv, sweep_files, capsys):
     from vep_exact import cli
 
-    command = argv[0]
-    if not command.startswith("-") and command != "frobnicate" and \
-            importlib.util.find_spec(f"vep_exact.commands.{command}") is None:
-        pytest.skip(f"vep {command} does not exist yet")
     argv = [a.format(**sweep_files) for a in argv]
     try:
         status = cli.main(argv)

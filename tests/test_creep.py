@@ -186,7 +186,7 @@ def test_mp_d_vs_2d(name):
 
 # ---------------------------------------------------------------- closed forms re-derived with sympy
 def test_heaviside_yield_time_long_time_rate_eta_eff_sympy():
-    sp = pytest.importorskip("sympy")
+    import sympy as sp
     t, lam, s, UY, mu, sig, eta = sp.symbols("t lambda s U_Y mu sigma eta", positive=True)
     U = sp.Function("U")
     sol = sp.dsolve(sp.Eq(lam * U(t).diff(t), s - U(t)), U(t), ics={U(0): 0}).rhs
@@ -216,7 +216,7 @@ def test_heaviside_yield_time_long_time_rate_eta_eff_sympy():
 
 def test_linear_closed_inverse_sympy():
     """kappa = int_w^w0 dw/(w (w+g)) inverts to w = w0 e^{-g kappa}/(1 + w0 kappa (1-e^{-g kappa})/(g kappa))."""
-    sp = pytest.importorskip("sympy")
+    import sympy as sp
     w, w0, g, k, x = sp.symbols("w w0 g kappa x", positive=True)
     kap = sp.integrate(1 / (x * (x + g)), (x, w, w0))
     winv = w0 * sp.exp(-g * k) / (1 + w0 * k * (1 - sp.exp(-g * k)) / (g * k))
@@ -398,7 +398,6 @@ def test_phase_trajectory_lies_on_the_stress_line():
 
 
 def test_plot_phase_if_matplotlib():
-    pytest.importorskip("matplotlib")
     import matplotlib
 
     matplotlib.use("Agg")

@@ -34,15 +34,6 @@ def heaviside_closed_form(material, x):
     return gp, gpp
 
 
-def _has_engine():
-    try:
-        from vep_exact.oscillation import moduli  # noqa: F401
-    except ImportError:
-        return False
-    return True
-
-
-needs_engine = pytest.mark.skipif(not _has_engine(), reason="vep_exact.oscillation not available yet")
 
 
 # ----------------------------------------------------------------------------- the stand-in itself
@@ -110,7 +101,6 @@ def test_coefficient_limits():
         asymptotic_coefficient("bingham")
 
 
-@needs_engine
 @pytest.mark.parametrize("yf", [Heaviside(1.0), Linear(1.0, 0.5), PowerLaw(1.0, 2), PowerLaw(1.0, 3.5), Sin2(1.0)],
                          ids=lambda y: f"{y.kind}")
 def test_coefficient_against_library_moduli(yf):
@@ -160,7 +150,6 @@ def test_recipe_heaviside_closed_form():
     assert recipe(Sweep(g2, gp2, gpp2, np.full_like(g2, 2 * math.pi))).eta == pytest.approx(eta, rel=1e-12)
 
 
-@needs_engine
 @pytest.mark.parametrize("kind,shape", [("heaviside", {}), ("linear", {"U_y": 0.5}), ("linear", {"U_y": 0.0}),
                                         ("linear", {"U_y": 0.75}), ("power", {"n": 2.0}), ("power", {"n": 1.0}),
                                         ("power", {"n": 0.5}), ("power", {"n": 3.5}), ("sin2", {})], ids=str)
@@ -330,7 +319,6 @@ def test_fit_bad_inputs():
         fit_sweep(g, gp, gpp, model=m, fix={"mu": 1}, free=["mu"])
 
 
-@needs_engine
 @pytest.mark.parametrize("kind,truth,level,seed", [
     ("heaviside", {}, 0.03, 11),
     ("power", {"n": 2.0}, 0.02, 12),
@@ -347,7 +335,6 @@ def test_fit_library_model_within_3_sigma(kind, truth, level, seed):
     _within(fit, dict({"mu": mu, "eta": eta, "U_Y": UY}, **truth))
 
 
-@needs_engine
 def test_model_comparison_prefers_the_true_yield_function():
     mu, eta, UY = 100.0, 15.0, 0.2
     g = UY * np.geomspace(1e-2, 30, 30)
@@ -366,7 +353,7 @@ def test_model_comparison_prefers_the_true_yield_function():
 
 
 def test_plot_writes_a_file(tmp_path):
-    pytest.importorskip("matplotlib")
+    import matplotlib  # noqa: F401 (a test dependency: fail, never skip)
     g, gp, gpp = _sweep("heaviside", 1.0, 0.1, 0.1, model=heaviside_closed_form)
     fit = fit_sweep(g, gp, gpp, model=heaviside_closed_form)
     out = tmp_path / "fit.png"
@@ -409,7 +396,6 @@ def test_cli_fit_recipe_json_and_errors(tmp_path, capsys):
     assert "line 3" in capsys.readouterr().err
 
 
-@needs_engine
 def test_cli_fit_library(tmp_path, capsys):
     import json
 
@@ -430,10 +416,9 @@ def test_cli_fit_library(tmp_path, capsys):
     assert abs(math.log(cur[-1]["Gp_fit"] / cur[-1]["Gp"]) - cur[-1]["residual_Gp"]) < 1e-12
     assert main(["fit", str(p), "--yield", "power", "--fix", "n=2"]) == 0
     assert "U_Y" in capsys.readouterr().out
-    if pytest.importorskip("matplotlib"):
-        out = tmp_path / "p.png"
-        assert main(["fit", str(p), "--yield", "sin2", "--plot", str(out)]) == 0
-        assert out.stat().st_size > 1000
+    out = tmp_path / "p.png"
+    assert main(["fit", str(p), "--yield", "sin2", "--plot", str(out)]) == 0
+    assert out.stat().st_size > 1000
 
 
 # ----------------------------------------------------------------------------- properties

@@ -64,7 +64,7 @@ def test_lissajous_and_plot(tmp_path):
     e, r, s = lissajous(c, points=64)
     assert e.shape == r.shape == s.shape == (64,)
     assert abs(np.max(e) - 1.5) < 1e-12
-    pytest.importorskip("matplotlib")
+    import matplotlib  # noqa: F401 (a test dependency: fail, never skip)
     f = plot_lissajous(c, str(tmp_path / "l.png"), points=64)
     assert (tmp_path / "l.png").stat().st_size > 1000
 

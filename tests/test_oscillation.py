@@ -505,7 +505,7 @@ def test_paper_large_amplitude_coefficient_is_a_slip():
 def test_custom_yield_goes_through_the_generic_route():
     """CustomYield (user formula) through loading_strain agrees with the built-in power law below saturation,
     and deep saturation raises a clear NoConvergence instead of a silent inf."""
-    custom = pytest.importorskip("vep_exact.custom")
+    from vep_exact import custom
     from vep_exact.errors import NoConvergence
 
     cy = custom.CustomYield("Min(1, (Abs(U)/0.2)**3)")

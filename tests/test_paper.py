@@ -20,7 +20,7 @@ import random
 import numpy as np
 import pytest
 
-pytest.importorskip("matplotlib")
+import matplotlib  # noqa: E402,F401 (a test dependency: fail, never skip)
 
 from vep_exact import cli
 from vep_exact.context import mp

@@ -30,7 +30,7 @@ from vep_exact import Heaviside, Linear, Material, PowerLaw, Sin2, leg, mp
 from vep_exact.errors import NoConvergence
 from vep_exact.stitch import strain_history
 
-ref = pytest.importorskip("vep_exact.reference")
+from vep_exact import reference as ref  # noqa: E402
 
 
 #: expensive properties do not shrink (a failing example is printed as found)
@@ -151,7 +151,7 @@ def test_path_continuity_at_joints(yf, pts, frac):
 
 
 # ----------------------------------------------------------------------------- the periodic cycle
-osc = pytest.importorskip("vep_exact.oscillation")
+from vep_exact import oscillation as osc  # noqa: E402
 
 
 def _gauss_period(cyc, nodes=20, panels=16):
@@ -290,7 +290,7 @@ def test_moduli_mp_d_against_2d(m, gr):
 
 
 # ----------------------------------------------------------------------------- creep and stress histories
-creep_mod = pytest.importorskip("vep_exact.creep")
+from vep_exact import creep as creep_mod  # noqa: E402
 
 
 # stress levels: 0 or |sigma| >= 1e-6 mu U_Y (tinier stresses: see the xfail tests below)
@@ -316,7 +316,7 @@ def test_creep_against_reference(m, sr, u0, tmax):
     assert np.max(np.abs(np.asarray(c.strain, float) - R.strain)) <= 1e-7 * escale
 
 
-sh_mod = pytest.importorskip("vep_exact.stress_history")
+from vep_exact import stress_history as sh_mod  # noqa: E402
 
 
 @given(m=materials(kinds=("heaviside", "linear", "power_int", "sin2"), min_eta=0.05),
@@ -372,7 +372,7 @@ def test_creep_vanishing_stress():
 
 
 # ----------------------------------------------------------------------------- random CustomYield
-custom = pytest.importorskip("vep_exact.custom")
+from vep_exact import custom  # noqa: E402
 
 
 @given(UY=st.floats(0.05, 2.0), r=st.one_of(st.just(0.0), st.floats(1e-3, 0.9)), u0=st.floats(-1.0, 1.0),

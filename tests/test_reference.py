@@ -24,7 +24,7 @@ from vep_exact.reference import (
     stress_history_reference,
 )
 
-pytest.importorskip("scipy")
+import scipy  # noqa: E402,F401 (a test dependency: fail, never skip)
 
 RTOL = 1e-10
 

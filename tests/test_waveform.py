@@ -86,7 +86,6 @@ def test_fft_of_written_samples_gives_the_exact_moduli(name, fmt, tmp_path):
 
 @pytest.mark.parametrize("name", list(MATERIALS))
 def test_harmonics_present_and_higher_harmonics_by_fft(name):
-    pytest.importorskip("vep_exact.laos")
     mat, g, om = MATERIALS[name], GAMMA[name], 1.0
     w = waveform(mat, g, om, points_per_cycle=4096, cycles=1, n_harmonics=9)
     assert list(w.harmonics["k"]) == [1, 3, 5, 7, 9]
@@ -106,7 +105,6 @@ def test_chebyshev_coefficients_rebuild_the_elastic_and_viscous_stresses(name):
     """Ewoldt et al. (2008): sigma'(x) = gamma sum e_n T_n(x), x = strain/gamma, and
     sigma''(y) = gamma omega sum v_n T_n(y), y = rate/(gamma omega); sigma' and sigma'' are
     rebuilt from the samples alone (mean and half-difference at equal strain, opposite rate)."""
-    pytest.importorskip("vep_exact.laos")
     from numpy.polynomial import chebyshev as C
 
     mat, g, om = MATERIALS[name], GAMMA[name], 1.3
@@ -158,7 +156,7 @@ def test_lissajous_area_and_periodicity(name):
 
 def test_custom_yield_function_waveform(tmp_path):
     """A user formula that coincides with PowerLaw(0.2, 3) below U_Y gives the same samples (slow path: few points)."""
-    custom = pytest.importorskip("vep_exact.custom")
+    from vep_exact import custom
     mat = Material(100.0, 15.0, custom.CustomYield("Min(1, (Abs(U)/0.2)**3)"))
     w = waveform(mat, 0.5, 1.0, points_per_cycle=8, cycles=1, analysis=False)  # its moduli are slow quadratures
     assert w.storage is None and "Gp_exact" not in w.csv_text()
