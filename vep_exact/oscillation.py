@@ -85,7 +85,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from .context import FLOAT64, as_context
+from .context import as_context
 from .errors import InvalidParameter, NoConvergence, check_positive
 
 __all__ = [
@@ -222,7 +222,6 @@ def _tan_series_coeffs(nterms):
             a[j - 1] = j * (a[j - 1] - a[j])
         B.append(a[0])  # B_1 = +1/2 here, unused
     out = []
-    fact = 1
     for n in range(1, nterms + 1):
         fact_2n = math.factorial(2 * n)
         c = Fraction(2 ** (2 * n) * (2 ** (2 * n) - 1)) * abs(B[2 * n]) / fact_2n * Fraction(2 * n - 1, 2 * n)
@@ -438,7 +437,6 @@ class _Sin2S(_SParam):
             p = p * y2
             if np.all(np.asarray(ctx.fabs(term) <= ctx.eps * 0.0625 * ctx.fabs(total) + (total == 0), dtype=bool)):
                 break
-        wm = self.UY * ctx.exp(sm)
         yb = ctx.where(small, 1 + 0 * y, y)
         smb = ctx.where(small, 0 * sm - 1, sm)
         wmb = self.UY * ctx.exp(smb)
@@ -491,9 +489,6 @@ class _PowerNS(_SParam):
     def Lp(self, s, M):
         return self.ps.f0(s) * _s(self.UY)
 
-    def dLp(self, sm, s, M):
-        return self.Lp(sm, M) - self.Lp(s, M)
-
     def DE(self, smm, Lpm, Umm, s):
         f, w, z, v = self.ps.evaluate(0, s)
         L = f * _s(self.UY)
@@ -503,10 +498,6 @@ class _PowerNS(_SParam):
         f, w, z, v = self.ps.evaluate(0, s)
         return -(w / v) * _s(self.UY)
 
-    def r(self, s, M):
-        f, w, z, v = self.ps.evaluate(0, s)
-        return (z * w / v) * _s(self.UY)
-
     def G2(self, sm, ctx):
         return self.ps.f1(sm) * (_s(self.UY) * _s(self.UY))
 
@@ -514,10 +505,6 @@ class _PowerNS(_SParam):
         big = c > self.UY
         cs = ctx.where(big, 0 * c, c)
         return ctx.where(big, -self.n * c / self.UY, ctx.log1p(-cs / (2 * self.UY)))
-
-
-def ctx_where(ctx, cond, a, b):
-    return ctx.where(cond, a, b)
 
 
 class _GenericS(_SParam):
@@ -713,8 +700,7 @@ def _required_rho(ctx):
     """Bernstein parameter a singularity of the integrand must exceed for a panel: rho^-2N below the target,
     and at least 3 (the convergence rate :func:`_rule_error` assumes)."""
     N = len(_rules(ctx)[0][0])
-    digits = 17.0 if not ctx.is_mp else ctx.dps + 3.0
-    return max(3.0, 10.0 ** ((digits + 2) / (2 * N)))
+    return max(3.0, 10.0 ** ((_digits(ctx) + 2) / (2 * N)))
 
 
 def _ellipse_clear(a, b, pts, rho):
@@ -997,7 +983,7 @@ def _level_sums(lo, hi, sing, levels, f, ctx):
     bound, 10^-(digits+1) of the sum per panel.  The other panels get the two-rule estimate."""
     total = None
     err = 0.0
-    digits = 17.0 if not ctx.is_mp else ctx.dps + 3.0
+    digits = _digits(ctx)
     for lev in np.unique(levels):
         cols = levels == lev
         graded = lev >= _GRADED // 2
@@ -1015,44 +1001,63 @@ def _level_sums(lo, hi, sing, levels, f, ctx):
     return total, err
 
 
+def _digits(ctx):
+    """Decimal digits the quadratures aim at: 17 in float64, dps + 3 in mp."""
+    return 17.0 if not ctx.is_mp else ctx.dps + 3.0
+
+
+@dataclass(frozen=True)
+class _PlasticRows:
+    """The plastic amplitudes of a cycle state and their panels on [max(s_m, -S*), 0]."""
+
+    idx: np.ndarray       # rows of the state that are plastic
+    sm: object
+    Um: object
+    Lpm: object
+    gf: np.ndarray        # their amplitudes as float64
+    Sstar_f: np.ndarray   # truncation depth of each amplitude
+    panels: tuple         # (lo, hi, singular, levels) of :func:`_panels`
+
+
+def _plastic_rows(st, ctx, extra, log_weight):
+    """The shared set-up of the two quadratures: S* = digits ln 10 + extra + log_weight log(max(gamma/U_Y, 1))
+    (the integrands decay like e^s, times a power of gamma), or None without plastic amplitudes."""
+    sp = st.sp
+    idx = np.nonzero(~st.elastic)[0]
+    if len(idx) == 0:
+        return None
+    sm = st.sm[idx]
+    gf = np.asarray(ctx.to_float(st.gamma[idx]), dtype=float)
+    Sstar_f = _digits(ctx) * math.log(10) + extra + log_weight * np.log(np.maximum(gf / float(sp.UY), 1.0))
+    panels = _panels(sm, ctx.array(Sstar_f), ctx, getattr(sp, "graded_top", 0.0),
+                     getattr(sp, "singular_points", None))
+    return _PlasticRows(idx, sm, st.Um[idx], st.Lpm[idx], gf, Sstar_f, panels)
+
+
 def _gprime_plastic(st, ctx):
     """(2/(pi gamma^2)) int_{U_y}^{U_m} sqrt(gamma^2 - eps_up^2) dU over the plastic amplitudes, and its error."""
     sp = st.sp
-    idx = np.nonzero(~st.elastic)[0]
     out = ctx.zeros_like(st.gamma)
     err = np.zeros(len(st.gamma))
-    if len(idx) == 0:
+    pr = _plastic_rows(st, ctx, 4.0, 0.5)
+    if pr is None:
         return out, err
-    g = st.gamma[idx]
-    sm = st.sm[idx]
-    Um = st.Um[idx]
-    ratio = np.asarray(ctx.to_float(g), dtype=float) / float(sp.UY)
-    digits = 17.0 if not ctx.is_mp else ctx.dps + 3.0
-    Sstar_f = digits * math.log(10) + 4 + 0.5 * np.log(np.maximum(ratio, 1.0))
-    Sstar = ctx.array(Sstar_f)
-    lo, hi, sing, levels = _panels(sm, Sstar, ctx, getattr(sp, "graded_top", 0.0),
-                                   getattr(sp, "singular_points", None))
-
-    Lpm_all = st.Lpm[idx]
-
-    def integrand(s, smm, Lpm, Umm):
-        D, E, w = sp.DE(smm, Lpm, Umm, s)
-        with np.errstate(all="ignore"):
-            val = ctx.sqrt(ctx.where(D > 0, D, 0 * D) * E) * w
-        return val
 
     def f(s_nodes, rows):
-        return integrand(s_nodes, sm[rows][:, None, None], Lpm_all[rows][:, None, None], Um[rows][:, None, None])
+        D, E, w = sp.DE(pr.sm[rows][:, None, None], pr.Lpm[rows][:, None, None], pr.Um[rows][:, None, None], s_nodes)
+        with np.errstate(all="ignore"):
+            return ctx.sqrt(ctx.where(D > 0, D, 0 * D) * E) * w
 
+    lo, hi, sing, levels = pr.panels
     q, e_rule = _level_sums(lo, hi, sing, levels, f, ctx)
+    g = st.gamma[pr.idx]
     # divide by gamma twice (gamma^2 overflows float64 above 1.3e154)
-    val = 2 * (q / g) / (ctx.pi * g)
-    gf = np.asarray(ctx.to_float(g), dtype=float)
-    e_quad = e_rule / gf * 2 / (math.pi * gf)
+    out[pr.idx] = 2 * (q / g) / (ctx.pi * g)
+    e_quad = e_rule / pr.gf * 2 / (math.pi * pr.gf)
     # tail beyond S*: int sqrt(D E) w ds <= 2 gamma a e^{-S*}
-    tail = 2 * 2 * float(sp.a) * np.exp(-Sstar_f) / (math.pi * np.asarray(ctx.to_float(g), dtype=float))
-    out[idx] = val
-    err[idx] = e_quad + tail * np.asarray(np.asarray(ctx.to_float(sm), dtype=float) < -Sstar_f, dtype=float)
+    tail = 2 * 2 * float(sp.a) * np.exp(-pr.Sstar_f) / (math.pi * pr.gf)
+    truncated = np.asarray(ctx.to_float(pr.sm), dtype=float) < -pr.Sstar_f
+    err[pr.idx] = e_quad + tail * truncated
     return out, err
 
 
@@ -1065,21 +1070,14 @@ def _gsecond_quad(st, ctx):
     integrand decays like |s| e^s (truncated at -S*, tail bounded).
     """
     sp = st.sp
-    idx = np.nonzero(~st.elastic)[0]
     out = ctx.zeros_like(st.gamma)
     err = np.zeros(len(st.gamma))
-    if len(idx) == 0:
+    pr = _plastic_rows(st, ctx, 6.0, 1.0)
+    if pr is None:
         return out, err
-    sm = st.sm[idx]
-    Um = st.Um[idx]
-    Lpm = st.Lpm[idx]
-    ratio = np.asarray(ctx.to_float(st.gamma[idx]), dtype=float) / float(sp.UY)
-    digits = 17.0 if not ctx.is_mp else ctx.dps + 3.0
-    Sstar_f = digits * math.log(10) + 6 + np.log(np.maximum(ratio, 1.0))
-    Sstar = ctx.array(Sstar_f)
-    trunc = np.asarray(sm <= -Sstar, dtype=bool)
-    lo, hi, sing, levels = _panels(sm, Sstar, ctx, getattr(sp, "graded_top", 0.0),
-                                   getattr(sp, "singular_points", None))
+    idx, Um, Lpm, Sstar_f = pr.idx, pr.Um, pr.Lpm, pr.Sstar_f
+    trunc = np.asarray(pr.sm <= ctx.array(-Sstar_f), dtype=bool)
+    lo, hi, sing, levels = pr.panels
 
     def f(s_nodes, rows):
         with np.errstate(all="ignore"):
@@ -1388,7 +1386,6 @@ def periodic_cycle(material, gamma, omega=1, ctx=None, dps=None) -> PeriodicCycl
     times, strains = [], []
     for seg in path.segments[1:]:
         e = seg.eps0
-        up = seg.direction > 0 if seg is not path.segments[0] else True
         # the joint lies on the leg of the previous segment's direction: asin maps [-g, g] to [-T/4, T/4]
         base = ctx.asin(ctx.where(e / g > 1, 1 + 0 * e, ctx.where(e / g < -1, -1 + 0 * e, e / g)))
         strains.append(e)

@@ -464,9 +464,8 @@ class PowerStrain:
                 edges_f = part["y_edges"]
                 idx = np.clip(np.searchsorted(edges_f, yf[b1], side="right") - 1, 0, len(edges_f) - 2)
                 if ctx.is_mp:
-                    e = part["edges"]
-                    lo = np.array([e[i] for i in idx], dtype=object)
-                    hi = np.array([e[i + 1] for i in idx], dtype=object)
+                    e = np.array(part["edges"], dtype=object)
+                    lo, hi = e[idx], e[idx + 1]
                 else:
                     lo, hi = edges_f[idx], edges_f[idx + 1]
                 t = (2 * yy - (lo + hi)) / (hi - lo)
