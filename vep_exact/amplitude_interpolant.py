@@ -45,6 +45,9 @@ import math
 
 import numpy as np
 
+from .chebyshev import chebyshev_points, clenshaw
+from .context import FLOAT64
+
 __all__ = ["interpolated_moduli", "AUTO_MIN", "NODES"]
 
 NODES = 16
@@ -58,20 +61,13 @@ CHECK_T = np.array([-0.8137, -0.3091, 0.2718, 0.7071])
 #: counts of the last call (pieces, fallback pieces, exact evaluations, directly computed amplitudes)
 LAST_STATS = {}
 
-_j = np.arange(NODES)
-_CHEB_T = np.cos(np.pi * (_j + 0.5) / NODES)
-_cos = np.cos(np.pi * np.arange(4 * NODES) / (2 * NODES))
-_DCT = _cos[(np.arange(NODES)[:, None] * (2 * _j + 1)[None, :]) % (4 * NODES)] * (2.0 / NODES)
+_CHEB_T, _table = chebyshev_points(NODES, FLOAT64)
+_DCT = _table * (2.0 / NODES)
 
 
 def _clenshaw(C, t):
-    """sum_k C[..., k] T_k(t) with C[..., 0] the full a_0 (the series is a_0/2 + ...); C: (M, N), t: (M,)."""
-    b1 = np.zeros_like(t)
-    b2 = np.zeros_like(t)
-    two_t = 2 * t
-    for k in range(C.shape[-1] - 1, 0, -1):
-        b1, b2 = C[..., k] + two_t * b1 - b2, b1
-    return 0.5 * C[..., 0] + t * b1 - b2
+    """sum_k C[..., k] T_k(t) with C[..., 0] the full a_0 (the series is a_0/2 + ...)."""
+    return clenshaw([0.5 * C[..., 0]] + [C[..., k] for k in range(1, C.shape[-1])], t)
 
 
 def _small_amplitude_power(yf):

@@ -209,15 +209,11 @@ class MPContext:
         m = self._mp
         if not x:
             return m.zero
-        prec = m.prec
         mag = m.mag(x)
-        if mag < -prec:
+        if mag < -m.prec:
             return x + x * x / 2
-        m.prec = prec + 10 + max(0, -mag)
-        try:
+        with m.extraprec(10 + max(0, -mag)):
             r = m.exp(x) - 1
-        finally:
-            m.prec = prec
         return +r
 
     def _log1p(self, x):
@@ -225,12 +221,8 @@ class MPContext:
         m = self._mp
         if abs(x) < 0.5:
             return m.log1p(x)
-        prec = m.prec
-        m.prec = prec + 10
-        try:
+        with m.extraprec(10):
             r = m.log(1 + x)
-        finally:
-            m.prec = prec
         return +r
 
     def _omega_large(self, x):
