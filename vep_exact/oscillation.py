@@ -751,7 +751,7 @@ def _split_for_singularities(lo, hi, sg, levels, pts, ctx):
             cols_sg.append(sg[:, j] & (i == 0))
             cols_lev.append(levels[j])
     return (np.stack(cols_lo, axis=1), np.stack(cols_hi, axis=1), np.stack(cols_sg, axis=1),
-            np.asarray(cols_lev))
+            np.asarray(cols_lev, dtype=int).reshape(-1, 2))
 
 
 def _panels(sm, Sstar, ctx, graded_top=0.0, singular_points=None):
@@ -763,8 +763,8 @@ def _panels(sm, Sstar, ctx, graded_top=0.0, singular_points=None):
     ``singular_points`` (complex array): singularities of the integrand off the real axis (a power law
     with n > 2: where x^n = 1, x = 1 - e^s); every panel is split until they lie outside its Bernstein
     ellipse of :func:`_required_rho` (:func:`_split_for_singularities`).
-    Returns (lo, hi, singular) arrays of shape (N, P) and the rule level of each panel (P,): 1 for the
-    deep graded panels that the half-size rules of :func:`_rules` resolve, else 0.
+    Returns (lo, hi, singular) arrays of shape (N, P) and ``levels`` (P, 2): per panel the rule level of
+    :func:`_rules` (-1, 0, 1; only graded panels differ from 0) and 1 if it is graded towards s = 0.
     """
     N = len(sm)
     L = ctx.where(sm > -Sstar, -sm, Sstar + 0 * sm)
@@ -784,12 +784,12 @@ def _panels(sm, Sstar, ctx, graded_top=0.0, singular_points=None):
         los.append(-h0 * fracs[-1])
         his.append(0 * h0)
         sing.append(np.zeros(N, dtype=bool))
-        levels.append((grading[-1][1] if grading else 0) + _GRADED)
+        levels.append((grading[-1][1] if grading else 0, 1))
         for k in range(len(grading) - 1, -1, -1):
             los.append(-h0 * fracs[k])
             his.append(-h0 * fracs[k + 1])
             sing.append(np.zeros(N, dtype=bool))
-            levels.append(grading[k][1] + _GRADED)
+            levels.append((grading[k][1], 1))
         tops = list(edges[1:])
         # first fixed panel now starts at -h0: make the top sequence start there
         tops[0] = 0.25
@@ -807,11 +807,11 @@ def _panels(sm, Sstar, ctx, graded_top=0.0, singular_points=None):
         los.append(lo_)
         his.append(hi_)
         sing.append(has_sing & (j == 0))
-    levels += [0] * (len(los) - len(levels))
+    levels += [(0, 0)] * (len(los) - len(levels))
     lo = np.stack(los, axis=1)
     hi = np.stack(his, axis=1)
     sg = np.stack(sing, axis=1)
-    levels = np.asarray(levels)
+    levels = np.asarray(levels, dtype=int).reshape(-1, 2)
     # drop panels that are empty for every amplitude
     keep = np.any(np.asarray(hi - lo > 0, dtype=bool), axis=0)
     lo, hi, sg, levels = lo[:, keep], hi[:, keep], sg[:, keep], levels[keep]
@@ -969,14 +969,11 @@ def _panel_sums(lo, hi, sing, f, ctx, level=0, fine_only=False):
     return out if not fine_only else [out[0], None]
 
 
-#: added to the rule level of the panels graded towards s = 0 (see _panels, _level_sums)
-_GRADED = 100
-
-
 def _level_sums(lo, hi, sing, levels, f, ctx):
     """Panel sums of f grouped by the rule level of each panel: (sum, error estimate of the sum).
 
-    The panels graded towards s = 0 (level + _GRADED) are summed with the fine rule only: their ratios
+    ``levels`` has a row (rule level, graded) per panel.  The panels graded towards s = 0 are summed with
+    the fine rule only: their ratios
     and rules were chosen (:func:`_graded_ratios`) so that the non-analytic part errs by less than
     10^-(digits+2) of the integral on each of them, and every other singularity is at least 3 (s_m),
     32 (level 1) or rho of :func:`_required_rho` (complex points) half-widths away; their estimate is that
@@ -984,19 +981,19 @@ def _level_sums(lo, hi, sing, levels, f, ctx):
     total = None
     err = 0.0
     digits = _digits(ctx)
-    for lev in np.unique(levels):
-        cols = levels == lev
-        graded = lev >= _GRADED // 2
-        base = int(lev - _GRADED) if graded else int(lev)
+    graded_cols = levels[:, 1] == 1
+    for lev, graded in np.unique(levels, axis=0):
+        cols = (levels[:, 0] == lev) & (levels[:, 1] == graded)
+        base, graded = int(lev), bool(graded)
         q, q2 = _panel_sums(lo[:, cols], hi[:, cols], sing[:, cols], f, ctx, base, fine_only=graded)
         total = q if total is None else total + q
         if graded:
             err = err + 10.0 ** -(digits + 1) * int(cols.sum()) * np.abs(np.asarray(ctx.to_float(q), dtype=float))
         else:
             err = err + _rule_error(q, q2, ctx, base)
-    if np.any(levels >= _GRADED // 2):
+    if np.any(graded_cols):
         # the graded panels' bound is relative to the whole integral
-        err = err + 10.0 ** -(digits + 1) * int((levels >= _GRADED // 2).sum()) * np.abs(
+        err = err + 10.0 ** -(digits + 1) * int(graded_cols.sum()) * np.abs(
             np.asarray(ctx.to_float(total), dtype=float))
     return total, err
 
