@@ -22,7 +22,7 @@ import numpy as np
 
 from .context import as_context
 from .creep import _check_material, _check_stress, _check_times, creep_segments, evaluate_segments
-from .errors import InvalidParameter, NoConvergence, check_real
+from .errors import InvalidParameter, NoConvergence, check_positive, check_real
 
 __all__ = ["stress_history", "recovery", "StressHistoryResult", "StepInfo", "stress_oscillation",
            "StressOscillationResult"]
@@ -286,12 +286,8 @@ def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOsc
     heaviside = isinstance(material.yield_function, Heaviside)
     if float(material.eta) <= 0:
         raise InvalidParameter("stress_oscillation needs eta > 0")
-    s0f = check_real("sigma0", sigma0)
-    if s0f <= 0:
-        raise InvalidParameter(f"sigma0={sigma0!r} must be > 0")
-    wf = check_real("omega", omega)
-    if wf <= 0:
-        raise InvalidParameter(f"omega={omega!r} must be > 0")
+    check_positive("sigma0", sigma0)
+    check_positive("omega", omega)
     mu, eta = material.params(ctx)
     lam = eta / mu
     w = ctx.convert(omega)
