@@ -27,7 +27,7 @@ sys.path.insert(0, __import__("os").path.join(__import__("os").path.dirname(__fi
 
 from vep_exact.material import Material  # noqa: E402
 from vep_exact.oscillation import moduli  # noqa: E402
-from vep_exact.yielding import Heaviside, Linear, PowerLaw, Sin2  # noqa: E402
+from vep_exact.families import Heaviside, Linear, PowerLaw, Sin2  # noqa: E402
 
 CASES = [
     ("heaviside U_Y=1", Heaviside(1.0), 1_000_000),
@@ -77,7 +77,7 @@ def bench_case(name, yf, n, quick=False):
             err_sweep = max(err_sweep, rel(sweep.storage[k], m50.storage),
                             rel(sweep.loss[k], m50.loss) if float(m50.loss) else 0.0)
     # 30 digits: the first call (builds per-material tables, e.g. the power law's Chebyshev series), then warm
-    from vep_exact import power_strain as _ps
+    from vep_exact.families import power_strain as _ps
 
     _ps._cached.cache_clear()
     t = time.perf_counter()

@@ -16,11 +16,11 @@ import numpy as np
 import pytest
 
 from vep_exact import amplitude_interpolant as ai
-from vep_exact.custom import CustomYield
+from vep_exact.families.custom import CustomYield
 from vep_exact.errors import InvalidParameter
 from vep_exact.material import Material
 from vep_exact.oscillation import moduli
-from vep_exact.yielding import Heaviside, Linear, PowerLaw, Sin2
+from vep_exact.families import Heaviside, Linear, PowerLaw, Sin2
 
 EPS = 2.0 ** -52
 TINY = np.finfo(float).tiny

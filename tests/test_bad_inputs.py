@@ -41,7 +41,7 @@ def _heav(eta=1.0):
 
 
 # (id, module, function of the module -> call); the call must raise InvalidParameter
-Y = "yielding"
+Y = "families"
 ROWS = [
     # yield functions
     ("Heaviside-nan", Y, lambda m: m.Heaviside(NAN)),
@@ -164,18 +164,18 @@ ROWS = [
     ("recovery-t_load-neg", "stress_history", lambda m: m.recovery(_heav(), 2.0, -1.0, [1.0])),
     ("recovery-sigma-nan", "stress_history", lambda m: m.recovery(_heav(), NAN, 1.0, [1.0])),
     # custom yield functions
-    ("CustomYield-empty", "custom", lambda m: m.CustomYield("")),
-    ("CustomYield-syntax", "custom", lambda m: m.CustomYield("U**")),
-    ("CustomYield-h0-not-0", "custom", lambda m: m.CustomYield("0.5 + U**2")),
-    ("CustomYield-no-U", "custom", lambda m: m.CustomYield("1")),
-    ("CustomYield-other-symbol", "custom", lambda m: m.CustomYield("x**2")),
-    ("CustomYield-import", "custom", lambda m: m.CustomYield("__import__('os').system('true')")),
-    ("CustomYield-attribute", "custom", lambda m: m.CustomYield("U.real")),
-    ("CustomYield-never-saturates", "custom", lambda m: m.CustomYield("U**2/(1 + U**2)")),
-    ("CustomYield-negative-h", "custom", lambda m: m.CustomYield("-U**2")),
-    ("CustomYield-not-str", "custom", lambda m: m.CustomYield(3.0)),
-    ("CustomYield-nan", "custom", lambda m: m.CustomYield("nan*U")),
-    ("CustomYield-huge", "custom", lambda m: m.CustomYield("U" + "+U" * 100000)),
+    ("CustomYield-empty", "families", lambda m: m.CustomYield("")),
+    ("CustomYield-syntax", "families", lambda m: m.CustomYield("U**")),
+    ("CustomYield-h0-not-0", "families", lambda m: m.CustomYield("0.5 + U**2")),
+    ("CustomYield-no-U", "families", lambda m: m.CustomYield("1")),
+    ("CustomYield-other-symbol", "families", lambda m: m.CustomYield("x**2")),
+    ("CustomYield-import", "families", lambda m: m.CustomYield("__import__('os').system('true')")),
+    ("CustomYield-attribute", "families", lambda m: m.CustomYield("U.real")),
+    ("CustomYield-never-saturates", "families", lambda m: m.CustomYield("U**2/(1 + U**2)")),
+    ("CustomYield-negative-h", "families", lambda m: m.CustomYield("-U**2")),
+    ("CustomYield-not-str", "families", lambda m: m.CustomYield(3.0)),
+    ("CustomYield-nan", "families", lambda m: m.CustomYield("nan*U")),
+    ("CustomYield-huge", "families", lambda m: m.CustomYield("U" + "+U" * 100000)),
     # numerical reference
     ("ref-method", "reference", lambda m: m.strain_history_reference(_mat(), [0.0, 1.0], lambda t: t,
                                                                      lambda t: 1.0, method="Euler")),

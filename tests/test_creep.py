@@ -20,7 +20,7 @@ from vep_exact.context import FLOAT64, mp
 from vep_exact.creep import creep, effective_viscosity, long_time_rate, stress_difference, yield_time
 from vep_exact.errors import InvalidParameter
 from vep_exact.material import Material
-from vep_exact.yielding import Heaviside, Linear, PowerLaw, Sin2
+from vep_exact.families import Heaviside, Linear, PowerLaw, Sin2
 
 YIELDS = {
     "heaviside": Heaviside(1.0),
@@ -444,7 +444,7 @@ def test_cli_creep_dps_and_errors(capsys):
 
 
 def test_custom_yield_uses_the_quadrature_route():
-    from vep_exact.custom import CustomYield
+    from vep_exact.families.custom import CustomYield
 
     custom = Material(1.0, 1.0, CustomYield("Min(1, (Abs(U)/0.8)**3)"))
     power = Material(1.0, 1.0, PowerLaw(0.8, 3))

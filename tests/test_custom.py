@@ -8,10 +8,10 @@ import pytest
 import sympy as sp
 
 from vep_exact.context import mp
-from vep_exact.custom import CustomYield, parse_formula
+from vep_exact.families.custom import CustomYield, parse_formula
 from vep_exact.errors import InvalidParameter
 from vep_exact.shear import leg
-from vep_exact.yielding import Linear, PowerLaw, Sin2
+from vep_exact.families import Linear, PowerLaw, Sin2
 
 LINEAR_TEXT = "Piecewise((0, Abs(U) <= 0.2), ((Abs(U) - 0.2)/0.5, True))"
 SIN2_TEXT = "Piecewise((sin(pi*Abs(U)/(2*0.7))**2, Abs(U) < 0.7), (1, True))"

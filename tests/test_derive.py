@@ -10,7 +10,7 @@ import sympy as sp
 from vep_exact import derivation_doc as D
 from vep_exact import symbolic as S
 from vep_exact.cli import main
-from vep_exact.custom import CustomYield
+from vep_exact.families.custom import CustomYield
 
 ROOT = Path(__file__).resolve().parents[1]
 DOC = ROOT / "derivations" / "vep_derivations.tex"
@@ -88,13 +88,13 @@ def test_custom_derivation_closed_case():
 
 def test_custom_derivation_says_where_it_stops():
     yf = CustomYield("Min(1, erf(Abs(U))*2)")
-    steps, stopped = S.derive_from_h(yf.sympy_h, yf.U_y_value, yf.U_Y_value, timeout=10)
+    steps, stopped = S.derive_from_h(yf.sympy_h, yf.U_y, yf.U_Y, timeout=10)
     assert stopped is not None and "plastic-branch integral" in stopped
 
 
 def test_custom_derivation_time_limit():
     yf = CustomYield("Min(1, (Abs(U)/0.3)**2 + sin(Abs(U))**2*0.01)")
-    steps, stopped = S.derive_from_h(yf.sympy_h, yf.U_y_value, yf.U_Y_value, timeout=0.01)
+    steps, stopped = S.derive_from_h(yf.sympy_h, yf.U_y, yf.U_Y, timeout=0.01)
     assert stopped is not None and "exceeded" in stopped
 
 

@@ -18,7 +18,7 @@ from vep_exact.errors import InvalidParameter
 from vep_exact.fitting import (HEAVISIDE_COEFFICIENT, PRINTED_COEFFICIENT, asymptotic_coefficient,
                                compare_yield_functions, fit_sweep, model_moduli, recipe)
 from vep_exact.sweepio import Sweep
-from vep_exact.yielding import Heaviside, Linear, PowerLaw, Sin2
+from vep_exact.families import Heaviside, Linear, PowerLaw, Sin2
 
 
 def heaviside_closed_form(material, x):

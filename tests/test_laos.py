@@ -11,7 +11,7 @@ from vep_exact.errors import InvalidParameter
 from vep_exact.laos import harmonics, laos_measures, lissajous, plot_lissajous, srfs
 from vep_exact.material import Material
 from vep_exact.oscillation import moduli, periodic_cycle
-from vep_exact.yielding import Heaviside, Linear, PowerLaw, Sin2
+from vep_exact.families import Heaviside, Linear, PowerLaw, Sin2
 
 YFS = [Linear(1.0, 0.3), Heaviside(1.0), PowerLaw(1.0, 2), Sin2(1.0), PowerLaw(1.0, 1.5)]
 

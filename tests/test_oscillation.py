@@ -22,7 +22,7 @@ from vep_exact.oscillation import (cycle_amplitude, loss_modulus, moduli, period
 from vep_exact.segments import ELASTIC, PLASTIC, Path, Segment
 from vep_exact.shear import leg
 from vep_exact.stitch import evaluate, half_cycle_map, strain_history, turning_states
-from vep_exact.yielding import Heaviside, Linear, PowerLaw, Sin2
+from vep_exact.families import Heaviside, Linear, PowerLaw, Sin2
 
 BUILTINS = [
     Heaviside(1.0), Linear(1.0, 0.0), Linear(1.0, 0.5), Linear(2.0, 1.5),
@@ -505,7 +505,7 @@ def test_paper_large_amplitude_coefficient_is_a_slip():
 def test_custom_yield_goes_through_the_generic_route():
     """CustomYield (user formula) through loading_strain agrees with the built-in power law below saturation,
     and deep saturation raises a clear NoConvergence instead of a silent inf."""
-    from vep_exact import custom
+    from vep_exact.families import custom
     from vep_exact.errors import NoConvergence
 
     cy = custom.CustomYield("Min(1, (Abs(U)/0.2)**3)")

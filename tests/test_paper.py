@@ -25,7 +25,7 @@ import matplotlib  # noqa: E402,F401 (a test dependency: fail, never skip)
 from vep_exact import cli
 from vep_exact.context import mp
 from vep_exact.material import Material
-from vep_exact.yielding import Heaviside, Linear, PowerLaw, Sin2
+from vep_exact.families import Heaviside, Linear, PowerLaw, Sin2
 
 STEMS = ["fig1_responses_from_rest", "fig2_creep", "fig3_cycles", "fig4_moduli", "fig5_phase_diagram"]
 COLUMNS = ["panel", "model", "param_name", "param_value", "along_name", "along", "x_name", "x", "y_name", "y"]

@@ -1,4 +1,4 @@
-"""The Chebyshev representation of the power-law strain phi and the loss integral (vep_exact.power_strain).
+"""The Chebyshev representation of the power-law strain phi and the loss integral (vep_exact.families.power_strain).
 
 Independent route: mpmath's hypergeometric function at 60 digits,
 f0 = x 2F1(1, 1/n; 1 + 1/n; x^n), f1 = x^2 x^n/(n + 2) 2F1(1, c; 1 + c; x^n), c = (n + 2)/n.
@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from vep_exact.context import FLOAT64, mp
-from vep_exact.power_strain import PowerStrain, power_strain
+from vep_exact.families.power_strain import PowerStrain, power_strain
 
 NS = ["0.05", "0.3", "0.5", "0.999", "1.0001", "1.5", "2.5", "7.3", "100", "1000"]
 S_VALUES = [-10 ** (k / 4) for k in range(-48, 7)] + [-1e-300, -0.6931471805599453, -700.0, -1e4]
@@ -111,7 +111,7 @@ def test_float64_build_needs_no_mpmath():
     import subprocess
     import sys
 
-    code = ("import sys; from vep_exact.context import FLOAT64; from vep_exact.power_strain import PowerStrain; "
+    code = ("import sys; from vep_exact.context import FLOAT64; from vep_exact.families.power_strain import PowerStrain; "
             "PowerStrain('1.5', FLOAT64).f0([-0.5]); print('mpmath' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
     assert out == "False"

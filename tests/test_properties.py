@@ -372,7 +372,7 @@ def test_creep_vanishing_stress():
 
 
 # ----------------------------------------------------------------------------- random CustomYield
-from vep_exact import custom  # noqa: E402
+from vep_exact.families import custom  # noqa: E402
 
 
 @given(UY=st.floats(0.05, 2.0), r=st.one_of(st.just(0.0), st.floats(1e-3, 0.9)), u0=st.floats(-1.0, 1.0),

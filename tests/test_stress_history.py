@@ -19,7 +19,7 @@ from vep_exact.creep import creep
 from vep_exact.errors import InvalidParameter
 from vep_exact.material import Material
 from vep_exact.stress_history import recovery, stress_history
-from vep_exact.yielding import Heaviside, Linear, PowerLaw, Sin2
+from vep_exact.families import Heaviside, Linear, PowerLaw, Sin2
 
 
 def _rel(a, b):

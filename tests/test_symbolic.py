@@ -1,7 +1,7 @@
 """Symbolic derivations (vep_exact.symbolic) checked three ways.
 
 (a) residuals of the closed forms in dU/d(eps) = 1 - h(U) vanish (sympy simplify);
-(b) the stable run-time forms of vep_exact.yielding equal the derived ones
+(b) the stable run-time forms of vep_exact.families equal the derived ones
     (symbolically, and the *code itself* at 60 digits at random points);
 (c) Table I as derived equals mpmath quadrature of eps(U) = int dU/(1-h) and the
     numeric code (vep_exact.shear.leg at mp(50)); the printed table's slips are
@@ -17,7 +17,7 @@ import sympy as sp
 from vep_exact import symbolic as S
 from vep_exact.context import mp
 from vep_exact.shear import leg
-from vep_exact.yielding import Heaviside, Linear, PowerLaw, Sin2
+from vep_exact.families import Heaviside, Linear, PowerLaw, Sin2
 
 CLOSED = ["heaviside", "linear", "power1", "power2", "sin2", "sin2_paper"]
 PARAMS = {S.U_Y: sp.Rational(7, 10), S.U_y: sp.Rational(1, 5), S.n: sp.Rational(5, 2)}
@@ -107,11 +107,11 @@ def test_runtime_code_matches_derivation_at_60_digits(kind):
     for _ in range(12):
         v0 = m.mpf(rng.uniform(Uy, 0.69))
         d = m.mpf(10) ** rng.uniform(-8, 1.5)
-        got = yf._plastic(ctx.array([v0]), ctx.array([d]), ctx)[0]
+        got = yf.plastic_branch(ctx.array([v0]), ctx.array([d]), ctx)[0]
         ref = load(v0, d)
         assert abs(got - ref) <= m.mpf(10) ** -55 * abs(ref)
         v1 = v0 + (m.mpf("0.7") - v0) * m.mpf(rng.random())
-        got = yf._plastic_strain(ctx.array([v0]), ctx.array([v1]), ctx)[0]
+        got = yf.plastic_strain(ctx.array([v0]), ctx.array([v1]), ctx)[0]
         ref = strain(v0, v1)
         assert abs(got - ref) <= m.mpf(10) ** -50 * (abs(ref) + m.mpf(10) ** -10)
 

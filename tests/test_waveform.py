@@ -14,7 +14,7 @@ from vep_exact.cli import main
 from vep_exact.errors import InvalidParameter
 from vep_exact.material import Material
 from vep_exact.waveform import fft_harmonics, read_laos, read_waveform_csv, waveform
-from vep_exact.yielding import Heaviside, Linear, PowerLaw, Sin2
+from vep_exact.families import Heaviside, Linear, PowerLaw, Sin2
 
 MATERIALS = {
     "heaviside": Material(100.0, 15.0, Heaviside(0.2)),
@@ -156,7 +156,7 @@ def test_lissajous_area_and_periodicity(name):
 
 def test_custom_yield_function_waveform(tmp_path):
     """A user formula that coincides with PowerLaw(0.2, 3) below U_Y gives the same samples (slow path: few points)."""
-    from vep_exact import custom
+    from vep_exact.families import custom
     mat = Material(100.0, 15.0, custom.CustomYield("Min(1, (Abs(U)/0.2)**3)"))
     w = waveform(mat, 0.5, 1.0, points_per_cycle=8, cycles=1, analysis=False)  # its moduli are slow quadratures
     assert w.storage is None and "Gp_exact" not in w.csv_text()

@@ -8,7 +8,7 @@ from hypothesis import given, strategies as st
 
 from vep_exact.context import FLOAT64, mp
 from vep_exact.errors import InvalidParameter
-from vep_exact.yielding import Heaviside, Linear, PowerLaw, Sin2
+from vep_exact.families import Heaviside, Linear, PowerLaw, Sin2
 
 MP50 = mp(50)
 

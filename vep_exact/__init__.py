@@ -25,9 +25,9 @@ _EXPORTS = {
     "FLOAT64": "context", "mp": "context",
     # materials and yield functions
     "Material": "material",
-    "YieldFunction": "yielding", "Heaviside": "yielding", "Linear": "yielding",
-    "PowerLaw": "yielding", "Sin2": "yielding",
-    "CustomYield": "custom",
+    "YieldFunction": "families", "Heaviside": "families", "Linear": "families",
+    "PowerLaw": "families", "Sin2": "families",
+    "CustomYield": "families",
     # imposed shear
     "leg": "shear", "elastic_strain": "shear", "imposed_shear": "shear",
     "startup": "shear", "flow_curve": "shear", "ShearResult": "shear",
@@ -52,7 +52,7 @@ _EXPORTS = {
     "recipe": "fitting", "fit_sweep": "fitting", "compare_yield_functions": "fitting", "FitResult": "fitting",
     "Waveform": "waveform", "fft_harmonics": "waveform", "read_laos": "waveform",
     # custom yield functions
-    "parse_formula": "custom",
+    "parse_formula": "families.custom",
 }
 
 # Functions named like their module (creep.creep, stress_history.stress_history, waveform.waveform)

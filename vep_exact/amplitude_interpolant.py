@@ -71,7 +71,7 @@ def _clenshaw(C, t):
 
 
 def _small_amplitude_power(yf):
-    from .yielding import Linear, PowerLaw
+    from .families import Linear, PowerLaw
 
     if isinstance(yf, PowerLaw):
         return float(yf.n)

@@ -1,6 +1,6 @@
 """Chebyshev series on [-1, 1]: first-kind points, coefficients by the discrete cosine transform, Clenshaw.
 
-Shared by the per-material tables of :mod:`vep_exact.power_strain` and the sweep interpolant of
+Shared by the per-material tables of :mod:`vep_exact.families.power_strain` and the sweep interpolant of
 :mod:`vep_exact.amplitude_interpolant`.  Convention: f ~ a_0/2 + sum_{k>=1} a_k T_k, the coefficients
 of :func:`dct_coefficients` carry the full a_0; :func:`clenshaw` takes a list whose first entry is
 already halved.  Works on float64 arrays and on numpy object arrays of mpf (mp contexts: the DCT runs

@@ -71,7 +71,7 @@ def _int_arg(name):
 
 def material_from_args(args):
     from .material import Material
-    from .yielding import Heaviside, Linear, PowerLaw, Sin2
+    from .families import Heaviside, Linear, PowerLaw, Sin2
 
     kind = args.yield_kind
     _number("mu", args.mu)
@@ -79,7 +79,7 @@ def material_from_args(args):
     if kind == "custom":
         if args.formula is None:
             raise InvalidParameter("--yield custom needs --formula")
-        from .custom import CustomYield
+        from .families import CustomYield
         yf = CustomYield(args.formula)
     else:
         if args.formula is not None:

@@ -11,7 +11,9 @@ Two kinds of context exist (the design of mpmath's ``ctx_fp`` / ``ctx_mp``):
     array code runs in both contexts.
 
 An algorithm touches numbers only through the context: ``ctx.exp``,
-``ctx.expm1``, ``ctx.where``, ``ctx.convert``, ``ctx.digamma``, ...
+``ctx.expm1``, ``ctx.where``, ``ctx.convert``, ``ctx.digamma``, ... and the
+algorithm layer (:mod:`vep_exact.algorithms`): ``ctx.findroot``,
+``ctx.expand_bracket``, ``ctx.series_sum``, each with one stopping rule.
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from . import algorithms as _algorithms
 from .errors import InvalidParameter
 
 __all__ = ["FLOAT64", "Float64Context", "MPContext", "mp", "as_context", "MIN_DPS", "MAX_DPS"]
@@ -89,7 +92,23 @@ def _gauss_legendre_01(n: int):
     return 0.5 * (t + 1.0), 0.5 * wts
 
 
-class Float64Context:
+class _Algorithms:
+    """The algorithm layer shared by both contexts (:mod:`vep_exact.algorithms`), as methods."""
+
+    def findroot(self, f, lo, hi, **options):
+        """Safeguarded Newton / bisection in a bracket: :func:`vep_exact.algorithms.findroot`."""
+        return _algorithms.findroot(self, f, lo, hi, **options)
+
+    def expand_bracket(self, f, fixed, moving, **options):
+        """Widen a bracket until f changes sign: :func:`vep_exact.algorithms.expand_bracket`."""
+        return _algorithms.expand_bracket(self, f, fixed, moving, **options)
+
+    def series_sum(self, first, ratio, **options):
+        """Sum of a series by term ratios, one stopping rule: :func:`vep_exact.algorithms.series_sum`."""
+        return _algorithms.series_sum(self, first, ratio, **options)
+
+
+class Float64Context(_Algorithms):
     """numpy float64 context, vectorised.  Results carry about 16 significant digits."""
 
     name = "float64"
@@ -158,7 +177,7 @@ def _gl_cache(n):
     return _gauss_legendre_01(n)
 
 
-class MPContext:
+class MPContext(_Algorithms):
     """Arbitrary-precision context on a private :class:`mpmath.MPContext` at ``dps`` digits.
 
     Arrays are numpy object arrays of ``mpf``; scalar results are ``mpf``.

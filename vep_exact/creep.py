@@ -299,7 +299,7 @@ def _one_minus_h(yf, q, u, ctx):
 
     Both u and q are passed, each computed without cancellation where it is small.
     """
-    from .yielding import Heaviside, Linear, PowerLaw, Sin2
+    from .families import Heaviside, Linear, PowerLaw, Sin2
 
     Y = yf.U_Y_in(ctx)
     if isinstance(yf, Sin2):
@@ -359,7 +359,7 @@ class _Generic:
         self.delta_z = 1
         wmin = fr.w0 * ctx.eps / 16
         self.zmin = ctx.log(wmin)
-        from .yielding import Linear, PowerLaw, Sin2
+        from .families import Linear, PowerLaw, Sin2
         if isinstance(yf, Sin2):
             self._k = yf._k(ctx)
         if isinstance(yf, PowerLaw):
@@ -386,7 +386,7 @@ class _Generic:
         return self.lam * ew / (fr.c1 + w), ew
 
     def _integrands_mp(self, z):
-        from .yielding import Heaviside, Linear, PowerLaw, Sin2
+        from .families import Heaviside, Linear, PowerLaw, Sin2
 
         m, fr, yf = self.ctx.mp, self.fr, self.yf
         w = m.exp(z)
@@ -655,7 +655,7 @@ def creep_segments(material: Material, sigma, U0, ctx, t0=0):
         else:
             segs.append(_elastic_segment(ctx, "elastic", t, u0, P, d, mu, eta, ctx.inf, None, sp))
             return segs, info
-    from .yielding import Linear, PowerLaw
+    from .families import Linear, PowerLaw
 
     info.onset_time = t
     EY = d * stress_difference(ctx, sigma, mu_raw, d * Y) / mu           # s - U_Y
@@ -666,7 +666,7 @@ def creep_segments(material: Material, sigma, U0, ctx, t0=0):
         info.long_time_rate = seg.rate_inf
         segs.append(seg)
         return segs, info
-    if v0 > Y and (isinstance(yf, Linear) or (isinstance(yf, PowerLaw) and yf.n == 1.0)):
+    if v0 > Y and (isinstance(yf, Linear) or (isinstance(yf, PowerLaw) and float(yf.n) == 1.0)):
         seg = _linear_above(ctx, v0 - Y, EY, Y, (Y - Uy) if isinstance(yf, Linear) else Y, d, mu, eta, t)
         info.long_time_rate = seg.rate_inf
         segs.append(seg)
@@ -685,9 +685,9 @@ def creep_segments(material: Material, sigma, U0, ctx, t0=0):
 
     if isinstance(yf, Linear):
         seg = _linear_plastic(ctx, fr, Y - Uy, d, mu, eta, t)
-    elif isinstance(yf, PowerLaw) and yf.n == 1.0:
+    elif isinstance(yf, PowerLaw) and float(yf.n) == 1.0:
         seg = _linear_plastic(ctx, fr, Y, d, mu, eta, t)
-    elif isinstance(yf, PowerLaw) and yf.n == 2.0:
+    elif isinstance(yf, PowerLaw) and float(yf.n) == 2.0:
         seg = _power2_plastic(ctx, fr, d, mu, eta, t)
     else:
         seg = _generic_plastic(ctx, yf, fr, d, mu, eta, t)

@@ -126,11 +126,16 @@ _register_builtins()
 
 # ------------------------------------------------------------------ custom yield functions
 def custom_section(yield_function, timeout=10.0):
-    """(title, items) for a :class:`vep_exact.custom.CustomYield`, as far as sympy carries it."""
+    """(title, items) for a :class:`vep_exact.families.CustomYield`, as far as sympy carries it."""
     from . import symbolic as S
 
-    steps, stopped = S.derive_from_h(yield_function.sympy_h, yield_function.U_y_value,
-                                     yield_function.U_Y_value, timeout=timeout)
+    import mpmath
+
+    from .context import mp
+
+    ctx = mp(30)
+    U_y, U_Y = (mpmath.nstr(t, 30) if t != 0 else "0" for t in (yield_function.U_y_in(ctx), yield_function.U_Y_in(ctx)))
+    steps, stopped = S.derive_from_h(yield_function.sympy_h, U_y, U_Y, timeout=timeout)
     items = list(steps)
     if stopped:
         items.append((r"\textbf{Where the derivation stops:} " + plain(stopped), None))

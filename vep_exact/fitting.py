@@ -78,7 +78,7 @@ def make_yield_function(kind, U_Y, U_y=None, n=None):
     n : float, optional
         Exponent of ``power`` (default 2).
     """
-    from .yielding import Heaviside, Linear, PowerLaw, Sin2
+    from .families import Heaviside, Linear, PowerLaw, Sin2
 
     if kind not in YIELD_PARAMETERS:
         raise InvalidParameter(f"yield function {kind!r} must be one of {', '.join(YIELD_PARAMETERS)}")
@@ -131,7 +131,7 @@ def asymptotic_coefficient(yield_function="heaviside", *, U_y_ratio=None, n=None
     >>> round(asymptotic_coefficient("power", n=2), 4)
     1.7565
     """
-    from .yielding import YieldFunction
+    from .families import YieldFunction
 
     if isinstance(yield_function, YieldFunction):
         yf = yield_function

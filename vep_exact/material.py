@@ -4,8 +4,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .context import FLOAT64
 from .errors import InvalidParameter, check_positive
-from .yielding import YieldFunction
+from .families import YieldFunction
 
 __all__ = ["Material"]
 
@@ -45,11 +46,13 @@ class Material:
 
     @property
     def U_Y(self) -> float:
-        return self.yield_function.U_Y
+        """The saturation yield U_Y as a float (the parameter as given is ``yield_function.U_Y``)."""
+        return float(self.yield_function.U_Y_in(FLOAT64))
 
     @property
     def U_y(self) -> float:
-        return self.yield_function.U_y
+        """The plasticity yield U_y as a float."""
+        return float(self.yield_function.U_y_in(FLOAT64))
 
     @property
     def relaxation_time(self) -> float:
@@ -59,7 +62,7 @@ class Material:
     @property
     def yield_stress(self) -> float:
         """mu * U_Y (Pa), the stress at saturation of the elastic strain."""
-        return float(self.mu) * self.yield_function.U_Y
+        return float(self.mu) * self.U_Y
 
     def hardening_modulus(self, U, ctx=None):
         """Hardening modulus K = d sigma / d eps_P = mu (1/h(U) - 1) along a loading branch (Pa).

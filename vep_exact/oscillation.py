@@ -55,7 +55,7 @@ Accuracy and speed (bench/bench_moduli.py, docs/performance_moduli.md)
     3^-2n, so the fine rule errs by at most |d| 3^-2(n_f - n_c), d the
     difference of the two rules).  The general power law takes phi and the
     loss integral from the per-(n, precision) Chebyshev representation of
-    :mod:`vep_exact.power_strain`, so its G'' is a closed form in s_m and its G'
+    :mod:`vep_exact.families.power_strain`, so its G'' is a closed form in s_m and its G'
     quadrature evaluates one short series per node.
     Speed (2-core machine, docs/performance_moduli.md): float64, every amplitude
     exactly (method="direct"): Heaviside 1.3e7 amplitudes/s, Linear and n = 2
@@ -469,7 +469,7 @@ class _PowerNS(_SParam):
     """h = (U/U_Y)^n, any real n: Lp = U_Y f0(s), f0 = phi(x) = int_0^x dt/(1 - t^n) (eq. gamma_(U)).
 
     phi and the loss integral int_0^U U' h/(1-h) dU' = U_Y^2 f1 come from the per-(n, context)
-    Chebyshev representation of :mod:`vep_exact.power_strain` (no series per quadrature node);
+    Chebyshev representation of :mod:`vep_exact.families.power_strain` (no series per quadrature node);
     G'' is then a closed form in s_m.  Non-integer n: h is not analytic at U = 0 (s = 0), so the
     G' panels are graded geometrically towards s = 0.
     """
@@ -477,11 +477,11 @@ class _PowerNS(_SParam):
     graded_top = 0.0
 
     def __init__(self, yf, ctx):
-        from .power_strain import power_strain
+        from .families.power_strain import power_strain
 
         super().__init__(yf, ctx)
         self.n = _c(yf._n(ctx), ctx)
-        self.ps = power_strain(yf.n_value, ctx)
+        self.ps = power_strain(yf.n, ctx)
         nf = float(yf.n)
         self.graded_top = nf if nf != round(nf) else 0.0
         self.singular_points = _power_law_singularities(nf)
@@ -547,13 +547,13 @@ class _GenericS(_SParam):
 
 
 def _sparam(yf, ctx):
-    from .yielding import Linear, PowerLaw, Sin2
+    from .families import Linear, PowerLaw, Sin2
 
     if isinstance(yf, Linear):
         return _LinearS(yf, ctx)
-    if isinstance(yf, PowerLaw) and yf.n == 1.0:
+    if isinstance(yf, PowerLaw) and float(yf.n) == 1.0:
         return _LinearS(yf, ctx)
-    if isinstance(yf, PowerLaw) and yf.n == 2.0:
+    if isinstance(yf, PowerLaw) and float(yf.n) == 2.0:
         return _Power2S(yf, ctx)
     if isinstance(yf, Sin2):
         return _Sin2S(yf, ctx)
@@ -630,7 +630,7 @@ class _CycleState:
 
 
 def _cycle_state(yf, gamma, ctx):
-    from .yielding import Heaviside
+    from .families import Heaviside
 
     UY = yf.U_Y_in(ctx)
     Uy = yf.U_y_in(ctx)
@@ -1149,7 +1149,7 @@ def _heaviside_moduli(yf, g, ctx):
 
 def _normalised_moduli(yf, g, ctx):
     """(G'/mu, G''_elastic-plastic/mu, error estimate, U_m) for amplitudes g (1-d array of ctx)."""
-    from .yielding import Heaviside
+    from .families import Heaviside
 
     if isinstance(yf, Heaviside):
         g1, g2, err = _heaviside_moduli(yf, g, ctx)
@@ -1197,7 +1197,7 @@ def _chunked_moduli(yf, g, ctx):
     """:func:`_normalised_moduli` in blocks of :data:`CHUNK` amplitudes (float64; mp in one go).
 
     Returns (G'/mu, G''_ep/mu, (error of G'/mu, error of G''/mu), U_m, s_m or None)."""
-    from .yielding import Heaviside
+    from .families import Heaviside
 
     N = len(g)
     if ctx.is_mp or N <= CHUNK or isinstance(yf, Heaviside):  # Heaviside: closed forms, no node arrays
@@ -1254,7 +1254,7 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto") -> Modul
     if method not in ("auto", "direct", "interpolated"):
         raise InvalidParameter(f"method={method!r} must be 'auto', 'direct' or 'interpolated'")
     from . import amplitude_interpolant as _ai
-    from .yielding import Linear, PowerLaw, Sin2
+    from .families import Linear, PowerLaw, Sin2
 
     builtin = isinstance(yf, (Linear, PowerLaw, Sin2))
     if method == "interpolated" and (ctx.is_mp or not builtin):
@@ -1467,14 +1467,14 @@ def moduli_asymptotes(yield_function, dps=30):
     import mpmath
     import sympy as sp_
 
-    from .yielding import Heaviside, Linear, PowerLaw, Sin2
+    from .families import Heaviside, Linear, PowerLaw, Sin2
 
     yf = yield_function.yield_function if hasattr(yield_function, "yield_function") else yield_function
     n_, c0_, Bn, storage_sym, loss_sym = _small_amplitude_symbolic()
     small = None
-    if isinstance(yf, PowerLaw) or (isinstance(yf, Linear) and yf.U_y == 0) or isinstance(yf, Sin2):
+    if isinstance(yf, PowerLaw) or (isinstance(yf, Linear) and float(yf.U_y) == 0) or isinstance(yf, Sin2):
         if isinstance(yf, PowerLaw):
-            n, c0 = sp_.Rational(str(yf.n_value)) if isinstance(yf.n_value, str) else sp_.nsimplify(yf.n), \
+            n, c0 = sp_.Rational(str(yf.n)) if isinstance(yf.n, str) else sp_.nsimplify(yf.n), \
                 1 / sp_.nsimplify(yf.U_Y) ** sp_.nsimplify(yf.n)
         elif isinstance(yf, Linear):
             n, c0 = sp_.Integer(1), 1 / sp_.nsimplify(yf.U_Y)

@@ -108,7 +108,7 @@ def _series(rows, panel, model, param_value=None):
 
 
 def _yield_functions():
-    from .yielding import Heaviside, Linear, PowerLaw, Sin2
+    from .families import Heaviside, Linear, PowerLaw, Sin2
 
     return [
         ("heaviside", r"abrupt: $\mathcal{H}(U - U_Y)$", Heaviside(1.0)),
@@ -167,7 +167,7 @@ def _plot_fig1(rows):
 # ----------------------------------------------------------------------------- figure 2
 def _creep_materials():
     from .material import Material
-    from .yielding import Heaviside, Linear
+    from .families import Heaviside, Linear
 
     return [("heaviside", "abrupt (Heaviside)", Material(1.0, 1.0, Heaviside(1.0))),
             ("linear", r"smooth (linear, $U_y = 0.75\,U_Y$)", Material(1.0, 1.0, Linear(1.0, 0.75)))]
@@ -225,7 +225,7 @@ def _plot_fig2(rows):
 # ----------------------------------------------------------------------------- figure 3
 def _cycle_materials():
     from .material import Material
-    from .yielding import Heaviside, Linear
+    from .families import Heaviside, Linear
 
     return [("heaviside", "(a) abrupt (Heaviside)", Material(1.0, 0.0, Heaviside(1.0))),
             ("linear", r"(b) gradual (linear, $U_y = 0.5\,U_Y$)", Material(1.0, 0.0, Linear(1.0, 0.5)))]
@@ -242,7 +242,7 @@ def _data_fig3(quick):
         for g in CYCLE_AMPLITUDES:
             Um = float(cycle_amplitude(m, g))
             # the joints (U = 0 at eps = -gamma + U_m, U = U_y at -gamma + U_m + U_y) are nodes: sharp corners
-            joints = [e for e in (-g + Um, -g + Um + yf.U_y) if -g < e < g]
+            joints = [e for e in (-g + Um, -g + Um + m.U_y) if -g < e < g]
             half = np.concatenate([np.linspace(0.0, g, n // 2 + 1), np.abs(joints)])
             eps = np.unique(np.concatenate([-half, half]))    # a grid symmetric about eps = 0
             up = np.asarray(leg(yf, -Um, eps + g), dtype=float)          # from (-gamma, -U_m)
@@ -280,7 +280,7 @@ def _plot_fig3(rows):
 # ----------------------------------------------------------------------------- figure 4
 def _moduli_models(mu, UY, eta):
     from .material import Material
-    from .yielding import Heaviside, PowerLaw
+    from .families import Heaviside, PowerLaw
 
     return [("abrupt_ep", r"abrupt, elasto-plastic ($\eta = 0$)", Material(mu, 0.0, Heaviside(UY))),
             ("abrupt_vep", r"abrupt, with viscosity $\eta$", Material(mu, eta, Heaviside(UY))),
@@ -421,7 +421,7 @@ def _plot_fig4(rows):
 # ----------------------------------------------------------------------------- figure 5
 def _phase_material():
     from .material import Material
-    from .yielding import Heaviside, Linear
+    from .families import Heaviside, Linear
 
     return Material(1.0, 1.0, Heaviside(1.0)), Material(1.0, 1.0, Linear(1.0, 0.5))
 

@@ -89,7 +89,7 @@ def crossover_lines(material: Material, rates=None, num=200):
     if not isinstance(material, Material):
         raise InvalidParameter(f"material={material!r} must be a Material")
     mu, eta = float(material.mu), float(material.eta)
-    UY = material.yield_function.U_Y
+    UY = material.U_Y
     r_pf = mu * UY / eta if eta > 0 else np.inf
     if rates is None:
         top = 3 * r_pf if np.isfinite(r_pf) else 1.0
@@ -98,7 +98,7 @@ def crossover_lines(material: Material, rates=None, num=200):
     if not np.all(np.isfinite(rates)):
         raise InvalidParameter("rates must be finite")
     return {"rate": rates, "U_elastic_fluid": eta * rates / mu, "rate_plastic_fluid": r_pf,
-            "U_Y": UY, "U_y": material.yield_function.U_y}
+            "U_Y": UY, "U_y": material.U_y}
 
 
 def plot_phase(material: Material, *results, ax=None, labels=None):

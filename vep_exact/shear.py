@@ -20,7 +20,7 @@ import numpy as np
 from .context import as_context
 from .errors import InvalidParameter, NoConvergence, check_positive, check_real
 from .material import Material
-from .yielding import YieldFunction
+from .families import YieldFunction
 
 __all__ = ["leg", "elastic_strain", "imposed_shear", "startup", "flow_curve", "ShearResult"]
 

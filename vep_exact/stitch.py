@@ -18,7 +18,7 @@ above U_Y with a non-clipped yield function (h > 1, e.g. Linear, PowerLaw)
 relaxes on its plastic piece back towards U_Y (the loading closed forms cover
 it).
 
->>> from vep_exact.yielding import Heaviside
+>>> from vep_exact.families import Heaviside
 >>> p = strain_history(Heaviside(1.0), [0.0, 2.0, -0.5])
 >>> [(s.kind.value, float(s.eps0), float(s.U0)) for s in p.segments]
 [('elastic', 0.0, 0.0), ('plastic', 1.0, 1.0), ('elastic', 2.0, 1.0), ('elastic', 1.0, 0.0), ('plastic', -0.0, -1.0)]
@@ -39,7 +39,7 @@ __all__ = ["strain_history", "leg_segments", "evaluate", "turning_states", "half
 
 def _yf(obj):
     from .material import Material
-    from .yielding import YieldFunction
+    from .families import YieldFunction
 
     if isinstance(obj, Material):
         return obj.yield_function

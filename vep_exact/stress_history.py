@@ -279,7 +279,7 @@ def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOsc
     >>> round(float(r.J1), 12), round(float(r.J2), 12)          # Kelvin-Voigt: mu/(mu^2+w^2 eta^2), w eta/(...)
     (0.4, 0.2)
     """
-    from .yielding import Heaviside
+    from .families import Heaviside
 
     _check_material(material)
     ctx = as_context(ctx, dps)
@@ -463,7 +463,7 @@ def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOsc
 # ---------------------------------------------------------------------------- smooth yield functions
 def _branch_h(yf, ctx):
     """h on the loading branch in the loading frame (u = |U| >= U_y), as an analytic formula."""
-    from .yielding import Linear, PowerLaw, Sin2
+    from .families import Linear, PowerLaw, Sin2
 
     Y = yf.U_Y_in(ctx)
     if ctx.is_mp:

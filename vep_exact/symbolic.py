@@ -22,14 +22,14 @@ the paper's eq. ``eq-evol-u-smooth`` reads dU/d(eps) = 1 - h(U), hence
   it is closed (Heaviside: min(gamma, U_Y); Linear: Lambert W).
 
 This module imports sympy at its top: only symbolic callers import it (the
-derivation document, the tests, :mod:`vep_exact.custom` at construction);
+derivation document, the tests, :mod:`vep_exact.families.custom` at construction);
 numeric code never does.
 
 Functions used by the tests to show
 
 (a) residuals of every closed form in dU/d(eps) = 1 - h(U) vanish
     (:func:`loading_residual`, :func:`strain_residual`);
-(b) the stable run-time forms of :mod:`vep_exact.yielding` equal the derived
+(b) the stable run-time forms of :mod:`vep_exact.families` equal the derived
     solutions (:func:`runtime_forms`, :func:`runtime_form_difference`);
 (c) Table I as derived matches quadrature (:func:`table_I`,
     :func:`table_I_discrepancies` lists where the printed table differs).
@@ -154,7 +154,7 @@ class BranchSolution:
 def yield_expression(kind):
     """(h on U >= 0, h on the plastic branch, U_y, U_Y) as sympy expressions.
 
-    Matches :mod:`vep_exact.yielding`: Sin2 is sin^2(pi U/(2 U_Y)) clipped to 1
+    Matches :mod:`vep_exact.families`: Sin2 is sin^2(pi U/(2 U_Y)) clipped to 1
     beyond U_Y (U_Y is its saturation yield); "sin2_paper" is Table I's
     sin^2(U/U_Y), which saturates at (pi/2) U_Y.
     """
@@ -544,7 +544,7 @@ def strain_residual(kind):
 
 # ----------------------------------------------------------------- checks (b)
 def runtime_forms(kind):
-    """The stable forms used at run time in :mod:`vep_exact.yielding`, as sympy expressions.
+    """The stable forms used at run time in :mod:`vep_exact.families`, as sympy expressions.
 
     Returns a dict {"loading": U(v0=u0, delta), "strain": eps(v0=u0 -> v1=U)}.
     These are sympy transcriptions of the code (expm1(x) written exp(x) - 1 and

@@ -98,13 +98,8 @@ class Waveform:
         m = self.material
         yf = m.yield_function
         d = {"model": "vep_exact elastic-plastic-viscous", "yield": yf.kind, "mu": m.mu, "eta": m.eta,
-             "U_Y": yf.U_Y_value if hasattr(yf, "U_Y_value") else yf.U_Y}
-        if yf.kind == "linear":
-            d["U_y"] = yf.U_y_value
-        if yf.kind == "power":
-            d["n"] = yf.n_value
-        if yf.kind == "custom":
-            d["formula"] = getattr(yf, "formula", repr(yf))
+             "U_Y": yf.U_Y}
+        d.update({k: v for k, v in yf.parameter_values().items() if k != "U_Y"})
         d.update({"gamma": self.gamma, "omega": self.omega, "points_per_cycle": self.points_per_cycle,
                   "cycles": self.cycles})
         if self.storage is not None:

@@ -38,7 +38,7 @@ def run(args):
     elif args.yield_kind == "custom":
         if args.formula is None:
             raise InvalidParameter("--yield custom needs --formula")
-        from ..custom import CustomYield
+        from ..families import CustomYield
 
         text = D.latex_document([D.custom_section(CustomYield(args.formula), timeout=timeout)],
                                 title="Derivation for a custom yield function")

@@ -40,8 +40,8 @@ from functools import lru_cache
 
 import numpy as np
 
-from .chebyshev import chebyshev_points as _cheb_points, clenshaw, dct_coefficients as _coefficients
-from .errors import InvalidParameter, NoConvergence
+from ..chebyshev import chebyshev_points as _cheb_points, clenshaw, dct_coefficients as _coefficients
+from ..errors import InvalidParameter, NoConvergence
 
 __all__ = ["PowerStrain", "power_strain"]
 
@@ -119,7 +119,7 @@ class PowerStrain:
         # build in a context with 10 more digits (mp) so that the samples' rounding stays below the
         # target; float64 builds in float64 and accepts the rounding plateau (~ a few ulp)
         if ctx.is_mp:
-            from .context import mp as _mp
+            from ..context import mp as _mp
 
             self.ctx = _mp(ctx.dps + 10)
             self.tol = 10.0 ** -(ctx.dps + 2)

@@ -1,258 +1,17 @@
-"""The yield functions h(U) and their plastic loading branches.
-
-A yield function interpolates between elastic (h = 0) and fully plastic
-(h = 1) behaviour (paper, section "Gradual transition to plasticity",
-eq. ``def_h``).  Each one here knows
-
-* ``h(U)``, even in U;
-* its plasticity yield ``U_y`` (largest U with h = 0) and saturation yield
-  ``U_Y`` (smallest U with h = 1);
-* its loading branch: along a monotone strain leg in the direction of U,
-  dU/d(eps) = 1 - h(U) (eq. ``eq-evol-u-smooth``), so that
-
-  - ``loading_strain(u0, u1)`` = int_{u0}^{u1} dU / (1 - h(U))   (eq. ``gamma_(U)``)
-  - ``loading(u0, delta)``     = the U reached after a loading strain delta >= 0
-
-  both in the frame where loading is towards positive U (u = sign * U >= 0).
-
-The closed forms below are derived in :mod:`vep_exact.symbolic` (tests check
-that each one is the sympy solution and that its residual in the governing
-equation vanishes); they are written here once, in forms that do not cancel in
-float64 (``expm1``, ``log1p``, addition theorems, series).
-
-Conventions: U and the strains are the paper's *scalar* strain (twice the
-tensor component epsilon_12 measured by a Couette rheometer); all thresholds
-are dimensionless strains.
-"""
+"""The power-law yield function h(U) = (|U|/U_Y)^n, any real n > 0 (paper eq. ``eq:hpowerlaw``): every closed form of the family."""
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
-from .context import FLOAT64
-from .errors import InvalidParameter, NoConvergence, check_positive, check_real
+from ..context import FLOAT64
+from ..errors import InvalidParameter, NoConvergence, check_positive
+from .base import YieldFunction
 
-__all__ = [
-    "YieldFunction",
-    "Heaviside",
-    "Linear",
-    "PowerLaw",
-    "Sin2",
-    "BUILTIN_YIELD_FUNCTIONS",
-]
-
-
-class YieldFunction:
-    """Base class: see the module docstring for the interface."""
-
-    #: short name used by the CLI
-    kind = "abstract"
-    #: whether the loading branch needs no iteration (closed-form inverse)
-    closed_form_inverse = True
-    #: True when h stays 1 above U_Y (U above saturation stays put under loading);
-    #: False when h > 1 there (U relaxes back to U_Y from above)
-    clipped = True
-
-    # -- thresholds as numbers of a context
-    def U_Y_in(self, ctx):
-        return ctx.convert(self.U_Y_value)
-
-    def U_y_in(self, ctx):
-        return ctx.convert(self.U_y_value)
-
-    @property
-    def U_Y(self) -> float:
-        return float(self.U_Y_value)
-
-    @property
-    def U_y(self) -> float:
-        return float(self.U_y_value)
-
-    @staticmethod
-    def _U(U, ctx):
-        """U as an array of ctx; NaN raises (h(NaN) would be a silent NaN)."""
-        U = ctx.array(U)
-        if not ctx.is_mp and np.isnan(U).any():
-            raise InvalidParameter(f"U={U!r} must not be NaN")
-        return U
-
-    # -- to be provided
-    def h(self, U, ctx=FLOAT64):  # pragma: no cover - abstract
-        raise NotImplementedError
-
-    def _plastic(self, v0, delta, ctx):  # pragma: no cover - abstract
-        """U after a loading strain delta from v0 >= U_y (plastic part of the branch)."""
-        raise NotImplementedError
-
-    def _plastic_strain(self, v0, v1, ctx):  # pragma: no cover - abstract
-        """int_{v0}^{v1} dU/(1-h) for U_y <= v0 <= v1 (below saturation) or v1 <= v0 (above)."""
-        raise NotImplementedError
-
-    # -- shared loading logic: elastic up to U_y, then the plastic branch
-    def loading(self, u0, delta, ctx=FLOAT64):
-        """U after a loading strain ``delta >= 0`` starting from ``u0 >= 0`` (eq. gamma_(U) inverted)."""
-        u0 = ctx.array(u0)
-        delta = ctx.array(delta)
-        Uy = self.U_y_in(ctx)
-        elastic_room = np.maximum(Uy - u0, 0) if not ctx.is_mp else ctx.where(u0 < Uy, Uy - u0, 0 * u0)
-        in_elastic = delta <= elastic_room
-        v0 = ctx.where(in_elastic, u0, ctx.where(u0 < Uy, Uy + 0 * u0, u0))
-        rest = ctx.where(in_elastic, 0 * delta, delta - elastic_room)
-        plastic = self._plastic(v0, rest, ctx)
-        out = ctx.where(in_elastic, u0 + delta, plastic)
-        return out[()] if isinstance(out, np.ndarray) and out.ndim == 0 else out
-
-    def loading_strain(self, u0, u1, ctx=FLOAT64):
-        """Loading strain that takes U from ``u0`` to ``u1`` (0 <= u0 <= u1 < U_Y), eq. gamma_(U)."""
-        u0 = ctx.array(u0)
-        u1 = ctx.array(u1)
-        Uy = self.U_y_in(ctx)
-        e0 = ctx.where(u0 < Uy, u0, Uy + 0 * u0)
-        e1 = ctx.where(u1 < Uy, u1, Uy + 0 * u1)
-        elastic = ctx.where(e1 > e0, e1 - e0, 0 * u0)
-        v0 = ctx.where(u0 < Uy, Uy + 0 * u0, u0)
-        v1 = ctx.where(u1 < Uy, Uy + 0 * u1, u1)
-        out = elastic + self._plastic_strain(v0, v1, ctx)
-        return out[()] if isinstance(out, np.ndarray) and out.ndim == 0 else out
-
-    def hardening_ratio(self, U, ctx=FLOAT64):
-        """K/mu = 1/h(U) - 1, the hardening modulus in units of mu (inf where h = 0).
-
-        See :meth:`vep_exact.material.Material.hardening_modulus`; the paper prints
-        K = 1/h - 1 without the factor mu (docs/errata.md).
-        """
-        hv = ctx.array(self.h(U, ctx))
-        with np.errstate(divide="ignore"):
-            return ctx.where(hv == 0, ctx.inf + 0 * hv, 1 / ctx.where(hv == 0, 1 + 0 * hv, hv) - 1)
-
-    def describe(self) -> str:
-        return repr(self)
-
-
-@dataclass(frozen=True, slots=True)
-class Heaviside(YieldFunction):
-    """Abrupt transition h(U) = H(|U| - U_Y) (eq. ``eq:hHeaviside``); U_y = U_Y."""
-
-    U_Y_value: object = 1.0
-    kind = "heaviside"
-    clipped = True
-
-    def __post_init__(self):
-        check_positive("U_Y", self.U_Y_value)
-
-    @property
-    def U_y_value(self):
-        return self.U_Y_value
-
-    def h(self, U, ctx=FLOAT64):
-        U = self._U(U, ctx)
-        return ctx.where(ctx.fabs(U) >= self.U_Y_in(ctx), 1 + 0 * U, 0 * U)
-
-    def _plastic(self, v0, delta, ctx):
-        # at or above U_Y, h = 1: the state does not move under loading
-        return v0 + 0 * delta
-
-    def _plastic_strain(self, v0, v1, ctx):
-        # the plastic branch of the abrupt transition is the point U = U_Y: going past it takes infinite strain
-        return ctx.where(v1 > v0, ctx.inf + 0 * v0, 0 * v0)
-
-
-@dataclass(frozen=True, slots=True)
-class Linear(YieldFunction):
-    """Piecewise-linear h between U_y and U_Y (eq. ``h_interpolate``).
-
-    h = 0 for |U| <= U_y and h = (|U| - U_y)/(U_Y - U_y) above; h keeps growing
-    past U_Y as printed, so a state prepared above U_Y relaxes back to U_Y.
-    Loading branch (eq. ``finite_Um``, corrected, see docs/errata.md):
-    U = U_Y - (U_Y - v0) exp(-delta/(U_Y - U_y)) from v0 >= U_y.
-    """
-
-    U_Y_value: object = 1.0
-    U_y_value: object = 0.0
-    kind = "linear"
-    clipped = False
-
-    def __post_init__(self):
-        UY = check_positive("U_Y", self.U_Y_value)
-        Uy = check_positive("U_y", self.U_y_value, allow_zero=True)
-        if not Uy < UY:
-            raise InvalidParameter(f"U_y={self.U_y_value!r} must be < U_Y={self.U_Y_value!r}")
-
-    def _a(self, ctx):
-        return self.U_Y_in(ctx) - self.U_y_in(ctx)
-
-    def h(self, U, ctx=FLOAT64):
-        U = ctx.fabs(self._U(U, ctx))
-        Uy = self.U_y_in(ctx)
-        return ctx.where(U <= Uy, 0 * U, (U - Uy) / self._a(ctx))
-
-    def _plastic(self, v0, delta, ctx):
-        UY = self.U_Y_in(ctx)
-        return v0 - (UY - v0) * ctx.expm1(-delta / self._a(ctx))
-
-    def _plastic_strain(self, v0, v1, ctx):
-        UY = self.U_Y_in(ctx)
-        return -self._a(ctx) * ctx.log1p(-(v1 - v0) / (UY - v0))
-
-
-@dataclass(frozen=True, slots=True)
-class Sin2(YieldFunction):
-    """h(U) = sin^2(pi |U| / (2 U_Y)) for |U| <= U_Y, and 1 beyond.
-
-    ``U_Y`` is the saturation yield as defined in the paper (smallest U with
-    h = 1).  The paper's Table I writes sin^2(U/U_Y), which saturates at
-    (pi/2) U_Y and decreases beyond: use :meth:`from_paper` for that
-    parametrisation (see docs/errata.md).  Loading branch from v0:
-    tan(k U) = tan(k v0) + k delta with k = pi/(2 U_Y), written as
-    U = v0 + atan(k delta / (1 + T0 (T0 + k delta)))/k.
-    """
-
-    U_Y_value: object = 1.0
-    kind = "sin2"
-    clipped = True
-    U_y_value = 0.0
-
-    def __post_init__(self):
-        check_positive("U_Y", self.U_Y_value)
-
-    @classmethod
-    def from_paper(cls, a):
-        """The paper's h = sin^2(U/a) (Table I), clipped at its saturation U_Y = pi a / 2."""
-        check_positive("a", a)
-        if isinstance(a, (int, float)):
-            return cls(math.pi * float(a) / 2)
-        return cls(f"{math.pi * float(a) / 2!r}")
-
-    def _k(self, ctx):
-        return ctx.pi / (2 * self.U_Y_in(ctx))
-
-    def h(self, U, ctx=FLOAT64):
-        U = ctx.fabs(self._U(U, ctx))
-        s = ctx.sin(self._k(ctx) * ctx.where(U < self.U_Y_in(ctx), U, 0 * U))
-        return ctx.where(U < self.U_Y_in(ctx), s * s, 1 + 0 * U)
-
-    def _plastic(self, v0, delta, ctx):
-        UY = self.U_Y_in(ctx)
-        k = self._k(ctx)
-        below = v0 < UY
-        # tan(k v0) = 1/tan(k (U_Y - v0)): the complement keeps its digits near saturation
-        w0 = ctx.where(below, UY - v0, UY + 0 * v0)
-        T0 = ctx.cos(k * w0) / ctx.sin(k * w0)
-        kd = k * delta
-        inc = ctx.atan(kd / (1 + T0 * (T0 + kd))) / k
-        return ctx.where(below, v0 + inc, v0)
-
-    def _plastic_strain(self, v0, v1, ctx):
-        k = self._k(ctx)
-        UY = self.U_Y_in(ctx)
-        ok = v1 < UY
-        v1c = ctx.where(ok, v1, v0)
-        # cos(k v) = sin(k (U_Y - v)), accurate near saturation
-        val = ctx.sin(k * (v1c - v0)) / (k * ctx.sin(k * (UY - v0)) * ctx.sin(k * (UY - v1c)))
-        return ctx.where(ok, val, ctx.where(v1 > v0, ctx.inf + 0 * v0, 0 * v0))
+__all__ = ["PowerLaw"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -268,28 +27,25 @@ class PowerLaw(YieldFunction):
     h > 1 above U_Y, so a state prepared above U_Y relaxes back to U_Y.
     """
 
-    U_Y_value: object = 1.0
-    n_value: object = 2.0
+    U_Y: object = 1.0
+    n: object = 2.0
     kind = "power"
+    parameters = ("U_Y", "n")
     clipped = False
-    U_y_value = 0.0
+    U_y = 0.0
 
     def __post_init__(self):
-        check_positive("U_Y", self.U_Y_value)
-        n = check_positive("n", self.n_value)
+        check_positive("U_Y", self.U_Y)
+        n = check_positive("n", self.n)
         if n > 1e6:
-            raise InvalidParameter(f"n={self.n_value!r} must be <= 1e6 (use Heaviside for the limit n -> inf)")
-
-    @property
-    def n(self) -> float:
-        return float(self.n_value)
+            raise InvalidParameter(f"n={self.n!r} must be <= 1e6 (use Heaviside for the limit n -> inf)")
 
     @property
     def closed_form_inverse(self):  # type: ignore[override]
-        return self.n in (1.0, 2.0)
+        return float(self.n) in (1.0, 2.0)
 
     def _n(self, ctx):
-        return ctx.convert(self.n_value)
+        return ctx.convert(self.n)
 
     def h(self, U, ctx=FLOAT64):
         U = ctx.fabs(self._U(U, ctx))
@@ -297,21 +53,21 @@ class PowerLaw(YieldFunction):
         return ctx.power(x, self._n(ctx))
 
     # ---- plastic branch
-    def _plastic(self, v0, delta, ctx):
+    def plastic_branch(self, v0, delta, ctx):
         UY = self.U_Y_in(ctx)
-        if self.n == 1.0:
+        if float(self.n) == 1.0:
             return v0 - (UY - v0) * ctx.expm1(-delta / UY)
-        if self.n == 2.0:
+        if float(self.n) == 2.0:
             t = ctx.tanh(delta / UY)
             x0 = v0 / UY
             return UY * (t + x0) / (1 + t * x0)
         return UY * _power_loading(v0 / UY, delta / UY, self._n(ctx), ctx)
 
-    def _plastic_strain(self, v0, v1, ctx):
+    def plastic_strain(self, v0, v1, ctx):
         UY = self.U_Y_in(ctx)
-        if self.n == 1.0:
+        if float(self.n) == 1.0:
             return -UY * ctx.log1p(-(v1 - v0) / (UY - v0))
-        if self.n == 2.0:
+        if float(self.n) == 2.0:
             # atanh(x1) - atanh(x0) = atanh((x1 - x0)/(1 - x0 x1))
             x0, x1 = v0 / UY, v1 / UY
             return UY * ctx.atanh((x1 - x0) / (1 - x0 * x1))
@@ -594,11 +350,3 @@ def _power_loading_above(x0, d, n, ctx):
         raise NoConvergence("power-law relaxation from above U_Y did not converge")
     xB = ctx.exp(-b * ctx.log1p(-ctx.exp(-y)))
     return ctx.where(inA, xA, xB)
-
-
-BUILTIN_YIELD_FUNCTIONS = {
-    "heaviside": Heaviside,
-    "linear": Linear,
-    "power": PowerLaw,
-    "sin2": Sin2,
-}

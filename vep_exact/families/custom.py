@@ -49,9 +49,9 @@ import math
 
 import numpy as np
 
-from .context import FLOAT64, mp as _mp_context
-from .errors import InvalidParameter, NoConvergence
-from .yielding import YieldFunction
+from ..context import FLOAT64, mp as _mp_context
+from ..errors import InvalidParameter, NoConvergence
+from .base import YieldFunction
 
 __all__ = ["CustomYield", "parse_formula", "MAX_FORMULA_LENGTH", "ALLOWED_FUNCTIONS"]
 
@@ -255,7 +255,7 @@ class CustomYield(YieldFunction):
     kind : "custom"
     formula : the text (``str(sympy_h)`` for an expression)
     sympy_h : the sympy expression (in a real symbol ``U``)
-    U_Y_value, U_y_value : saturation and plasticity yields as 30-digit strings
+    U_Y, U_y : saturation and plasticity yields as 30-digit strings
     clipped : True when h = 1 above U_Y, False when h > 1 there
 
     Examples
@@ -270,12 +270,13 @@ class CustomYield(YieldFunction):
     """
 
     kind = "custom"
+    parameters = ("formula",)
     closed_form_inverse = False
 
     def __init__(self, formula):
         import sympy as sp
 
-        from .symbolic import mp_function, numpy_function
+        from ..symbolic import mp_function, numpy_function
 
         Usym = sp.Symbol("U", real=True)
         if isinstance(formula, str):
@@ -426,8 +427,8 @@ class CustomYield(YieldFunction):
                 break
         self._Uy_bracket = (float(xs[last0]), float(xs[last0 + 1]))
         Uy = self._bisect_Uy(m, m.mpf(xs[last0]), m.mpf(xs[last0 + 1]), f)
-        self.U_Y_value = m.nstr(UY, 30)
-        self.U_y_value = m.nstr(Uy, 30) if Uy != 0 else "0"
+        self.U_Y = float(UY)
+        self.U_y = float(Uy)
         self._UYf = UYf
 
     def _bisect_UY(self, m, lo, hi, f):
@@ -468,19 +469,19 @@ class CustomYield(YieldFunction):
             f = self._fn(wm)
             UY = self._bisect_UY(wm, *self._UY_bracket, f)
             Uy = self._bisect_Uy(wm, wm.mpf(self._Uy_bracket[0]), wm.mpf(self._Uy_bracket[1]), f) \
-                if self.U_y_value != "0" else wm.zero
+                if self.U_y != 0 else wm.zero
             got = (m.mpf(Uy), m.mpf(UY))
             self._thr[key] = got
         return got
 
     def U_Y_in(self, ctx):
         if not ctx.is_mp:
-            return float(self.U_Y_value)
+            return float(self.U_Y)
         return self._thresholds(ctx.mp)[1]
 
     def U_y_in(self, ctx):
         if not ctx.is_mp:
-            return float(self.U_y_value)
+            return float(self.U_y)
         return self._thresholds(ctx.mp)[0]
 
     def _kink_brackets(self):
@@ -489,7 +490,7 @@ class CustomYield(YieldFunction):
             return self._kbr
         m = self._ctx(_VALIDATION_DPS)
         out = []
-        UY = float(self.U_Y_value)
+        UY = float(self.U_Y)
         xs = [float(x) for x in np.linspace(0, 10 * UY, 2001)[1:]]
         for i, bind in enumerate(self._switches):
             g = bind(m)
@@ -601,13 +602,13 @@ class CustomYield(YieldFunction):
         g = self._g(hm, UYh, sign)
         return wm.mpf(self._G(hm, g, UYh, sign, hm.mpf(s0), hm.mpf(s1)))
 
-    def _plastic_strain(self, v0, v1, ctx):
+    def plastic_strain(self, v0, v1, ctx):
         wm, out = self._work(ctx)
         v0a = np.asarray(v0, dtype=object)
         v1a = np.asarray(v1, dtype=object)
         v0a, v1a = np.broadcast_arrays(v0a, v1a)
         res = np.empty(v0a.shape, dtype=object)
-        UYf = float(self.U_Y_value)
+        UYf = float(self.U_Y)
         for idx in np.ndindex(v0a.shape):
             if not ctx.is_mp and float(v0a[idx]) < UYf <= float(v1a[idx]):
                 res[idx] = math.inf   # float64: U_Y compared as the float it rounds to, like the built-ins
@@ -672,7 +673,7 @@ class CustomYield(YieldFunction):
             raise NoConvergence(f"custom yield function {self.formula!r}: loading branch did not converge")
         return wm.mpf(UYh + sign * hm.exp(-s))
 
-    def _plastic(self, v0, delta, ctx):
+    def plastic_branch(self, v0, delta, ctx):
         wm, out = self._work(ctx)
         target = ctx.dps if ctx.is_mp else 17
         v0a, da = np.broadcast_arrays(np.asarray(v0, dtype=object), np.asarray(delta, dtype=object))

@@ -1,0 +1,124 @@
+"""The yield-function protocol: what every family knows, and the generic fallbacks.
+
+A yield function interpolates between elastic (h = 0) and fully plastic
+(h = 1) behaviour (paper, section "Gradual transition to plasticity",
+eq. ``def_h``).  Every family (one module each in :mod:`vep_exact.families`)
+is a subclass of :class:`YieldFunction` and provides
+
+* ``h(U, ctx)``, even in U;
+* its parameters as given (``U_Y``, and ``U_y`` or ``n`` where the family has
+  them: str, Fraction or float, so that a high-precision context reads them
+  exactly) and the thresholds as numbers of a context: ``U_Y_in(ctx)`` (the
+  saturation yield, smallest U with h = 1) and ``U_y_in(ctx)`` (the
+  plasticity yield, largest U with h = 0);
+* the plastic part of its loading branch: along a monotone strain leg in the
+  direction of U, dU/d(eps) = 1 - h(U) (eq. ``eq-evol-u-smooth``), so
+
+  - ``plastic_strain(v0, v1, ctx)`` = int_{v0}^{v1} dU / (1 - h(U)) (eq. ``gamma_(U)``)
+  - ``plastic_branch(v0, delta, ctx)`` = the U reached after a loading strain delta >= 0
+
+  for U_y <= v0, in the frame where loading is towards positive U.
+
+The base class builds the whole loading branch (elastic up to U_y, then
+plastic) from those two, once for every family.
+
+Conventions: U and the strains are the paper's *scalar* strain (twice the
+tensor component epsilon_12 measured by a Couette rheometer); all thresholds
+are dimensionless strains.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..context import FLOAT64
+from ..errors import InvalidParameter
+
+__all__ = ["YieldFunction"]
+
+
+class YieldFunction:
+    """Base class of every yield-function family: see the module docstring for the protocol."""
+
+    #: short name used by the CLI, the fits and the registry
+    kind = "abstract"
+    #: names of the constructor parameters, in order (the registry and the CLI read them)
+    parameters: tuple = ()
+    #: whether the loading branch needs no iteration (closed-form inverse)
+    closed_form_inverse = True
+    #: True when h stays 1 above U_Y (U above saturation stays put under loading);
+    #: False when h > 1 there (U relaxes back to U_Y from above)
+    clipped = True
+
+    # -- thresholds as numbers of a context (the parameters as given are the attributes U_Y, U_y)
+    def U_Y_in(self, ctx):
+        """The saturation yield U_Y as a number of ``ctx``."""
+        return ctx.convert(self.U_Y)
+
+    def U_y_in(self, ctx):
+        """The plasticity yield U_y as a number of ``ctx``."""
+        return ctx.convert(self.U_y)
+
+    @staticmethod
+    def _U(U, ctx):
+        """U as an array of ctx; NaN raises (h(NaN) would be a silent NaN)."""
+        U = ctx.array(U)
+        if not ctx.is_mp and np.isnan(U).any():
+            raise InvalidParameter(f"U={U!r} must not be NaN")
+        return U
+
+    # -- to be provided by each family
+    def h(self, U, ctx=FLOAT64):  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def plastic_branch(self, v0, delta, ctx):  # pragma: no cover - abstract
+        """U after a loading strain delta from v0 >= U_y (plastic part of the branch)."""
+        raise NotImplementedError
+
+    def plastic_strain(self, v0, v1, ctx):  # pragma: no cover - abstract
+        """int_{v0}^{v1} dU/(1-h) for U_y <= v0 <= v1 (below saturation) or v1 <= v0 (above)."""
+        raise NotImplementedError
+
+    # -- shared loading logic: elastic up to U_y, then the plastic branch
+    def loading(self, u0, delta, ctx=FLOAT64):
+        """U after a loading strain ``delta >= 0`` starting from ``u0 >= 0`` (eq. gamma_(U) inverted)."""
+        u0 = ctx.array(u0)
+        delta = ctx.array(delta)
+        Uy = self.U_y_in(ctx)
+        elastic_room = ctx.where(u0 < Uy, Uy - u0, 0 * u0)
+        in_elastic = delta <= elastic_room
+        v0 = ctx.where(in_elastic, u0, ctx.where(u0 < Uy, Uy + 0 * u0, u0))
+        rest = ctx.where(in_elastic, 0 * delta, delta - elastic_room)
+        plastic = self.plastic_branch(v0, rest, ctx)
+        out = ctx.where(in_elastic, u0 + delta, plastic)
+        return out[()] if isinstance(out, np.ndarray) and out.ndim == 0 else out
+
+    def loading_strain(self, u0, u1, ctx=FLOAT64):
+        """Loading strain that takes U from ``u0`` to ``u1`` (0 <= u0 <= u1 < U_Y), eq. gamma_(U)."""
+        u0 = ctx.array(u0)
+        u1 = ctx.array(u1)
+        Uy = self.U_y_in(ctx)
+        e0 = ctx.where(u0 < Uy, u0, Uy + 0 * u0)
+        e1 = ctx.where(u1 < Uy, u1, Uy + 0 * u1)
+        elastic = ctx.where(e1 > e0, e1 - e0, 0 * u0)
+        v0 = ctx.where(u0 < Uy, Uy + 0 * u0, u0)
+        v1 = ctx.where(u1 < Uy, Uy + 0 * u1, u1)
+        out = elastic + self.plastic_strain(v0, v1, ctx)
+        return out[()] if isinstance(out, np.ndarray) and out.ndim == 0 else out
+
+    def hardening_ratio(self, U, ctx=FLOAT64):
+        """K/mu = 1/h(U) - 1, the hardening modulus in units of mu (inf where h = 0).
+
+        See :meth:`vep_exact.material.Material.hardening_modulus`; the paper prints
+        K = 1/h - 1 without the factor mu (docs/errata.md).
+        """
+        hv = ctx.array(self.h(U, ctx))
+        with np.errstate(divide="ignore"):
+            return ctx.where(hv == 0, ctx.inf + 0 * hv, 1 / ctx.where(hv == 0, 1 + 0 * hv, hv) - 1)
+
+    def parameter_values(self) -> dict:
+        """The constructor parameters as given, by name (``{"U_Y": ..., "n": ...}``)."""
+        return {name: getattr(self, name) for name in self.parameters}
+
+    def describe(self) -> str:
+        return repr(self)
