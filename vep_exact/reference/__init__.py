@@ -72,8 +72,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import InvalidParameter, NoConvergence, check_positive, check_real
-from .material import Material
+from ..errors import InvalidParameter, NoConvergence, check_positive, check_real
+from ..material import Material
 
 __all__ = [
     "METHODS",
@@ -384,7 +384,7 @@ class _FloatProblem:
         self.stress_fn = stress_fn
 
     def h(self, U):
-        from .context import FLOAT64
+        from ..context import FLOAT64
         v = float(np.asarray(self.yf.h(U, FLOAT64), dtype=float))
         if not math.isfinite(v):
             raise NoConvergence(f"h(U={U!r}) = {v!r} is not finite")
@@ -872,7 +872,7 @@ def oscillation_reference(material, gamma, omega, cycles=3, points_per_cycle=200
     breaks = T * np.arange(cycles + 1)
     te = np.linspace(0.0, cycles * T, cycles * points_per_cycle + 1)
     if dps is not None:
-        from .context import mp as mp_ctx
+        from ..context import mp as mp_ctx
         m = mp_ctx(dps).mp
         gm, wm = m.mpf(gamma) if not isinstance(gamma, float) else m.mpf(repr(gamma)), \
             m.mpf(omega) if not isinstance(omega, float) else m.mpf(repr(omega))
@@ -1126,7 +1126,7 @@ def creep_reference(material, sigma_app, times, U0=0.0, method="LSODA", rtol=1e-
     if len(breaks) < 2:
         raise InvalidParameter("times must reach beyond t = 0")
     if dps is not None:
-        from .context import mp as mp_ctx
+        from ..context import mp as mp_ctx
         m = mp_ctx(dps).mp
         sm = m.mpf(sigma_app) if not isinstance(sigma_app, float) else m.mpf(repr(sigma_app))
         res = _mp_stress(material, [breaks[0], breaks[-1]], breaks, lambda x: sm, U0, dps, scan_points,
@@ -1154,7 +1154,7 @@ def _mp_num(m, x):
 
 def _mp_engine(material, breaks, t_out, rate_of, U0, dps, scan_points, time_limit, time_scale, degree):
     """mp analogue of :func:`_float_engine`; returns (pieces, switches, nfev, U_out, eps_out)."""
-    from .context import mp as mp_ctx
+    from ..context import mp as mp_ctx
 
     if isinstance(scan_points, bool) or not isinstance(scan_points, (int, np.integer)) or scan_points < 1:
         raise InvalidParameter(f"scan_points={scan_points!r} must be an integer >= 1")
@@ -1335,7 +1335,7 @@ def _mp_bracket_root(m, g, a, b):
 
 def _mp_strain(material, breaks, t_out, strain_fn, strain_rate_fn, U0, dps, scan_points, time_limit,
                time_scale, degree):
-    from .context import mp as mp_ctx
+    from ..context import mp as mp_ctx
     ctx = mp_ctx(dps)
     m = ctx.mp
     if isinstance(U0, float):
@@ -1359,7 +1359,7 @@ def _mp_strain(material, breaks, t_out, strain_fn, strain_rate_fn, U0, dps, scan
 
 
 def _mp_stress(material, breaks, t_out, stress_fn, U0, dps, scan_points, time_limit, time_scale, degree):
-    from .context import mp as mp_ctx
+    from ..context import mp as mp_ctx
     ctx = mp_ctx(dps)
     m = ctx.mp
     mu, eta = material.params(ctx)
