@@ -556,6 +556,8 @@ BAD = [
     (lambda: creep_reference(MAT, 1.0, [0.0]), "times"),
     (lambda: creep_reference(MAT, 1.0, [0.0, 1.0], dps=3), "dps"),
     (lambda: creep_reference(MAT, 1.0, [0.0, 1.0], dps=30, degree=1), "degree"),
+    (lambda: creep_reference(MAT, 1.0, [0.0, 1.0], dps=30, scan_points=0), "scan_points"),
+    (lambda: creep_reference(MAT, 1.0, [0.0, 1.0], dps=30, time_scale=-1.0), "time_scale"),
     (lambda: moduli_reference(MAT, 1.0, 1.0, max_cycles=1), "max_cycles"),
 ]
 
@@ -564,3 +566,101 @@ BAD = [
 def test_bad_inputs_raise_invalid_parameter(call, word):
     with pytest.raises(InvalidParameter, match=word):
         call()
+
+
+# ---------------------------------------------------------------------------
+# the event logic, on its own (pure functions shared by both engines)
+# ---------------------------------------------------------------------------
+
+def test_classify_branches():
+    from vep_exact.reference.events import ELASTIC, PLASTIC, SATURATED, UNLOADING, classify
+    Uy, UY = 0.5, 1.0
+    assert classify(0.2, 1, Uy, UY, False) == (ELASTIC, 0)
+    assert classify(-0.2, -1, Uy, UY, False) == (ELASTIC, 0)
+    assert classify(0.7, 1, Uy, UY, False) == (PLASTIC, 1)
+    assert classify(0.7, 0, Uy, UY, False) == (PLASTIC, 1)       # a vanishing rate counts as loading
+    assert classify(0.7, -1, Uy, UY, False) == (UNLOADING, 1)
+    assert classify(-0.7, 1, Uy, UY, False) == (UNLOADING, -1)
+    assert classify(-1.0, -1, Uy, UY, True) == (SATURATED, -1)
+    assert classify(1.2, 1, Uy, UY, False) == (PLASTIC, 1)       # not clipped: U_Y is no switch
+
+
+def test_after_event_lands_on_the_threshold():
+    from vep_exact.reference.events import ELASTIC, PLASTIC, SATURATED, UNLOADING, after_event
+    Uy, UY = 0.5, 1.0
+    assert after_event("yield+", ELASTIC, 0, 0.4999, Uy, UY, True) == (Uy, PLASTIC, 1)
+    assert after_event("yield-", ELASTIC, 0, -0.4999, Uy, UY, True) == (-Uy, PLASTIC, -1)
+    assert after_event("saturation", PLASTIC, -1, -0.9999, Uy, UY, True) == (-UY, SATURATED, -1)
+    assert after_event("unload", SATURATED, 1, 1.0, Uy, UY, True) == (1.0, UNLOADING, 1)
+    U, mode, sign = after_event("zero", UNLOADING, 1, 1e-17, 0.0, UY, False)
+    assert (U, mode, sign) == (0.0, PLASTIC, -1)                 # U_y = 0: through zero onto loading
+
+
+def test_event_values_fire_from_below_zero():
+    from vep_exact.reference.events import event_value, events_of
+    Uy, UY, tiny = 0.5, 1.0, 1e-300
+    assert [n for n, _k in events_of("elastic", 0, True)] == ["yield+", "yield-"]
+    assert [n for n, _k in events_of("plastic", 1, True)] == ["unload", "saturation"]
+    assert [n for n, _k in events_of("plastic", 1, False)] == ["unload"]
+    assert event_value("yield+", 0, 0.4, 1.0, Uy, UY, tiny) < 0 <= event_value("yield+", 0, 0.5, 1.0, Uy, UY, tiny)
+    assert event_value("load", -1, 0.3, 0.0, Uy, UY, tiny) > 0     # rate = 0 is loading
+    assert event_value("unload", 1, 0.7, 0.0, Uy, UY, tiny) < 0
+
+
+# ---------------------------------------------------------------------------
+# the subpackage's face and its independence of the exact engine
+# ---------------------------------------------------------------------------
+
+PUBLIC = ["METHODS", "ReferenceResult", "StressReferenceResult", "ModuliReference", "Switch",
+          "strain_history_reference", "oscillation_reference", "moduli_reference",
+          "stress_history_reference", "creep_reference"]
+
+
+def test_public_names():
+    import vep_exact.reference as ref
+    assert sorted(ref.__all__) == sorted(PUBLIC)
+    for name in PUBLIC:
+        assert getattr(ref, name) is not None
+    for name in ("strain_history_reference", "oscillation_reference", "moduli_reference",
+                 "stress_history_reference", "creep_reference"):
+        assert getattr(vep_exact, name) is getattr(ref, name)
+
+
+def test_import_loads_neither_scipy_nor_mpmath():
+    import subprocess
+    import sys
+    code = ("import sys, vep_exact.reference; "
+            "print([m for m in ('scipy', 'mpmath', 'sympy') if m in sys.modules])")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"
+
+
+def _reference_sources():
+    import pathlib
+    return sorted((pathlib.Path(vep_exact.__file__).parent / "reference").glob("*.py"))
+
+
+def test_reference_imports_nothing_of_the_exact_engine():
+    import ast
+    allowed = {"errors", "material", "context"}
+    for path in _reference_sources():
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.level == 2:
+                assert node.module in allowed, f"{path.name} imports vep_exact.{node.module}"
+            elif isinstance(node, ast.ImportFrom) and node.level == 0:
+                assert not (node.module or "").startswith("vep_exact"), path.name
+
+
+def test_reference_code_names_no_family_class():
+    import ast
+    families = {"Heaviside", "Linear", "PowerLaw", "Sin2", "CustomYield"}
+    for path in _reference_sources():
+        names = {n.id for n in ast.walk(ast.parse(path.read_text())) if isinstance(n, ast.Name)}
+        names |= {n.attr for n in ast.walk(ast.parse(path.read_text())) if isinstance(n, ast.Attribute)}
+        assert not names & families, f"{path.name} names {names & families}"
+
+
+def test_mp_accepts_numpy_scalars():
+    a = creep_reference(MAT, 1.5, [0.0, 1.0], U0=0.25, dps=20)
+    b = creep_reference(MAT, np.float64(1.5), [0.0, 1.0], U0=np.float64(0.25), dps=20)
+    assert list(a.U) == list(b.U)
