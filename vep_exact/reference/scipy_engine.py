@@ -25,6 +25,7 @@ from ..errors import NoConvergence
 from .events import (MAX_STALLED_RESTARTS, Switch, after_event, classify, dU_dt, event_value, events_of,
                      sgn)
 
+#: switches in one integration before it is declared stalled
 _MAX_PIECES = 1_000_000
 
 
@@ -86,6 +87,7 @@ def float_engine(prob, breaks, U0, *, method, rtol, atol_vec, max_step, time_lim
 
 def _integrate_pieces(prob, breaks, U0, *, method, rtol, atol_vec, max_step, time_limit, extra,
                       record_dense):
+    """The body of :func:`float_engine`: one solve_ivp per smooth piece, restarted at every event."""
     from scipy.integrate import solve_ivp
 
     extra = extra or []
