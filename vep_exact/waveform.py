@@ -38,6 +38,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import InvalidParameter
+from .formatting import format_value
 
 __all__ = ["Waveform", "waveform", "fft_harmonics", "read_laos", "read_waveform_csv"]
 
@@ -87,11 +88,7 @@ class Waveform:
 
     # ---------------------------------------------------------------- output
     def _fmt(self, x):
-        from .cli import format_number
-
-        if isinstance(x, (float, np.floating)):  # a float64 number (e.g. harmonics): its own digits only
-            return format_number(float(x), None)
-        return format_number(x, self.ctx)
+        return format_value(x, self.ctx)
 
     def metadata(self):
         """Scene and exact first-harmonic values as an ordered dict of strings/numbers."""
@@ -106,20 +103,13 @@ class Waveform:
             d.update({"Gp_exact": self.storage, "Gpp_exact": self.loss})
         return d
 
-    def _meta_text(self, key, value):
-        if isinstance(value, str):
-            return value
-        if isinstance(value, (int, np.integer)) and not isinstance(value, bool):
-            return str(int(value))
-        return self._fmt(value)
-
     def records(self):
         """One record per sample: t, strain, stress (and U)."""
         return [{"t": a, "strain": b, "stress": c, "U": d} for a, b, c, d in zip(self.t, self.strain, self.stress, self.U)]
 
     def csv_text(self):
         """The samples as CSV text (see the module docstring)."""
-        lines = [f"# {k}={self._meta_text(k, v)}" for k, v in self.metadata().items()]
+        lines = [f"# {k}={self._fmt(v)}" for k, v in self.metadata().items()]
         lines += self._harmonic_comments()
         lines.append("t,strain,stress")
         for a, b, c in zip(self.t, self.strain, self.stress):
@@ -129,10 +119,10 @@ class Waveform:
     def laos_text(self):
         """The samples in RepTate's ``.laos`` format (see the module docstring)."""
         meta = self.metadata()
-        params = [f"omega={self._meta_text('omega', meta['omega'])}", f"gamma={self._meta_text('gamma', meta['gamma'])}"]
+        params = [f"omega={self._fmt(meta['omega'])}", f"gamma={self._fmt(meta['gamma'])}"]
         for k in ("mu", "eta", "U_Y", "U_y", "n"):
             if k in meta:
-                params.append(f"{k}={self._meta_text(k, meta[k])}")
+                params.append(f"{k}={self._fmt(meta[k])}")
         params.append(f"yield={meta['yield']}")
         lines = [";".join(params) + ";"]
         lines.append(f"# exact periodic cycle of the {meta['model']} model, yield function {meta['yield']}")
@@ -258,12 +248,7 @@ def _exact_analysis(material, gamma, omega, nh, ctx, cyc):
     res = moduli(material, gamma, omega, ctx=ctx)
     storage = _scalar(res.storage)
     loss = _scalar(res.loss)
-    harm, cheb = {}, {}
-    try:
-        from . import laos
-    except ImportError:  # pragma: no cover - laos.py is written in parallel
-        return harm, cheb, storage, loss
-    harm, cheb = _laos_adapter(laos, material, gamma, omega, nh, ctx, cyc)
+    harm, cheb = _laos_analysis(cyc, nh)
     return harm, cheb, storage, loss
 
 
@@ -274,20 +259,19 @@ def _scalar(x):
     return x
 
 
-def _laos_adapter(laos, material, gamma, omega, nh, ctx, cyc):
+def _laos_analysis(cyc, nh):
     """Harmonics and Chebyshev coefficients from :func:`vep_exact.laos.harmonics` and
     :func:`vep_exact.laos.laos_measures` (exact closed forms of G'_M, G'_L, eta'_M, eta'_L, S, T)."""
-    h = laos.harmonics(cyc, nmax=nh)
+    from .laos import harmonics, laos_measures
+
+    h = harmonics(cyc, nmax=nh)
     Gs = np.asarray(h.storage, dtype=float)
     Gl = np.asarray(h.loss, dtype=float)
     mag = np.hypot(Gs, Gl)
     harm = {"k": np.asarray(h.n), "Gp_k": Gs, "Gpp_k": Gl,
             "intensity": mag / mag[0] if mag[0] > 0 else np.zeros_like(mag)}
     cheb = {"k": np.asarray(h.n), "e_k": np.asarray(h.e, dtype=float), "v_k": np.asarray(h.v, dtype=float)}
-    try:
-        cheb.update(laos.laos_measures(cyc))
-    except (AttributeError, TypeError):  # pragma: no cover - older laos
-        pass
+    cheb.update(laos_measures(cyc))
     return harm, cheb
 
 

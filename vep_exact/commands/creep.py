@@ -32,25 +32,12 @@ def add_arguments(p):
     add_output_options(p)
 
 
-def _json_number(x, ctx):
-    from ..cli import format_number
-
-    if x is None:
-        return None
-    s = format_number(x, ctx)
-    if s in ("inf", "-inf"):
-        return s
-    if ctx.is_mp:
-        return s
-    return float(s)
-
-
 def run(args):
-    import json
     import sys
 
-    from ..cli import _number, context_from_args, emit, format_number, material_from_args, parse_list_or_range
+    from ..cli import _number, context_from_args, emit, material_from_args, parse_list_or_range
     from ..creep import creep
+    from ..formatting import format_number, json_value, write_comments, write_json
 
     material = material_from_args(args)
     ctx = context_from_args(args)
@@ -58,19 +45,16 @@ def run(args):
     res = creep(material, _number("stress", args.stress), times, U0=_number("U0", args.U0), ctx=ctx)
     cols = ["time", "U", "strain_rate", "strain"]
     if args.json:
-        out = {
-            "yield_time": _json_number(res.yield_time, ctx),
-            "onset_time": _json_number(res.onset_time, ctx),
-            "long_time_rate": _json_number(res.long_time_rate, ctx),
-            "effective_viscosity": _json_number(res.effective_viscosity, ctx),
-            "records": [{k: _json_number(v, ctx) for k, v in r.items()} for r in res.records()],
-        }
-        json.dump(out, sys.stdout, indent=1)
-        sys.stdout.write("\n")
+        write_json({
+            "yield_time": json_value(res.yield_time, ctx),
+            "onset_time": json_value(res.onset_time, ctx),
+            "long_time_rate": json_value(res.long_time_rate, ctx),
+            "effective_viscosity": json_value(res.effective_viscosity, ctx),
+            "records": [{k: json_value(v, ctx) for k, v in r.items()} for r in res.records()],
+        })
         return 0
     emit(res.records(), args, ctx, columns=cols)
     yt = "none" if res.yield_time is None else format_number(res.yield_time, ctx)
-    prefix = "# " if args.csv else ""
-    sys.stdout.write(f"{prefix}yield_time={yt}\n")
-    sys.stdout.write(f"{prefix}effective_viscosity={format_number(res.effective_viscosity, ctx)}\n")
+    write_comments([("yield_time", yt), ("effective_viscosity", format_number(res.effective_viscosity, ctx))],
+                   sys.stdout, prefix="# " if args.csv else "")
     return 0

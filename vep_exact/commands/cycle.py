@@ -30,8 +30,9 @@ def add_arguments(p):
 def run(args):
     import sys
 
-    from ..cli import _number, context_from_args, emit, format_number, material_from_args
+    from ..cli import _number, context_from_args, emit, material_from_args
     from ..errors import InvalidParameter
+    from ..formatting import format_number, format_value, write_comments
     from ..laos import harmonics, laos_measures, plot_lissajous
     from ..oscillation import moduli, periodic_cycle
 
@@ -52,15 +53,14 @@ def run(args):
             raise InvalidParameter(f"--plot {args.plot!r}: {exc.strerror}") from None
     if args.json or args.csv:
         return 0
-    out = sys.stdout
     r = moduli(material, gamma, omega=omega, ctx=ctx)
     f = lambda x: format_number(x, ctx)  # noqa: E731
-    out.write(f"# U_m = {f(c.U_m)}\n")
-    out.write("# switch times = " + ", ".join(f(t) for t in c.switch_times) + "\n")
-    out.write(f"# G' = {f(r.storage)}  G'' = {f(r.loss)}  (error estimate {float(r.error_estimate):.2e})\n")
-    h = harmonics(c, nmax=args.harmonics)
-    for k, a, b in zip(h.n, h.storage, h.loss):
-        out.write(f"# harmonic {int(k)}: G'_n = {format_number(a, None)}  G''_n = {format_number(b, None)}\n")
-    ex = laos_measures(c)
-    out.write("# LAOS (exact): " + "  ".join(f"{k} = {f(v)}" for k, v in ex.items()) + "\n")
+    notes = [("U_m", f(c.U_m)), ("switch times", ", ".join(f(t) for t in c.switch_times)),
+             ("G'", f"{f(r.storage)}  G'' = {f(r.loss)}  (error estimate {float(r.error_estimate):.2e})")]
+    h = harmonics(c, nmax=args.harmonics)  # float64 numbers: their own digits
+    notes += [(f"harmonic {int(k)}: G'_n", f"{format_value(a, ctx)}  G''_n = {format_value(b, ctx)}")
+              for k, a, b in zip(h.n, h.storage, h.loss)]
+    write_comments(notes, sys.stdout, sep=" = ")
+    laos = "  ".join(f"{k} = {f(v)}" for k, v in laos_measures(c).items())
+    write_comments([("LAOS (exact)", laos)], sys.stdout, sep=": ")
     return 0

@@ -1,0 +1,132 @@
+"""Output formatting shared by the command line and the writers of files: numbers, JSON, tables.
+
+One rule for numbers, used by every output of the package:
+
+* a float64 number is written as its shortest round-trip ``repr``;
+* a number of an mp context keeps every digit of the context (``ctx.dps``
+  significant digits);
+* infinities are ``inf`` / ``-inf``; ``None``, strings and booleans pass
+  through unchanged.
+
+In JSON a float64 number is a JSON number and an mp number a string (a JSON
+number would round it), infinities are the strings ``"inf"`` / ``"-inf"``.
+Tables are right-aligned text columns, CSV tables the ``csv`` module's
+dialect with ``\\n`` line ends; comment lines start with ``# ``.
+
+This module imports only the standard library (numpy where it is handed a
+numpy number); the command line (:mod:`vep_exact.cli`) and the library
+modules that write files (:mod:`vep_exact.waveform`,
+:mod:`vep_exact.plotting`) both sit above it.
+
+>>> format_number(0.1, None), format_number(float("inf"), None)
+('0.1', 'inf')
+>>> json_value(2.5, None), json_value(float("-inf"), None), json_value(None, None)
+(2.5, '-inf', None)
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+
+__all__ = ["format_number", "format_value", "json_value", "write_json", "write_records", "write_comments"]
+
+
+def _is_mp(ctx):
+    return ctx is not None and ctx.is_mp
+
+
+def format_number(x, ctx):
+    """A number as text: float64 -> shortest round-trip repr; mp -> all ``ctx.dps`` digits.
+
+    ``None``, strings and booleans are returned unchanged.
+    """
+    if isinstance(x, str) or x is None or isinstance(x, bool):
+        return x
+    if _is_mp(ctx):
+        if ctx.mp.isinf(x):
+            return "inf" if x > 0 else "-inf"
+        return ctx.mp.nstr(x, ctx.dps, min_fixed=-4, max_fixed=ctx.dps)
+    f = float(x)
+    if math.isinf(f):
+        return "inf" if f > 0 else "-inf"
+    return repr(f)
+
+
+def format_value(x, ctx):
+    """A value of a file header as text: strings as they are, integers as integers, a float64
+    number (e.g. a harmonic computed in float64 within an mp scene) with its own digits, any
+    other number as :func:`format_number` in ``ctx``.
+
+    >>> format_value(3, None), format_value("power", None), format_value(0.25, None)
+    ('3', 'power', '0.25')
+    """
+    import numpy as np
+
+    if isinstance(x, str):
+        return x
+    if isinstance(x, (int, np.integer)) and not isinstance(x, bool):
+        return str(int(x))
+    if isinstance(x, (float, np.floating)):
+        return format_number(float(x), None)
+    return format_number(x, ctx)
+
+
+def json_value(x, ctx):
+    """A number as a JSON value: a float in float64, a string of all digits in mp, "inf"/"-inf".
+
+    ``None``, strings and booleans are returned unchanged.
+    """
+    s = format_number(x, ctx)
+    if isinstance(s, str) and not _is_mp(ctx) and s not in ("inf", "-inf") and not isinstance(x, str):
+        return float(s)
+    return s
+
+
+def write_json(doc, stream=None):
+    """Write a JSON document (indent 1) and a final newline."""
+    stream = stream or sys.stdout
+    json.dump(doc, stream, indent=1)
+    stream.write("\n")
+
+
+def write_comments(pairs, stream=None, *, prefix="# ", sep="="):
+    """Write one ``<prefix>key<sep>value`` line per (key, text) pair."""
+    stream = stream or sys.stdout
+    for key, text in pairs:
+        stream.write(f"{prefix}{key}{sep}{text}\n")
+
+
+def write_records(records, ctx, *, columns=None, fmt="table", stream=None):
+    """Write records (a list of dicts) as an aligned text table, a CSV table or a JSON array.
+
+    Parameters
+    ----------
+    records : list of dict
+    ctx : context or None
+        The context of the numbers (see the module docstring).
+    columns : list of str, optional
+        Columns of the table and CSV formats, in order (default: the keys of the first record).
+        JSON writes every key of every record.
+    fmt : {"table", "csv", "json"}
+    """
+    stream = stream or sys.stdout
+    if fmt == "json":
+        write_json([{k: json_value(v, ctx) for k, v in r.items()} for r in records], stream)
+        return
+    if columns is None:
+        columns = list(records[0].keys()) if records else []
+    rows = [[format_number(r.get(c), ctx) for c in columns] for r in records]
+    rows = [["" if v is None else str(v) for v in row] for row in rows]
+    if fmt == "csv":
+        import csv
+
+        w = csv.writer(stream, lineterminator="\n")
+        w.writerow(columns)
+        w.writerows(rows)
+        return
+    widths = [max(len(c), *(len(r[i]) for r in rows)) if rows else len(c) for i, c in enumerate(columns)]
+    stream.write("  ".join(c.rjust(w) for c, w in zip(columns, widths)) + "\n")
+    for r in rows:
+        stream.write("  ".join(v.rjust(w) for v, w in zip(r, widths)) + "\n")
