@@ -3,7 +3,8 @@
 Conventions shared by every sub-command:
 
 * material options ``--yield {heaviside,linear,power,sin2,custom} --U_Y .. [--U_y ..]
-  [--n ..] [--formula '..'] [--mu ..] [--eta ..]``;
+  [--n ..] [--formula '..'] [--mu ..] [--eta ..]``: the kinds and their parameter
+  options are those of the registry :mod:`vep_exact.families`;
 * a LIST_OR_RANGE is comma-separated values (``0.1,0.5,2``) or
   ``start:stop:count`` with an optional ``:log`` suffix for log spacing;
 * ``--dps N`` computes at N decimal digits; ``--json`` prints a JSON array of
@@ -17,11 +18,11 @@ from __future__ import annotations
 import argparse
 import importlib
 import importlib.util
-import json
 import math
 import sys
 
 from .errors import InvalidParameter, VepError
+from .formatting import write_records
 
 __all__ = ["main", "build_parser"]
 
@@ -39,15 +40,36 @@ class _UsageError(Exception):
 
 
 # ---------------------------------------------------------------- shared option groups
+#: help of the yield-function options the built-in families take; a parameter of a newly
+#: registered family gets a generic help line
+_PARAMETER_HELP = {
+    "U_Y": "saturation yield strain U_Y (dimensionless)",
+    "U_y": "plasticity yield U_y of the linear yield function (default 0)",
+    "n": "exponent of the power-law yield function (default 2)",
+    "formula": "custom h(U), e.g. 'Min(1, (Abs(U)/0.2)**3)'",
+}
+
+
+def _yield_options():
+    """{parameter name: kinds taking it} over the registry, in registry order (one option each)."""
+    from . import families
+
+    out = {}
+    for kind in families.kinds():
+        for name in families.parameters(kind):
+            out.setdefault(name, []).append(kind)
+    return out
+
+
 def add_material_options(p):
+    from . import families
+
     g = p.add_argument_group("material")
-    g.add_argument("--yield", dest="yield_kind", default="heaviside",
-                   choices=["heaviside", "linear", "power", "sin2", "custom"],
+    g.add_argument("--yield", dest="yield_kind", default="heaviside", choices=list(families.kinds()),
                    help="yield function h(U) (default heaviside)")
-    g.add_argument("--U_Y", default=None, help="saturation yield strain U_Y (dimensionless)")
-    g.add_argument("--U_y", default=None, help="plasticity yield U_y of the linear yield function (default 0)")
-    g.add_argument("--n", default=None, help="exponent of the power-law yield function (default 2)")
-    g.add_argument("--formula", default=None, help="custom h(U), e.g. 'Min(1, (Abs(U)/0.2)**3)'")
+    for name, owners in _yield_options().items():
+        g.add_argument(f"--{name}", default=None,
+                       help=_PARAMETER_HELP.get(name, f"parameter {name} of the {', '.join(owners)} yield function"))
     g.add_argument("--mu", default="1", help="shear modulus mu in Pa (default 1)")
     g.add_argument("--eta", default="0", help="viscosity eta in Pa s (default 0)")
 
@@ -70,36 +92,42 @@ def _int_arg(name):
 
 
 def material_from_args(args):
+    """The Material of the material options, the yield function made by the registry
+    (:func:`vep_exact.families.make`).
+
+    A family of number parameters (:func:`vep_exact.families.builtin_kinds`) rejects the options
+    of the other families, needs its parameters without a default, and takes the registry's
+    default of the others; a family given by a formula (``custom``) reads its own options only.
+    """
+    from . import families
     from .material import Material
-    from .families import Heaviside, Linear, PowerLaw, Sin2
 
     kind = args.yield_kind
     _number("mu", args.mu)
     _number("eta", args.eta)
-    if kind == "custom":
-        if args.formula is None:
-            raise InvalidParameter("--yield custom needs --formula")
-        from .families import CustomYield
-        yf = CustomYield(args.formula)
-    else:
-        if args.formula is not None:
-            raise InvalidParameter("--formula goes with --yield custom")
-        if args.U_Y is None:
-            raise InvalidParameter(f"--yield {kind} needs --U_Y")
-        UY = _number("U_Y", args.U_Y)
-        if kind == "heaviside":
-            yf = Heaviside(UY)
-        elif kind == "linear":
-            yf = Linear(UY, _number("U_y", args.U_y) if args.U_y is not None else "0")
-        elif kind == "power":
-            yf = PowerLaw(UY, _number("n", args.n) if args.n is not None else "2")
-        else:
-            yf = Sin2(UY)
-        if kind != "linear" and args.U_y is not None:
-            raise InvalidParameter(f"--U_y goes with --yield linear, not {kind}")
-        if kind != "power" and args.n is not None:
-            raise InvalidParameter(f"--n goes with --yield power, not {kind}")
-    return Material(args.mu, args.eta, yf)
+    takes = families.parameters(kind)
+    options = _yield_options()
+    numbers = kind in families.builtin_kinds()
+    if numbers:
+        for name, owners in options.items():
+            if name not in takes and getattr(args, name) is not None:
+                raise InvalidParameter(f"--{name} goes with --yield {' or '.join(owners)}, not {kind}")
+    defaults = families.defaults(kind)
+    params = {}
+    for name in takes:
+        text = getattr(args, name)
+        if text is None:
+            if name not in defaults:
+                raise InvalidParameter(f"--yield {kind} needs --{name}")
+            text = _default_text(defaults[name])
+        params[name] = _number(name, text) if numbers else text
+    return Material(args.mu, args.eta, families.make(kind, **params))
+
+
+def _default_text(value):
+    """A registry default as option text, the way it would be typed (2.0 -> "2", 0.5 -> "0.5")."""
+    text = repr(float(value))
+    return text[:-2] if text.endswith(".0") else text
 
 
 def _number(name, text):
@@ -155,53 +183,16 @@ def parse_list_or_range(name, text, ctx):
 
 
 # ---------------------------------------------------------------- output
-def format_number(x, ctx):
-    """A number for output: float64 -> shortest round-trip repr; mp -> all dps digits."""
-    if isinstance(x, str) or x is None or isinstance(x, bool):
-        return x
-    if ctx is not None and ctx.is_mp:
-        if ctx.mp.isinf(x):
-            return "inf" if x > 0 else "-inf"
-        return ctx.mp.nstr(x, ctx.dps, min_fixed=-4, max_fixed=ctx.dps)
-    f = float(x)
-    if math.isinf(f):
-        return "inf" if f > 0 else "-inf"
-    return repr(f)
+def output_format(args):
+    """The table format asked by the output options: "json", "csv" or "table"."""
+    if getattr(args, "json", False):
+        return "json"
+    return "csv" if getattr(args, "csv", False) else "table"
 
 
 def emit(records, args, ctx, columns=None, stream=None):
-    """Print records (list of dicts) as a table, JSON or CSV."""
-    stream = stream or sys.stdout
-    if columns is None:
-        columns = list(records[0].keys()) if records else []
-    if getattr(args, "json", False):
-        out = []
-        for r in records:
-            o = {}
-            for k, v in r.items():
-                s = format_number(v, ctx)
-                if isinstance(s, str) and not (ctx is not None and ctx.is_mp) and s not in ("inf", "-inf") \
-                        and not isinstance(v, str):
-                    o[k] = float(s)
-                else:
-                    o[k] = s
-            out.append(o)
-        json.dump(out, stream, indent=1)
-        stream.write("\n")
-        return
-    rows = [[format_number(r.get(c), ctx) for c in columns] for r in records]
-    rows = [["" if v is None else str(v) for v in row] for row in rows]
-    if getattr(args, "csv", False):
-        import csv
-
-        w = csv.writer(stream, lineterminator="\n")
-        w.writerow(columns)
-        w.writerows(rows)
-        return
-    widths = [max(len(c), *(len(r[i]) for r in rows)) if rows else len(c) for i, c in enumerate(columns)]
-    stream.write("  ".join(c.rjust(w) for c, w in zip(columns, widths)) + "\n")
-    for r in rows:
-        stream.write("  ".join(v.rjust(w) for v, w in zip(r, widths)) + "\n")
+    """Print records (list of dicts) in the format of the output options (:mod:`vep_exact.formatting`)."""
+    write_records(records, ctx, columns=columns, fmt=output_format(args), stream=stream)
 
 
 def context_from_args(args):
