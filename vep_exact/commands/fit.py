@@ -19,15 +19,32 @@ from __future__ import annotations
 
 HELP = "fit the model's parameters to an amplitude sweep (G', G'' vs strain amplitude)"
 
-KINDS = ["heaviside", "linear", "power", "sin2"]
+
+
+def _kinds():
+    """The kinds the fit takes: the registry's families of number parameters."""
+    from ..families import builtin_kinds
+
+    return list(builtin_kinds())
+
+
+def _parameter_names():
+    """mu, eta and every parameter of a fitted family, in registry order."""
+    from ..families import parameters
+
+    names = ["mu", "eta"]
+    for kind in _kinds():
+        names += [k for k in parameters(kind) if k not in names]
+    return names
 
 
 def add_arguments(p):
+    names = ", ".join(_parameter_names())
     p.add_argument("file", metavar="FILE", help="amplitude sweep: strain amplitude, G', G'' [, frequency]")
-    p.add_argument("--yield", dest="yield_kind", default="heaviside", choices=KINDS + ["all"],
+    p.add_argument("--yield", dest="yield_kind", default="heaviside", choices=_kinds() + ["all"],
                    help="yield function to fit (default heaviside; 'all' compares them by AIC/BIC)")
     p.add_argument("--fix", action="append", default=[], metavar="NAME=VALUE",
-                   help="hold a parameter fixed (mu, eta, U_Y, U_y, n); repeatable or comma-separated")
+                   help=f"hold a parameter fixed ({names}); repeatable or comma-separated")
     p.add_argument("--columns", default=None,
                    help="column mapping, e.g. strain=0,Gp=1,Gpp=2,omega=3 (indices or header names)")
     p.add_argument("--strain-unit", dest="strain_unit", default=None, choices=["abs", "percent"],
@@ -49,6 +66,8 @@ def _parse_fix(items):
     from ..errors import InvalidParameter
     import math
 
+    names = _parameter_names()
+    listed = ", ".join(names)
     out = {}
     for item in items:
         for part in item.split(","):
@@ -56,10 +75,10 @@ def _parse_fix(items):
             if not part:
                 continue
             if "=" not in part:
-                raise InvalidParameter(f"--fix {part!r} must be NAME=VALUE (NAME one of mu, eta, U_Y, U_y, n)")
+                raise InvalidParameter(f"--fix {part!r} must be NAME=VALUE (NAME one of {listed})")
             k, v = (s.strip() for s in part.split("=", 1))
-            if k not in ("mu", "eta", "U_Y", "U_y", "n"):
-                raise InvalidParameter(f"--fix {part!r}: unknown parameter {k!r} (mu, eta, U_Y, U_y, n)")
+            if k not in names:
+                raise InvalidParameter(f"--fix {part!r}: unknown parameter {k!r} ({listed})")
             try:
                 x = float(v)
             except ValueError:
@@ -71,12 +90,13 @@ def _parse_fix(items):
 
 
 def run(args):
-    import json
     import math
-    import sys
 
     from ..errors import InvalidParameter
+    from ..families import parameters
     from ..fitting import compare_yield_functions, fit_sweep, recipe
+    from ..fitting.parameters import shape_keywords
+    from ..formatting import json_value, write_json
     from ..sweepio import read_sweep
 
     try:
@@ -88,38 +108,30 @@ def run(args):
     fix = _parse_fix(args.fix)
     sweep = read_sweep(args.file, columns=args.columns, strain_unit=args.strain_unit,
                        frequency_unit=args.frequency_unit)
-    kinds = KINDS if args.yield_kind == "all" else [args.yield_kind]
+    kinds = _kinds() if args.yield_kind == "all" else [args.yield_kind]
 
-    def shape_kw(kind):
-        kw = {}
-        if kind == "power" and "n" in fix:
-            kw["n"] = fix["n"]
-        if kind == "linear" and "U_y" in fix and "U_Y" in fix:
-            kw["U_y_ratio"] = fix["U_y"] / fix["U_Y"]
-        return kw
+    def shape_kw(kind):  # the recipe's shape from the fixed values (U_y_ratio = U_y/U_Y, n)
+        return shape_keywords(kind, fix)
 
     def fix_for(kind):
-        allowed = {"mu", "eta", "U_Y"} | ({"U_y"} if kind == "linear" else set()) | ({"n"} if kind == "power" else set())
+        allowed = {"mu", "eta"} | set(parameters(kind))
         bad = set(fix) - allowed
         if bad and len(kinds) == 1:
             raise InvalidParameter(f"--fix {', '.join(sorted(bad))}: not a parameter of the {kind} model")
         return {k: v for k, v in fix.items() if k in allowed}
 
     if args.recipe_only:
-        out = []
-        for kind in kinds:
-            rec = recipe(sweep, omega=omega, yield_function=kind, eta_from=args.eta_from, **shape_kw(kind))
-            out.append({"yield": kind, **rec.params(), "coefficient": rec.coefficient, "crossing": rec.crossing,
-                        "slope": rec.slope, "notes": list(rec.notes)})
+        recs = [recipe(sweep, omega=omega, yield_function=kind, eta_from=args.eta_from, **shape_kw(kind))
+                for kind in kinds]
+        out = [{"yield": rec.yield_kind, **rec.params(), "coefficient": rec.coefficient, "crossing": rec.crossing,
+                "slope": rec.slope, "notes": list(rec.notes)} for rec in recs]
         if args.json:
-            json.dump(out if len(out) > 1 else out[0], sys.stdout, indent=1)
-            sys.stdout.write("\n")
+            write_json(out if len(out) > 1 else out[0])
         else:
-            for r in out:
+            for rec, r in zip(recs, out):
                 print(f"recipe ({r['yield']}, C = {r['coefficient']:.6g}, crossing gamma_c = {r['crossing']:.6g}):")
-                for k in ("mu", "eta", "U_Y", "U_y", "n"):
-                    if k in r:
-                        print(f"  {k:>4} = {r[k]:.6g}")
+                for k in rec.params():
+                    print(f"  {k:>4} = {r[k]:.6g}")
                 print(f"  large-amplitude slope of G': {r['slope']:.3f} (model: -1.5)")
                 for n_ in r["notes"]:
                     print(f"  note: {n_}")
@@ -143,7 +155,7 @@ def run(args):
             raise InvalidParameter(f"--plot {args.plot!r}: {exc}") from None
 
     def fit_json(f):
-        return {"yield": f.yield_kind, "params": f.params, "stderr": {k: (v if math.isfinite(v) else "inf")
+        return {"yield": f.yield_kind, "params": f.params, "stderr": {k: json_value(v, None)
                                                                       for k, v in f.stderr.items()},
                 "free": list(f.free), "at_bound": list(f.at_bound), "rss": f.rss, "aic": f.aic, "bic": f.bic,
                 "points": int(f.gamma.size), "residuals": f.residual_kind, "success": f.success,
@@ -160,8 +172,7 @@ def run(args):
         else:
             doc = {"ranking": [{k: v for k, v in r.items() if k != "fit"} for r in table],
                    "fits": [fit_json(f) for f in fits]}
-        json.dump(doc, sys.stdout, indent=1)
-        sys.stdout.write("\n")
+        write_json(doc)
         return 0
     if table is not None:
         print(f"{'yield':>10}  {'free':>4}  {'rss':>12}  {'AIC':>10}  {'BIC':>10}  {'dAIC':>8}  {'weight':>7}")
