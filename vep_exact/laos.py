@@ -188,26 +188,23 @@ def lissajous(cycle_or_material, gamma=None, omega=1, points=256, ctx=None, dps=
 def plot_lissajous(cycle_or_material, filename, gamma=None, omega=1, points=512):
     """Plot the elastic (stress vs strain) and viscous (stress vs rate) Lissajous curves to ``filename``.
 
-    matplotlib is imported here (optional dependency ``plot``).
+    matplotlib (optional dependency ``plot``) is imported here; the plot is drawn on a
+    :class:`matplotlib.figure.Figure` of its own (:func:`vep_exact.plotting.new_figure`): no pyplot,
+    no change of the global backend.
     """
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError as exc:  # pragma: no cover - depends on the environment
-        raise InvalidParameter("plotting needs matplotlib (pip install vep_exact[plot])") from exc
+    from .plotting import new_figure
+
     e, r, s = lissajous(cycle_or_material, gamma, omega, points)
     e, r, s = (np.asarray(v, dtype=float) for v in (e, r, s))
-    fig, ax = plt.subplots(1, 2, figsize=(9, 4))
+    fig, axes = new_figure(1, 2, figsize=(9, 4))
+    ax = axes[0]
     ax[0].plot(np.append(e, e[0]), np.append(s, s[0]))
     ax[0].set_xlabel("strain")
     ax[0].set_ylabel("stress (Pa)")
     ax[1].plot(np.append(r, r[0]), np.append(s, s[0]))
     ax[1].set_xlabel("strain rate (1/s)")
     ax[1].set_ylabel("stress (Pa)")
-    fig.tight_layout()
     fig.savefig(filename)
-    plt.close(fig)
     return filename
 
 

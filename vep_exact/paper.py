@@ -2,7 +2,8 @@
 
 Every number plotted here comes from a public exact path of the library, in
 float64 (:data:`vep_exact.context.FLOAT64`); the only formulas written in this
-module are the drawn asymptote lines of Fig. 4 and the crossover lines of the
+module are the drawn asymptote lines of Fig. 4 (their coefficient from
+:func:`vep_exact.fitting.asymptotic_coefficient`) and the crossover lines of the
 phase diagram (Fig. 5).  Each figure is written as PNG (and PDF) together with
 a CSV file holding exactly the numbers drawn, in one long ("tidy") layout::
 
@@ -291,6 +292,7 @@ SRFS_RATES = (0.1, 1.0, 10.0)
 
 
 def _data_fig4(quick):
+    from .fitting import PRINTED_COEFFICIENT, asymptotic_coefficient
     from .oscillation import moduli
 
     n = 21 if quick else 97
@@ -308,7 +310,7 @@ def _data_fig4(quick):
         # drawn asymptotes of the abrupt model (the only formulas of this module)
         small = gam[gam <= 3 * UY]
         large = gam[gam >= UY]
-        c = 16.0 / (3.0 * math.pi)
+        c = asymptotic_coefficient("heaviside")   # 16/(3 pi), the corrected eq. eq:Gsecondhigh
         for g in small:
             rows.append(_row(panel, "line:small_Gp", "omega", omega, "gamma", g, "gamma", g, "G'", mu))
             rows.append(_row(panel, "line:small_Gpp", "omega", omega, "gamma", g, "gamma", g, "G''", eta * omega))
@@ -322,7 +324,7 @@ def _data_fig4(quick):
         if key == "monodisperse_foam":       # the paper's printed coefficient, for comparison (errata)
             for g in large:
                 rows.append(_row(panel, "line:printed_Gp_4_over_pi", "omega", omega, "gamma", g, "gamma", g, "G'",
-                                 4 / math.pi * mu * (UY / g) ** 1.5))
+                                 PRINTED_COEFFICIENT * mu * (UY / g) ** 1.5))
     # (d) strain-rate frequency superposition for the monodisperse foam, smooth viscous model
     _, _, mu, UY, eta, _, _ = PAPER_MATERIALS[2]
     m = _moduli_models(mu, UY, eta)[2][2]

@@ -84,7 +84,10 @@ def save_figure(fig, out_dir, stem, formats=("png", "pdf"), dpi=150):
 
 
 def write_csv(path, columns, rows):
-    """Write ``rows`` (dicts) to ``path``; floats are written with repr (shortest round trip)."""
+    """Write ``rows`` (dicts) to ``path``; floats are written with repr (shortest round trip,
+    :func:`vep_exact.formatting.format_number`)."""
+    from .formatting import format_number
+
     with open(path, "w", newline="") as fh:
         w = csv.writer(fh, lineterminator="\n")
         w.writerow(columns)
@@ -93,7 +96,7 @@ def write_csv(path, columns, rows):
             for c in columns:
                 v = r.get(c, "")
                 if isinstance(v, float):
-                    v = repr(v)
+                    v = format_number(v, None)
                 out.append(v)
             w.writerow(out)
     return path

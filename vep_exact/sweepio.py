@@ -402,8 +402,10 @@ def write_sweep(path_or_stream, sweep, strain_unit="abs", comment=None):
     """Write a sweep as CSV with header ``strain,G',G''[,omega]`` (readable back by :func:`read_sweep`).
 
     ``strain_unit="percent"`` writes the strain in percent under the header ``strain (%)``.
-    Numbers are written with ``repr`` (round-trip exact).
+    Numbers are written with ``repr`` (round-trip exact, :func:`vep_exact.formatting.format_number`).
     """
+    from .formatting import format_number
+
     if strain_unit not in ("abs", "percent"):
         raise InvalidParameter(f"strain_unit={strain_unit!r} must be 'abs' or 'percent'")
     out = []
@@ -415,9 +417,9 @@ def write_sweep(path_or_stream, sweep, strain_unit="abs", comment=None):
     out.append(",".join(head))
     scale = 100.0 if strain_unit == "percent" else 1.0
     for i in range(len(sweep)):
-        row = [repr(float(sweep.gamma[i] * scale)), repr(float(sweep.Gp[i])), repr(float(sweep.Gpp[i]))]
+        row = [format_number(x, None) for x in (sweep.gamma[i] * scale, sweep.Gp[i], sweep.Gpp[i])]
         if sweep.omega is not None:
-            row.append(repr(float(sweep.omega[i])))
+            row.append(format_number(sweep.omega[i], None))
         out.append(",".join(row))
     text = "\n".join(out) + "\n"
     if hasattr(path_or_stream, "write"):
