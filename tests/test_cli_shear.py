@@ -81,3 +81,53 @@ def test_console_script_exit_status():
     p = subprocess.run([sys.executable, "-m", "vep_exact", "shear", "--U_Y", "-1", "--strain", "1"],
                        capture_output=True, text=True)
     assert p.returncode == 2 and p.stderr.startswith("vep: error:") and p.stderr.count("\n") == 1
+
+
+# ----------------------------------------------------------------------------- families from the registry
+@pytest.fixture
+def registered(monkeypatch):
+    """Two families registered for one test: a Heaviside under a new kind, and a power law whose
+    default exponent is 3 (registry line only, no edit of the CLI)."""
+    from dataclasses import dataclass
+
+    from vep_exact import families
+
+    @dataclass(frozen=True, repr=False)
+    class Abrupt(families.Heaviside):
+        kind = "abrupt"
+
+    @dataclass(frozen=True, repr=False)
+    class Cubic(families.PowerLaw):
+        kind = "cubic"
+
+    monkeypatch.setitem(families._FAMILIES, "abrupt", (Abrupt, {}))
+    monkeypatch.setitem(families._FAMILIES, "cubic", (Cubic, {"n": 3.0}))
+    return families
+
+
+def test_a_registered_family_is_a_yield_choice_with_its_defaults(registered, capsys):
+    strain = ["--strain", "0.05,0.2,0.7", "--mu", "3"]
+    _, ref, _ = run(capsys, "shear", "--yield", "heaviside", "--U_Y", "0.1", *strain)
+    code, out, err = run(capsys, "shear", "--yield", "abrupt", "--U_Y", "0.1", *strain)
+    assert code == 0, err
+    assert out == ref
+    _, ref, _ = run(capsys, "shear", "--yield", "power", "--U_Y", "0.1", "--n", "3", *strain)
+    code, out, err = run(capsys, "shear", "--yield", "cubic", "--U_Y", "0.1", *strain)
+    assert code == 0, err
+    assert out == ref
+    code, _, err = run(capsys, "shear", "--yield", "abrupt", "--U_Y", "0.1", "--n", "2", *strain)
+    assert code == 2 and "--n goes with --yield power or cubic, not abrupt" in err
+
+
+def test_a_registered_family_is_a_fit_kind(registered):
+    import numpy as np
+
+    from vep_exact.fitting import HEAVISIDE_COEFFICIENT, model_moduli, recipe
+    from vep_exact.fitting.parameters import fit_kinds, parameter_names
+
+    assert "abrupt" in fit_kinds() and parameter_names("cubic") == ("mu", "eta", "U_Y", "n")
+    g = 0.05 * np.geomspace(1e-2, 50, 30)
+    gp, gpp = model_moduli("heaviside", 100.0, 2.0, 0.05, g)
+    rec = recipe(g, gp, gpp, yield_function="abrupt")   # its coefficient by quadrature, not the closed form
+    assert rec.coefficient == pytest.approx(HEAVISIDE_COEFFICIENT, rel=1e-9)
+    assert rec.U_Y == pytest.approx(recipe(g, gp, gpp).U_Y, rel=1e-9)

@@ -143,8 +143,6 @@ def _number(name, text):
 
 def parse_list_or_range(name, text, ctx):
     """Values of a LIST_OR_RANGE option as numbers of ``ctx`` (see the module docstring)."""
-    import numpy as np
-
     text = text.strip()
     if not text:
         raise InvalidParameter(f"--{name} is empty")
