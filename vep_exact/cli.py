@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import argparse
 import importlib
-import importlib.util
 import math
 import sys
 
@@ -206,11 +205,8 @@ def build_parser():
     from . import __version__
     parser.add_argument("--version", action="version", version=f"vep_exact {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    for name in COMMAND_MODULES:
-        modname = f"{__package__}.commands.{name}"
-        if importlib.util.find_spec(modname) is None:
-            continue
-        mod = importlib.import_module(modname)
+    for name in COMMAND_MODULES:  # every one must import: a missing command is an error, not skipped
+        mod = importlib.import_module(f"{__package__}.commands.{name}")
         p = sub.add_parser(name, help=mod.HELP, description=mod.__doc__)
         mod.add_arguments(p)
         p.set_defaults(_run=mod.run)
