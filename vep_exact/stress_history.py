@@ -21,8 +21,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .context import as_context
-from .creep import _check_material, _check_stress, _check_times, creep_segments, evaluate_segments
-from .errors import InvalidParameter, NoConvergence, check_positive, check_real
+from .creep import _check_material, _check_stress, _check_times, creep_segments
+from .errors import InvalidParameter, check_positive, check_real
+from .stress_segments import SineStress, evaluate_segments
 
 __all__ = ["stress_history", "recovery", "StressHistoryResult", "StepInfo", "stress_oscillation",
            "StressOscillationResult"]
@@ -254,123 +255,57 @@ class StressOscillationResult:
 
 
 def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOscillationResult:
-    """Periodic cycle under the imposed stress sigma0 sin(omega t), eta > 0 (Heaviside yield function).
+    """Periodic cycle under the imposed stress sigma0 sin(omega t), eta > 0.
 
-    Elastic segments solve the linear ODE lambda dU/dt = s0 sin(omega t) - U in
+    Eqs. ``eq:stresselasticviscous`` and ``eq-evol-u-smooth`` with sigma(t) =
+    sigma0 sin(omega t).  The half period [0, T/2] from U(0) = u is a chain of
+    segments supplied by the yield function
+    (:meth:`~vep_exact.families.base.YieldFunction.stress_oscillation_half`):
+    elastic segments solve the linear ODE lambda dU/dt = s0 sin(omega t) - U in
     closed form, U = U_p(t) + (U_a - U_p(t_a)) exp(-(t - t_a)/lambda) with
     U_p = s0 (sin(omega t) - omega lambda cos(omega t)) / (1 + omega^2 lambda^2);
-    plastic segments stay at U = +-U_Y while s(t) exceeds U_Y in magnitude.  The
-    switch times (U reaching U_Y; s(t) falling back to U_Y) are found to the
-    working precision, and the periodic state is the fixed point U(T/2) = -U(0)
-    of the half-period map, found by bracketed root finding.  First-harmonic
-    compliances by quadrature over the segments.
-
-    For a smooth yield function the plastic (loading) segment ODE
-    lambda dU/dt = (s(t) - U)(1 - h(U)) has no closed form: it is integrated by
-    DOP853 (scipy, rtol 1e-13) in float64 -- about 1e-13 relative on J', J'' --
-    and by mpmath's Taylor-series odefun in an mp context (analytic branch formulas
-    only: Sin2, Linear, PowerLaw with integer n; slow, ~10 s at 20 digits).  The
-    elastic pieces stay in closed form; segment ends (U = 0, rate reversal,
-    |U| = U_y, end of loading) are bracketed on a grid of 64 points per piece and
-    bisected to the working precision.
+    plastic segments stay at U = +-U_Y while s(t) exceeds U_Y for the Heaviside
+    yield function (switch times to the working precision), and are integrated
+    numerically for a smooth one, lambda dU/dt = (s(t) - U)(1 - h(U)): DOP853
+    (scipy, rtol 1e-13) in float64 -- about 1e-13 relative on J', J'' -- and
+    mpmath's Taylor-series odefun in an mp context (analytic branch formulas
+    only: Sin2, Linear, PowerLaw with integer n).  The periodic state is the
+    fixed point U(T/2) = -U(0) of the half-period map, found by bracketed root
+    finding; first-harmonic compliances by quadrature over the segments.
 
     >>> from vep_exact import Material, Heaviside
     >>> r = stress_oscillation(Material(2.0, 1.0, Heaviside(1.0)), 1.0, 1.0)   # below yield
     >>> round(float(r.J1), 12), round(float(r.J2), 12)          # Kelvin-Voigt: mu/(mu^2+w^2 eta^2), w eta/(...)
     (0.4, 0.2)
     """
-    from .families import Heaviside
-
     _check_material(material)
     ctx = as_context(ctx, dps)
-    heaviside = isinstance(material.yield_function, Heaviside)
+    yf = material.yield_function
     if float(material.eta) <= 0:
         raise InvalidParameter("stress_oscillation needs eta > 0")
     check_positive("sigma0", sigma0)
     check_positive("omega", omega)
     mu, eta = material.params(ctx)
-    lam = eta / mu
     w = ctx.convert(omega)
     sig0 = ctx.convert(sigma0)
-    s0 = sig0 / mu
-    Y = material.yield_function.U_Y_in(ctx)
-    T2 = ctx.pi / w
-    wl = w * lam
-    den = 1 + wl * wl
-    sin, cos, exp = ctx.sin, ctx.cos, ctx.exp
-
-    def Up(t):
-        return s0 * (sin(w * t) - wl * cos(w * t)) / den
-
-    def elastic_U(ta, Ua, t):
-        return Up(t) + (Ua - Up(ta)) * exp(-(t - ta) / lam)
-
-    plastic = s0 > Y                      # s(t) exceeds U_Y during part of the half period
-    if plastic:
-        a = ctx.asin(Y / s0)
-        t1 = a / w                          # s(t) = U_Y rising
-        t2 = (ctx.pi - a) / w               # s(t) = U_Y falling
-    tol = 8 * ctx.eps
-
-    def first_hit(ta, Ua, tb):
-        """First time in (ta, tb) where the elastic U reaches +U_Y (None if it does not)."""
-        n = 64
-        h = (tb - ta) / n
-        prev_t, prev_g = ta, Ua - Y
-        for k in range(1, n + 1):
-            tk = ta + k * h if k < n else tb
-            gk = elastic_U(ta, Ua, tk) - Y
-            if gk >= 0 and prev_g < 0:
-                lo, hi = prev_t, tk
-                x = hi
-                for _ in range(200):
-                    gx = elastic_U(ta, Ua, x) - Y
-                    if gx >= 0:
-                        hi = x
-                    else:
-                        lo = x
-                    dg = (s0 * sin(w * x) - (gx + Y)) / lam
-                    xn = x - gx / dg if dg != 0 else (lo + hi) / 2
-                    if not (lo <= xn <= hi):
-                        xn = (lo + hi) / 2
-                    if ctx.fabs(xn - x) <= tol * ctx.fabs(xn) or hi - lo <= tol * ctx.fabs(hi):
-                        return xn
-                    x = xn
-                return x
-            prev_t, prev_g = tk, gk
-        return None
+    load = SineStress(ctx, sig0 / mu, w, eta / mu)
+    s0, T2 = load.s0, load.T2
+    Y = yf.U_Y_in(ctx)
 
     def half(u0):
-        """Segments over [0, T/2] from U(0) = u0: list of (kind, ta, tb, Ua)."""
-        segs = []
-        if not plastic:
-            return [("elastic", 0 * T2, T2, u0)]
-        tY = first_hit(0 * T2, u0, t2) if u0 < Y else 0 * T2
-        if tY is None:
-            return [("elastic", 0 * T2, T2, u0)]
-        if tY > 0:
-            segs.append(("elastic", 0 * T2, tY, u0))
-        segs.append(("plastic", tY, t2, Y))
-        segs.append(("elastic", t2, T2, Y))
-        return segs
+        return yf.stress_oscillation_half(load, u0, ctx)
 
     def end_U(segs):
-        kind, ta, tb, Ua = segs[-1]
-        return elastic_U(ta, Ua, tb) if kind == "elastic" else Ua
+        return segs[-1].evaluate(segs[-1].t1)[0]
 
-    if not heaviside:
-        def half(u0):
-            return _smooth_oscillation_half(material, ctx, s0, w, lam, u0, T2)
-
-        def end_U(segs):
-            ta, tb, ev, kind = segs[-1]
-            return ev(tb)[0]
-    # periodic state: F(u) = U(T/2; u) + u = 0, F increasing, F(-Y) <= 0 <= F(Y)
-    bound = (Y if plastic else s0 + 0 * Y) if heaviside else (Y if s0 > Y else s0 + 0 * Y)
+    # periodic state: F(u) = U(T/2; u) + u = 0, F increasing, F(-bound) <= 0 <= F(bound)
+    bound = Y if s0 > Y else s0 + 0 * Y
+    tol = yf.stress_oscillation_rtol(ctx)
     lo, hi = -bound, bound
     Flo, Fhi = end_U(half(lo)) + lo, end_U(half(hi)) + hi
     side = 0
     u = lo
+    # Illinois regula falsi, not ctx.findroot: F has no derivative and every value costs a half period
     for _ in range(400):
         if Fhi == Flo:
             u = (lo + hi) / 2
@@ -379,7 +314,7 @@ def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOsc
             if not (lo < u < hi):
                 u = (lo + hi) / 2
         Fu = end_U(half(u)) + u
-        if Fu == 0 or hi - lo <= (tol if heaviside or ctx.is_mp else 1e-13) * bound:
+        if Fu == 0 or hi - lo <= tol * bound:
             break
         if Fu < 0:
             lo, Flo = u, Fu
@@ -392,54 +327,34 @@ def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOsc
                 Flo = Flo / 2
             side = 1
     segs = half(u)
-    if not heaviside:
-        gsegs = segs
-
-        def seg_eval(seg, t):
-            U, e = seg[3](t)
-            return U, (s0 * sin(w * t) - U) / lam, e
-
-        segs = [(kind, ta, tb, ev) for ta, tb, ev, kind in gsegs]
-
-    def seg_eval_h(seg, t):
-        kind, ta, tb, Ua = seg
-        if kind == "elastic":
-            U = elastic_U(ta, Ua, t)
-            return U, (s0 * sin(w * t) - U) / lam, U - Ua
-        r = (s0 * sin(w * t) - Y) / lam
-        e = (s0 * (cos(w * ta) - cos(w * t)) / w - Y * (t - ta)) / lam
-        return Y + 0 * t, r, e
-
-    if heaviside:
-        seg_eval = seg_eval_h
     offsets = [0 * T2]
     for seg in segs[:-1]:
-        offsets.append(offsets[-1] + seg_eval(seg, seg[2])[2])
+        offsets.append(offsets[-1] + seg.evaluate(seg.t1)[2])
 
     def half_eval(tau):
         for k in range(len(segs) - 1, -1, -1):
-            if tau >= segs[k][1] or k == 0:
-                U, r, e = seg_eval(segs[k], tau)
-                return U, r * mu / mu, offsets[k] + e
+            if tau >= segs[k].t0 or k == 0:
+                U, r, e = segs[k].evaluate(tau)
+                return U, r, offsets[k] + e
         raise AssertionError  # pragma: no cover
 
     # first harmonics: over a full period the second half is the negated first half
     # int_0^T eps sin = 2 int_0^{T/2} (eps - c) sin with c the mean; same for cos
     def quad(f, a, b):
-        if ctx.is_mp:
+        if ctx.is_mp:  # adaptive quadrature to the working precision; float64: one 48-point Gauss-Legendre rule
             return ctx.mp.quad(f, [a, b])
         x, wt = ctx.gauss_legendre(48)
         vals = np.array([float(f(a + (b - a) * xi)) for xi in x])
         return (b - a) * float(np.dot(wt, vals))
 
-    Is = Ic = Im = 0 * T2
+    sin, cos = ctx.sin, ctx.cos
+    Is = Ic = 0 * T2
     for k, seg in enumerate(segs):
-        a_, b_ = seg[1], seg[2]
+        a_, b_ = seg.t0, seg.t1
         if not b_ > a_:
             continue
-        Is = Is + quad(lambda t, k=k, seg=seg: (offsets[k] + seg_eval(seg, t)[2]) * sin(w * t), a_, b_)
-        Ic = Ic + quad(lambda t, k=k, seg=seg: (offsets[k] + seg_eval(seg, t)[2]) * cos(w * t), a_, b_)
-        Im = Im + quad(lambda t, k=k, seg=seg: offsets[k] + seg_eval(seg, t)[2], a_, b_)
+        Is = Is + quad(lambda t, k=k, seg=seg: (offsets[k] + seg.evaluate(t)[2]) * sin(w * t), a_, b_)
+        Ic = Ic + quad(lambda t, k=k, seg=seg: (offsets[k] + seg.evaluate(t)[2]) * cos(w * t), a_, b_)
     # eps(t + T/2) = c - (eps(t) - c)  with c = eps(T/2)/2 (antisymmetry about the mean)
     eT2 = half_eval(T2)[2]
     c = eT2 / 2
@@ -451,150 +366,5 @@ def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOsc
     J1 = 2 * (2 * Is_c) / (sig0 * T)
     J2 = -2 * (2 * Ic_c) / (sig0 * T)
     mod2 = J1 * J1 + J2 * J2
-    sw = tuple((seg[1], seg[0]) for seg in segs)
-
-    def half_rate(tau):
-        U, r, e = half_eval(tau)
-        return U, r, e
-
-    return StressOscillationResult(sig0, w, u, sw, J1, J2, J1 / mod2, J2 / mod2, c, ctx, half_rate)
-
-
-# ---------------------------------------------------------------------------- smooth yield functions
-def _branch_h(yf, ctx):
-    """h on the loading branch in the loading frame (u = |U| >= U_y), as an analytic formula."""
-    from .families import Linear, PowerLaw, Sin2
-
-    Y = yf.U_Y_in(ctx)
-    if ctx.is_mp:
-        m = ctx.mp
-        if isinstance(yf, Sin2):
-            k = yf._k(ctx)
-            return lambda u: m.sin(k * u) ** 2 if u < Y else m.one
-        if isinstance(yf, PowerLaw):
-            n = yf._n(ctx)
-            if not float(yf.n).is_integer():
-                return None
-            ni = int(yf.n)
-            return lambda u: (u / Y) ** ni
-        if isinstance(yf, Linear):
-            Uy, a = yf.U_y_in(ctx), Y - yf.U_y_in(ctx)
-            return lambda u: (u - Uy) / a
-        return None
-    return lambda u: float(yf.h(u, ctx))
-
-
-def _smooth_oscillation_half(material, ctx, s0, w, lam, u0, T2):
-    """Segments of [0, T/2] from U(0) = u0 under s(t) = s0 sin(w t) for a smooth yield function.
-
-    Returns a list of (ta, tb, evaluator) with evaluator(t) -> (U, strain increment since ta).
-    Elastic pieces in closed form; plastic (loading) pieces by DOP853 (float64, rtol 1e-13)
-    or mpmath odefun (mp, analytic h only).
-    """
-    yf = material.yield_function
-    Uy = yf.U_y_in(ctx)
-    hb = _branch_h(yf, ctx)
-    if hb is None:
-        raise InvalidParameter(f"stress_oscillation at dps: the {yf.kind} yield function is not analytic "
-                               "on its branch (use float64)")
-    sin, cos, exp = ctx.sin, ctx.cos, ctx.exp
-    wl = w * lam
-    den = 1 + wl * wl
-
-    def s(t):
-        return s0 * sin(w * t)
-
-    def Up(t):
-        return s0 * (sin(w * t) - wl * cos(w * t)) / den
-
-    def el(ta, Ua):
-        c = Ua - Up(ta)
-        return lambda t: (Up(t) + c * exp(-(t - ta) / lam))
-
-    tol = 16 * ctx.eps
-
-    def refine(g, lo, hi):
-        glo = g(lo)
-        for _ in range(300):
-            mid = (lo + hi) / 2
-            gm = g(mid)
-            if (gm > 0) == (glo > 0) and gm != 0:
-                lo, glo = mid, gm
-            else:
-                hi = mid
-            if hi - lo <= tol * (1 + ctx.fabs(hi)):
-                break
-        return hi
-
-    def scan(g, ta, tb, n=64):
-        """First sign change of g on (ta, tb] away from a zero at ta; None if none."""
-        h = (tb - ta) / n
-        prev = g(ta + h * 1e-6) if g(ta) == 0 else g(ta)
-        tp = ta
-        for k in range(1, n + 1):
-            tk = ta + k * h if k < n else tb
-            gk = g(tk)
-            if (gk > 0) != (prev > 0) or gk == 0:
-                return refine(g, tp, tk)
-            tp, prev = tk, gk
-        return None
-
-    segs = []
-    t, U = 0 * T2, u0
-    rtol_ev = 1e-11 if not ctx.is_mp else ctx.eps * 1e4
-    for _guard in range(60):
-        if not t < T2:
-            break
-        r = s(t) - U
-        if ctx.fabs(r) <= rtol_ev * s0:
-            r = s0 * w * cos(w * t)           # at a rate reversal: the direction just after t
-        d = 1 if r > 0 else -1
-        loading = d * U >= 0
-        if loading and d * U >= Uy:
-            # plastic loading: lambda U' = (s - U)(1 - h(d U)), until s - U changes sign
-            if ctx.is_mp:
-                m = ctx.mp
-                F = lambda tt, y, d=d: [(s0 * m.sin(w * tt) - y[0]) * (1 - hb(d * y[0])) / lam,  # noqa: E731
-                                        (s0 * m.sin(w * tt) - y[0]) / lam]
-                sol = m.odefun(F, t, [U, 0 * U])
-                g = lambda tt, d=d, sol=sol: d * (s0 * m.sin(w * tt) - sol(tt)[0])  # noqa: E731
-                te = scan(g, t, T2)
-                tb = T2 if te is None else te
-                ev = lambda tt, sol=sol: tuple(sol(tt))  # noqa: E731
-            else:
-                from scipy.integrate import solve_ivp
-
-                def F(tt, y, d=d):
-                    r_ = (s0 * math.sin(w * tt) - y[0]) / lam
-                    return [r_ * (1 - hb(d * y[0])), r_]
-
-                def ev_fn(tt, y, d=d):
-                    return d * (s0 * math.sin(w * tt) - y[0])
-                ev_fn.terminal = True
-                ev_fn.direction = -1
-                sol = solve_ivp(F, (float(t), float(T2)), [float(U), 0.0], method="DOP853", rtol=1e-13,
-                                atol=[1e-16 * max(abs(float(s0)), 1e-300), 1e-16 * max(abs(float(s0)), 1e-300)],
-                                dense_output=True, events=ev_fn)
-                tb = sol.t_events[0][0] if len(sol.t_events[0]) else float(T2)
-                ev = lambda tt, sol=sol: tuple(sol.sol(float(tt)))  # noqa: E731
-            segs.append((t, tb, ev, "plastic"))
-            U1 = ev(tb)[0]
-            t, U = tb, U1
-            continue
-        # elastic: closed form; ends at U = 0 while unloading, |U| = U_y while loading,
-        # or when s - U changes sign at |U| >= U_y (unloading turns into plastic loading)
-        f = el(t, U)
-        cands = []
-        for g in (lambda tt: f(tt),                              # U crosses 0
-                  lambda tt, d=d: d * (s(tt) - f(tt)),           # the strain rate changes sign
-                  lambda tt: ctx.fabs(f(tt)) - Uy):              # |U| reaches U_y
-            te = scan(g, t, T2)
-            if te is not None and te > t:
-                cands.append(te)
-        tb = min(cands) if cands else T2
-        ev = lambda tt, f=f, Ua=U: (f(tt), f(tt) - Ua)  # noqa: E731
-        segs.append((t, tb, ev, "elastic"))
-        t, U = tb, f(tb)
-    else:
-        raise NoConvergence("stress_oscillation: too many regime changes in a half period")
-    return segs
+    sw = tuple((seg.t0, seg.kind) for seg in segs)
+    return StressOscillationResult(sig0, w, u, sw, J1, J2, J1 / mod2, J2 / mod2, c, ctx, half_eval)

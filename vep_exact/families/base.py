@@ -79,6 +79,84 @@ class YieldFunction:
         """int_{v0}^{v1} dU/(1-h) for U_y <= v0 <= v1 (below saturation) or v1 <= v0 (above)."""
         raise NotImplementedError
 
+    # -- stress-controlled scenes (creep, stress histories, stress oscillation): the generic fallbacks,
+    #    which a family overrides where it has a closed form
+    #: True when h jumps from 0 to 1 at U_y = U_Y (eq. ``eq:hHeaviside``): loading reaches U_Y at a
+    #: finite strain and the plastic branch is the point U_Y
+    abrupt = False
+
+    def creep_plastic_segment(self, fr, ctx):
+        """The plastic loading segment of a creep, t = lambda int dU/((s - U)(1 - h(U))).
+
+        Paper, section "Creep under constant applied stress", eqs. ``eq:stresselasticviscous``
+        and ``eq-evol-u-smooth`` at constant sigma; ``fr`` is the
+        :class:`~vep_exact.stress_segments.LoadingFrame` of the segment (U_y <= v0 < U_Y).
+        Generic route: t(w) and eps(w) by quadrature in z = log w, inverted by Newton
+        (:mod:`vep_exact.families.creep_quadrature`).  Returns a
+        :class:`~vep_exact.stress_segments.Segment`.
+        """
+        from .creep_quadrature import quadrature_creep_plastic
+
+        return quadrature_creep_plastic(self, fr, ctx)
+
+    def creep_above_saturation(self, w0, gp, d, mu, eta, t0, ctx):
+        """Creep from a state above saturation, u0 = U_Y + w0 with s - U_Y = gp > w0, where h > 1.
+
+        The loading-frame solution of lambda du/dt = (s - u)(1 - h(u)) (eq. ``eq-evol-u-smooth``),
+        which relaxes u back to U_Y, as a :class:`~vep_exact.stress_segments.Segment`
+        starting at t0 in direction d; None where the family has no solution for it
+        (a clipped h never needs one: U stays put above U_Y).
+        """
+        return None
+
+    def one_minus_h_near_saturation(self, ctx):
+        """1 - h(U) near saturation, as a function f(q, u) of q = U_Y - U and u = U (0 <= u <= U_Y).
+
+        Both u and q are passed, each computed without cancellation where it is small,
+        so that a family can write 1 - h (eq. ``def_h``) without cancellation as q -> 0;
+        the generic form is 1 - h(u).  The function takes numbers or arrays of ``ctx``
+        and has the constants of ``ctx`` bound once (the creep quadrature calls it at
+        every node).
+        """
+        return lambda q, u: 1 - self.h(u, ctx)
+
+    def h_analytic_at_zero(self) -> bool:
+        """Whether h is analytic at U = 0 on the loading branch (decides the quadrature rule next to U = 0)."""
+        return False
+
+    def loading_h_function(self, ctx):
+        """h(u) on the loading branch u >= U_y as a function of one number of ``ctx`` (eq. ``def_h``).
+
+        It is the right-hand side of the loading ODE lambda dU/dt = (s(t) - U)(1 - h(U))
+        (eq. ``eq-evol-u-smooth``) under a time-dependent stress.  float64: h itself.  mp:
+        the ODE is integrated by Taylor series (mpmath's odefun), which needs a formula
+        analytic on the branch; the generic answer is None (no such formula known).
+        """
+        if ctx.is_mp:
+            return None
+        return lambda u: float(self.h(u, ctx))
+
+    def stress_oscillation_half(self, load, u0, ctx):
+        """The segments of the half period [0, T/2] from U(0) = u0 under the stress s0 sin(w t).
+
+        ``load`` is a :class:`~vep_exact.stress_segments.SineStress`.  Elastic pieces in closed
+        form; plastic (loading) pieces of lambda dU/dt = (s - U)(1 - h(U)) (eqs.
+        ``eq:stresselasticviscous``, ``eq-evol-u-smooth``) by an ODE solver
+        (:mod:`vep_exact.families.stress_ode`).  Returns a list of
+        :class:`~vep_exact.stress_segments.Segment` whose strains count from their own start.
+        """
+        from .stress_ode import numerical_oscillation_half
+
+        return numerical_oscillation_half(self, load, u0, ctx)
+
+    def stress_oscillation_rtol(self, ctx):
+        """Relative accuracy of :meth:`stress_oscillation_half`, to which the periodic state is solved.
+
+        The ODE solver of the generic route runs at rtol 1e-13 in float64 (DOP853) and to the
+        working precision in mp (Taylor series).
+        """
+        return 8 * ctx.eps if ctx.is_mp else 1e-13
+
     # -- shared loading logic: elastic up to U_y, then the plastic branch
     def loading(self, u0, delta, ctx=FLOAT64):
         """U after a loading strain ``delta >= 0`` starting from ``u0 >= 0`` (eq. gamma_(U) inverted)."""

@@ -11,6 +11,54 @@ from .base import YieldFunction
 __all__ = ["Heaviside"]
 
 
+# ---- stress-controlled scenes: the half period of a stress oscillation in closed form
+def heaviside_oscillation_half(Y, load, u0, ctx):
+    """Segments of [0, T/2] from U(0) = u0 under s(t) = s0 sin(w t) for the abrupt h at U_Y = Y.
+
+    Elastic pieces in closed form (:class:`~vep_exact.stress_segments.SineStress`); the
+    plastic piece stays at U = U_Y while s(t) exceeds U_Y, from the time U reaches U_Y
+    (safeguarded Newton on the elastic closed form) to the time s(t) falls back to U_Y
+    (eqs. ``eq:stresselasticviscous``, ``eq-evol-u-smooth`` with ``eq:hHeaviside``).
+    """
+    from ..stress_segments import Segment, scalar
+
+    s0, w, lam, T2 = load.s0, load.w, load.lam, load.T2
+    zero = 0 * T2
+    if not s0 > Y:                          # s(t) never exceeds U_Y: elastic all along
+        return [load.elastic_segment(zero, T2, u0)]
+    a = ctx.asin(Y / s0)
+    t2 = (ctx.pi - a) / w                   # s(t) = U_Y falling
+
+    def first_hit(ta, Ua, tb):
+        """First time in (ta, tb) where the elastic U reaches +U_Y (None if it does not)."""
+        n = 64
+        h = (tb - ta) / n
+        prev_t, prev_g = ta, Ua - Y
+        for k in range(1, n + 1):
+            tk = ta + k * h if k < n else tb
+            gk = load.elastic_U(ta, Ua, tk) - Y
+            if gk >= 0 and prev_g < 0:
+                return scalar(ctx.findroot(lambda x: load.elastic_U(ta, Ua, x) - Y, prev_t, tk,
+                                           df=lambda x: load.rate(x, load.elastic_U(ta, Ua, x)), x0=tk,
+                                           increasing=True, what="stress oscillation: U reaching U_Y"))
+            prev_t, prev_g = tk, gk
+        return None
+
+    tY = first_hit(zero, u0, t2) if u0 < Y else zero
+    if tY is None:
+        return [load.elastic_segment(zero, T2, u0)]
+    segs = [load.elastic_segment(zero, tY, u0)] if tY > 0 else []
+
+    def plastic(t):
+        # U = U_Y; the strain grows as int (s(t) - U_Y)/lambda dt
+        e = (s0 * (ctx.cos(w * tY) - ctx.cos(w * t)) / w - Y * (t - tY)) / lam
+        return Y + 0 * t, load.rate(t, Y), e
+
+    segs.append(Segment("plastic", tY, t2, Y, plastic, U1=Y))
+    segs.append(load.elastic_segment(t2, T2, Y))
+    return segs
+
+
 @dataclass(frozen=True, slots=True)
 class Heaviside(YieldFunction):
     """Abrupt transition h(U) = H(|U| - U_Y) (eq. ``eq:hHeaviside``); U_y = U_Y.
@@ -26,6 +74,17 @@ class Heaviside(YieldFunction):
 
     def __post_init__(self):
         check_positive("U_Y", self.U_Y)
+
+    #: h jumps from 0 to 1 at U_Y (see :attr:`YieldFunction.abrupt`)
+    abrupt = True
+
+    def stress_oscillation_half(self, load, u0, ctx):
+        """The half period under s0 sin(w t) in closed form (:func:`heaviside_oscillation_half`)."""
+        return heaviside_oscillation_half(self.U_Y_in(ctx), load, u0, ctx)
+
+    def stress_oscillation_rtol(self, ctx):
+        """The closed-form half period is exact to rounding: the periodic state is solved to 8 eps."""
+        return 8 * ctx.eps
 
     @property
     def U_y(self):

@@ -11,6 +11,48 @@ from .base import YieldFunction
 __all__ = ["Linear"]
 
 
+# ---- stress-controlled scenes: the creep segments of a linear h (shared with the power law n = 1)
+def linear_creep_plastic(fr, a):
+    """Plastic creep segment of h = (u - U_y)/a (a = U_Y - U_y), in the loading frame ``fr``.
+
+    With w the distance to the asymptote and kappa = t/(lambda a), partial
+    fractions of t = lambda int dU/((s - U)(1 - h)) give kappa = int dw/(w (w + g)),
+    inverted in closed form (:meth:`~vep_exact.stress_segments.LoadingFrame.kappa_inverse`);
+    the strain is a log((c2 + w0)/(c2 + w)) (paper, section "Creep under constant applied stress").
+    """
+    mu, eta = fr.mu, fr.eta
+
+    def solve(t):
+        kappa = fr.tau(t) * mu / (eta * a)
+        w, delta = fr.kappa_inverse(kappa)
+        return w, delta, a * fr.log1p_delta_over(fr.c2, w, delta, kappa)
+
+    return fr.segment(solve)
+
+
+def linear_creep_above_saturation(w0, gp, Y, a, d, mu, eta, t0, ctx):
+    """Creep of h = (u - U_y)/a from a state above saturation, u0 = U_Y + w0 < s (h > 1 there).
+
+    u relaxes back to U_Y while the material flows: with w = u - U_Y and g' = s - U_Y > w0,
+    t/(lambda a) = int_w^w0 dw'/(w'(g' - w')), so w = g' w0 e^-x / (g' + w0 expm1(-x)),
+    x = g' t/(lambda a); the strain is a log(w0/w) = a (x + log1p(w0 expm1(-x)/g')).
+    """
+    from ..stress_segments import Segment
+
+    def evaluate(t):
+        x = gp * (ctx.array(t) - t0) * mu / (eta * a)
+        em = ctx.expm1(-x)
+        den = gp + w0 * em
+        w = gp * w0 * ctx.exp(-x) / den
+        delta = w0 * (-em) * (gp - w0) / den           # w0 - w, without cancellation
+        u = Y + w0 - delta
+        rate = (gp - w) * mu / eta
+        strain = a * (x + ctx.log1p(w0 * em / gp))
+        return d * u, d * rate, d * strain
+
+    return Segment("plastic", t0, ctx.inf, d * (Y + w0), evaluate, rate_inf=d * gp * mu / eta)
+
+
 @dataclass(frozen=True, slots=True)
 class Linear(YieldFunction):
     """Piecewise-linear h between U_y and U_Y (eq. ``h_interpolate``).
@@ -32,6 +74,26 @@ class Linear(YieldFunction):
         Uy = check_positive("U_y", self.U_y, allow_zero=True)
         if not Uy < UY:
             raise InvalidParameter(f"U_y={self.U_y!r} must be < U_Y={self.U_Y!r}")
+
+    def creep_plastic_segment(self, fr, ctx):
+        """Plastic creep segment in closed form (:func:`linear_creep_plastic`, a = U_Y - U_y)."""
+        return linear_creep_plastic(fr, self._a(ctx))
+
+    def creep_above_saturation(self, w0, gp, d, mu, eta, t0, ctx):
+        """Relaxation back to U_Y under creep, in closed form (:func:`linear_creep_above_saturation`)."""
+        return linear_creep_above_saturation(w0, gp, self.U_Y_in(ctx), self._a(ctx), d, mu, eta, t0, ctx)
+
+    def one_minus_h_near_saturation(self, ctx):
+        """1 - h = q/a at q = U_Y - U (exact in q, 1 below U_y); see :meth:`YieldFunction.one_minus_h_near_saturation`."""
+        a = self._a(ctx)
+        return lambda q, u: ctx.where(q >= a, 1 + 0 * q, q / a)
+
+    def loading_h_function(self, ctx):
+        """h = (u - U_y)/a on the loading branch (analytic); see :meth:`YieldFunction.loading_h_function`."""
+        if not ctx.is_mp:
+            return YieldFunction.loading_h_function(self, ctx)
+        Uy, a = self.U_y_in(ctx), self._a(ctx)
+        return lambda u: (u - Uy) / a
 
     def _a(self, ctx):
         return self.U_Y_in(ctx) - self.U_y_in(ctx)

@@ -14,6 +14,47 @@ from .base import YieldFunction
 __all__ = ["PowerLaw"]
 
 
+# ---- stress-controlled scenes: the creep segment of the quadratic power law
+def power2_creep_plastic(fr, ctx):
+    """Plastic creep segment of h = (u/U_Y)^2 in the loading frame ``fr``.
+
+    Partial fractions: 1/((s-U)(U_Y-U)(U_Y+U)) = (1/2U_Y) 1/((s-U)(U_Y-U)) + gamma [1/(s-U) + 1/(U_Y+U)],
+    gamma = 1/(2 U_Y (s + U_Y)), so t/lambda = (U_Y/2) kappa + gamma U_Y^2 [log terms] with the kappa of
+    the linear h (:meth:`~vep_exact.stress_segments.LoadingFrame.kappa_inverse`); solved by safeguarded
+    Newton in kappa (paper, section "Creep under constant applied stress", eq. ``eq:hpowerlaw`` with n = 2).
+    """
+    Y, sp, mu, eta = fr.Y, fr.sp, fr.mu, fr.eta
+    half = Y / 2
+    cY = Y / (2 * (sp + Y))          # gamma * U_Y^2
+
+    def extra(w, delta, k):
+        return fr.log1p_delta_over(fr.c1, w, delta, k) + ctx.log1p(delta / (Y + fr.v0))
+
+    def solve(t):
+        T = fr.tau(t) * mu / eta        # t / lambda
+        last = {}                        # w, Delta at the last kappa of F, which findroot passes on to dF
+
+        def F(k):
+            w, delta = last["wd"] = fr.kappa_inverse(k)
+            last["k"] = k
+            return half * k + cY * extra(w, delta, k) - T
+
+        def dF(k):
+            w, delta = last["wd"] if last.get("k") is k else fr.kappa_inverse(k)
+            u = fr.v0 + delta
+            a1 = (w + fr.g) if fr.c1 == 0 else w * (w + fr.g) / (fr.c1 + w)   # w(w+g)/(c1+w), no 0*inf
+            return half + cY * (a1 + w * (w + fr.g) / (Y + u))
+
+        hi = T / half
+        k = ctx.findroot(F, 0 * T, hi, df=dF, x0=hi, increasing=True,
+                         what="power-law (n=2) creep: Newton in kappa")
+        w, delta = fr.kappa_inverse(k)
+        strain = half * (ctx.log1p(delta / (Y + fr.v0)) + fr.log1p_delta_over(fr.c2, w, delta, k))
+        return w, delta, strain
+
+    return fr.segment(solve)
+
+
 @dataclass(frozen=True, slots=True)
 class PowerLaw(YieldFunction):
     """Power-law yield function h(U) = (|U|/U_Y)^n, any real n > 0 (eq. ``eq:hpowerlaw``); U_y = 0.
@@ -39,6 +80,56 @@ class PowerLaw(YieldFunction):
         n = check_positive("n", self.n)
         if n > 1e6:
             raise InvalidParameter(f"n={self.n!r} must be <= 1e6 (use Heaviside for the limit n -> inf)")
+
+    def creep_plastic_segment(self, fr, ctx):
+        """Plastic creep segment: closed forms for n = 1 (the linear h with U_y = 0) and n = 2
+        (:func:`power2_creep_plastic`), the generic quadrature otherwise; see
+        :meth:`YieldFunction.creep_plastic_segment`."""
+        if float(self.n) == 1.0:
+            from .linear import linear_creep_plastic
+
+            return linear_creep_plastic(fr, self.U_Y_in(ctx))
+        if float(self.n) == 2.0:
+            return power2_creep_plastic(fr, ctx)
+        return YieldFunction.creep_plastic_segment(self, fr, ctx)
+
+    def creep_above_saturation(self, w0, gp, d, mu, eta, t0, ctx):
+        """Relaxation back to U_Y under creep: closed form for n = 1 (the linear h with U_y = 0), None otherwise."""
+        if float(self.n) != 1.0:
+            return None
+        from .linear import linear_creep_above_saturation
+
+        Y = self.U_Y_in(ctx)
+        return linear_creep_above_saturation(w0, gp, Y, Y, d, mu, eta, t0, ctx)
+
+    def one_minus_h_near_saturation(self, ctx):
+        """1 - (u/U_Y)^n = -expm1(n log1p(-q/U_Y)) for q = U_Y - u < U_Y/2 (no cancellation as q -> 0),
+        1 - (u/U_Y)^n further down; see :meth:`YieldFunction.one_minus_h_near_saturation`."""
+        Y, n = self.U_Y_in(ctx), self._n(ctx)
+
+        def one_minus_h(q, u):
+            if np.ndim(q) == 0 and np.ndim(u) == 0:   # one point: only the form that applies
+                return -ctx.expm1(n * ctx.log1p(-q / Y)) if q < Y / 2 else 1 - ctx.power(u / Y, n)
+            near = q < Y / 2
+            qn = ctx.where(near, q, 0 * q)
+            un = ctx.where(near, Y / 2 + 0 * u, u)
+            return ctx.where(near, -ctx.expm1(n * ctx.log1p(-qn / Y)), 1 - ctx.power(un / Y, n))
+
+        return one_minus_h
+
+    def h_analytic_at_zero(self) -> bool:
+        """(U/U_Y)^n is analytic at U = 0 for an integer n only."""
+        return float(self.n).is_integer()
+
+    def loading_h_function(self, ctx):
+        """(u/U_Y)^n on the loading branch; in mp for an integer n only (analytic there), see
+        :meth:`YieldFunction.loading_h_function`."""
+        if not ctx.is_mp:
+            return YieldFunction.loading_h_function(self, ctx)
+        if not float(self.n).is_integer():
+            return None
+        Y, ni = self.U_Y_in(ctx), int(self.n)
+        return lambda u: (u / Y) ** ni
 
     @property
     def closed_form_inverse(self):  # type: ignore[override]

@@ -33,6 +33,28 @@ class Sin2(YieldFunction):
     def __post_init__(self):
         check_positive("U_Y", self.U_Y)
 
+    def one_minus_h_near_saturation(self, ctx):
+        """1 - h = cos^2(k u) = sin^2(k q) at q = U_Y - u (no cancellation as q -> 0);
+        see :meth:`YieldFunction.one_minus_h_near_saturation`."""
+        k = self._k(ctx)
+
+        def one_minus_h(q, u):
+            s = ctx.sin(k * q)
+            return s * s
+
+        return one_minus_h
+
+    def h_analytic_at_zero(self) -> bool:
+        """sin^2(k U) is analytic at U = 0."""
+        return True
+
+    def loading_h_function(self, ctx):
+        """sin^2(k u) on the loading branch (1 beyond U_Y); see :meth:`YieldFunction.loading_h_function`."""
+        if not ctx.is_mp:
+            return YieldFunction.loading_h_function(self, ctx)
+        m, k, Y = ctx.mp, self._k(ctx), self.U_Y_in(ctx)
+        return lambda u: m.sin(k * u) ** 2 if u < Y else m.one
+
     @classmethod
     def from_paper(cls, a):
         """The paper's h = sin^2(U/a) (Table I), clipped at its saturation U_Y = pi a / 2."""

@@ -1,0 +1,300 @@
+"""Piecewise solutions under an imposed stress: one :class:`Segment` type, its constructors and the loading frame.
+
+Under an imposed stress sigma(t) the state of the model is the elastic strain
+U alone: the stress balance (eq. ``eq:stresselasticviscous``) gives the strain
+rate, eta d(eps)/dt = sigma - mu U, and the kinetics (eq.
+``eq-evol-u-smooth``) give, with lambda = eta/mu and s = sigma/mu,
+
+    loading   (U and s - U of the same sign):  lambda dU/dt = (s - U) (1 - h(U)),
+    unloading (opposite signs):                lambda dU/dt =  s - U.
+
+A stress-controlled scene (creep, a stress history, a stress oscillation) is a
+chain of :class:`Segment` objects, each with its own closed form (or a
+numerical solution where a yield function has none).  This module owns the
+pieces every scene and every yield-function family shares:
+
+* :class:`Segment`: one piece on [t0, t1) with its evaluator;
+* :func:`stress_difference`: sigma - mu X with one rounding (the quantity that
+  cancels at the yield threshold);
+* the elastic, flow and stationary pieces of a constant stress;
+* :class:`LoadingFrame`: a plastic loading segment of a constant stress in
+  the frame where it loads towards positive U, with the closed form shared by
+  the families whose t(U) reduces to int dw/(w (w + g)) (partial fractions);
+* :class:`SineStress`: the stress s0 sin(omega t) and its elastic closed form.
+
+It imports the context and the errors only, so that the families can build
+their own segments.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["Segment", "KINDS", "stress_difference", "elastic_segment", "flow_segment", "stationary_segment",
+           "LoadingFrame", "SineStress", "evaluate_segments", "is_inf", "scalar"]
+
+#: the kinds of stress-controlled segment
+KINDS = ("stationary", "unloading", "elastic", "flow", "plastic", "instant")
+
+
+@dataclass(frozen=True, slots=True)
+class Segment:
+    """One piece of a stress-controlled path, on [t0, t1) (t1 may be inf).
+
+    ``evaluate(t)`` returns (U, strain_rate, strain increment since t0) at the
+    absolute times t (numbers or arrays of the context), in the laboratory
+    frame.  ``U1`` and ``strain1`` are U and the strain increment at t1 where
+    they are known (None otherwise); ``rate_inf`` is the strain rate as
+    t -> inf (meaningful on the last segment of a constant stress).
+    ``kind`` is one of :data:`KINDS`.
+    """
+
+    kind: str
+    t0: object
+    t1: object
+    U0: object
+    evaluate: object
+    U1: object = None
+    strain1: object = None
+    rate_inf: object = 0.0
+
+    def __post_init__(self):
+        if self.kind not in KINDS:
+            raise ValueError(f"kind={self.kind!r} must be one of {', '.join(KINDS)}")
+
+
+# ----------------------------------------------------------------------------- small helpers
+def is_inf(x):
+    """Whether x (a float, an mpf or a 0-d array) is infinite."""
+    try:
+        return math.isinf(float(x))
+    except (TypeError, ValueError, OverflowError):
+        return False
+
+
+def scalar(x):
+    """A 0-d array as a scalar."""
+    return x[()] if isinstance(x, np.ndarray) and x.ndim == 0 else x
+
+
+def _two_prod_err(a: float, b: float, p: float) -> float:
+    """Error of the float64 product p = fl(a*b) (Dekker), so that a*b = p + e exactly."""
+    c = 134217729.0  # 2**27 + 1
+    ta = c * a
+    ah = ta - (ta - a)
+    al = a - ah
+    tb = c * b
+    bh = tb - (tb - b)
+    bl = b - bh
+    return ((ah * bh - p) + ah * bl + al * bh) + al * bl
+
+
+def stress_difference(ctx, sigma, mu, X):
+    """sigma - mu * X with a single rounding at the context's precision.
+
+    float64: error-free product (Dekker); mp: the parameters are read and
+    combined at extra precision.  This is the quantity that cancels at the yield
+    threshold (sigma close to mu U_Y).
+    """
+    if ctx.is_mp:  # mp can simply carry more bits; float64 needs the error-free product instead
+        m = ctx.mp
+        with m.extraprec(2 * m.prec + 64):
+            v = ctx.mpf(sigma) - ctx.mpf(mu) * ctx.mpf(X)
+        return +v
+    s, a, b = float(sigma), float(mu), float(X)
+    p = a * b
+    if not math.isfinite(p):
+        return s - p
+    return (s - p) - _two_prod_err(a, b, p)
+
+
+# ----------------------------------------------------------------------------- pieces of a constant stress
+def elastic_segment(ctx, kind, t0, u_s, P, d, mu, eta, dur, u_end, sp):
+    """Elastic piece in the frame of direction d: u = u_s + P (1 - exp(-tau/lambda)) = s - P exp(-tau/lambda).
+
+    The first form is used near the start (tau/lambda < log 2), the second
+    further on, so that U keeps its relative accuracy both near U_s and near
+    the asymptote s (e.g. recovery towards s = 0).
+    """
+    ln2 = ctx.log(2)
+
+    def evaluate(t):
+        x = (ctx.array(t) - t0) * mu / eta
+        em = -ctx.expm1(-x)              # 1 - e^-x, accurate for small x
+        ex = ctx.exp(-x)
+        u = ctx.where(x < ln2, u_s + P * em, sp - P * ex)
+        rate = P * ex * mu / eta
+        return d * u, d * rate, d * P * em
+
+    t1 = t0 + dur if not is_inf(dur) else ctx.inf
+    strain1 = None if is_inf(dur) else d * (u_end - u_s)
+    return Segment(kind, t0, t1, d * u_s, evaluate, None if u_end is None else d * u_end, strain1,
+                   rate_inf=0 * P)
+
+
+def flow_segment(ctx, t0, u_v, excess, d, eta):
+    """U stays at u_v (h = 1 there): constant strain rate excess/eta (excess = |sigma - mu U|)."""
+    rate = d * excess / eta
+
+    def evaluate(t):
+        tau = ctx.array(t) - t0
+        return d * u_v + 0 * tau, rate + 0 * tau, rate * tau
+
+    return Segment("flow", t0, ctx.inf, d * u_v, evaluate, rate_inf=rate)
+
+
+def stationary_segment(ctx, t0, U0):
+    """sigma = mu U0: nothing moves."""
+    def evaluate(t):
+        tau = ctx.array(t) - t0
+        return U0 + 0 * tau, 0 * tau, 0 * tau
+
+    return Segment("stationary", t0, ctx.inf, U0, evaluate, rate_inf=0 * U0)
+
+
+def evaluate_segments(segments, times, ctx, strain0=0):
+    """U, strain rate and strain at ``times`` along a chain of segments (each on [t0, t1))."""
+    times = ctx.array(times)
+    U = ctx.zeros_like(times)
+    rate = ctx.zeros_like(times)
+    strain = ctx.zeros_like(times)
+    offset = ctx.convert(strain0) if not isinstance(strain0, np.ndarray) else strain0
+    for k, seg in enumerate(segments):
+        last = k == len(segments) - 1
+        mask = np.asarray(times >= seg.t0, dtype=bool)
+        if not last:
+            mask &= np.asarray(times < seg.t1, dtype=bool)
+        if np.any(mask):
+            u, r, e = seg.evaluate(times[mask])
+            U[mask] = u
+            rate[mask] = r
+            strain[mask] = offset + e
+        if not last and seg.strain1 is not None:
+            offset = offset + seg.strain1
+    return U, rate, strain
+
+
+# ----------------------------------------------------------------------------- plastic loading under a constant stress
+def _R(ctx, x):
+    """(1 - exp(-x))/x for x >= 0 (1 at x = 0), elementwise."""
+    x = ctx.array(x)
+    xs = ctx.where(x == 0, 1 + 0 * x, x)
+    return ctx.where(x == 0, 1 + 0 * x, -ctx.expm1(-xs) / xs)
+
+
+class LoadingFrame:
+    """A plastic loading segment of a constant stress, in the loading frame (all quantities >= 0).
+
+    u = A - w with A the asymptote (U_Y above yield, s below), g = |s - U_Y|,
+    c1 = s - A, c2 = U_Y - A (one of them is 0, the other g), w0 = A - v0;
+    d = +-1 is the direction of loading in the laboratory frame, v0 the start
+    (U_y <= v0 < U_Y), sp = s and Y = U_Y in this frame.
+
+    The segment starts at t0 and is solved from
+    t = lambda int_{v0}^{u} dU / ((s - U)(1 - h(U))) (paper, section "Creep
+    under constant applied stress"): ``segment`` wraps the family's solution
+    (w, Delta = w0 - w, strain increment) at the times t into a :class:`Segment`.
+    """
+
+    __slots__ = ("ctx", "d", "t0", "mu", "eta", "sp", "Y", "v0", "w0", "above", "g", "c1", "c2", "A")
+
+    def __init__(self, ctx, d, t0, mu, eta, sp, Y, EY, v0, w0):
+        self.ctx, self.d, self.t0, self.mu, self.eta = ctx, d, t0, mu, eta
+        self.sp, self.Y, self.v0, self.w0 = sp, Y, v0, w0
+        above = EY > 0
+        self.above = above
+        self.g = EY if above else -EY
+        self.c1 = EY if above else 0 * EY
+        self.c2 = 0 * EY if above else -EY
+        self.A = Y if above else sp
+
+    def tau(self, t):
+        """The time since the start of the segment, t - t0, as an array."""
+        return self.ctx.array(t) - self.t0
+
+    def segment(self, solve):
+        """The plastic :class:`Segment` whose state at the times t is ``solve(t) = (w, Delta, strain increment)``."""
+        d, mu, eta = self.d, self.mu, self.eta
+
+        def evaluate(t):
+            w, delta, strain = solve(t)
+            u = self.v0 + delta
+            rate = (self.c1 + w) * mu / eta
+            return d * u, d * rate, d * strain
+
+        return Segment("plastic", self.t0, self.ctx.inf, d * self.v0, evaluate, rate_inf=d * self.c1 * mu / eta)
+
+    # -- the closed form in kappa = int_w^w0 dw'/(w'(w' + g)) shared by the linear and the quadratic h
+    def kappa_inverse(self, kappa):
+        """w and Delta = w0 - w from kappa = int_w^w0 dw'/(w'(w'+g)) (closed form)."""
+        ctx, g, w0 = self.ctx, self.g, self.w0
+        x = g * kappa
+        R = _R(ctx, x)
+        den = 1 + w0 * kappa * R
+        w = w0 * ctx.exp(-x) / den
+        delta = w0 * (w0 * kappa * R - ctx.expm1(-x)) / den
+        return w, delta
+
+    def log_w0_over_w(self, kappa):
+        """log(w0/w) = g kappa + log1p(w0 kappa R(g kappa)): finite even where w underflows."""
+        ctx = self.ctx
+        x = self.g * kappa
+        return x + ctx.log1p(self.w0 * kappa * _R(ctx, x))
+
+    def log1p_delta_over(self, c, w, delta, kappa):
+        """log1p(Delta/(c + w)) = log((c + w0)/(c + w)); c is c1 or c2 (0 or g)."""
+        if c == 0:
+            return self.log_w0_over_w(kappa)
+        return self.ctx.log1p(delta / (c + w))
+
+
+# ----------------------------------------------------------------------------- the stress s0 sin(omega t)
+class SineStress:
+    """The imposed stress sigma0 sin(omega t) in units of mu, s(t) = s0 sin(w t), with lambda = eta/mu.
+
+    Elastic pieces solve the linear ODE lambda dU/dt = s(t) - U in closed form,
+    U = U_p(t) + (U_a - U_p(t_a)) exp(-(t - t_a)/lambda) with
+    U_p = s0 (sin(w t) - w lambda cos(w t)) / (1 + w^2 lambda^2).
+    ``T2`` is the half period pi/w.
+    """
+
+    __slots__ = ("ctx", "s0", "w", "lam", "T2", "_wl", "_den")
+
+    def __init__(self, ctx, s0, w, lam):
+        self.ctx, self.s0, self.w, self.lam = ctx, s0, w, lam
+        self.T2 = ctx.pi / w
+        self._wl = w * lam
+        self._den = 1 + self._wl * self._wl
+
+    def s(self, t):
+        return self.s0 * self.ctx.sin(self.w * t)
+
+    def particular(self, t):
+        """U_p(t), the periodic solution of the elastic ODE."""
+        ctx = self.ctx
+        return self.s0 * (ctx.sin(self.w * t) - self._wl * ctx.cos(self.w * t)) / self._den
+
+    def elastic_U(self, ta, Ua, t):
+        """U(t) on an elastic piece that starts at (ta, Ua)."""
+        return self.particular(t) + (Ua - self.particular(ta)) * self.ctx.exp(-(t - ta) / self.lam)
+
+    def elastic(self, ta, Ua):
+        """U(t) on an elastic piece that starts at (ta, Ua), as a function of t."""
+        c = Ua - self.particular(ta)
+        ctx, lam = self.ctx, self.lam
+        return lambda t: self.particular(t) + c * ctx.exp(-(t - ta) / lam)
+
+    def rate(self, t, U):
+        """The strain rate (s(t) - U)/lambda (eq. ``eq:stresselasticviscous``)."""
+        return (self.s(t) - U) / self.lam
+
+    def elastic_segment(self, ta, tb, Ua):
+        """The elastic :class:`Segment` on [ta, tb) from U(ta) = Ua."""
+        def evaluate(t):
+            U = self.elastic_U(ta, Ua, t)
+            return U, self.rate(t, U), U - Ua
+
+        return Segment("elastic", ta, tb, Ua, evaluate)
