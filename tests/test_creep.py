@@ -515,3 +515,35 @@ def test_subnormal_stress_from_a_prepared_state():
     r = creep(m, -5e-324, [0.0, 1.0, 800.0], U0=0.5)
     assert float(r.U[1]) == pytest.approx(0.5 * math.exp(-1.0), rel=1e-14)
     assert float(r.strain[2]) == pytest.approx(-0.5, rel=1e-14)
+
+
+def test_stress_scenes_name_no_family_class():
+    """The stress-controlled scenes ask the yield function through its protocol (no family type switch)."""
+    import ast
+    import inspect
+
+    import vep_exact.creep
+    import vep_exact.stress_history
+    import vep_exact.stress_segments
+
+    families = {"Heaviside", "Linear", "PowerLaw", "Sin2", "CustomYield"}
+    for mod in (vep_exact.creep, vep_exact.stress_history, vep_exact.stress_segments):
+        tree = ast.parse(inspect.getsource(mod))
+        used = {n.id for n in ast.walk(tree) if isinstance(n, ast.Name)}
+        used |= {a.name for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) for a in n.names}
+        assert not used & families, (mod.__name__, used & families)
+
+
+def test_stress_segment_is_frozen_and_checks_its_kind():
+    import dataclasses
+
+    from vep_exact.stress_segments import Segment, stationary_segment
+
+    seg = stationary_segment(FLOAT64, 1.0, 0.5)
+    assert seg.kind == "stationary" and seg.t1 == math.inf
+    U, rate, strain = seg.evaluate(np.array([1.0, 3.0]))
+    assert list(U) == [0.5, 0.5] and list(rate) == [0.0, 0.0] and list(strain) == [0.0, 0.0]
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        seg.t1 = 2.0
+    with pytest.raises(InvalidParameter, match="kind"):
+        Segment("sliding", 0.0, 1.0, 0.0, seg.evaluate)

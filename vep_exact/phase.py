@@ -104,9 +104,6 @@ def crossover_lines(material: Material, rates=None, num=200):
 def plot_phase(material: Material, *results, ax=None, labels=None):
     """Plot trajectories and the crossover lines with matplotlib (imported here); returns the axes."""
     try:
-        import matplotlib
-        if ax is None:
-            matplotlib.use(matplotlib.get_backend())
         import matplotlib.pyplot as plt
     except ImportError as exc:  # pragma: no cover - depends on the installation
         raise InvalidParameter("plot_phase needs matplotlib (pip install matplotlib)") from exc

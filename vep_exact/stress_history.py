@@ -264,12 +264,12 @@ def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOsc
     elastic segments solve the linear ODE lambda dU/dt = s0 sin(omega t) - U in
     closed form, U = U_p(t) + (U_a - U_p(t_a)) exp(-(t - t_a)/lambda) with
     U_p = s0 (sin(omega t) - omega lambda cos(omega t)) / (1 + omega^2 lambda^2);
-    plastic segments stay at U = +-U_Y while s(t) exceeds U_Y for the Heaviside
-    yield function (switch times to the working precision), and are integrated
-    numerically for a smooth one, lambda dU/dt = (s(t) - U)(1 - h(U)): DOP853
-    (scipy, rtol 1e-13) in float64 -- about 1e-13 relative on J', J'' -- and
-    mpmath's Taylor-series odefun in an mp context (analytic branch formulas
-    only: Sin2, Linear, PowerLaw with integer n).  The periodic state is the
+    plastic segments stay at U = +-U_Y while s(t) exceeds U_Y for the abrupt h
+    (eq. ``eq:hHeaviside``; switch times to the working precision), and are
+    integrated numerically for a smooth one, lambda dU/dt = (s(t) - U)(1 - h(U)):
+    DOP853 (scipy, rtol 1e-13) in float64 -- about 1e-13 relative on J', J'' --
+    and mpmath's Taylor-series odefun in an mp context (yield functions with an
+    analytic branch formula only, e.g. sin^2, linear, integer power laws).  The periodic state is the
     fixed point U(T/2) = -U(0) of the half-period map, found by bracketed root
     finding; first-harmonic compliances by quadrature over the segments.
 

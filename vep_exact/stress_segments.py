@@ -22,8 +22,8 @@ pieces every scene and every yield-function family shares:
   the families whose t(U) reduces to int dw/(w (w + g)) (partial fractions);
 * :class:`SineStress`: the stress s0 sin(omega t) and its elastic closed form.
 
-It imports the context and the errors only, so that the families can build
-their own segments.
+It imports numpy and the errors only, so that the families can build their
+own segments.
 """
 
 from __future__ import annotations
@@ -32,6 +32,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
+from .errors import InvalidParameter
 
 __all__ = ["Segment", "KINDS", "stress_difference", "elastic_segment", "flow_segment", "stationary_segment",
            "LoadingFrame", "SineStress", "evaluate_segments", "is_inf", "scalar"]
@@ -63,7 +65,7 @@ class Segment:
 
     def __post_init__(self):
         if self.kind not in KINDS:
-            raise ValueError(f"kind={self.kind!r} must be one of {', '.join(KINDS)}")
+            raise InvalidParameter(f"kind={self.kind!r} must be one of {', '.join(KINDS)}")
 
 
 # ----------------------------------------------------------------------------- small helpers
