@@ -79,7 +79,8 @@ class Heaviside(YieldFunction):
     abrupt = True
 
     def stress_oscillation_half(self, load, u0, ctx):
-        """The half period under s0 sin(w t) in closed form (:func:`heaviside_oscillation_half`)."""
+        """The half period under s0 sin(w t) in closed form (eq. ``eq:hHeaviside``,
+        :func:`heaviside_oscillation_half`)."""
         return heaviside_oscillation_half(self.U_Y_in(ctx), load, u0, ctx)
 
     def stress_oscillation_rtol(self, ctx):

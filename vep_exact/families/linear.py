@@ -18,7 +18,8 @@ def linear_creep_plastic(fr, a):
     With w the distance to the asymptote and kappa = t/(lambda a), partial
     fractions of t = lambda int dU/((s - U)(1 - h)) give kappa = int dw/(w (w + g)),
     inverted in closed form (:meth:`~vep_exact.stress_segments.LoadingFrame.kappa_inverse`);
-    the strain is a log((c2 + w0)/(c2 + w)) (paper, section "Creep under constant applied stress").
+    the strain is a log((c2 + w0)/(c2 + w)) (paper, section "Creep under constant applied stress",
+    eq. ``eq-evol-u-smooth`` with the h of eq. ``h_interpolate``).
     """
     mu, eta = fr.mu, fr.eta
 
@@ -35,7 +36,8 @@ def linear_creep_above_saturation(w0, gp, Y, a, d, mu, eta, t0, ctx):
 
     u relaxes back to U_Y while the material flows: with w = u - U_Y and g' = s - U_Y > w0,
     t/(lambda a) = int_w^w0 dw'/(w'(g' - w')), so w = g' w0 e^-x / (g' + w0 expm1(-x)),
-    x = g' t/(lambda a); the strain is a log(w0/w) = a (x + log1p(w0 expm1(-x)/g')).
+    x = g' t/(lambda a); the strain is a log(w0/w) = a (x + log1p(w0 expm1(-x)/g'))
+    (eq. ``eq-evol-u-smooth`` with the h of eq. ``h_interpolate`` continued past U_Y).
     """
     from ..stress_segments import Segment
 
@@ -84,12 +86,14 @@ class Linear(YieldFunction):
         return linear_creep_above_saturation(w0, gp, self.U_Y_in(ctx), self._a(ctx), d, mu, eta, t0, ctx)
 
     def one_minus_h_near_saturation(self, ctx):
-        """1 - h = q/a at q = U_Y - U (exact in q, 1 below U_y); see :meth:`YieldFunction.one_minus_h_near_saturation`."""
+        """1 - h = q/a at q = U_Y - U (eq. ``h_interpolate``; exact in q, 1 below U_y);
+        see :meth:`YieldFunction.one_minus_h_near_saturation`."""
         a = self._a(ctx)
         return lambda q, u: ctx.where(q >= a, 1 + 0 * q, q / a)
 
     def loading_h_function(self, ctx):
-        """h = (u - U_y)/a on the loading branch (analytic); see :meth:`YieldFunction.loading_h_function`."""
+        """h = (u - U_y)/a on the loading branch (eq. ``h_interpolate``, analytic there);
+        see :meth:`YieldFunction.loading_h_function`."""
         if not ctx.is_mp:
             return YieldFunction.loading_h_function(self, ctx)
         Uy, a = self.U_y_in(ctx), self._a(ctx)

@@ -82,7 +82,8 @@ class PowerLaw(YieldFunction):
             raise InvalidParameter(f"n={self.n!r} must be <= 1e6 (use Heaviside for the limit n -> inf)")
 
     def creep_plastic_segment(self, fr, ctx):
-        """Plastic creep segment: closed forms for n = 1 (the linear h with U_y = 0) and n = 2
+        """Plastic creep segment (eq. ``eq-evol-u-smooth`` with eq. ``eq:hpowerlaw``): closed forms for n = 1
+        (the linear h with U_y = 0) and n = 2
         (:func:`power2_creep_plastic`), the generic quadrature otherwise; see
         :meth:`YieldFunction.creep_plastic_segment`."""
         if float(self.n) == 1.0:
@@ -103,7 +104,7 @@ class PowerLaw(YieldFunction):
         return linear_creep_above_saturation(w0, gp, Y, Y, d, mu, eta, t0, ctx)
 
     def one_minus_h_near_saturation(self, ctx):
-        """1 - (u/U_Y)^n = -expm1(n log1p(-q/U_Y)) for q = U_Y - u < U_Y/2 (no cancellation as q -> 0),
+        """1 - h of eq. ``eq:hpowerlaw``: -expm1(n log1p(-q/U_Y)) for q = U_Y - u < U_Y/2 (no cancellation as q -> 0),
         1 - (u/U_Y)^n further down; see :meth:`YieldFunction.one_minus_h_near_saturation`."""
         Y, n = self.U_Y_in(ctx), self._n(ctx)
 
@@ -122,7 +123,7 @@ class PowerLaw(YieldFunction):
         return float(self.n).is_integer()
 
     def loading_h_function(self, ctx):
-        """(u/U_Y)^n on the loading branch; in mp for an integer n only (analytic there), see
+        """(u/U_Y)^n (eq. ``eq:hpowerlaw``) on the loading branch; in mp for an integer n only (analytic there), see
         :meth:`YieldFunction.loading_h_function`."""
         if not ctx.is_mp:
             return YieldFunction.loading_h_function(self, ctx)

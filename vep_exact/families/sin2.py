@@ -34,7 +34,8 @@ class Sin2(YieldFunction):
         check_positive("U_Y", self.U_Y)
 
     def one_minus_h_near_saturation(self, ctx):
-        """1 - h = cos^2(k u) = sin^2(k q) at q = U_Y - u (no cancellation as q -> 0);
+        """1 - h = cos^2(k u) = sin^2(k q) at q = U_Y - u, k = pi/(2 U_Y) (Table ``tab:hfunctions``,
+        no cancellation as q -> 0);
         see :meth:`YieldFunction.one_minus_h_near_saturation`."""
         k = self._k(ctx)
 
@@ -49,7 +50,8 @@ class Sin2(YieldFunction):
         return True
 
     def loading_h_function(self, ctx):
-        """sin^2(k u) on the loading branch (1 beyond U_Y); see :meth:`YieldFunction.loading_h_function`."""
+        """sin^2(k u) on the loading branch, 1 beyond U_Y (Table ``tab:hfunctions``);
+        see :meth:`YieldFunction.loading_h_function`."""
         if not ctx.is_mp:
             return YieldFunction.loading_h_function(self, ctx)
         m, k, Y = ctx.mp, self._k(ctx), self.U_Y_in(ctx)
