@@ -59,7 +59,7 @@ class Scene:
 
     def exact(self, ctx):
         if self.kind == "moduli":
-            from vep_exact.oscillation import moduli
+            from vep_exact.cycle_moduli import moduli
 
             r = moduli(self.material, list(self.params["gamma"]), self.params["omega"], ctx=ctx)
             return list(r.storage) + list(r.loss)
@@ -178,7 +178,7 @@ import resource, sys, time, tracemalloc, json
 sys.path.insert(0, {ROOT!r})
 import numpy as np
 from vep_exact import Material, Linear
-from vep_exact.oscillation import moduli
+from vep_exact.cycle_moduli import moduli
 m = Material(1.0, 0.1, Linear(1.0, 0.3))
 g = np.logspace(-2, 3, {n})
 moduli(m, g[:10])
@@ -230,7 +230,7 @@ def import_time(repeats=7):
         if len(parts) == 3 and parts[2].strip().split(".")[0] in ("scipy", "sympy", "mpmath", "matplotlib"):
             heavy.append(parts[2].strip())
     first_use = wall("import vep_exact; vep_exact.Material; vep_exact.Linear")
-    osc = wall("from vep_exact.oscillation import moduli")
+    osc = wall("from vep_exact.cycle_moduli import moduli")
     return dict(python_startup=base, with_import=full, import_only=full - base, importtime_cumulative=cum,
                 heavy_modules=sorted(set(h.split(".")[0] for h in heavy)),
                 first_use=first_use - base, oscillation=osc - base)
@@ -363,7 +363,7 @@ def write_performance(rows, mem, imp, path, cmd, elapsed):
            "(its `__init__` is lazy: numpy and the modules load on first use of a name). "
            if imp['importtime_cumulative'] is not None else "")
         + (f"First use, `vep_exact.Material; vep_exact.Linear` (loads numpy, material, yielding): "
-           f"{imp['first_use'] * 1e3:.0f} ms; `from vep_exact.oscillation import moduli`: "
+           f"{imp['first_use'] * 1e3:.0f} ms; `from vep_exact.cycle_moduli import moduli`: "
            f"{imp['oscillation'] * 1e3:.0f} ms (start-up subtracted). " if 'first_use' in imp else "")
         + ("Heavy modules imported: " + ", ".join(imp["heavy_modules"]) + "." if imp["heavy_modules"]
            else "No scipy, sympy, mpmath or matplotlib is imported."))
@@ -504,7 +504,7 @@ ACCURACY_NOTES = [
     "* Known failures outside this table (tests marked xfail in tests/): `creep` of Sin2 under sigma = 1e-300 Pa "
     "raises NoConvergence (it cannot resolve that creep; no silent NaN); the reference jumps to U_Y under a stress "
     "step of 3e-160 Pa.  (U_y/U_Y down to 5e-324 is handled by `stitch.strain_history` and "
-    "`oscillation.periodic_cycle`: an elastic piece shorter than the rounding of the strain is left out.)",
+    "`cycle.periodic_cycle`: an elastic piece shorter than the rounding of the strain is left out.)",
 ]
 
 

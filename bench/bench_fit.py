@@ -69,7 +69,7 @@ def run(repeat=3, points=50):
 def engine_cost(points=50):
     from vep_exact.fitting import make_yield_function
     from vep_exact.material import Material
-    from vep_exact.oscillation import moduli
+    from vep_exact.cycle_moduli import moduli
 
     x = np.geomspace(1e-2, 30.0, points)
     out = []
@@ -111,7 +111,7 @@ def main(argv=None):
         else:
             lines.append(f"| {label} | {t:.3f} | {nfev} | {pars} |")
     lines += ["", "True values: mu = 100 Pa, eta = 15 Pa s, U_Y = 0.2, U_y = 0.1 (linear), n = 2 (power).", ""]
-    lines += ["Cost of one evaluation of the exact moduli at the 50 amplitudes (vep_exact.oscillation.moduli, "
+    lines += ["Cost of one evaluation of the exact moduli at the 50 amplitudes (vep_exact.cycle_moduli.moduli, "
               "float64, best of 3); a fit needs one per iteration plus one per nonlinear parameter "
               "(U_Y, U_y, n) for the Jacobian (mu and eta enter linearly and are differentiated analytically):", "",
               "| yield function | time per evaluation (s) |", "|---|---:|"]

@@ -26,7 +26,7 @@ import numpy as np
 sys.path.insert(0, __import__("os").path.join(__import__("os").path.dirname(__file__), ".."))
 
 from vep_exact.material import Material  # noqa: E402
-from vep_exact.oscillation import moduli  # noqa: E402
+from vep_exact.cycle_moduli import moduli  # noqa: E402
 from vep_exact.families import Heaviside, Linear, PowerLaw, Sin2  # noqa: E402
 
 CASES = [

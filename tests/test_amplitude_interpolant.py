@@ -19,7 +19,7 @@ from vep_exact import amplitude_interpolant as ai
 from vep_exact.families.custom import CustomYield
 from vep_exact.errors import InvalidParameter
 from vep_exact.material import Material
-from vep_exact.oscillation import moduli
+from vep_exact.cycle_moduli import moduli
 from vep_exact.families import Heaviside, Linear, PowerLaw, Sin2
 
 EPS = 2.0 ** -52

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from vep_exact import Heaviside, Linear, Material, PowerLaw, Sin2, leg, mp
-from vep_exact.oscillation import moduli
+from vep_exact.cycle_moduli import moduli
 
 M = mpmath.MPContext()
 M.dps = 40

@@ -74,7 +74,7 @@ def _moduli_case(yf, gammas, mu=1.0, eta=0.0, omega=1.0):
     m = Material(mu, eta, yf)
 
     def run(ctx):
-        from vep_exact.oscillation import moduli
+        from vep_exact.cycle_moduli import moduli
 
         r = moduli(m, list(gammas), omega, ctx=ctx)
         return list(r.storage) + list(r.loss)
@@ -229,7 +229,7 @@ def _build_cases():
     # many half-cycles of an oscillation from rest (transient towards the periodic cycle)
     for name, yf in (("Linear(U_y=0.3)", Linear(1.0, 0.3)), ("PowerLaw(n=2)", PowerLaw(1.0, 2))):
         def run(ctx, yf=yf):
-            from vep_exact.oscillation import transient_cycles
+            from vep_exact.cycle import transient_cycles
 
             amps, _ = transient_cycles(Material(1.0, 0.0, yf), 2.0, 200, ctx=ctx)
             return [amps[-1], amps[50]]
@@ -337,7 +337,8 @@ def test_tiny_U_y_leg_starting_within_rounding(pts, U0, dps):
 def test_tiny_U_y_periodic_cycle(ratio, dps):
     """periodic_cycle with U_y/U_Y tiny: the same U_m as moduli, a valid closed path, U(t + T/2) = -U(t)."""
     from vep_exact.context import as_context
-    from vep_exact.oscillation import moduli, periodic_cycle
+    from vep_exact.cycle import periodic_cycle
+    from vep_exact.cycle_moduli import moduli
     from vep_exact.stitch import evaluate, turning_states
 
     ctx = as_context(None, dps)
@@ -365,7 +366,7 @@ def test_tiny_U_y_periodic_cycle(ratio, dps):
 
 
 def test_mp_moduli_error_estimate_is_a_bound():
-    from vep_exact.oscillation import moduli
+    from vep_exact.cycle_moduli import moduli
 
     m = Material(1.0, 0.1, Sin2(1.0))
     a = moduli(m, [0.5, 2.0, 20.0], 1.0, dps=30)

@@ -5,7 +5,7 @@ Independent routes used here:
   G'' = 4 mu r (1 - r)/pi + eta omega), themselves checked against a direct quadrature of the
   periodic cycle (test_heaviside_closed_form_against_quadrature);
 * scipy.special for the power-law n = 1 coefficient (an incomplete gamma function);
-* the library's own moduli (vep_exact.oscillation) for the other yield functions, which the
+* the library's own moduli (vep_exact.cycle_moduli) for the other yield functions, which the
   fit must invert.
 """
 
@@ -109,7 +109,7 @@ def test_coefficient_against_library_moduli(yf):
     The approach to the limit is in powers of (U_Y/gamma)^(1/2); a Richardson step on
     gamma = 1e4, 4e4 removes the leading correction."""
     from vep_exact.material import Material
-    from vep_exact.oscillation import moduli
+    from vep_exact.cycle_moduli import moduli
 
     C = asymptotic_coefficient(yf)
     g = np.array([1e4, 4e4])

@@ -10,7 +10,8 @@ import pytest
 from vep_exact.errors import InvalidParameter
 from vep_exact.laos import harmonics, laos_measures, lissajous, plot_lissajous, srfs
 from vep_exact.material import Material
-from vep_exact.oscillation import moduli, periodic_cycle
+from vep_exact.cycle import periodic_cycle
+from vep_exact.cycle_moduli import moduli
 from vep_exact.families import Heaviside, Linear, PowerLaw, Sin2
 
 YFS = [Linear(1.0, 0.3), Heaviside(1.0), PowerLaw(1.0, 2), Sin2(1.0), PowerLaw(1.0, 1.5)]
@@ -18,7 +19,7 @@ YFS = [Linear(1.0, 0.3), Heaviside(1.0), PowerLaw(1.0, 2), Sin2(1.0), PowerLaw(1
 
 @pytest.mark.parametrize("yf", YFS, ids=repr)
 def test_first_harmonic_equals_moduli(yf):
-    """Time-signal quadrature (laos) against the s-variable closed forms / quadrature (oscillation)."""
+    """Time-signal quadrature (laos) against the s-variable closed forms / quadrature (cycle_moduli)."""
     mat = Material(2.0, 0.3, yf)
     for g in [0.6, 2.5, 40.0]:
         h = harmonics(mat, g, omega=1.7, nmax=5)

@@ -1,4 +1,4 @@
-"""The sympy derivations of the moduli against the numeric oscillation engine (two independent routes)."""
+"""The sympy derivations of the moduli against the numeric moduli (cycle, cycle_moduli) (two independent routes)."""
 
 import mpmath
 import pytest
@@ -6,7 +6,8 @@ import sympy as sp
 
 from vep_exact import Heaviside, Linear, Material, PowerLaw, Sin2
 from vep_exact import moduli_symbolic as S
-from vep_exact.oscillation import cycle_amplitude, moduli
+from vep_exact.cycle import cycle_amplitude
+from vep_exact.cycle_moduli import moduli
 
 DPS = 30
 M = mpmath.MPContext()

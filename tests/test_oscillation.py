@@ -17,8 +17,8 @@ from hypothesis import given, settings, strategies as st
 from vep_exact.context import FLOAT64, mp
 from vep_exact.errors import InvalidParameter
 from vep_exact.material import Material
-from vep_exact.oscillation import (cycle_amplitude, loss_modulus, moduli, periodic_cycle,
-                                   storage_modulus, transient_cycles)
+from vep_exact.cycle import cycle_amplitude, periodic_cycle, transient_cycles
+from vep_exact.cycle_moduli import loss_modulus, moduli, storage_modulus
 from vep_exact.segments import ELASTIC, PLASTIC, Path, Segment
 from vep_exact.shear import leg
 from vep_exact.stitch import evaluate, half_cycle_map, strain_history, turning_states
@@ -474,7 +474,7 @@ def test_cli_bad_input(argv, capsys):
                                 PowerLaw(1.0, 1.5), Sin2(1.0)], ids=repr)
 def test_asymptotes_against_exact_moduli(yf):
     """The derived expansions (moduli_asymptotes) against the exact moduli far out in gamma."""
-    from vep_exact.oscillation import moduli_asymptotes
+    from vep_exact.asymptotes import moduli_asymptotes
 
     a = moduli_asymptotes(yf, dps=20)
     UY = yf.U_Y
@@ -495,7 +495,7 @@ def test_asymptotes_against_exact_moduli(yf):
 
 def test_paper_large_amplitude_coefficient_is_a_slip():
     """Paper eq. Gsecondhigh prints G' ~ (4/pi) mu (U_Y/gamma)^(3/2); derived: 16/(3 pi)."""
-    from vep_exact.oscillation import moduli_asymptotes
+    from vep_exact.asymptotes import moduli_asymptotes
 
     A = moduli_asymptotes(Heaviside(1.0), dps=20)["large"]["A"]
     assert abs(A - 16 / (3 * math.pi)) < 1e-15

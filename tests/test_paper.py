@@ -151,7 +151,7 @@ def test_fig2_heaviside_flow_rate_and_yield_time(outdir):
 
 # ----------------------------------------------------------------------------- figure 3
 def test_fig3_against_mp30(outdir):
-    from vep_exact.oscillation import cycle_amplitude
+    from vep_exact.cycle import cycle_amplitude
     from vep_exact.shear import leg
 
     rows = _rows(outdir, "fig3_cycles")
@@ -196,7 +196,7 @@ def _model4(key, mu, UY, eta):
 
 
 def test_fig4_against_mp30(outdir):
-    from vep_exact.oscillation import moduli
+    from vep_exact.cycle_moduli import moduli
 
     rows = _rows(outdir, "fig4_moduli")
     assert {r["model"] for r in rows if r["panel"] in "abc" and not r["model"].startswith("line:")} == \
@@ -236,7 +236,7 @@ def test_fig4_plateaux_and_drawn_asymptotes(outdir):
 
 def test_large_amplitude_storage_coefficient_is_16_over_3pi_not_4_over_pi():
     """Paper eq. Gsecondhigh prints G' ~ (4/pi) mu (U_Y/gamma)^(3/2); the exact abrupt model gives 16/(3 pi)."""
-    from vep_exact.oscillation import moduli
+    from vep_exact.cycle_moduli import moduli
 
     m = Material("1", "0", Heaviside("1"))
     g = CTX.convert("1e8")
@@ -250,7 +250,7 @@ def test_large_amplitude_storage_coefficient_is_16_over_3pi_not_4_over_pi():
 # ----------------------------------------------------------------------------- figure 5
 def test_fig5_against_mp30(outdir):
     from vep_exact.creep import creep
-    from vep_exact.oscillation import cycle_amplitude
+    from vep_exact.cycle import cycle_amplitude
     from vep_exact.shear import leg, startup
 
     rows = _rows(outdir, "fig5_phase_diagram")

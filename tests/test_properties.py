@@ -151,7 +151,7 @@ def test_path_continuity_at_joints(yf, pts, frac):
 
 
 # ----------------------------------------------------------------------------- the periodic cycle
-from vep_exact import oscillation as osc  # noqa: E402
+import vep_exact as osc  # noqa: E402
 
 
 def _gauss_period(cyc, nodes=20, panels=16):

@@ -287,7 +287,7 @@ def test_exact_leg_agrees_with_reference_on_random_paths(yf, U0, steps):
                                 Sin2(1.0)], ids=lambda y: f"{y.kind}")
 @pytest.mark.parametrize("g", [0.01, 0.4, 1.5])
 def test_exact_moduli_agree_with_reference(yf, g):
-    from vep_exact import oscillation
+    from vep_exact import cycle_moduli as oscillation
     mat = Material(1.3, 0.2, yf)
     ref = moduli_reference(mat, g, 2.0)
     ex = oscillation.moduli(mat, g, 2.0)

@@ -33,9 +33,9 @@ _EXPORTS = {
     "startup": "shear", "flow_curve": "shear", "ShearResult": "shear",
     # strain histories and oscillating shear
     "Segment": "segments", "Path": "segments", "strain_history": "stitch",
-    "moduli": "oscillation", "storage_modulus": "oscillation", "loss_modulus": "oscillation",
-    "ModuliResult": "oscillation", "periodic_cycle": "oscillation", "PeriodicCycle": "oscillation",
-    "cycle_amplitude": "oscillation", "transient_cycles": "oscillation",
+    "moduli": "cycle_moduli", "storage_modulus": "cycle_moduli", "loss_modulus": "cycle_moduli",
+    "ModuliResult": "cycle_moduli", "periodic_cycle": "cycle", "PeriodicCycle": "cycle",
+    "cycle_amplitude": "cycle", "transient_cycles": "cycle", "moduli_asymptotes": "asymptotes",
     "harmonics": "laos", "laos_measures": "laos", "lissajous": "laos", "srfs": "laos",
     # stress-controlled scenes
     "CreepResult": "creep", "yield_time": "creep", "long_time_rate": "creep",
@@ -48,7 +48,7 @@ _EXPORTS = {
     "moduli_reference": "reference", "stress_history_reference": "reference", "creep_reference": "reference",
     # data: amplitude sweeps, fits, LAOS waveforms
     "Sweep": "sweepio", "read_sweep": "sweepio", "write_sweep": "sweepio",
-    "read_sweep_text": "sweepio", "asymptotic_coefficient": "fitting", "RecipeResult": "fitting",
+    "read_sweep_text": "sweepio", "asymptotic_coefficient": "asymptotes", "RecipeResult": "fitting",
     "recipe": "fitting", "fit_sweep": "fitting", "compare_yield_functions": "fitting", "FitResult": "fitting",
     "Waveform": "waveform", "fft_harmonics": "waveform", "read_laos": "waveform",
     # custom yield functions

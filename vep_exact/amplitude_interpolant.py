@@ -1,6 +1,6 @@
 """Float64 sweeps of many amplitudes: G', G'' through a verified Chebyshev interpolant in log amplitude.
 
-For one material the first-harmonic moduli of :mod:`vep_exact.oscillation` are
+For one material the first-harmonic moduli of :mod:`vep_exact.cycle_moduli` are
 smooth functions of the amplitude.  With u = log((gamma - U_y)/U_Y) on the
 plastic amplitudes (gamma <= U_y is an elastic cycle: G' = mu, G'' = eta omega
 exactly, no interpolation) the three quantities
@@ -12,7 +12,7 @@ exactly, no interpolation) the three quantities
 are analytic in u and tend to constants at both ends: G' ~ mu at small and
 ~ (U_Y/gamma)^(3/2) at large amplitude, G''_ep ~ x^p at small amplitude
 (p = n for the power law, 1 for Linear with U_y = 0, 2 for Linear with
-U_y > 0 and for Sin2) and ~ 1/x at large.  The models m1, m2 are evaluated
+U_y > 0 and for Sin2: ``yf.small_amplitude_exponent()``) and ~ 1/x at large.  The models m1, m2 are evaluated
 from gamma itself with the power function (no rounding of u enters), so
 the interpolated q1, q2 = O(1) carry the *relative* values of G', G''.  A sweep then needs the exact computation only at the
 points of pieces covering [u_min, u_max]:
@@ -34,7 +34,7 @@ Each interpolated value carries as error estimate the exact path's estimate
 (largest over the piece's points, relative) plus twice the largest check-point
 deviation of its piece plus 4 ulp.  Cost: a few hundred exact evaluations
 per sweep, then ~16 operations per amplitude and quantity; worth it from a
-few thousand amplitudes on (``oscillation.moduli(method="auto")`` uses it for
+few thousand amplitudes on (``cycle_moduli.moduli(method="auto")`` uses it for
 float64 sweeps of at least :data:`AUTO_MIN` amplitudes; ``method="direct"``
 never does).
 """
@@ -68,16 +68,6 @@ _DCT = _table * (2.0 / NODES)
 def _clenshaw(C, t):
     """sum_k C[..., k] T_k(t) with C[..., 0] the full a_0 (the series is a_0/2 + ...)."""
     return clenshaw([0.5 * C[..., 0]] + [C[..., k] for k in range(1, C.shape[-1])], t)
-
-
-def _small_amplitude_power(yf):
-    from .families import Linear, PowerLaw
-
-    if isinstance(yf, PowerLaw):
-        return float(yf.n)
-    if isinstance(yf, Linear) and float(yf.U_y) == 0.0:
-        return 1.0
-    return 2.0
 
 
 def _models(gam, U_Y, U_y, p):
@@ -126,13 +116,13 @@ def interpolated_moduli(yf, g, exact):
     """(G'/mu, G''_ep/mu, (abs. errors), U_m, s_m) for float64 amplitudes ``g`` (1-d), as :func:`exact` would.
 
     ``exact(g)`` is the exact float64 computation with the same return values
-    (``oscillation._chunked_moduli`` bound to the yield function).
+    (``cycle_moduli._chunked_moduli`` bound to the yield function).
     """
     g = np.asarray(g, dtype=float)
     U_Y = float(yf.U_Y)
     U_y = float(getattr(yf, "U_y", 0.0))
     a = U_Y - U_y
-    p = _small_amplitude_power(yf)
+    p = yf.small_amplitude_exponent()
     N = len(g)
     g1 = np.ones(N)
     g2 = np.zeros(N)

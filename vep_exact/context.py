@@ -107,6 +107,12 @@ class _Algorithms:
         """Sum of a series by term ratios, one stopping rule: :func:`vep_exact.algorithms.series_sum`."""
         return _algorithms.series_sum(self, first, ratio, **options)
 
+    def quad(self, f, a, depth, **options):
+        """A batch of integrals on graded Gauss-Legendre panels, with error estimates: :func:`vep_exact.quadrature.quad`."""
+        from . import quadrature  # loaded on first use, like mpmath with the mp context
+
+        return quadrature.quad(self, f, a, depth, **options)
+
 
 class Float64Context(_Algorithms):
     """numpy float64 context, vectorised.  Results carry about 16 significant digits."""

@@ -26,7 +26,7 @@ C = 16/(3 pi).  Consequently the plateau mu and the power law C mu
 (U_Y/gamma)^(3/2) cross at gamma_c = C^(2/3) U_Y, not at U_Y: the recipe
 returns U_Y = gamma_c / C^(2/3).
 
-The fit (:func:`fit_sweep`) adjusts the exact model (:mod:`vep_exact.oscillation`)
+The fit (:func:`fit_sweep`) adjusts the exact model (:mod:`vep_exact.cycle_moduli`)
 to G' and G'' together; :func:`compare_yield_functions` ranks yield functions
 by AIC/BIC.  scipy and matplotlib are imported only when needed.
 """
@@ -357,7 +357,7 @@ def model_moduli(kind, mu, eta, U_Y, gamma, omega=1.0, *, U_y=None, n=None, mode
     viscous stress eta d(eps)/dt adds exactly eta*omega to G''; and every
     built-in yield function depends on U/U_Y only (with U_y/U_Y fixed), so
     G'/mu and (G'' - eta omega)/mu are functions of gamma/U_Y.  The cycle is
-    computed once by :func:`vep_exact.oscillation.moduli` for mu = 1,
+    computed once by :func:`vep_exact.cycle_moduli.moduli` for mu = 1,
     eta = 0, U_Y = 1 at gamma/U_Y.
 
     ``model``, if given, replaces that call: ``model(material, x)`` returns
@@ -376,7 +376,7 @@ def _unit_moduli(kind, x, q, n, model=None):
 
     unit = Material(1.0, 0.0, make_yield_function(kind, 1.0, U_y=q, n=n))
     if model is None:
-        from .oscillation import moduli
+        from .cycle_moduli import moduli
 
         res = moduli(unit, x)
         gp, gpp = np.asarray(res.storage, dtype=float), np.asarray(res.loss, dtype=float)

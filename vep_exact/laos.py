@@ -38,7 +38,8 @@ import numpy as np
 
 from .context import as_context
 from .errors import InvalidParameter, check_positive
-from .oscillation import moduli, periodic_cycle
+from .cycle import periodic_cycle
+from .cycle_moduli import moduli
 
 __all__ = ["Harmonics", "harmonics", "laos_measures", "lissajous", "plot_lissajous", "srfs"]
 
@@ -71,7 +72,7 @@ class Harmonics:
 
 
 def _cycle(obj, gamma=None, omega=1, ctx=None, dps=None):
-    from .oscillation import PeriodicCycle
+    from .cycle import PeriodicCycle
 
     if isinstance(obj, PeriodicCycle):
         return obj

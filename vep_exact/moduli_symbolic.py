@@ -1,7 +1,7 @@
 """Symbolic derivations of the periodic cycle's moduli (sympy), for tests and the derivation document.
 
 This module is imported only by symbolic callers (tests, ``vep derive``); the
-numeric moduli live in :mod:`vep_exact.oscillation`.
+numeric moduli live in :mod:`vep_exact.cycle_moduli`.
 
 Derived here (paper, eq. ``G''integral`` and the asymptotes after it):
 
@@ -11,7 +11,7 @@ Derived here (paper, eq. ``G''integral`` and the asymptotes after it):
 * for every yield function, the loss modulus as the loop area,
   G'' - eta omega = (2 mu/(pi gamma^2)) int_0^{U_m} U h/(1-h) dU (the plastic
   work per cycle), in closed form for the built-ins where sympy finds one;
-* the storage modulus as the integral that :mod:`vep_exact.oscillation`
+* the storage modulus as the integral that :mod:`vep_exact.cycle_moduli`
   evaluates, G' = (2 mu/(pi gamma^2)) int_{-U_m}^{U_m} sqrt(gamma^2 - eps_up(U)^2) dU
   (integration by parts of eq. ``G''integral``).
 """
@@ -102,7 +102,7 @@ def loop_area(kind):
 
 
 def storage_integral():
-    """The storage-modulus integral evaluated numerically by :mod:`vep_exact.oscillation` (unevaluated)."""
+    """The storage-modulus integral evaluated numerically by :mod:`vep_exact.cycle_moduli` (unevaluated)."""
     eps_up = sp.Function(r"\varepsilon_{\mathrm{up}}")(U)
     return sp.Eq(sp.Symbol("G'"), 2 * mu / (sp.pi * gamma ** 2)
                  * sp.Integral(sp.sqrt(gamma ** 2 - eps_up ** 2), (U, -Um, Um)))

@@ -25,7 +25,7 @@ Figures (paper figure labels in brackets)
 3. ``fig3_cycles``  [fig:GprimeGsecond_Heaviside]: periodic cycles U/U_Y
    against eps/U_Y at gamma/U_Y = 0.75, 1.1, 1.8, abrupt and Linear with
    U_y = 0.5 U_Y: amplitude U_m from
-   :func:`vep_exact.oscillation.cycle_amplitude` (fixed point of the
+   :func:`vep_exact.cycle.cycle_amplitude` (fixed point of the
    half-cycle map), the legs from :func:`vep_exact.shear.leg` (up-leg from
    (-gamma, -U_m), down-leg from (gamma, U_m)).
 4. ``fig4_moduli``  [fig:GprimeGsecondfigure_general, fig:GprimeGsecondJalmes,
@@ -33,7 +33,7 @@ Figures (paper figure labels in brackets)
    polydisperse foam and the monodisperse foam (normalised), each with the
    abrupt elasto-plastic (eta = 0), abrupt visco-elasto-plastic and smooth
    (h = (U/U_Y)^2) visco-elasto-plastic models
-   (:func:`vep_exact.oscillation.moduli`), the asymptotes
+   (:func:`vep_exact.cycle_moduli.moduli`), the asymptotes
    G' = mu, G'' = eta omega (small gamma) and
    G' = (16/(3 pi)) mu (U_Y/gamma)^(3/2), G'' = 4 mu U_Y/(pi gamma) + eta omega
    (large gamma, abrupt model; the paper prints 4/pi for G', see docs/errata.md);
@@ -232,7 +232,7 @@ def _cycle_materials():
 
 
 def _data_fig3(quick):
-    from .oscillation import cycle_amplitude
+    from .cycle import cycle_amplitude
     from .shear import leg
 
     n = 41 if quick else 161
@@ -291,7 +291,7 @@ SRFS_RATES = (0.1, 1.0, 10.0)
 
 
 def _data_fig4(quick):
-    from .oscillation import moduli
+    from .cycle_moduli import moduli
 
     n = 21 if quick else 97
     rows = []
@@ -433,7 +433,7 @@ PHASE_CYCLE = (1.8, 0.5)   # gamma/U_Y, omega*lambda
 
 def _data_fig5(quick):
     from .creep import creep, yield_time
-    from .oscillation import cycle_amplitude
+    from .cycle import cycle_amplitude
     from .phase import crossover_lines
     from .shear import leg, startup
 

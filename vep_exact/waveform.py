@@ -3,7 +3,7 @@
 An oscillation scene ``eps = gamma sin(omega t)`` (paper, section "Oscillating
 shear") has, after transients, a periodic stress sigma(t) = mu U(t) + eta
 d(eps)/dt (eq. ``eq:stresselasticviscous``) whose cycle the library computes
-exactly (:func:`vep_exact.oscillation.periodic_cycle`).  :func:`waveform`
+exactly (:func:`vep_exact.cycle.periodic_cycle`).  :func:`waveform`
 samples it at ``points_per_cycle`` equally spaced times per period over
 ``cycles`` periods (t_j = j T / N, j = 0 .. N K - 1, T = 2 pi / omega, the
 periodic state from t = 0 on: no start-up transient) and attaches the exact
@@ -226,7 +226,7 @@ def waveform(material, gamma, omega=1, points_per_cycle=256, cycles=1, *, n_harm
     """
     from .context import as_context
     from .errors import check_positive
-    from .oscillation import periodic_cycle
+    from .cycle import periodic_cycle
 
     ctx = as_context(ctx, dps)
     check_positive("gamma", gamma)
@@ -252,8 +252,8 @@ def waveform(material, gamma, omega=1, points_per_cycle=256, cycles=1, *, n_harm
 
 
 def _exact_analysis(material, gamma, omega, nh, ctx, cyc):
-    """Exact harmonics, Chebyshev coefficients and moduli from vep_exact.laos / oscillation."""
-    from .oscillation import moduli
+    """Exact harmonics, Chebyshev coefficients and moduli from vep_exact.laos / cycle_moduli."""
+    from .cycle_moduli import moduli
 
     res = moduli(material, gamma, omega, ctx=ctx)
     storage = _scalar(res.storage)

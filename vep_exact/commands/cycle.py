@@ -33,7 +33,8 @@ def run(args):
     from ..cli import _number, context_from_args, emit, format_number, material_from_args
     from ..errors import InvalidParameter
     from ..laos import harmonics, laos_measures, plot_lissajous
-    from ..oscillation import moduli, periodic_cycle
+    from ..cycle import periodic_cycle
+    from ..cycle_moduli import moduli
 
     material = material_from_args(args)
     ctx = context_from_args(args)

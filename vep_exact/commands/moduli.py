@@ -29,7 +29,7 @@ def add_arguments(p):
 
 def run(args):
     from ..cli import _number, context_from_args, emit, material_from_args, parse_list_or_range
-    from ..oscillation import moduli
+    from ..cycle_moduli import moduli
 
     material = material_from_args(args)
     ctx = context_from_args(args)

@@ -34,7 +34,7 @@ import numpy as np
 from ..context import FLOAT64
 from ..errors import InvalidParameter
 
-__all__ = ["YieldFunction"]
+__all__ = ["YieldFunction", "LoadingParametrisation", "GenericParametrisation"]
 
 
 class YieldFunction:
@@ -122,3 +122,160 @@ class YieldFunction:
 
     def describe(self) -> str:
         return repr(self)
+
+    # ---- oscillating shear: the periodic cycle, its moduli and their asymptotes (vep_exact.cycle,
+    # vep_exact.cycle_moduli, vep_exact.asymptotes ask these; a family overrides where it has a closed form)
+
+    #: True when h jumps from 0 to 1 at U_Y, so that the plastic branch is the single point U = U_Y: the
+    #: periodic cycle and its moduli are then the closed forms :meth:`abrupt_cycle` and :meth:`abrupt_moduli`
+    abrupt = False
+    #: whether float64 sweeps of many amplitudes may go through the verified interpolant of
+    #: :mod:`vep_exact.amplitude_interpolant` (its models need the closed-form parametrisation of a family)
+    interpolates_moduli = False
+    #: False when int_{U_y}^{U_Y} Lp dU diverges, so that G'' has no 1/gamma^2 term at large amplitude
+    finite_loss_asymptote = True
+
+    def moduli_parametrisation(self, ctx):
+        """The plastic loading branch in the variable s = log((U_Y - U)/(U_Y - U_y)) in which eq. (C) of the
+        cycle amplitude is solved and the moduli (eq. ``G''integral``) are integrated: the generic route through
+        :meth:`loading_strain` and :meth:`h` (:class:`GenericParametrisation`); families with closed forms
+        return their own :class:`LoadingParametrisation`."""
+        return GenericParametrisation(self, ctx)
+
+    def abrupt_cycle(self, gamma, ctx):  # pragma: no cover - only for abrupt families
+        """(U_m, Lp_m) of the periodic cycle in closed form (eq. (C)) for an :attr:`abrupt` family."""
+        raise NotImplementedError
+
+    def abrupt_moduli(self, gamma, ctx):  # pragma: no cover - only for abrupt families
+        """(G'/mu, G''_elastic-plastic/mu) in closed form (eq. ``G''integral``) for an :attr:`abrupt` family."""
+        raise NotImplementedError
+
+    def small_amplitude_law(self, ctx):
+        """(n, c0) with h(U) ~ c0 |U|^n as U -> 0 and U_y = 0 (eq. ``eq:G-low-amplitude``), as numbers of ctx;
+        None when the yield function is not of that form (U_y > 0: the small cycles are elastic)."""
+        return None
+
+    def small_amplitude_exponent(self):
+        """p with G''_elastic-plastic ~ ((gamma - U_y)/U_Y)^p at small plastic amplitude (eq.
+        ``eq:G-low-amplitude``): the n of :meth:`small_amplitude_law`, else 2 (h linear above U_y > 0)."""
+        law = self.small_amplitude_law(FLOAT64)
+        return 2.0 if law is None else float(law[0])
+
+    def large_amplitude_closed_form(self, ctx):
+        """(A, B) of G'/mu ~ A (U_Y/gamma)^(3/2), G''/mu ~ (4/pi)(U_Y/gamma) + B (U_Y/gamma)^2 (eq.
+        ``Gsecondhigh``, corrected) in closed form, or None: :mod:`vep_exact.asymptotes` integrates them."""
+        return None
+
+
+# ---- oscillating shear: the loading branch in the variable s of the cycle and the moduli
+def _c(value, ctx):
+    """A constant for array arithmetic: in mp a 0-d object array, so that constant * array stays a
+    numpy operation (an mpf on the left would first try, slowly, to convert the array)."""
+    if ctx.is_mp:
+        return np.array(value, dtype=object)
+    return value
+
+
+def _s(value):
+    """The scalar inside a constant made by :func:`_c`."""
+    return value[()] if isinstance(value, np.ndarray) else value
+
+
+class LoadingParametrisation:
+    """The plastic loading branch parametrised by s = log(w/a), w = U_Y - U, a = U_Y - U_y (s in (-inf, 0]).
+
+    The variable of the cycle amplitude (eq. (C) of :mod:`vep_exact.cycle`) and of the moduli integrals
+    (eq. ``G''integral``, :mod:`vep_exact.cycle_moduli`): it stays well conditioned both as U_m -> U_Y
+    (s -> -inf) and as U_m -> U_y (s -> 0).  Methods take arrays of ``ctx`` (``M`` is the context too).
+    ``Lp(s)``: plastic loading strain from U_y to U(s) (eq. ``gamma_(U)``);
+    ``dLp(sm, s)`` = Lp(sm) - Lp(s) >= 0 for sm <= s, without cancellation;
+    ``dLp_ds(s)`` = -w/(1 - h);  ``r(s)`` = h w/(1 - h)  (G'' integrand / U in ds);
+    ``G2(sm)``: closed form of int_{U_y}^{U_m} U h/(1-h) dU, or None (then integrated);
+    ``guess(c)``: start of the root s_m of eq. (C), :meth:`residual` = 0.
+    Each family with closed forms subclasses it (at the end of its module); :class:`GenericParametrisation`
+    is the route for any other yield function.
+    """
+
+    #: a power law with non-integer n is not analytic at U = 0 (s = 0): the exponent for the quadrature's
+    #: panels graded towards s = 0 (:func:`vep_exact.quadrature.quad`, ``graded_upper``), else 0
+    graded_top = 0.0
+    #: complex singularities of the integrands off the real s axis, or None
+    singular_points = None
+    exact = True  # w is represented without loss as s -> -inf
+
+    def __init__(self, yf, ctx):
+        self.yf = yf
+        self.ctx = ctx
+        self.UY = _c(yf.U_Y_in(ctx), ctx)
+        self.Uy = _c(yf.U_y_in(ctx), ctx)
+        self.a = _c(yf.U_Y_in(ctx) - yf.U_y_in(ctx), ctx)
+
+    def U(self, s, M):
+        return self.Uy - self.a * M.expm1(s)
+
+    def guess(self, c, ctx):
+        # small plastic part: Lp ~ U - U_y, so -2 a expm1(s) ~ c
+        return ctx.log1p(-ctx.where(c < self.a, c, 0 * c) / (2 * self.a)) + ctx.where(c < self.a, 0 * c, -c / self.a)
+
+    def G2(self, sm, ctx):
+        return None
+
+    def DE(self, smm, Lpm, Umm, s):
+        """(D, E, w) of the G' integrand sqrt(D E) w: D = Lp(s_m) - Lp(s), E = U_m + U_y + Lp(s), w = a e^s."""
+        ctx = self.ctx
+        return self.dLp(smm, s, ctx), Umm + self.Uy + self.Lp(s, ctx), self.a * ctx.exp(s)
+
+    def residual(self, s, c):
+        """Eq. (C) of the cycle amplitude in s: U_m - U_y + Lp(U_m) - c with c = 2 (gamma - U_y), decreasing in s."""
+        ctx = self.ctx
+        with np.errstate(all="ignore"):
+            return -self.a * ctx.expm1(s) + self.Lp(s, ctx) - c
+
+    def residual_ds(self, s):
+        """d(residual)/ds."""
+        ctx = self.ctx
+        with np.errstate(all="ignore"):
+            return -self.a * ctx.exp(s) + self.dLp_ds(s, ctx)
+
+    def loss_error(self, g2):
+        """Error bound of G''/mu = ``g2`` beyond the quadrature's (conditioning, tables), as float64; 0 here."""
+        return 0.0
+
+class GenericParametrisation(LoadingParametrisation):
+    """Any yield function through its loading_strain and h (U loses digits where U_Y - U < eps U_Y)."""
+
+    exact = False
+
+    def Lp(self, s, M):
+        return self._L(s, M)
+
+    def _L(self, s, M):
+        ctx = self.ctx
+        U = self.U(s, ctx)
+        with np.errstate(all="ignore"):
+            return ctx.array(self.yf.loading_strain(ctx.array(self.Uy + 0 * U), U, ctx))
+
+    def dLp(self, sm, s, M):
+        return self._L(sm, M) - self._L(s, M)
+
+    def _one_minus_h(self, s):
+        ctx = self.ctx
+        h = ctx.array(self.yf.h(self.U(s, ctx), ctx))
+        om = 1 - h
+        ok = np.asarray(om > 0, dtype=bool)
+        return h, ctx.where(ok, om, ctx.tiny + 0 * om), ok
+
+    def dLp_ds(self, s, M):
+        ctx = self.ctx
+        w = self.a * ctx.exp(s)
+        h, om, ok = self._one_minus_h(s)
+        with np.errstate(all="ignore"):
+            return -w / om
+
+    def r(self, s, M):
+        ctx = self.ctx
+        w = self.a * ctx.exp(s)
+        h, om, ok = self._one_minus_h(s)
+        with np.errstate(all="ignore"):
+            return ctx.where(ok, h * w / om, 0 * w)
+

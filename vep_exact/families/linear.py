@@ -48,3 +48,72 @@ class Linear(YieldFunction):
     def plastic_strain(self, v0, v1, ctx):
         UY = self.U_Y_in(ctx)
         return -self._a(ctx) * ctx.log1p(-(v1 - v0) / (UY - v0))
+
+    # ---- oscillating shear: the moduli parametrisation and the small-amplitude law
+    interpolates_moduli = True
+
+    def moduli_parametrisation(self, ctx):
+        """Lp = -a s in s = log((U_Y - U)/a), a = U_Y - U_y (eq. ``finite_Um``, corrected): eq. (C) is solved by
+        the Wright omega function and G'' is a closed form in s_m."""
+        return _LinearParametrisation(self, ctx)
+
+    def small_amplitude_law(self, ctx):
+        """h = |U|/U_Y near 0 when U_y = 0 (eq. ``eq:G-low-amplitude``: n = 1, c0 = 1/U_Y); None for U_y > 0."""
+        if float(self.U_y) != 0.0:
+            return None
+        return 1, 1 / self.U_Y_in(ctx)
+
+
+# ---- oscillating shear: the loading branch in the variable s of the cycle and the moduli
+import numpy as np  # noqa: E402
+
+from .base import LoadingParametrisation  # noqa: E402
+
+
+class _LinearParametrisation(LoadingParametrisation):
+    """h = (U - U_y)/(U_Y - U_y): Lp = -a s (also PowerLaw n = 1 with U_y = 0)."""
+
+    def Lp(self, s, M):
+        return -self.a * s
+
+    def dLp(self, sm, s, M):
+        return self.a * (s - sm)
+
+    def dLp_ds(self, s, M):
+        return -self.a + 0 * s
+
+    def r(self, s, M):
+        return -self.a * M.expm1(s)
+
+    def guess(self, c, ctx):
+        X = 1 - c / self.a
+        return X - ctx.wright_omega(X)
+
+    def G2(self, sm, ctx):
+        # U_y a f1 + a^2 f2, f1 = expm1(s) - s, f2 = f1 - expm1(s)^2/2 (series for |s| < 1)
+        small = ctx.fabs(sm) < 1
+        ss = ctx.where(small, sm, 0 * sm)
+        # f1 = sum_{k>=2} s^k/k! ; f2 = sum_{k>=3} (2 - 2^(k-1)) s^k/k!
+        # two coupled series summed together, stopped on the slower one (f2): not the one-ratio form of
+        # ctx.series_sum
+        t = ss * ss / 2
+        f1s = t
+        f2s = 0 * ss
+        pw = 2  # 2^(k-1) at k = 2
+        k = 2
+        for _ in range(400):
+            k += 1
+            t = t * ss / k
+            pw *= 2
+            f1s = f1s + t
+            f2s = f2s + (2 - pw) * t
+            if np.all(np.asarray(ctx.fabs(t) * pw <= ctx.eps * 0.0625 * (ctx.fabs(f2s) + (f2s == 0)), dtype=bool)) and k > 4:
+                break
+        em = ctx.expm1(ctx.where(small, 0 * sm - 2, sm))
+        sb = ctx.where(small, 0 * sm - 2, sm)
+        f1b = em - sb
+        f2b = f1b - em * em / 2
+        f1 = ctx.where(small, f1s, f1b)
+        f2 = ctx.where(small, f2s, f2b)
+        return self.Uy * self.a * f1 + self.a * self.a * f2
+

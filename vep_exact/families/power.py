@@ -75,6 +75,25 @@ class PowerLaw(YieldFunction):
         x0, x1 = v0 / UY, v1 / UY
         return UY * (_phi(x1, n, ctx) - _phi(x0, n, ctx))
 
+    # ---- oscillating shear: the moduli parametrisation and the small-amplitude law
+    interpolates_moduli = True
+
+    def moduli_parametrisation(self, ctx):
+        """Lp in s = log(1 - U/U_Y) (eq. ``gamma_(U)``): n = 1 as the linear law with U_y = 0, n = 2 as
+        U_Y atanh(U/U_Y), any other n through the Chebyshev tables of phi and of the loss integral
+        (:mod:`vep_exact.families.power_strain`); G'' is a closed form in s_m for every n."""
+        if float(self.n) == 1.0:
+            from .linear import _LinearParametrisation
+
+            return _LinearParametrisation(self, ctx)
+        if float(self.n) == 2.0:
+            return _Power2Parametrisation(self, ctx)
+        return _PowerNParametrisation(self, ctx)
+
+    def small_amplitude_law(self, ctx):
+        """h = (|U|/U_Y)^n (eq. ``eq:G-low-amplitude``: c0 = U_Y^-n)."""
+        return self._n(ctx), 1 / self.U_Y_in(ctx) ** self._n(ctx)
+
 
 # ----------------------------------------------------------------------------
 # power law, general n: eps/U_Y = phi(x) = int_0^x dt / (1 - t^n), x = U/U_Y < 1
@@ -350,3 +369,120 @@ def _power_loading_above(x0, d, n, ctx):
         raise NoConvergence("power-law relaxation from above U_Y did not converge")
     xB = ctx.exp(-b * ctx.log1p(-ctx.exp(-y)))
     return ctx.where(inA, xA, xB)
+
+
+# ---- oscillating shear: the loading branch in the variable s of the cycle and the moduli
+from functools import lru_cache  # noqa: E402
+
+from .base import LoadingParametrisation, _c, _s  # noqa: E402
+
+
+class _Power2Parametrisation(LoadingParametrisation):
+    """h = (U/U_Y)^2: Lp = U_Y atanh(x) = (U_Y/2)(log1p(x) - s), x = -expm1(s)."""
+
+    def Lp(self, s, M):
+        x = -M.expm1(s)
+        return self.UY / 2 * (M.log1p(x) - s)
+
+    def dLp(self, sm, s, M):
+        x = -M.expm1(s)
+        num = -M.exp(s) * M.expm1(sm - s)  # x_m - x = e^s - e^sm
+        return self.UY / 2 * ((s - sm) + M.log1p(num / (1 + x)))
+
+    def dLp_ds(self, s, M):
+        return -self.UY / (2 - M.exp(s))
+
+    def r(self, s, M):
+        x = -M.expm1(s)
+        return self.UY * x * x / (1 + x)
+
+    def guess(self, c, ctx):
+        big = c > self.UY
+        cs = ctx.where(big, 0 * c, c)
+        small_guess = ctx.log1p(-cs / (2 * self.UY))
+        cb = ctx.where(big, c, 2 * self.UY + 0 * c)
+        big_guess = ctx.log(2 + 0 * c) + 2 * (self.UY - cb) / self.UY
+        return ctx.where(big, big_guess, small_guess)
+
+    def G2(self, sm, ctx):
+        # (U_Y^2/2) [-log(1 - z) - z], z = x_m^2, 1 - z = e^s (2 - e^s)
+        x = -ctx.expm1(sm)
+        z = x * x
+        small = z < 0.5
+        zs = ctx.where(small, z, 0 * z)
+        ser = ctx.series_sum(zs * zs / 2, lambda j: zs * (j + 2) / (j + 3), what="the power-law loss integral")
+        big = -sm - ctx.log1p(x) - z
+        return self.UY * self.UY / 2 * ctx.where(small, ser, big)
+
+
+
+@lru_cache(maxsize=64)
+def _power_law_singularities(n):
+    """Singularities of phi(x(s)), x = 1 - e^s, off the real s axis: x^n = 1 on the principal branch, i.e.
+    x = e^(i theta_k), theta_k = 2 pi k/n <= pi, s_k = log(1 - e^(i theta_k))
+    = log(2 sin(theta_k/2)) + i (theta_k - pi)/2 (and conjugates).  For large n the points with small k crowd
+    at Im s = -pi/2: all k <= 64, then k growing by 2 % (a finer set than any panel resolves)."""
+    kmax = int(math.floor(n / 2))
+    if kmax < 1:
+        return np.zeros(0, dtype=complex)
+    ks = list(range(1, min(kmax, 64) + 1))
+    k = 64.0
+    while k * 1.02 < kmax:
+        k *= 1.02
+        ks.append(int(k))
+    ks.append(kmax)
+    theta = 2 * math.pi * np.unique(np.array(ks, dtype=float)) / n
+    theta = theta[theta <= math.pi]
+    s_k = np.log(2 * np.sin(theta / 2)) + 1j * (theta - math.pi) / 2
+    return s_k
+
+
+
+class _PowerNParametrisation(LoadingParametrisation):
+    """h = (U/U_Y)^n, any real n: Lp = U_Y f0(s), f0 = phi(x) = int_0^x dt/(1 - t^n) (eq. gamma_(U)).
+
+    phi and the loss integral int_0^U U' h/(1-h) dU' = U_Y^2 f1 come from the per-(n, context)
+    Chebyshev representation of :mod:`vep_exact.families.power_strain` (no series per quadrature node);
+    G'' is then a closed form in s_m.  Non-integer n: h is not analytic at U = 0 (s = 0), so the
+    G' panels are graded geometrically towards s = 0.
+    """
+
+    graded_top = 0.0
+
+    def __init__(self, yf, ctx):
+        from .power_strain import power_strain
+
+        super().__init__(yf, ctx)
+        self.n = _c(yf._n(ctx), ctx)
+        self.ps = power_strain(yf.n, ctx)
+        nf = float(yf.n)
+        self.graded_top = nf if nf != round(nf) else 0.0
+        self.singular_points = _power_law_singularities(nf)
+
+    def Lp(self, s, M):
+        return self.ps.f0(s) * _s(self.UY)
+
+    def DE(self, smm, Lpm, Umm, s):
+        f, w, z, v = self.ps.evaluate(0, s)
+        L = f * _s(self.UY)
+        return Lpm - L, Umm + L, w * _s(self.a)
+
+    def dLp_ds(self, s, M):
+        f, w, z, v = self.ps.evaluate(0, s)
+        return -(w / v) * _s(self.UY)
+
+    def G2(self, sm, ctx):
+        return self.ps.f1(sm) * (_s(self.UY) * _s(self.UY))
+
+    def guess(self, c, ctx):
+        big = c > self.UY
+        cs = ctx.where(big, 0 * c, c)
+        return ctx.where(big, -self.n * c / self.UY, ctx.log1p(-cs / (2 * self.UY)))
+
+
+    def loss_error(self, g2):
+        # G'' ~ U_m^(n+2): the rounding of s_m (a few ulp) moves it by ~(n + 2) times as much, and the
+        # representation of f1 has its own bound
+        ctx = self.ctx
+        n_f = float(_s(self.n))
+        return (4 * (n_f + 2) * float(ctx.eps) + self.ps.rel_error) * np.abs(np.asarray(ctx.to_float(g2), dtype=float))

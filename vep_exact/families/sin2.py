@@ -68,3 +68,131 @@ class Sin2(YieldFunction):
         # cos(k v) = sin(k (U_Y - v)), accurate near saturation
         val = ctx.sin(k * (v1c - v0)) / (k * ctx.sin(k * (UY - v0)) * ctx.sin(k * (UY - v1c)))
         return ctx.where(ok, val, ctx.where(v1 > v0, ctx.inf + 0 * v0, 0 * v0))
+
+    # ---- oscillating shear: the moduli parametrisation and the asymptotes' laws
+    interpolates_moduli = True
+    #: Lp ~ 1/(k^2 (U_Y - U)) near saturation: int Lp dU diverges and G'' carries a log(gamma) term
+    finite_loss_asymptote = False
+
+    def moduli_parametrisation(self, ctx):
+        """Lp = tan(k U)/k = cot(k w)/k in s = log(w/U_Y), w = U_Y - U, k = pi/(2 U_Y) (eq. ``gamma_(U)``), with
+        G'' in closed form."""
+        return _Sin2Parametrisation(self, ctx)
+
+    def small_amplitude_law(self, ctx):
+        """h ~ (k U)^2 near 0 (eq. ``eq:G-low-amplitude``: n = 2, c0 = (pi/(2 U_Y))^2)."""
+        return 2, self._k(ctx) ** 2
+
+
+# ---- oscillating shear: the loading branch in the variable s of the cycle and the moduli
+from fractions import Fraction  # noqa: E402
+from functools import lru_cache  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+from .base import LoadingParametrisation, _c  # noqa: E402
+
+
+@lru_cache(maxsize=8)
+def _tan_series_coeffs(nterms):
+    """c_n (n >= 2) of g(y) = y tan y + log cos y - y^2/2 = sum c_n y^(2n), exact Fractions."""
+    # Bernoulli numbers B_0..B_{2N} (Akiyama-Tanigawa)
+    N = 2 * nterms + 2
+    B = []
+    a = [Fraction(0)] * (N + 1)
+    for m in range(N + 1):
+        a[m] = Fraction(1, m + 1)
+        for j in range(m, 0, -1):
+            a[j - 1] = j * (a[j - 1] - a[j])
+        B.append(a[0])  # B_1 = +1/2 here, unused
+    out = []
+    for n in range(1, nterms + 1):
+        fact_2n = math.factorial(2 * n)
+        c = Fraction(2 ** (2 * n) * (2 ** (2 * n) - 1)) * abs(B[2 * n]) / fact_2n * Fraction(2 * n - 1, 2 * n)
+        out.append(c)
+    return tuple(out[1:])  # from n = 2
+
+
+
+class _Sin2Parametrisation(LoadingParametrisation):
+    """h = sin^2(k U), k = pi/(2 U_Y): Lp = tan(k U)/k = cot(k w)/k."""
+
+    def __init__(self, yf, ctx):
+        super().__init__(yf, ctx)
+        self.k = _c(ctx.pi / (2 * yf.U_Y_in(ctx)), ctx)
+
+    def _cot(self, s, M):
+        w = self.UY * M.exp(s)
+        U = -self.UY * M.expm1(s)
+        if M is self.ctx:
+            return self.ctx.where(U <= w, M.tan(self.k * U), 1 / M.tan(self.k * w))
+        return M.tan(self.k * U) if U <= w else 1 / M.tan(self.k * w)
+
+    def Lp(self, s, M):
+        return self._cot(s, M) / self.k
+
+    def dLp(self, sm, s, M):
+        k = self.k
+        w = self.UY * M.exp(s)
+        wm = self.UY * M.exp(sm)
+        dw = -w * M.expm1(sm - s)
+        return M.sin(k * dw) / (k * M.sin(k * wm) * M.sin(k * w))
+
+    def dLp_ds(self, s, M):
+        w = self.UY * M.exp(s)
+        sw = M.sin(self.k * w)
+        return -w / (sw * sw)
+
+    def DE(self, smm, Lpm, Umm, s):
+        """The G' integrand's factors with one exp, two expm1, one tan and two sin per node."""
+        ctx = self.ctx
+        k = self.k
+        w = self.UY * ctx.exp(s)
+        U = -self.UY * ctx.expm1(s)
+        near = np.asarray(U <= w, dtype=bool)
+        tq = ctx.tan(ctx.where(near, k * U, k * w))
+        L = ctx.where(near, tq, 1 / tq) / k  # tan(kU)/k = cot(kw)/k, from the smaller angle
+        skw = ctx.sin(k * w)
+        swm = ctx.sin(k * (self.UY * ctx.exp(smm)))  # per amplitude
+        dw = -w * ctx.expm1(smm - s)
+        D = ctx.sin(k * dw) / (k * swm * skw)
+        return D, Umm + L, w
+
+    def r(self, s, M):
+        w = self.UY * M.exp(s)
+        ct = self._cot(s, M)
+        return w * ct * ct
+
+    def guess(self, c, ctx):
+        big = c > 2 * self.UY
+        cs = ctx.where(big, 0 * c, c)
+        small_guess = ctx.log1p(-cs / (2 * self.UY) * 0.999)
+        cb = ctx.where(big, c, 3 * self.UY + 0 * c)
+        big_guess = -ctx.log((cb - self.UY) * self.k * self.k * self.UY)
+        return ctx.where(big, big_guess, small_guess)
+
+    def G2(self, sm, ctx):
+        k = self.k
+        Um = self.U(sm, ctx)
+        y = k * Um
+        small = y < 0.5
+        ys = ctx.where(small, y, 0 * y)
+        y2 = ys * ys
+        nterms = 30 if not ctx.is_mp else int(ctx.dps * 1.1) + 10
+        coeffs = _tan_series_coeffs(nterms)
+        total = 0 * ys
+        p = y2 * y2
+        # a power series with tabulated coefficients (not a ratio of consecutive terms): summed here
+        for c in coeffs:
+            cc = (c.numerator / c.denominator) if not ctx.is_mp else ctx.mp.mpf(c.numerator) / c.denominator
+            term = cc * p
+            total = total + term
+            p = p * y2
+            if np.all(np.asarray(ctx.fabs(term) <= ctx.eps * 0.0625 * ctx.fabs(total) + (total == 0), dtype=bool)):
+                break
+        yb = ctx.where(small, 1 + 0 * y, y)
+        smb = ctx.where(small, 0 * sm - 1, sm)
+        wmb = self.UY * ctx.exp(smb)
+        big = yb * self._cot(smb, ctx) + ctx.log(ctx.sin(k * wmb)) - yb * yb / 2
+        return ctx.where(small, total, big) / (k * k)
+

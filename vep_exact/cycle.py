@@ -1,0 +1,295 @@
+"""Oscillating shear eps = gamma sin(omega t): the exact periodic cycle and its amplitude U_m.
+
+Paper, section "Oscillating shear" (subsection "Hysteresis cycle and
+non-linear response").  U depends on the strain path only, so the periodic
+state is a fixed point of the half-cycle map.  The up-leg starts at
+(eps = -gamma, U = -U_m), unloads elastically to U = 0 (strain U_m), loads
+elastically up to U_y and plastically up to U_m at eps = +gamma:
+
+    U_m + loading_strain(0, U_m) = 2 gamma.                        (C)
+
+gamma <= U_y: purely elastic, U_m = gamma.  An abrupt yield function
+(Heaviside): U_m = U_Y for gamma >= U_Y (``yf.abrupt_cycle``).  Every other
+yield function: (C) is solved in the variable s = log((U_Y - U_m)/(U_Y - U_y))
+of its loading branch (``yf.moduli_parametrisation(ctx)``), which stays well
+conditioned when U_m approaches U_Y (s -> -inf) and when it approaches U_y
+(s -> 0), by ``ctx.findroot`` from the family's start guess (Linear: the
+root itself, (U_Y - U_m)/a = W(exp((U_Y + U_y - 2 gamma)/a)) with the Wright
+omega function).  The moduli of the cycle are :mod:`vep_exact.cycle_moduli`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .context import as_context
+from .errors import InvalidParameter, NoConvergence, check_positive
+
+__all__ = ["periodic_cycle", "PeriodicCycle", "cycle_amplitude", "transient_cycles"]
+
+
+# ----------------------------------------------------------------------------- inputs
+def _material(material):
+    from .material import Material
+
+    if not isinstance(material, Material):
+        raise InvalidParameter(f"material={material!r} must be a Material")
+    return material
+
+
+def _gamma_array(gamma, ctx):
+    if not ctx.is_mp and not isinstance(gamma, (str, bool)):
+        try:
+            arr = np.asarray(gamma)
+        except Exception:  # pragma: no cover
+            arr = None
+        if arr is not None and arr.dtype.kind in "fiu" and arr.size:
+            f = arr.astype(float).ravel()
+            if not np.all(np.isfinite(f)):
+                bad = f[~np.isfinite(f)][0]
+                raise InvalidParameter(f"gamma={bad!r} must be finite")
+            if np.any(f <= 0):
+                bad = f[f <= 0][0]
+                raise InvalidParameter(f"gamma={bad!r} must be > 0 (a strain amplitude)")
+            return f, (() if arr.ndim == 0 else arr.shape)
+    if isinstance(gamma, str):
+        vals = [gamma]
+        scalar = True
+    else:
+        scalar = np.ndim(gamma) == 0
+        vals = np.atleast_1d(np.asarray(gamma, dtype=object)).ravel().tolist()
+    if not vals:
+        raise InvalidParameter("gamma must hold at least one amplitude")
+    fl = []
+    for v in vals:
+        if isinstance(v, bool):
+            raise InvalidParameter(f"gamma={v!r} must be a real number")
+        try:
+            f = float(v)
+        except (TypeError, ValueError):
+            raise InvalidParameter(f"gamma={v!r} must be a real number") from None
+        if not math.isfinite(f):
+            raise InvalidParameter(f"gamma={v!r} must be finite")
+        if f <= 0:
+            raise InvalidParameter(f"gamma={v!r} must be > 0 (a strain amplitude)")
+        fl.append(f)
+    if ctx.is_mp:
+        arr = ctx.array([v if not isinstance(v, (np.floating,)) else float(v) for v in vals])
+    else:
+        arr = np.asarray(fl, dtype=float)
+    shape = () if scalar else np.shape(gamma)
+    return arr, shape
+
+
+def _omega(omega, ctx):
+    if isinstance(omega, str):
+        check_positive("omega", float(omega) if _isnum(omega) else omega)
+    else:
+        check_positive("omega", omega)
+    return ctx.convert(omega)
+
+
+def _isnum(text):
+    try:
+        float(text)
+        return True
+    except ValueError:
+        raise InvalidParameter(f"omega={text!r} must be a number") from None
+
+
+
+def _solve_sm(sp, c, ctx):
+    """Root s_m of the residual of eq. (C) in the variable s (c = 2(gamma - U_y) > 0), decreasing in s.
+
+    The bracket [lo, 0] (residual(0) = -c < 0) is widened downwards from the start guess until the
+    residual is positive at lo; then safeguarded Newton in it.
+    """
+    s = ctx.array(sp.guess(c, ctx))
+    s = ctx.where(s < 0, s, -c / (4 * sp.a) + 0 * s)
+    hi = 0 * s
+    lo = ctx.where(s < 0, s, -1 + 0 * s)
+    # lo -> 2 lo - 1 until the residual is positive there
+    lo = ctx.expand_bracket(lambda x: sp.residual(x, c), 1, lo, increasing=False, what="the cycle amplitude U_m")
+    x0 = ctx.where((s > lo) & (s < hi), s, (lo + hi) / 2)
+    return ctx.findroot(lambda x: sp.residual(x, c), lo, hi, df=sp.residual_ds, x0=x0, increasing=False,
+                        what="the cycle amplitude U_m")
+
+
+# ----------------------------------------------------------------------------- the cycle amplitude
+@dataclass(frozen=True)
+class _CycleState:
+    gamma: object   # amplitudes (array)
+    Um: object      # U_m
+    sm: object      # log((U_Y - U_m)/a) on the plastic amplitudes (0 elsewhere)
+    Lpm: object     # plastic loading strain of the up-leg, 2 gamma - U_m - U_y (0 if elastic)
+    elastic: np.ndarray  # bool: gamma <= U_y
+    sp: object
+
+
+def _cycle_state(yf, gamma, ctx):
+    """The cycle amplitude of eq. (C) for amplitudes ``gamma`` (1-d array of ctx), with its parametrisation."""
+    Uy = yf.U_y_in(ctx)
+    elastic = np.asarray(gamma <= Uy, dtype=bool)
+    if yf.abrupt:
+        Um, Lpm = yf.abrupt_cycle(gamma, ctx)
+        return _CycleState(gamma, Um, 0 * gamma, Lpm, elastic, None)
+    sp = yf.moduli_parametrisation(ctx)
+    c = ctx.where(elastic, 0 * gamma + sp.a, 2 * (gamma - Uy))
+    sm = _solve_sm(sp, c, ctx)
+    sm = ctx.where(elastic, 0 * gamma, sm)
+    if not sp.exact:
+        floor = math.log(64 * float(ctx.eps))
+        deep = (~elastic) & np.asarray(np.asarray(ctx.to_float(sm), dtype=float) <= floor, dtype=bool)
+        if np.any(deep):
+            bad = float(np.asarray(ctx.to_float(gamma), dtype=float)[deep][0])
+            raise NoConvergence(
+                f"gamma={bad!r}: U_m is within 64 ulp of U_Y, deeper in saturation than this precision resolves "
+                f"for a {type(sp.yf).__name__} (no closed-form s parametrisation); use more digits (dps) "
+                "or a smaller amplitude")
+    Um = ctx.where(elastic, gamma, sp.U(sm, ctx))
+    Lpm = ctx.where(elastic, 0 * gamma, sp.Lp(sm, ctx))
+    return _CycleState(gamma, Um, sm, Lpm, elastic, sp)
+
+
+def cycle_amplitude(material, gamma, ctx=None, *, dps=None):
+    """U_m, the elastic-strain amplitude of the periodic cycle under eps = gamma sin(omega t) (eq. (C)).
+
+    >>> from vep_exact import Material, Linear
+    >>> m = Material(1, 0, Linear(1.0, 0.5))
+    >>> round(float(cycle_amplitude(m, 0.3)), 15)    # elastic: U_m = gamma
+    0.3
+    """
+    yf = material.yield_function if hasattr(material, "yield_function") else material
+    ctx = as_context(ctx, dps)
+    g, shape = _gamma_array(gamma, ctx)
+    st = _cycle_state(yf, g, ctx)
+    out = st.Um
+    return out[0] if shape == () else out.reshape(shape)
+
+
+
+# ----------------------------------------------------------------------------- the periodic cycle
+@dataclass(frozen=True)
+class PeriodicCycle:
+    """The exact periodic cycle under eps = gamma sin(omega t).
+
+    Attributes
+    ----------
+    material, gamma, omega, ctx
+    U_m : elastic-strain amplitude (eq. (C))
+    path : Path of the up-leg then the down-leg, from t = -T/4 (eps = -gamma, U = -U_m)
+    switch_times : times in [-T/4, 3T/4) of every joint (U = 0, U = +-U_y, reversals)
+    """
+
+    material: object
+    gamma: object
+    omega: object
+    U_m: object
+    path: object
+    switch_times: tuple
+    switch_strains: tuple
+    ctx: object
+
+    @property
+    def period(self):
+        return 2 * self.ctx.pi / self.omega
+
+    def U_up(self, eps):
+        """U on the up-leg at strain(s) eps in [-gamma, gamma] (closed forms)."""
+        ctx = self.ctx
+        yf = self.material.yield_function
+        eps = ctx.array(eps)
+        Uy = yf.U_y_in(ctx)
+        e1 = -self.gamma + self.U_m + Uy   # end of the elastic part
+        el = np.asarray(eps <= e1, dtype=bool) | bool(self.gamma <= Uy)
+        Ue = eps + self.gamma - self.U_m
+        delta = ctx.where(el, 0 * eps, eps - e1)
+        Up = ctx.array(yf.loading(Uy + 0 * eps, delta, ctx))
+        return ctx.where(el, Ue, Up)
+
+    def sample(self, t):
+        """(t, strain, U, stress) at times t (s): U(t + T/2) = -U(t), period T = 2 pi/omega."""
+        ctx = self.ctx
+        t = ctx.array(t)
+        mu, eta = self.material.params(ctx)
+        th = self.omega * t
+        eps = self.gamma * ctx.sin(th)
+        rate = self.gamma * self.omega * ctx.cos(th)
+        # phase reduced to [-pi/2, 3pi/2): up-leg on [-pi/2, pi/2]
+        two_pi = 2 * ctx.pi
+        ph = th + ctx.pi / 2
+        k = np.floor(np.asarray(ctx.to_float(ph / two_pi), dtype=float))
+        ph = ph - ctx.array(k) * two_pi if ctx.is_mp else ph - k * two_pi
+        up = np.asarray(ph <= ctx.pi, dtype=bool)
+        U = ctx.where(up, self.U_up(ctx.where(up, eps, -eps)), -self.U_up(ctx.where(up, eps, -eps)))
+        stress = mu * U + eta * rate
+        return t, eps, U, stress
+
+    def records(self, points=64):
+        ctx = self.ctx
+        T = self.period
+        t = ctx.array([T * k / points for k in range(points)]) if ctx.is_mp else np.arange(points) * float(T) / points
+        t, e, U, s = self.sample(t)
+        return [{"t": a, "strain": b, "U": c, "stress": d} for a, b, c, d in zip(t, e, U, s)]
+
+
+def periodic_cycle(material, gamma, omega=1, ctx=None, dps=None) -> PeriodicCycle:
+    """The exact periodic cycle of eps = gamma sin(omega t) (fixed point of the half-cycle map, eq. (C)).
+
+    >>> from vep_exact import Material, Heaviside
+    >>> c = periodic_cycle(Material(1, 0, Heaviside(1.0)), 2.0)
+    >>> float(c.U_m), [round(float(e), 12) for e in c.switch_strains]
+    (1.0, [-1.0, 0.0, 2.0, 1.0, 0.0])
+    """
+    from .stitch import strain_history
+
+    material = _material(material)
+    ctx = as_context(ctx, dps)
+    g, shape = _gamma_array(gamma, ctx)
+    if shape != ():
+        raise InvalidParameter("periodic_cycle takes one amplitude gamma")
+    om = _omega(omega, ctx)
+    g = g[0]
+    Um = cycle_amplitude(material, g, ctx)
+    path = strain_history(material.yield_function, [-g, g, -g], U0=-Um, ctx=ctx)
+    times, strains = [], []
+    for seg in path.segments[1:]:
+        e = seg.eps0
+        # the joint lies on the leg of the previous segment's direction: asin maps [-g, g] to [-T/4, T/4]
+        base = ctx.asin(ctx.where(e / g > 1, 1 + 0 * e, ctx.where(e / g < -1, -1 + 0 * e, e / g)))
+        strains.append(e)
+        times.append(base / om if seg.direction > 0 else (ctx.pi - base) / om)
+    return PeriodicCycle(material, g, om, Um, path, tuple(times), tuple(strains), ctx)
+
+
+def transient_cycles(material, gamma, n_half_cycles=20, ctx=None, *, dps=None):
+    """|U| at successive turning points of eps = gamma sin(omega t) started from rest (eps = U = 0).
+
+    The first value is U at eps = +gamma after the first quarter period.  The
+    half-cycle map u -> loading(0, 2 gamma - u) contracts at the fixed point
+    with factor -(1 - h(U_m)): successive deviations u_k - U_m alternate in sign
+    and shrink geometrically with ratio 1 - h(U_m) (exactly 0 for Heaviside, so
+    the cycle is reached after the first reversal; never exactly for U_y = 0
+    yield functions with h(U_m) < 1).
+
+    Returns (amplitudes, contraction factor -(1 - h(U_m))).
+    """
+    from .stitch import strain_history, turning_states
+
+    material = _material(material)
+    ctx = as_context(ctx, dps)
+    g, shape = _gamma_array(gamma, ctx)
+    g = g[0]
+    n = int(n_half_cycles)
+    if n < 1:
+        raise InvalidParameter(f"n_half_cycles={n_half_cycles!r} must be >= 1")
+    pts = [0 * g] + [g if k % 2 == 0 else -g for k in range(n)]
+    path = strain_history(material.yield_function, pts, U0=0, ctx=ctx)
+    amps = [abs(u) for u in turning_states(path)[1:]]
+    Um = cycle_amplitude(material, g, ctx)
+    h = material.yield_function.h(Um, ctx)
+    return amps, -(1 - ctx.array(h)[()])
+

@@ -1,0 +1,326 @@
+"""The storage and loss moduli G', G'' of the periodic cycle under eps = gamma sin(omega t).
+
+Paper, section "Oscillating shear" (subsection "Storage and loss moduli:
+predictions", eq. ``G''integral``).  Derivations (checked by the tests against
+independent quadratures of the time signal and against higher precision):
+
+    G' = (omega/(pi gamma)) int_0^T sigma sin(omega t) dt,
+    G'' = (omega/(pi gamma)) int_0^T sigma cos(omega t) dt, with
+    sigma = mu U + eta epsdot.  The viscous term adds eta*omega to G'' and 0 to
+    G' (the paper prints G'' = eta at low amplitude: it holds for omega = 1 only,
+    see docs/errata.md).  Using U(t + T/2) = -U(t) and integrating by parts along
+    the up-leg (U is a function of eps there):
+
+        G'    = (2 mu/(pi gamma^2)) int_{-U_m}^{U_m} sqrt(gamma^2 - eps_up(U)^2) dU
+        G''_el = -(2 mu/(pi gamma^2)) int_{-U_m}^{U_m} eps_up(U) dU
+               = (2 mu/(pi gamma^2)) int_{U_y}^{U_m} U h(U)/(1 - h(U)) dU.
+
+The elastic part of G' is a circular-segment area (:mod:`vep_exact.circular_segment`):
+(x - sin x)/(2 pi) mu with x = 4 asin(sqrt((U_m + U_y)/(2 gamma))).  The G''
+integral is a closed form of the family's parametrisation where it has one
+(``G2``: Linear, PowerLaw, Sin2); the plastic part of G' is a quadrature
+(``ctx.quad``, :mod:`vep_exact.quadrature`) in s = log((U_Y - U)/(U_Y - U_y)),
+with the t^2 substitution removing the square-root singularity at U = U_m,
+panels graded towards s = 0 where the family is not analytic there and split
+around its complex singularities (the parametrisation's ``graded_top`` and
+``singular_points``).  Abrupt yield function (Heaviside: U_m = U_Y, no plastic
+area in dU), ``yf.abrupt_moduli``:
+
+    G' = mu (x - sin x)/(2 pi), x = 4 asin(sqrt(U_Y/gamma)),
+    G'' = (4 mu/pi)(U_Y/gamma)(1 - U_Y/gamma) + eta omega     (gamma > U_Y).
+
+The large-amplitude expansions are :mod:`vep_exact.asymptotes`.  Every result
+carries an error estimate that bounds the observed error (the panel rules
+converge like 3^-2n, so the fine rule errs by at most |d| 3^-2(n_f - n_c), d
+the difference of the two rules).  Yield functions without a closed-form
+parametrisation (CustomYield) go through their loading_strain in U: accurate
+while U_Y - U_m >> eps U_Y (the error estimate says so), not in deep
+saturation.  Measured accuracy and speed: docs/accuracy.md and
+docs/performance_moduli.md (bench/bench_moduli.py).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .circular_segment import segment_angle, x_minus_sin
+from .context import as_context
+from .cycle import _cycle_state, _gamma_array, _material, _omega
+from .errors import InvalidParameter
+from .quadrature import target_digits
+
+__all__ = ["storage_modulus", "loss_modulus", "moduli", "ModuliResult"]
+
+
+@dataclass(frozen=True)
+class _PlasticRows:
+    """The plastic amplitudes of a cycle state and the truncation depth S* of their integrals in s."""
+
+    idx: np.ndarray       # rows of the state that are plastic
+    sm: object
+    Um: object
+    Lpm: object
+    gf: np.ndarray        # their amplitudes as float64
+    Sstar_f: np.ndarray   # truncation depth of each amplitude
+
+
+def _plastic_rows(st, ctx, extra, log_weight):
+    """The shared set-up of the two quadratures: S* = digits ln 10 + extra + log_weight log(max(gamma/U_Y, 1))
+    (the integrands decay like e^s, times a power of gamma), or None without plastic amplitudes."""
+    sp = st.sp
+    idx = np.nonzero(~st.elastic)[0]
+    if len(idx) == 0:
+        return None
+    sm = st.sm[idx]
+    gf = np.asarray(ctx.to_float(st.gamma[idx]), dtype=float)
+    Sstar_f = target_digits(ctx) * math.log(10) + extra + log_weight * np.log(np.maximum(gf / float(sp.UY), 1.0))
+    return _PlasticRows(idx, sm, st.Um[idx], st.Lpm[idx], gf, Sstar_f)
+
+
+def _gprime_plastic(st, ctx):
+    """(2/(pi gamma^2)) int_{U_y}^{U_m} sqrt(gamma^2 - eps_up^2) dU over the plastic amplitudes, and its error."""
+    sp = st.sp
+    out = ctx.zeros_like(st.gamma)
+    err = np.zeros(len(st.gamma))
+    pr = _plastic_rows(st, ctx, 4.0, 0.5)
+    if pr is None:
+        return out, err
+
+    def f(s_nodes, rows):
+        D, E, w = sp.DE(pr.sm[rows][:, None, None], pr.Lpm[rows][:, None, None], pr.Um[rows][:, None, None], s_nodes)
+        with np.errstate(all="ignore"):
+            return ctx.sqrt(ctx.where(D > 0, D, 0 * D) * E) * w
+
+    q, e_rule = ctx.quad(f, pr.sm, pr.Sstar_f, sqrt_lower=True, graded_upper=sp.graded_top,
+                         singular_points=sp.singular_points)
+    g = st.gamma[pr.idx]
+    # divide by gamma twice (gamma^2 overflows float64 above 1.3e154)
+    out[pr.idx] = 2 * (q / g) / (ctx.pi * g)
+    e_quad = e_rule / pr.gf * 2 / (math.pi * pr.gf)
+    # tail beyond S*: int sqrt(D E) w ds <= 2 gamma a e^{-S*}
+    tail = 2 * 2 * float(sp.a) * np.exp(-pr.Sstar_f) / (math.pi * pr.gf)
+    truncated = np.asarray(ctx.to_float(pr.sm), dtype=float) < -pr.Sstar_f
+    err[pr.idx] = e_quad + tail * truncated
+    return out, err
+
+
+def _gsecond_quad(st, ctx):
+    """I2 = int_{U_y}^{U_m} U h/(1-h) dU by quadrature in s (yield functions without a closed form).
+
+    s_m > -S*: the bounded integrand U h w/(1-h) on [s_m, 0].  s_m <= -S*
+    (deep saturation; the integrand tends to a constant and does not decay), by
+    parts: I2 = U_m Lp_m - (U_m^2 - U_y^2)/2 - int_{s_m}^0 Lp(s) w ds, whose
+    integrand decays like |s| e^s (truncated at -S*, tail bounded).
+    """
+    sp = st.sp
+    out = ctx.zeros_like(st.gamma)
+    err = np.zeros(len(st.gamma))
+    pr = _plastic_rows(st, ctx, 6.0, 1.0)
+    if pr is None:
+        return out, err
+    idx, Um, Lpm, Sstar_f = pr.idx, pr.Um, pr.Lpm, pr.Sstar_f
+    trunc = np.asarray(pr.sm <= ctx.array(-Sstar_f), dtype=bool)
+
+    def f(s_nodes, rows):
+        with np.errstate(all="ignore"):
+            direct = sp.U(s_nodes, ctx) * sp.r(s_nodes, ctx)
+            parts = sp.Lp(s_nodes, ctx) * sp.a * ctx.exp(s_nodes)
+        return ctx.where(trunc[rows][:, None, None], parts, direct)
+
+    q, e = ctx.quad(f, pr.sm, Sstar_f, graded_upper=sp.graded_top, singular_points=sp.singular_points)
+    byparts = Um * Lpm - (Um * Um - sp.Uy * sp.Uy) / 2 - q
+    out[idx] = ctx.where(trunc, byparts, q)
+    tail = (Sstar_f + 2) * np.exp(-Sstar_f) * float(sp.a) * float(sp.a) * 4
+    err[idx] = e + np.where(trunc, tail, 0.0) + np.where(trunc, 8 * float(ctx.eps) * np.abs(
+        np.asarray(ctx.to_float(Um * Lpm), dtype=float)), 0.0)
+    return out, err
+
+
+
+
+# ----------------------------------------------------------------------------- moduli
+@dataclass(frozen=True)
+class ModuliResult:
+    """First-harmonic moduli of the periodic cycle (paper eq. ``G''integral``).
+
+    Attributes
+    ----------
+    gamma : array
+        Strain amplitudes.
+    omega : number
+    storage, loss : arrays
+        G' and G'' (Pa), numbers of ``ctx``.
+    error_estimate : ndarray of float
+        Estimated absolute error (Pa) of the worse of G' and G'' per amplitude
+        (max of ``storage_error`` and ``loss_error``).
+    storage_error, loss_error : ndarray of float
+        Estimated absolute errors (Pa) of G' and of G'' separately: the
+        difference of two Gauss-Legendre rules (24 and 16 nodes per panel in
+        float64), the bound of the truncated tail, and 8 ulp of the value.
+    U_m : array
+        Elastic-strain amplitude of each cycle.
+    ctx : the number context.
+    method : "direct" (every amplitude computed exactly) or "interpolated" (the float64 sweep path of
+        :mod:`vep_exact.amplitude_interpolant`; the errors then include the measured interpolation error).
+    """
+
+    gamma: object
+    omega: object
+    storage: object
+    loss: object
+    error_estimate: np.ndarray
+    U_m: object
+    ctx: object
+    storage_error: np.ndarray = None
+    loss_error: np.ndarray = None
+    method: str = "direct"
+
+    def records(self):
+        return [{"gamma": g, "storage_modulus": s, "loss_modulus": l, "error_estimate": e, "U_m": u}
+                for g, s, l, e, u in zip(np.atleast_1d(self.gamma), np.atleast_1d(self.storage),
+                                         np.atleast_1d(self.loss), np.atleast_1d(self.error_estimate),
+                                         np.atleast_1d(self.U_m))]
+
+
+
+
+def _normalised_moduli(yf, g, ctx):
+    """(G'/mu, G''_elastic-plastic/mu, error estimate, U_m) for amplitudes g (1-d array of ctx)."""
+    if yf.abrupt:
+        g1, g2 = yf.abrupt_moduli(g, ctx)
+        err = np.zeros(len(g))
+        return g1, g2, (err, err), yf.abrupt_cycle(g, ctx)[0], None
+    st = _cycle_state(yf, g, ctx)
+    sp = st.sp
+    el = st.elastic
+    gp = ctx.where(el, 2 * sp.UY + 0 * g, g)
+    p = (st.Um + sp.Uy) / (2 * gp)
+    qv = st.Lpm / (2 * gp)
+    x = segment_angle(p, ctx.where(el, 0.5 + 0 * g, qv), ctx)
+    g1_el = x_minus_sin(x, ctx) / (2 * ctx.pi)
+    g1_pl, e1 = _gprime_plastic(st, ctx)
+    g1 = ctx.where(el, 1 + 0 * g, g1_el + g1_pl)
+    I2 = sp.G2(ctx.where(el, -1 + 0 * g, st.sm), ctx)
+    if I2 is None:
+        I2, e2 = _gsecond_quad(st, ctx)
+    else:
+        e2 = np.zeros(len(g))
+    g2 = ctx.where(el, 0 * g, 2 * (I2 / gp) / (ctx.pi * gp))
+    gpf = np.asarray(ctx.to_float(gp), dtype=float)
+    e2 = e2 / gpf * 2 / (math.pi * gpf)
+    e2 = e2 + sp.loss_error(g2)
+    if not sp.exact:
+        # U(s) is held as U_y - a expm1(s): near saturation w = U_Y - U keeps only eps U_Y absolutely
+        w = np.asarray(ctx.to_float(sp.a * ctx.exp(st.sm)), dtype=float)
+        extra = np.where(el, 0.0, float(ctx.eps) * float(sp.UY) / np.maximum(w, 1e-300)) * 1e-2
+        e1 = e1 + extra
+        e2 = e2 + extra
+    return g1, g2, (e1, e2), st.Um, st.sm
+
+
+#: float64 sweeps are computed in blocks of this many amplitudes: the quadrature's node arrays
+#: (amplitudes x panels x nodes) then stay in cache and memory stays bounded for 10^6 amplitudes
+CHUNK = 1024
+
+
+def _chunked_moduli(yf, g, ctx):
+    """:func:`_normalised_moduli` in blocks of :data:`CHUNK` amplitudes (float64; mp in one go).
+
+    Returns (G'/mu, G''_ep/mu, (error of G'/mu, error of G''/mu), U_m, s_m or None)."""
+    N = len(g)
+    if ctx.is_mp or N <= CHUNK or yf.abrupt:  # abrupt: closed forms, no node arrays
+        return _normalised_moduli(yf, g, ctx)
+    parts = [_normalised_moduli(yf, g[i:i + CHUNK], ctx) for i in range(0, N, CHUNK)]
+    g1 = np.concatenate([p[0] for p in parts])
+    g2 = np.concatenate([p[1] for p in parts])
+    e1 = np.concatenate([np.broadcast_to(np.asarray(p[2][0], dtype=float), (len(p[0]),)) for p in parts])
+    e2 = np.concatenate([np.broadcast_to(np.asarray(p[2][1], dtype=float), (len(p[0]),)) for p in parts])
+    Um = np.concatenate([p[3] for p in parts])
+    sm = None if parts[0][4] is None else np.concatenate([p[4] for p in parts])
+    return g1, g2, (e1, e2), Um, sm
+
+
+def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto") -> ModuliResult:
+    """Storage and loss moduli G'(gamma, omega), G''(gamma, omega) of the periodic cycle (eq. ``G''integral``).
+
+    Parameters
+    ----------
+    material : Material
+    gamma : real or array
+        Strain amplitudes (> 0, finite); str values are read exactly by mp contexts.
+    omega : real > 0
+        Angular frequency (rad/s): enters only through the viscous term eta*omega of G''.
+    ctx, dps : number context (default float64, vectorised) or decimal digits.
+    method : "auto", "direct" or "interpolated"
+        "direct": every amplitude by the exact computation.  "interpolated" (float64 only):
+        through the verified Chebyshev interpolant in log amplitude of
+        :mod:`vep_exact.amplitude_interpolant` (exact values at a few hundred points, each piece
+        checked at points it was not fitted to; its error estimate includes the measured
+        interpolation error).  "auto": interpolated for float64 sweeps of at least
+        ``amplitude_interpolant.AUTO_MIN`` amplitudes of a non-Heaviside yield function, else direct.
+
+    Returns
+    -------
+    ModuliResult
+        ``.storage`` = G' (<= mu), ``.loss`` = G'' (>= eta omega), ``.error_estimate``.
+
+    Examples
+    --------
+    >>> from vep_exact import Material, Heaviside
+    >>> r = moduli(Material(1.0, 0.0, Heaviside(1.0)), [0.5, 2.0])
+    >>> [round(float(v), 12) for v in r.storage]
+    [1.0, 0.5]
+    >>> round(float(r.loss[1]), 12) == round(1 / 3.141592653589793, 12)
+    True
+    """
+    material = _material(material)
+    ctx = as_context(ctx, dps)
+    g, shape = _gamma_array(gamma, ctx)
+    om = _omega(omega, ctx)
+    mu, eta = material.params(ctx)
+    yf = material.yield_function
+    if method not in ("auto", "direct", "interpolated"):
+        raise InvalidParameter(f"method={method!r} must be 'auto', 'direct' or 'interpolated'")
+    from . import amplitude_interpolant as _ai
+
+    if method == "interpolated" and (ctx.is_mp or not yf.interpolates_moduli):
+        raise InvalidParameter("method='interpolated' needs the float64 context and a built-in yield function "
+                               "other than Heaviside (Linear, PowerLaw, Sin2)")
+    use_interp = method == "interpolated" or (
+        method == "auto" and not ctx.is_mp and yf.interpolates_moduli and len(g) >= _ai.AUTO_MIN)
+    if use_interp:
+        g1, g2, (e1, e2), Um, _ = _ai.interpolated_moduli(yf, g, lambda gg: _chunked_moduli(yf, gg, ctx))
+        used = "interpolated"
+    else:
+        g1, g2, (e1, e2), Um, _ = _chunked_moduli(yf, g, ctx)
+        used = "direct"
+    storage = mu * g1
+    loss = mu * g2 + eta * om
+    scale = float(mu)
+    # quadrature estimate + rounding of the closed forms (a few ulp of the values)
+    e1 = np.asarray(e1, dtype=float) * scale + 32 * float(ctx.eps) * np.abs(np.asarray(ctx.to_float(storage), dtype=float))
+    e2 = np.asarray(e2, dtype=float) * scale + 32 * float(ctx.eps) * np.abs(np.asarray(ctx.to_float(loss), dtype=float))
+    if not ctx.is_mp:
+        # a subnormal value keeps fewer than 53 bits: at least 4 of its ulps (np.spacing is exact there)
+        e1 = np.maximum(e1, 4 * np.spacing(np.abs(np.asarray(storage, dtype=float))))
+        e2 = np.maximum(e2, 4 * np.spacing(np.abs(np.asarray(loss, dtype=float))))
+    err = np.maximum(e1, e2)
+    if shape == ():
+        return ModuliResult(g[0], om, storage[0], loss[0], err.reshape(()), Um[0], ctx,
+                            e1.reshape(()), e2.reshape(()), used)
+    return ModuliResult(g.reshape(shape), om, storage.reshape(shape), loss.reshape(shape),
+                        err.reshape(shape), Um.reshape(shape), ctx, e1.reshape(shape), e2.reshape(shape), used)
+
+
+def storage_modulus(material, gamma, omega=1, ctx=None, dps=None):
+    """G'(gamma): first-harmonic in-phase modulus (eq. ``G''integral``); see :func:`moduli`."""
+    return moduli(material, gamma, omega, ctx, dps).storage
+
+
+def loss_modulus(material, gamma, omega=1, ctx=None, dps=None):
+    """G''(gamma, omega): first-harmonic out-of-phase modulus, eta*omega included (eq. ``G''integral``)."""
+    return moduli(material, gamma, omega, ctx, dps).loss
+
