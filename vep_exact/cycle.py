@@ -41,6 +41,7 @@ def _material(material):
 
 
 def _gamma_array(gamma, ctx):
+    # float64 and a numeric array: validated and converted in one vectorised pass (mp reads each value exactly)
     if not ctx.is_mp and not isinstance(gamma, (str, bool)):
         try:
             arr = np.asarray(gamma)
@@ -222,7 +223,7 @@ class PeriodicCycle:
         two_pi = 2 * ctx.pi
         ph = th + ctx.pi / 2
         k = np.floor(np.asarray(ctx.to_float(ph / two_pi), dtype=float))
-        ph = ph - ctx.array(k) * two_pi if ctx.is_mp else ph - k * two_pi
+        ph = ph - ctx.array(k) * two_pi if ctx.is_mp else ph - k * two_pi  # mp: k as mpf, not float
         up = np.asarray(ph <= ctx.pi, dtype=bool)
         U = ctx.where(up, self.U_up(ctx.where(up, eps, -eps)), -self.U_up(ctx.where(up, eps, -eps)))
         stress = mu * U + eta * rate
@@ -231,6 +232,7 @@ class PeriodicCycle:
     def records(self, points=64):
         ctx = self.ctx
         T = self.period
+        # mp: the sample times at the working precision; float64: one vectorised arange
         t = ctx.array([T * k / points for k in range(points)]) if ctx.is_mp else np.arange(points) * float(T) / points
         t, e, U, s = self.sample(t)
         return [{"t": a, "strain": b, "U": c, "stress": d} for a, b, c, d in zip(t, e, U, s)]

@@ -131,6 +131,7 @@ def _split_for_singularities(lo, hi, sg, levels, pts, ctx):
                     break
                 m *= 2
         for i in range(m):
+            # the fractions of the panel at the working precision (a float i/m would round in mp)
             fa = ctx.convert(i) / m if ctx.is_mp else i / m
             fb = ctx.convert(i + 1) / m if ctx.is_mp else (i + 1) / m
             cols_lo.append(lo[:, j] + width[:, j] * fa)
@@ -328,7 +329,7 @@ def _panel_sums(lo, hi, sing, f, ctx, level=0, fine_only=False):
     out = []
     rules = _rules(ctx, level)
     for (x, wts) in (rules[:1] if fine_only else rules):
-        x = ctx.array(x) if ctx.is_mp else x
+        x = ctx.array(x) if ctx.is_mp else x  # mp nodes as an object array of mpf
         tot = ctx.zeros_like(np.zeros(N))
         for k in np.unique(counts):
             rows = np.nonzero(counts == k)[0]
@@ -347,7 +348,7 @@ def _panel_sums(lo, hi, sing, f, ctx, level=0, fine_only=False):
                 wsing = 2 * x * wts
                 Wt = np.where(sg[:, :, None], wsing[None, None, :], wts[None, None, :])
                 per_panel = np.sum(f(s_nodes, rows) * Wt, axis=2)
-            elif ctx.is_mp:
+            elif ctx.is_mp:  # object arrays: numpy's matmul does not take them
                 per_panel = np.sum(f(s_nodes, rows) * wts[None, None, :], axis=2)
             else:
                 per_panel = f(s_nodes, rows) @ wts
