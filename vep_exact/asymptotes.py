@@ -35,6 +35,10 @@ def _plastic_integral(yf, ctx, integrand):
     """
     sp = yf.moduli_parametrisation(ctx)
     depth = 2 * (target_digits(ctx) * math.log(10) + 8)
+    if not sp.exact:
+        # the generic route holds U itself, which reaches U_Y (Lp = inf) within 64 ulp of saturation: stop
+        # there (the neglected tail is ~ 64 eps sqrt(Lp) of the integral, as for the cycle of such a family)
+        depth = min(depth, -math.log(64 * float(ctx.eps)))
 
     def f(s, rows):
         with np.errstate(all="ignore"):
