@@ -34,7 +34,8 @@ def run(args):
     from ..errors import InvalidParameter
     from ..formatting import format_number, format_value, write_comments
     from ..laos import harmonics, laos_measures, plot_lissajous
-    from ..oscillation import moduli, periodic_cycle
+    from ..cycle import periodic_cycle
+    from ..cycle_moduli import moduli
 
     material = material_from_args(args)
     ctx = context_from_args(args)

@@ -1,7 +1,7 @@
 """The exact moduli the fits adjust: G'(gamma), G''(gamma) of a material, through its unit material.
 
 Paper eq. ``G''integral`` (the first harmonic of the exact periodic cycle,
-:func:`vep_exact.oscillation.moduli`).
+:func:`vep_exact.cycle_moduli.moduli`).
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ def model_moduli(kind, mu, eta, U_Y, gamma, omega=1.0, *, U_y=None, n=None, mode
     viscous stress eta d(eps)/dt adds exactly eta*omega to G''; and every
     yield function of number parameters depends on U/U_Y only (with U_y/U_Y fixed), so
     G'/mu and (G'' - eta omega)/mu are functions of gamma/U_Y.  The cycle is
-    computed once by :func:`vep_exact.oscillation.moduli` for mu = 1,
+    computed once by :func:`vep_exact.cycle_moduli.moduli` for mu = 1,
     eta = 0, U_Y = 1 at gamma/U_Y.
 
     ``model``, if given, replaces that call: ``model(material, x)`` returns
@@ -42,7 +42,7 @@ def unit_moduli(kind, x, shape, model=None):
 
     unit = Material(1.0, 0.0, make_yield_function(kind, 1.0, **shape))
     if model is None:
-        from ..oscillation import moduli
+        from ..cycle_moduli import moduli
 
         res = moduli(unit, x)
         gp, gpp = np.asarray(res.storage, dtype=float), np.asarray(res.loss, dtype=float)
