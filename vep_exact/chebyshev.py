@@ -13,7 +13,7 @@ from functools import lru_cache
 
 import numpy as np
 
-__all__ = ["chebyshev_points", "dct_coefficients", "clenshaw"]
+__all__ = ["chebyshev_points", "dct_coefficients", "clenshaw", "clenshaw_scalar"]
 
 
 @lru_cache(maxsize=64)
@@ -66,6 +66,16 @@ def clenshaw(coefs, t):
     """sum_k coefs[k] T_k(t) (coefs[0] already halved), vectorised; coefs: list (one series) or 2-d table rows."""
     b1 = 0 * t
     b2 = 0 * t
+    two_t = 2 * t
+    for c in reversed(coefs[1:]):
+        b1, b2 = two_t * b1 - b2 + c, b1
+    return t * b1 - b2 + coefs[0]
+
+
+def clenshaw_scalar(coefs, t):
+    """:func:`clenshaw` at one point, on Python floats: the same operations in the same order (so the same
+    float64 result), for a handful of points, where numpy's cost per call exceeds the arithmetic."""
+    b1 = b2 = 0.0
     two_t = 2 * t
     for c in reversed(coefs[1:]):
         b1, b2 = two_t * b1 - b2 + c, b1

@@ -117,6 +117,7 @@ class Float64Context(_Algorithms):
     tiny = float(np.finfo(float).tiny)
     pi = math.pi
     euler = _EULER_GAMMA
+    ln2 = math.log(2)
     inf = math.inf
     is_mp = False
 
@@ -198,6 +199,7 @@ class MPContext(_Algorithms):
         self.tiny = m.mpf(2) ** (-m.prec * 8)
         self.pi = +m.pi
         self.euler = +m.euler
+        self.ln2 = +m.ln2
         self.inf = m.inf
         u = lambda f: np.frompyfunc(f, 1, 1)  # noqa: E731
         self.exp = u(m.exp)

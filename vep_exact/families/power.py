@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..context import FLOAT64
-from ..errors import InvalidParameter, NoConvergence, check_positive
+from ..errors import InvalidParameter, check_positive
 from .base import YieldFunction
 
 __all__ = ["PowerLaw"]
@@ -20,10 +19,10 @@ class PowerLaw(YieldFunction):
 
     n = 1: U = U_Y - (U_Y - v0) exp(-delta/U_Y).
     n = 2: U = U_Y tanh(delta/U_Y + artanh(v0/U_Y)), by the addition theorem.
-    other n: eps(U) = U 2F1(1, 1/n; 1 + 1/n; (U/U_Y)^n), evaluated by its
-    power series for (U/U_Y)^n <= 1/2 and by the logarithmic form at z -> 1
-    (with digamma and a smooth remainder integral) above; inverted by
-    Newton's method in a variable in which it is well conditioned.
+    other n: eps(U) = U 2F1(1, 1/n; 1 + 1/n; (U/U_Y)^n) = U_Y phi(U/U_Y), held as
+    the Chebyshev representation f0 of :mod:`.power_strain` (the one the
+    moduli integrate too); inverted by safeguarded Newton (``ctx.findroot``)
+    in s = log(1 - U/U_Y), in which it is well conditioned.
     h > 1 above U_Y, so a state prepared above U_Y relaxes back to U_Y.
     """
 
@@ -61,7 +60,7 @@ class PowerLaw(YieldFunction):
             t = ctx.tanh(delta / UY)
             x0 = v0 / UY
             return UY * (t + x0) / (1 + t * x0)
-        return UY * _power_loading(v0 / UY, delta / UY, self._n(ctx), ctx)
+        return UY * _power_loading(v0 / UY, delta / UY, self.n, ctx)
 
     def plastic_strain(self, v0, v1, ctx):
         UY = self.U_Y_in(ctx)
@@ -71,157 +70,71 @@ class PowerLaw(YieldFunction):
             # atanh(x1) - atanh(x0) = atanh((x1 - x0)/(1 - x0 x1))
             x0, x1 = v0 / UY, v1 / UY
             return UY * ctx.atanh((x1 - x0) / (1 - x0 * x1))
-        n = self._n(ctx)
         x0, x1 = v0 / UY, v1 / UY
-        return UY * (_phi(x1, n, ctx) - _phi(x0, n, ctx))
+        return UY * (_phi(x1, self.n, ctx) - _phi(x0, self.n, ctx))
 
 
 # ----------------------------------------------------------------------------
-# power law, general n: eps/U_Y = phi(x) = int_0^x dt / (1 - t^n), x = U/U_Y < 1
-#
-#   z = x^n, b = 1/n.
-#   z <= 1/2 :  phi = x sum_k z^k / (1 + n k)                       (series A)
-#   z >  1/2 :  phi = b [ -log(1-z) - psi(b) - gamma - T(b, 1-z) ]     (form B)
-#               T(c, v) = int_0^v ((1-s)^(c-1) - 1)/s ds, smooth on [0, 1/2]
-# (form B is the logarithmic case of 2F1(1, b; 1+b; z) at z -> 1, DLMF 15.8.10.)
+# power law, general n, below saturation (x = U/U_Y < 1): eps/U_Y = phi(x) = int_0^x dt / (1 - t^n),
+# the f0 of the Chebyshev representation in power_strain (the one the moduli integrate too), in the
+# variable s = log(1 - x); d phi/ds = -w/v with w = e^s = 1 - x, v = 1 - x^n.
 # ----------------------------------------------------------------------------
 
-_GL_NODES = 24
+def _strain_table(n, ctx):
+    from .power_strain import power_strain
 
-
-def _series_A(x, z, n, ctx):
-    total = ctx.zeros_like(z) + 1
-    term = total
-    zk = total
-    k = 0
-    while True:
-        k += 1
-        zk = zk * z
-        term = zk / (1 + n * k)
-        total = total + term
-        if np.all(np.asarray(ctx.fabs(term) <= ctx.eps * 0.25 * ctx.fabs(total), dtype=bool)):
-            break
-        if k > 10000:
-            raise NoConvergence("power-law series did not converge")
-    return x * total
-
-
-def _T(c, v, ctx):
-    """T(c, v) = int_0^v ((1-s)^(c-1) - 1)/s ds for 0 <= v <= 1/2 (smooth integrand)."""
-    if not ctx.is_mp:
-        s, w = ctx.gauss_legendre(_GL_NODES)
-        v = np.asarray(v, dtype=float)
-        sv = v[..., None] * s
-        with np.errstate(invalid="ignore", divide="ignore"):
-            f = np.expm1((c - 1.0) * np.log1p(-sv)) / sv
-        f = np.where(sv == 0, 1.0 - c, f)
-        return v * np.sum(w * f, axis=-1)
-    # mp: T(c, v) = sum_{j>=1} (1-c)_j / (j! j) v^j; every term >= 0 for c <= 1 (no cancellation)
-    # (for c > 1 the terms alternate; callers then work with guard digits, see _phi_B)
-    v = ctx.array(v)
-    coef = ctx.zeros_like(v) + 1
-    total = ctx.zeros_like(v)
-    vj = ctx.zeros_like(v) + 1
-    j = 0
-    while True:
-        j += 1
-        coef = coef * (j - c) / j
-        vj = vj * v
-        term = coef * vj / j
-        total = total + term
-        if np.all(np.asarray(ctx.fabs(term) <= ctx.eps * 0.125 * ctx.fabs(total), dtype=bool)):
-            break
-        if j > 100000:
-            raise NoConvergence("T series did not converge")
-    return total
-
-
-_LN2 = 0.6931471805599453
-
-
-def _Q(b, y, ctx):
-    """Q(y) = int_{ln 2}^{y} (1 - e^-s)^(b-1) ds for b > 1: a positive, smooth integrand.
-
-    float64: composite Gauss-Legendre on panels of width 2 up to min(y, Y*), with
-    Y* = 40 + log(b), and the exactly integrable remainder 1 beyond (the neglected
-    part is below 1e-17 relative).  mp: mpmath quadrature.
-    """
-    if ctx.is_mp:
-        m = ctx.mp
-        bm = m.mpf(b)
-        ln2 = m.log(2)
-        one = lambda yy: m.quad(lambda s: m.exp((bm - 1) * m.log1p(-m.exp(-s))), [ln2, yy]) if yy > ln2 else m.zero  # noqa: E731
-        return np.frompyfunc(one, 1, 1)(y)
-    y = np.asarray(y, dtype=float)
-    ystar = 40.0 + math.log(float(b))
-    top = np.minimum(y, ystar)
-    s, w = ctx.gauss_legendre(16)
-    total = np.zeros_like(y)
-    edges = np.arange(_LN2, ystar + 2.0, 2.0)
-    for a0 in edges:
-        a1 = np.minimum(a0 + 2.0, top)
-        width = np.maximum(a1 - a0, 0.0)
-        if not np.any(width > 0):
-            break
-        nodes = a0 + width[..., None] * s
-        g = np.exp((float(b) - 1.0) * np.log1p(-np.exp(-nodes)))
-        total = total + width * np.sum(w * g, axis=-1)
-    return total + np.maximum(y - ystar, 0.0)
-
-
-def _guard_bits(b):
-    """Bits lost to cancellation in form B when b = 1/n > 1 (terms ~ 2^b, 1.5^b)."""
-    return int(1.6 * float(b)) + 32
-
-
-def _phi_B(y, v, b, n, ctx):
-    """phi in region B (z > 1/2) from y = -log(1-z) and v = 1 - z.
-
-    For b <= 1 every term of b [y - psi(b) - gamma - T(b, v)] is of the size of
-    the result.  For b > 1 they cancel: float64 then integrates the positive
-    form phi(x_h) + b Q(y) instead; mp keeps the form B with guard digits.
-    """
-    if float(b) > 1:
-        if ctx.is_mp:
-            with ctx.mp.extraprec(_guard_bits(b)):
-                vg = ctx.exp(-y)  # v consistent with y at the guard precision
-                val = b * (y - ctx.digamma(b + 0 * vg) - ctx.mp.euler - _T(b, vg, ctx))
-            return val * 1
-        x_h = ctx.exp(-b * ctx.log(2 + 0 * v))
-        return _series_A(x_h, 0.5 + 0 * v, n, ctx) + b * _Q(b, y, ctx)
-    return b * (y - ctx.digamma(b + 0 * v) - ctx.euler - _T(b, v, ctx))
+    return power_strain(n, ctx)
 
 
 def _phi(x, n, ctx):
-    """phi(x) = int_0^x dt/(1 - t^n) for 0 <= x < 1 (see the comment above)."""
-    x = ctx.array(x)
-    b = 1 / n
-    with np.errstate(divide="ignore", invalid="ignore"):
-        xs = ctx.where(x > 0, x, 1 + 0 * x)
-        lnz = n * ctx.log(xs)
-        z = ctx.where(x > 0, ctx.exp(lnz), 0 * x)
-    inA = z <= 0.5
-    zA = ctx.where(inA, z, 0 * z)
-    a = _series_A(x, zA, n, ctx)
-    if ctx.is_mp and float(b) > 1:
-        with ctx.mp.extraprec(_guard_bits(b)):  # y and v to the guard digits form B needs
-            lnzg = n * ctx.log(xs)
-            v = ctx.where(inA, 0.5 + 0 * z, -ctx.expm1(lnzg))
-            bform = _phi_B(-ctx.log(v), v, b, n, ctx)
-            bform = bform * 1
-    else:
-        v = ctx.where(inA, 0.5 + 0 * z, -ctx.expm1(lnz))  # 1 - z
-        bform = _phi_B(-ctx.log(v), v, b, n, ctx)
-    return ctx.where(inA, a, bform)
+    """phi(x) = int_0^x dt/(1 - t^n) for 0 <= x < 1 (eq. ``gamma_(U)`` in units of U_Y); n as given."""
+    return _strain_table(n, ctx).evaluate_x(0, x)[0]
+
+
+def _power_loading_below(x0, d, n, ctx):
+    """x < 1 after a loading strain d from x0 < 1: phi(x) = phi(x0) + d solved for s = log(1 - x).
+
+    |d phi/ds| = w/v lies between min(1, 1/n) and max(1, 1/n), so s = -P max(1, n) brackets the root;
+    the start is the logarithmic asymptote phi = b (y - psi(b) - gamma_E), y = -log(1 - x^n) (DLMF 15.8.10)
+    for large P, x = min(P, 2^-b) below."""
+    table = _strain_table(n, ctx)
+    nc = ctx.convert(n)
+    b = 1 / nc
+    P = d if not np.any(np.asarray(x0 != 0, dtype=bool)) else table.evaluate_x(0, x0)[0] + d  # phi(0) = 0
+    last = {}
+
+    def g(s):
+        f, w, _, v = table.evaluate(0, s)
+        last["s"], last["w"], last["v"] = s, w, v
+        return P - f
+
+    def dg(s):
+        if last.get("s") is not s:
+            g(s)
+        w, v = last["w"], last["v"]
+        # w/v -> 1/n where both underflow (s below -745 in float64)
+        return ctx.where(v > 0, w / ctx.where(v > 0, v, 1 + 0 * v), b + 0 * v)
+
+    y0 = P / b + ctx.digamma(b + 0 * P) + ctx.euler
+    far = y0 > 2 * ctx.ln2
+    # s = log(1 - (1 - e^-y)^b), = log(b) - y + O(e^-y) for y > 40
+    deep = y0 > 40
+    yf = ctx.where(far & ~deep, y0, 1 + 0 * y0)
+    s_far = ctx.where(deep, ctx.log(b + 0 * y0) - y0, ctx.log(-ctx.expm1(b * ctx.log1p(-ctx.exp(-yf)))))
+    x_near = ctx.where(P < table.x_h, P, table.x_h + 0 * P)
+    s0 = ctx.where(far, s_far, ctx.log1p(-x_near))
+    lo = -P * (nc if float(n) > 1 else 1)
+    s = ctx.findroot(g, lo, 0 * P, df=dg, x0=s0, increasing=True, what=f"power-law loading (n={n})")
+    return -ctx.expm1(s)
 
 
 def _power_loading(x0, d, n, ctx):
-    """x after a loading strain d (units of U_Y) from x0, h = x^n, general n."""
+    """x after a loading strain d (units of U_Y) from x0, h = x^n, general n (as given)."""
     x0 = ctx.array(x0)
     d = ctx.array(d)
     above = x0 > 1
     if np.any(np.asarray(above, dtype=bool)):
-        xa = _power_loading_above(ctx.where(above, x0, 2 + 0 * x0), ctx.where(above, d, 0 * d), n, ctx)
+        xa = _power_loading_above(ctx.where(above, x0, 2 + 0 * x0), ctx.where(above, d, 0 * d), ctx.convert(n), ctx)
     else:
         xa = x0
     at_sat = x0 == 1
@@ -230,61 +143,38 @@ def _power_loading(x0, d, n, ctx):
     return ctx.where(above, xa, ctx.where(at_sat, x0, xb))
 
 
-def _power_loading_below(x0, d, n, ctx):
-    b = 1 / n
-    P = _phi(x0, n, ctx) + d
-    half = ctx.convert(0.5)
-    x_h = ctx.exp(-b * ctx.log(2 + 0 * half))
-    P_h = _phi(x_h, n, ctx)
-    inA = P <= P_h
-    tol = 64 * ctx.eps  # Newton is quadratic: the last step leaves an error far below tol
-    # region A: Newton in x on phi(x) = P, from the right of the root (phi convex)
-    x = ctx.where(inA, ctx.where(P < x_h, P, x_h + 0 * P), x_h + 0 * P)
-    for it in range(100):
-        zA = ctx.where(x > 0, ctx.exp(n * ctx.log(ctx.where(x > 0, x, 1 + 0 * x))), 0 * x)
-        f = _series_A(x, ctx.where(inA, zA, 0 * zA), n, ctx) - P
-        dx = ctx.where(inA & (x > 0), f * (1 - zA), 0 * x)
-        x = x - dx
-        if np.all(np.asarray(ctx.fabs(dx) <= tol * ctx.fabs(x), dtype=bool)):
-            break
-    else:
-        raise NoConvergence(f"power-law loading (n={n}) did not converge (region A)")
-    xA = x
-    # region B: Newton in y = -log(1 - z) on phi_B(y) = P
-    psi_b = ctx.digamma(b + 0 * P)
-    y = P / b + psi_b + ctx.euler
-    y = ctx.where(inA, 2 + 0 * y, ctx.where(y > 0.6931471805599453, y, 0.6931471805599453 + 0 * y))
-    for it in range(100):
-        v = ctx.exp(-y)  # 1 - z
-        vv = ctx.where(inA, 0.5 + 0 * v, v)
-        g = _phi_B(ctx.where(inA, _LN2 + 0 * y, y), vv, b, n, ctx) - P
-        dg = b * ctx.exp((b - 1) * ctx.log1p(-v))
-        dy = ctx.where(inA, 0 * y, g / dg)
-        y = y - dy
-        y = ctx.where(y > 0.6931471805599453, y, 0.6931471805599453 + 0 * y)
-        # stop when the relative change of x = (1 - e^-y)^b is below tol
-        if np.all(np.asarray(ctx.fabs(dy) * b * v <= tol * (1 - v), dtype=bool)):
-            break
-    else:
-        raise NoConvergence(f"power-law loading (n={n}) did not converge (region B)")
-    xB = ctx.exp(b * ctx.log1p(-ctx.exp(-y)))
-    return ctx.where(inA, xA, xB)
+# ----------------------------------------------------------------------------
+# power law above saturation (x = U/U_Y > 1, h > 1, U relaxes to U_Y): with r = 1/x, z = r^n < 1 and
+# c = 1 - 1/n the strain is (1/n) int t^(c-1)/(1-t) dt in z.  power_strain represents phi below
+# saturation only, so this branch keeps its own series (I in z <= 1/2) and the logarithmic form with
+# T(c, v) above.
+# ----------------------------------------------------------------------------
+
+_GL_NODES = 24
+
+
+def _T(c, v, ctx):
+    """T(c, v) = int_0^v ((1-s)^(c-1) - 1)/s ds for 0 <= v <= 1/2 (smooth integrand)."""
+    if not ctx.is_mp:
+        # float64: one vectorised Gauss-Legendre pass over every point (the series below would loop
+        # ~50 times); mp: the series, whose terms (1-c)_j/(j! j) v^j are all >= 0 for c <= 1
+        s, w = ctx.gauss_legendre(_GL_NODES)
+        v = np.asarray(v, dtype=float)
+        sv = v[..., None] * s
+        with np.errstate(invalid="ignore", divide="ignore"):
+            f = np.expm1((c - 1.0) * np.log1p(-sv)) / sv
+        f = np.where(sv == 0, 1.0 - c, f)
+        return v * np.sum(w * f, axis=-1)
+    v = ctx.array(v)
+    # t_j = (1-c)_j v^j / (j! j), j >= 1: t_{j+1}/t_j = (j - c + 1) v j / (j + 1)^2
+    return ctx.series_sum((1 - c) * v, lambda k: (k + 2 - c) * v * (k + 1) / ((k + 2) * (k + 2)),
+                          what="T series")
 
 
 def _I_series(c, z, ctx):
     """I(c, z) = int_0^z t^(c-1)/(1-t) dt = z^c sum_k z^k/(k+c), for c > 0 and 0 <= z <= 1/2."""
-    total = ctx.zeros_like(z)
-    zk = ctx.zeros_like(z) + 1
-    k = 0
-    while True:
-        term = zk / (k + c)
-        total = total + term
-        if np.all(np.asarray(ctx.fabs(term) <= ctx.eps * 0.125 * ctx.fabs(total), dtype=bool)):
-            break
-        zk = zk * z
-        k += 1
-        if k > 10000:
-            raise NoConvergence("series did not converge")
+    z = ctx.array(z)
+    total = ctx.series_sum(1 / c + 0 * z, lambda k: z * (k + c) / (k + 1 + c), what="power-law series")
     with np.errstate(divide="ignore"):
         zc = ctx.where(z > 0, ctx.exp(c * ctx.log(ctx.where(z > 0, z, 1 + 0 * z))), 0 * z)
     return zc * total
@@ -299,6 +189,7 @@ def _power_loading_above(x0, d, n, ctx):
     """
     b = 1 / n
     c = 1 - b
+    ln2 = ctx.ln2
     z0 = ctx.exp(-n * ctx.log(x0))
     startA = z0 < 0.5
     if np.any(np.asarray(startA, dtype=bool)) and float(c) <= 0:
@@ -317,36 +208,18 @@ def _power_loading_above(x0, d, n, ctx):
     vB0 = ctx.where(startA, half, 1 - z0)
     KB0 = -ctx.log(vB0) - _T(c, vB0, ctx)
     targetB = ctx.where(startA, targetA + const, KB0 + d / b)
-    tol = 64 * ctx.eps
-    # region A: Newton in z on I(c, z) = targetA, bracketed in [z0, 1/2]
-    lo, hi = ctx.where(inA, z0, 0.25 + 0 * z0), half
-    z = lo
-    for it in range(200):
-        f = ctx.where(inA, _I_series(c, z, ctx) - targetA, 0 * z)
-        df = ctx.exp((c - 1) * ctx.log(z)) / (1 - z)
-        lo = ctx.where(f < 0, z, lo)
-        hi = ctx.where(f > 0, z, hi)
-        zn = z - f / df
-        zn = ctx.where((zn < lo) | (zn > hi), (lo + hi) / 2, zn)
-        done = ctx.fabs(zn - z) <= tol * zn
-        z = zn
-        if np.all(np.asarray(done, dtype=bool)):
-            break
-    else:
-        raise NoConvergence("power-law relaxation from above U_Y did not converge")
+    what = "power-law relaxation from above U_Y"
+    # region A: I(c, z) = targetA in [z0, 1/2], I' = z^(c-1)/(1-z)
+    loA = ctx.where(inA, z0, 0.25 + 0 * z0)
+    z = ctx.findroot(lambda z: ctx.where(inA, _I_series(c, z, ctx) - targetA, 0 * z), loA, half,
+                     df=lambda z: ctx.exp((c - 1) * ctx.log(z)) / (1 - z), x0=loA, what=what)
     xA = ctx.exp(-b * ctx.log(z))
-    # region B: y >= log 2, y - T(c, e^-y) = targetB
-    y = ctx.where(inA, 1 + 0 * z0, ctx.where(targetB > _LN2, targetB, _LN2 + 0 * z0))
-    for it in range(200):
-        v = ctx.exp(-y)
-        g = ctx.where(inA, 0 * y, y - _T(c, v, ctx) - targetB)
-        dg = ctx.exp((c - 1) * ctx.log1p(-v))
-        dy = g / dg
-        y = y - dy
-        y = ctx.where(y > _LN2, y, _LN2 + 0 * y)
-        if np.all(np.asarray(ctx.fabs(dy) * b * v <= tol * (1 - v), dtype=bool)):
-            break
-    else:
-        raise NoConvergence("power-law relaxation from above U_Y did not converge")
+    # region B: y >= log 2, K(y) = y - T(c, e^-y) = targetB, K' = (1 - e^-y)^(c-1); T(c, e^-y) lies
+    # between 0 and T(c, 1/2), so y = targetB + T(c, 1/2) bounds the root
+    y0 = ctx.where(inA, 1 + 0 * z0, ctx.where(targetB > ln2, targetB, ln2 + 0 * z0))
+    hiB = ctx.where(inA, 1 + 0 * z0, y0 + ctx.fabs(_T(c, half, ctx)) + 1)
+    loB = ctx.where(inA, 1 + 0 * z0, ln2 + 0 * z0)
+    y = ctx.findroot(lambda y: ctx.where(inA, 0 * y, y - _T(c, ctx.exp(-y), ctx) - targetB), loB, hiB,
+                     df=lambda y: ctx.exp((c - 1) * ctx.log1p(-ctx.exp(-y))), x0=y0, what=what)
     xB = ctx.exp(-b * ctx.log1p(-ctx.exp(-y)))
     return ctx.where(inA, xA, xB)

@@ -36,16 +36,19 @@ the caller's number context (float64 needs no mpmath) and is cached per (n, cont
 from __future__ import annotations
 
 import math
+from fractions import Fraction
 from functools import lru_cache
 
 import numpy as np
 
-from ..chebyshev import chebyshev_points as _cheb_points, clenshaw, dct_coefficients as _coefficients
+from ..chebyshev import chebyshev_points as _cheb_points, clenshaw, clenshaw_scalar, dct_coefficients as _coefficients
 from ..errors import InvalidParameter, NoConvergence
 
 __all__ = ["PowerStrain", "power_strain"]
 
 _MAX_NODES = 1024
+_LN2_F = math.log(2)  # region decisions are taken in float64
+_FEW = 8  # float64: up to this many points, Clenshaw runs point by point on Python floats
 
 
 def _chebfit(f, ctx, tol, N0=None):
@@ -104,6 +107,23 @@ def _trim(C, tol, ctx):
     return out, dropped, kept
 
 
+class _Constants:
+    """n, b = 1/n, ln 2 and the region boundary z = 1/2 (x_h = 2^-b, s_A = log(1 - x_h)) in one context."""
+
+    def __init__(self, n, ctx):
+        self.ctx = ctx
+        if ctx.is_mp:  # n with guard bits: x^n moves by |log x| dn
+            with ctx.mp.extraprec(24):
+                self.n = ctx.convert(n)
+        else:
+            self.n = ctx.convert(n)
+        self.b = 1 / self.n
+        self.ln2 = ctx.log(ctx.convert(2))
+        self.x_h = ctx.exp(-self.b * self.ln2)
+        self.s_A = ctx.log(-ctx.expm1(-self.b * self.ln2))
+        self.s_A_f = float(self.s_A)
+
+
 class PowerStrain:
     """f0 = phi and f1 (see the module docstring) for one exponent n in one number context.
 
@@ -121,98 +141,111 @@ class PowerStrain:
         if ctx.is_mp:
             from ..context import mp as _mp
 
-            self.ctx = _mp(ctx.dps + 10)
+            self._bctx = _mp(ctx.dps + 10)
             self.tol = 10.0 ** -(ctx.dps + 2)
         else:
-            self.ctx = ctx
+            self._bctx = ctx
             self.tol = 8 * 2.0 ** -53
         self.u = float(ctx.eps)  # the unit roundoff of the caller's context (evaluation)
         # largest growth of f across a y-piece: its relative accuracy at the left end is ~ growth * u for
         # float64; mp evaluates with the coefficients of the build precision (10 more digits), so 16
         self._growth = 16.0 if ctx.is_mp else 2.0
-        self.u_coef = float(self.ctx.eps)  # rounding of the coefficients as they are evaluated
-        self.rel_error = 0.0
-        self._setup(n)
-        self.parts = [self._build(alpha_kind) for alpha_kind in (0, 1)]
-        if ctx.is_mp:
-            # the fixed-point tables keep the build precision; everything else is rounded to the caller's context
-            self._fixed_tables()
-            self.ctx = ctx
-            for P in self.parts:
-                for key in ("A", "B2"):
-                    P[key] = [ctx.convert(c) for c in P[key]]
-                # the piece edges and v1 stay at the build precision: the fixed-point tables were fitted on them
-                if P["B1"] is not None:
-                    P["B1"] = [ctx.convert(col) for col in P["B1"]]
-            self._setup(n)
-        # Clenshaw's own rounding: a few units of eps times the coefficient sums (in ``bound``)
-        self.rel_error = max(self.rel_error, 4 * float(ctx.eps))
+        self.u_coef = float(self._bctx.eps)  # rounding of the coefficients as they are evaluated
+        self._build_consts = _Constants(n, self._bctx)
+        self.ctx = ctx
+        self._eval_consts = _Constants(n, ctx)
+        for name in ("n", "b", "ln2", "x_h", "s_A", "s_A_f"):
+            setattr(self, name, getattr(self._eval_consts, name))
+        # each part (f0, f1) is built when first evaluated: the plastic strain of a leg needs f0 only
+        self._parts = [None, None]
+        self._bounds = [0.0, 0.0]
 
-    def _setup(self, n):
-        ctx = self.ctx
-        if ctx.is_mp:  # n with guard bits: x^n moves by |log x| dn
-            with ctx.mp.extraprec(24):
-                self.n = ctx.convert(n)
-        else:
-            self.n = ctx.convert(n)
-        self.b = 1 / self.n
-        ln2 = ctx.log(ctx.convert(2))
-        self.ln2 = ln2
-        # region boundary z = 1/2: x_h = 2^-b, s_A = log(1 - x_h)
-        self.x_h = ctx.exp(-self.b * ln2)
-        self.s_A = ctx.log(-ctx.expm1(-self.b * ln2))
-        self.s_A_f = float(self.s_A)
+    @property
+    def parts(self):
+        """The representations of f0 and f1 (both built)."""
+        return [self._part(0), self._part(1)]
+
+    @property
+    def rel_error(self):
+        """Relative representation error of f0 and f1 (both built), Clenshaw's own rounding included."""
+        self.parts
+        return max(max(2 * b for b in self._bounds), 4 * float(self.ctx.eps))
+
+    def _part(self, kind):
+        part = self._parts[kind]
+        if part is None:
+            part = self._build(kind, self._build_consts)
+            if self.ctx.is_mp:
+                # the fixed-point tables keep the build precision; everything else is rounded to the
+                # caller's context (the piece edges and v1 stay at the build precision: the fixed-point
+                # tables were fitted on them)
+                self._fix_part(part)
+                ctx = self.ctx
+                for key in ("A", "B2"):
+                    part[key] = [ctx.convert(c) for c in part[key]]
+                if part["B1"] is not None:
+                    part["B1"] = [ctx.convert(col) for col in part["B1"]]
+            else:
+                # the same coefficients as Python floats, one row per series (per y-piece for B1)
+                part["A_rows"] = [float(c) for c in part["A"]]
+                part["B2_rows"] = [float(c) for c in part["B2"]]
+                if part["B1"] is not None:
+                    part["B1_rows"] = [[float(col[j]) for col in part["B1"]] for j in range(len(part["B1"][0]))]
+            self._parts[kind] = part
+        return part
+
 
     # ------------------------------------------------------------------ construction
-    def _series_F(self, z, alpha):
-        """F(z) = sum_k z^k/(alpha + n k), 0 <= z <= 1/2 (positive terms), vectorised."""
-        ctx = self.ctx
+    def _series_F(self, K, z, alpha):
+        """F(z) = sum_k z^k/(alpha + n k), 0 <= z <= 1/2 (positive terms), vectorised, in the context of K."""
+        ctx = K.ctx
         total = 0 * z + 1 / alpha
         zk = 0 * z + 1
         eps = float(self.tol) * 0.01
         for k in range(1, 100000):
             zk = zk * z
-            term = zk / (alpha + self.n * k)
+            term = zk / (alpha + K.n * k)
             total = total + term
             if np.all(np.asarray(ctx.fabs(term) <= eps * ctx.fabs(total), dtype=bool)):
                 return total
         raise NoConvergence("power-law series did not converge")  # pragma: no cover
 
-    def _build(self, kind):
-        ctx = self.ctx
-        n, b = self.n, self.b
+    def _build(self, kind, K):
+        """The representation of f0 (kind 0) or f1 (kind 1) in the build context of K; records its bound."""
+        ctx = K.ctx
+        n, b = K.n, K.b
         alpha = 1 + 0 * n if kind == 0 else n + 2
         c = alpha * b
         tol = self.tol
         # A: F(z) on z = (t + 1)/4
-        aA = _chebfit(lambda t: self._series_F((t + 1) / 4, alpha), ctx, tol)
+        aA = _chebfit(lambda t: self._series_F(K, (t + 1) / 4, alpha), ctx, tol)
         CA, dA, sA = _trim(list(aA), tol * 0.1, ctx)
         # F >= F(0) = 1/alpha: the relative bound of region A
         bound = (sA * (tol + self.u_coef) + dA) * float(alpha)
         half = ctx.convert(0.5)
-        F_half = self._series_F(ctx.array([half]), alpha)[0]
-        f_half = (self.x_h * F_half) if kind == 0 else (self.x_h * self.x_h * half * F_half)
+        F_half = self._series_F(K, ctx.array([half]), alpha)[0]
+        f_half = (K.x_h * F_half) if kind == 0 else (K.x_h * K.x_h * half * F_half)
         # B1 pieces in y (c > 1), chained from f(ln 2)
         cf = float(c)
         if cf > 1:
-            psi = float(ctx.digamma(ctx.array([c]))[0]) + 0.5772156649015329
-            Y1_need = max(2.0 * psi, 2 * 0.6931471805599453)
+            psi = float(ctx.digamma(ctx.array([c]))[0]) + float(ctx.euler)
+            Y1_need = max(2.0 * psi, 2 * _LN2_F)
         else:
             Y1_need = 0.0
-        edges = [self.ln2]
+        edges = [K.ln2]
         pieces = []
         f_left = f_half
         # octaves [2^j ln 2, 2^(j+1) ln 2] up to Y1, each halved until f grows by at most _growth across a
         # piece (f can grow by many decades near z = 1/2 when c is large: relative accuracy at the left end)
         todo = []
-        y = self.ln2
+        y = K.ln2
         while float(y) < Y1_need:
             todo.append((y, 2 * y))
             y = 2 * y
         todo.reverse()
         while todo:
             y0, y1 = todo.pop()
-            Ct, d, sk, f_right = self._piece(y0, y1, f_left, b, c)
+            Ct, d, sk, f_right = self._piece(ctx, y0, y1, f_left, b, c)
             if float(f_right) > self._growth * float(f_left) and float(y1 - y0) > 1e-3 * float(y0):
                 ym = (y0 + y1) / 2
                 todo.append((ym, y1))
@@ -238,7 +271,7 @@ class PowerStrain:
         CG, d, sk = _trim(C, tol * 0.1, ctx)
         # f is increasing, so f >= f(Y1) there; the sum b y + G (|G| <= b y / 2) adds two roundings
         bound = max(bound, (sk * (tol + self.u_coef) + d) / float(f_left) + 2 * self.u)
-        self.rel_error = max(self.rel_error, 2 * bound)
+        self._bounds[kind] = bound
         y_edges = np.array([float(e) for e in edges])
         table = None
         if pieces:
@@ -249,9 +282,8 @@ class PowerStrain:
         return {"alpha": alpha, "c": c, "A": CA, "edges": edges, "y_edges": y_edges, "B1": table,
                 "Y1": Y1, "Y1_f": float(Y1), "v1": v1, "B2": CG}
 
-    def _piece(self, y0, y1, f_left, b, c):
+    def _piece(self, ctx, y0, y1, f_left, b, c):
         """Chebyshev coefficients of f on [y0, y1] from f(y0) and the series of f' = b (1 - e^-y)^(c-1)."""
-        ctx = self.ctx
         mid, hw = (y0 + y1) / 2, (y1 - y0) / 2
 
         def deriv(t):
@@ -267,13 +299,12 @@ class PowerStrain:
         return Ct, d, sk, sum(Ct)
 
     # ------------------------------------------------------------------ evaluation
-    def _fixed_tables(self):
-        """mp: the coefficients as Python integers in fixed point (Clenshaw on integers is ~50x faster
-        than on mpf numbers); each series (and each y-piece) scaled by a power of 2 of its own."""
+    def _fix_part(self, part):
+        """mp: the coefficients of ``part`` as Python integers in fixed point (Clenshaw on integers is ~50x
+        faster than on mpf numbers); each series (and each y-piece) scaled by a power of 2 of its own."""
         from mpmath.libmp import to_fixed
 
-        ctx = self.ctx
-        m = ctx.mp
+        m = self._bctx.mp
         P = m.prec + 40
         self._P = P
 
@@ -283,19 +314,18 @@ class PowerStrain:
             E = int(m.floor(m.log(big, 2))) + 1 if big else 0
             return [to_fixed(m.ldexp(v, -E)._mpf_, P) for v in values], E
 
-        for part in self.parts:
-            part["A_fix"] = fix(part["A"])
-            part["B2_fix"] = fix(part["B2"])
-            if part["B1"] is not None:
-                npieces = len(part["B1"][0])
-                cols = [[None] * npieces for _ in part["B1"]]
-                Es = []
-                for j in range(npieces):
-                    ints, E = fix([col[j] for col in part["B1"]])
-                    Es.append(E)
-                    for k, v in enumerate(ints):
-                        cols[k][j] = v
-                part["B1_fix"] = ([np.array(c, dtype=object) for c in cols], np.array(Es))
+        part["A_fix"] = fix(part["A"])
+        part["B2_fix"] = fix(part["B2"])
+        if part["B1"] is not None:
+            npieces = len(part["B1"][0])
+            cols = [[None] * npieces for _ in part["B1"]]
+            Es = []
+            for j in range(npieces):
+                ints, E = fix([col[j] for col in part["B1"]])
+                Es.append(E)
+                for k, v in enumerate(ints):
+                    cols[k][j] = v
+            part["B1_fix"] = ([np.array(c, dtype=object) for c in cols], np.array(Es))
         self._to_fixed = np.frompyfunc(lambda v: to_fixed(v._mpf_, P), 1, 1)
         self._from_fixed = np.frompyfunc(lambda r, e: m.ldexp(m.mpf(r), int(e) - P), 2, 1)
 
@@ -303,10 +333,13 @@ class PowerStrain:
         """A Chebyshev series of ``part`` at t (``idx``: the y-piece of each point for the B1 table)."""
         ctx = self.ctx
         if not ctx.is_mp:
+            if t.size <= _FEW:
+                rows = part[key + "_rows"]
+                if idx is None:
+                    return np.array([clenshaw_scalar(rows, ti) for ti in t.tolist()])
+                return np.array([clenshaw_scalar(rows[j], ti) for j, ti in zip(idx.tolist(), t.tolist())])
             coefs = part[key] if idx is None else [col[idx] for col in part[key]]
             return clenshaw(coefs, t)
-        if "A_fix" not in part:
-            self._fixed_tables()
         P = self._P
         if idx is None:
             ints, E = part[key + "_fix"]
@@ -338,11 +371,25 @@ class PowerStrain:
         with np.errstate(all="ignore"):
             return self._evaluate(kind, s)
 
+    def evaluate_x(self, kind, x):
+        """(f, w, z, v) as :meth:`evaluate`, at x = U/U_Y in [0, 1) itself (w = 1 - x, exact where x >= 1/2).
+
+        The plastic strain of a loading branch starts from a state U, not from s: this entry spares the
+        rounding of s = log(1 - x) and back."""
+        ctx = self.ctx
+        x = ctx.array(x)
+        xf = np.asarray(ctx.to_float(x), dtype=float)
+        with np.errstate(all="ignore"):
+            sf = np.log1p(-xf)
+        w = ctx.array(1 - x)
+        if ctx.is_mp:
+            with ctx.mp.extraprec(24):
+                return self._evaluate_wx(kind, w, x, sf, xf < 0.5)
+        with np.errstate(all="ignore"):
+            return self._evaluate_wx(kind, w, x, sf, xf < 0.5)
+
     def _evaluate(self, kind, s):
         ctx = self.ctx
-        part = self.parts[kind]
-        n = self.n
-        shape = np.shape(s)
         sf = np.asarray(ctx.to_float(s), dtype=float)
         # w = e^s and x = 1 - w from one transcendental function: x = -expm1(s) near s = 0 (then w = 1 - x
         # has no cancellation), w = exp(s) below s = -1/2 (then x = 1 - w >= 0.39 has none)
@@ -360,11 +407,18 @@ class PowerStrain:
         else:
             w = ctx.exp(s)
             x = -ctx.expm1(s)
-        f = ctx.zeros_like(s) if ctx.is_mp else np.zeros(shape)
-        z = ctx.zeros_like(s) if ctx.is_mp else np.zeros(shape)
-        v = ctx.zeros_like(s) if ctx.is_mp else np.zeros(shape)
+        return self._evaluate_wx(kind, w, x, sf, sf > -_LN2_F)  # near: x < 1/2
+
+    def _evaluate_wx(self, kind, w, x, sf, near):
+        """(f, w, z, v) from w = 1 - x and x, with sf = log(1 - x) in float64 (the region of each point)."""
+        ctx = self.ctx
+        part = self._part(kind)
+        n = self.n
+        shape = np.shape(x)
+        f = ctx.zeros_like(x) if ctx.is_mp else np.zeros(shape)
+        z = ctx.zeros_like(x) if ctx.is_mp else np.zeros(shape)
+        v = ctx.zeros_like(x) if ctx.is_mp else np.zeros(shape)
         inA = sf >= self.s_A_f
-        near = sf > -0.6931471805599453  # x < 1/2
         # region A: z = x^n by the power function where x < 1/2 (error ~ n/2 ulp: the rounding of x),
         # from log1p(-w) where x >= 1/2 (error ~ ulp of z even for large n)
         ia = inA & near
@@ -383,7 +437,7 @@ class PowerStrain:
         if np.any(inB):
             nb = inB & near
             fb = inB & ~near
-            logx = ctx.zeros_like(s) if ctx.is_mp else np.zeros(shape)
+            logx = ctx.zeros_like(x) if ctx.is_mp else np.zeros(shape)
             if np.any(nb):
                 logx[nb] = ctx.log(x[nb])
             if np.any(fb):
@@ -432,5 +486,5 @@ def _cached(n_key, ctx):
 
 def power_strain(n, ctx):
     """The cached :class:`PowerStrain` of exponent n (a number or the exact string of a PowerLaw) in ``ctx``."""
-    key = n if (isinstance(n, str) and ctx.is_mp) else float(n)
+    key = n if (isinstance(n, (str, Fraction)) and ctx.is_mp) else float(n)
     return _cached(key, ctx)
