@@ -63,7 +63,6 @@ ALLOWED_FUNCTIONS = {
     "sin": (1, 1), "cos": (1, 1), "tan": (1, 1), "tanh": (1, 1), "atan": (1, 1), "erf": (1, 1),
     "Heaviside": (1, 2), "Piecewise": (1, 16),
 }
-_CONSTANTS = ("pi", "E")
 _GRID_MAX = 1e6
 _FLOAT_PATH_DPS = 20
 _VALIDATION_DPS = 30
@@ -336,7 +335,7 @@ class CustomYield(YieldFunction):
 
     def h(self, U, ctx=FLOAT64):
         """h(U) (the user's formula), vectorised; float64 through numpy, mp through mpmath."""
-        if not ctx.is_mp:
+        if not ctx.is_mp:  # two compiled forms of h: numpy (vectorised) and mpmath (point by point)
             x = np.asarray(ctx.array(U), dtype=float)
             with np.errstate(all="ignore"):
                 out = np.asarray(self._np(x), dtype=float)
@@ -433,6 +432,8 @@ class CustomYield(YieldFunction):
 
     def _bisect_UY(self, m, lo, hi, f):
         """Smallest U with h(U) >= 1 in [lo, hi] (h(lo) < 1 <= h(hi)), at the precision of m."""
+        # a bisection on the predicate h >= 1, not ctx.findroot: h - 1 need not change sign (a clipped h
+        # touches 1 and stays there), so there is no root of a continuous function to find
         lo, hi = m.mpf(lo), m.mpf(hi)
         for _ in range(int(m.prec) + 60):
             mid = (lo + hi) / 2
@@ -449,6 +450,7 @@ class CustomYield(YieldFunction):
         if lo == 0 and f(hi) > 0 and f(hi / 2 ** 40) > 0:
             # h > 0 right above 0 at every scale we probe: U_y = 0 (checked down to 2^-40 of the grid step)
             return m.zero
+        # a bisection on the predicate h == 0 (h >= 0 has no sign change at U_y): not ctx.findroot
         for _ in range(int(m.prec) + 60):
             mid = (lo + hi) / 2
             if mid == lo or mid == hi:
@@ -475,12 +477,12 @@ class CustomYield(YieldFunction):
         return got
 
     def U_Y_in(self, ctx):
-        if not ctx.is_mp:
+        if not ctx.is_mp:  # float64: the threshold found at construction; mp: refined to the precision
             return float(self.U_Y)
         return self._thresholds(ctx.mp)[1]
 
     def U_y_in(self, ctx):
-        if not ctx.is_mp:
+        if not ctx.is_mp:  # as U_Y_in
             return float(self.U_y)
         return self._thresholds(ctx.mp)[0]
 
@@ -519,17 +521,12 @@ class CustomYield(YieldFunction):
             if lo == hi:
                 pts.append(lo)
                 continue
-            g = self._switches[i](m)
-            neg_lo = g(lo) < 0
-            for _ in range(int(m.prec) + 10):
-                mid = (lo + hi) / 2
-                if mid == lo or mid == hi:
-                    break
-                if (g(mid) < 0) == neg_lo:
-                    lo = mid
-                else:
-                    hi = mid
-            pts.append((lo + hi) / 2)
+            g = np.frompyfunc(self._switches[i](m), 1, 1)
+            ctx = _mp_context(m.dps)
+            # a sign change of the switch expression: bisection (no derivative) in the bracket
+            root = ctx.findroot(g, lo, hi, increasing=bool(g(lo) < 0), maxiter=int(m.prec) + 60,
+                                what=f"kink of the custom yield function {self.formula!r}")
+            pts.append(m.mpf(root[()]))
         got = sorted(set(pts))
         self._kinks[key] = got
         return got
@@ -537,7 +534,7 @@ class CustomYield(YieldFunction):
     # ---------------------------------------------------------- plastic branch
     def _work(self, ctx):
         """(private mpmath context for the computation, output converter)."""
-        if ctx.is_mp:
+        if ctx.is_mp:  # 10 guard digits over the context's; float64: 20 digits, rounded once at the end
             return self._ctx(ctx.dps + 10), ctx.mp.mpf
         return self._ctx(_FLOAT_PATH_DPS), float
 
@@ -610,11 +607,12 @@ class CustomYield(YieldFunction):
         res = np.empty(v0a.shape, dtype=object)
         UYf = float(self.U_Y)
         for idx in np.ndindex(v0a.shape):
+            # float64 compares with the float U_Y (the threshold it reports), mp with the refined one
             if not ctx.is_mp and float(v0a[idx]) < UYf <= float(v1a[idx]):
                 res[idx] = math.inf   # float64: U_Y compared as the float it rounds to, like the built-ins
                 continue
             res[idx] = out(self._strain_one(wm.mpf(v0a[idx]), wm.mpf(v1a[idx]), wm))
-        if not ctx.is_mp:
+        if not ctx.is_mp:  # the float64 path ran at 20 digits: back to a float array
             res = res.astype(float)
         return res[()] if res.ndim == 0 else res
 
@@ -645,6 +643,9 @@ class CustomYield(YieldFunction):
         if not lo < s < hi:
             s = (lo + hi) / 2
         tol = hm.mpf(10) ** -(target_dps + 3)
+        # Newton on log G(s) = log d kept by hand, not ctx.findroot: each residual G(s) is an integral
+        # taken from the nearer end of the current bracket (findroot does not expose its bracket), and
+        # the stopping rule is on U = U_Y + sign e^-s, not on s
         for _ in range(200):
             # G(s) from the nearest bracket end
             Gs = Glo + self._G(hm, g, UYh, sign, lo, s) if s - lo <= hi - s else Ghi - self._G(hm, g, UYh, sign, s, hi)
@@ -675,12 +676,12 @@ class CustomYield(YieldFunction):
 
     def plastic_branch(self, v0, delta, ctx):
         wm, out = self._work(ctx)
-        target = ctx.dps if ctx.is_mp else 17
+        target = ctx.dps if ctx.is_mp else 17  # digits asked of U: the context's, or a float's 17
         v0a, da = np.broadcast_arrays(np.asarray(v0, dtype=object), np.asarray(delta, dtype=object))
         res = np.empty(v0a.shape, dtype=object)
         for idx in np.ndindex(v0a.shape):
             res[idx] = out(self._plastic_one(wm.mpf(v0a[idx]), wm.mpf(da[idx]), wm, target))
-        if not ctx.is_mp:
+        if not ctx.is_mp:  # as in plastic_strain
             res = res.astype(float)
         return res[()] if res.ndim == 0 else res
 
