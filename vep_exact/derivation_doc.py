@@ -79,17 +79,6 @@ def plain(text):
 
 
 # ------------------------------------------------------------------ built-in sections
-_TITLES = {
-    "heaviside": "Heaviside yield function (abrupt transition), eq.~(eq:hHeaviside)",
-    "linear": "Piecewise-linear yield function between $U_y$ and $U_Y$, eq.~(h\\_interpolate)",
-    "power1": "Power law $n = 1$",
-    "power2": "Power law $n = 2$",
-    "power": "Power law, general exponent $n$, eq.~(eq:hpowerlaw)",
-    "sin2": "$\\sin^2$ yield function as implemented ($U_Y$ is the saturation yield)",
-    "sin2_paper": "$\\sin^2(U/U_Y)$ as printed in Table I",
-}
-
-
 def _kind_section(kind):
     from . import symbolic as S
 
@@ -98,14 +87,14 @@ def _kind_section(kind):
         items = [(step, expr) for step, expr in sol.steps()]
         for note in sol.notes:
             items.append((plain(note), None))
-        return _TITLES[kind], items
+        return S.title(kind), items
     return section
 
 
 def _register_builtins():
     from . import symbolic as S
 
-    for i, kind in enumerate(S.BUILTIN_KINDS):
+    for i, kind in enumerate(S.derivable_kinds()):
         register_section(f"yield:{kind}", order=10 + i)(_kind_section(kind))
 
     @register_section("tableI", order=30)

@@ -29,8 +29,9 @@ Functions used by the tests to show
 
 (a) residuals of every closed form in dU/d(eps) = 1 - h(U) vanish
     (:func:`loading_residual`, :func:`strain_residual`);
-(b) the stable run-time forms of :mod:`vep_exact.families` equal the derived
-    solutions (:func:`runtime_forms`, :func:`runtime_form_difference`);
+(b) the run-time code of :mod:`vep_exact.families` (``plastic_branch``,
+    ``plastic_strain``) equals the derived solutions at high precision
+    (:func:`runtime_deviation`);
 (c) Table I as derived matches quadrature (:func:`table_I`,
     :func:`table_I_discrepancies` lists where the printed table differs).
 
@@ -43,18 +44,17 @@ from __future__ import annotations
 
 from .errors import InvalidParameter
 
-import types
 from dataclasses import dataclass, field
+from fractions import Fraction
 from functools import lru_cache
 
 import sympy as sp
-from sympy.printing.pycode import MpmathPrinter
 
 __all__ = [
     "U", "V", "u0", "delta", "eps", "U_Y", "U_y", "n", "s", "gamma", "lam", "U_m",
-    "BUILTIN_KINDS", "BranchSolution", "yield_expression", "derive", "derive_all",
-    "realify_logs", "loading_residual", "strain_residual", "runtime_forms",
-    "runtime_form_difference", "table_I", "table_I_discrepancies", "saturation_gap", "mp_function",
+    "BUILTIN_KINDS", "BranchSolution", "derivable_kinds", "title", "family_of", "family_instance",
+    "yield_expression", "derive", "derive_all", "realify_logs", "loading_residual", "strain_residual",
+    "runtime_deviation", "table_I", "table_I_discrepancies", "saturation_gap", "mp_function",
     "numpy_function", "derive_from_h",
 ]
 
@@ -72,10 +72,6 @@ gamma = sp.Symbol("gamma", positive=True)  #: strain amplitude of a cycle
 lam = sp.Symbol("lambda", positive=True)   #: relaxation time eta/mu
 U_m = sp.Symbol("U_m", positive=True)      #: elastic strain at a cycle's reversal
 Phi = sp.Symbol("Phi", positive=True)      #: value of the antiderivative (internal)
-
-#: the built-in yield functions derived here ("power" is the general exponent n;
-#: "sin2_paper" is the paper's Table I parametrisation sin^2(U/U_Y))
-BUILTIN_KINDS = ("heaviside", "linear", "power1", "power2", "power", "sin2", "sin2_paper")
 
 # sample parameter values used only to decide signs of log arguments on the branch
 _SAMPLE = {U_Y: sp.Integer(1), U_y: sp.Rational(3, 10), u0: sp.Rational(2, 5), U: sp.Rational(7, 10),
@@ -151,6 +147,70 @@ class BranchSolution:
 
 
 # ----------------------------------------------------------------- yield functions
+# The sympy side of each registered family (sympy stays out of vep_exact.families): for each kind of the
+# registry, its derivation variants, each with (title, the family's parameters that the variant fixes, or
+# None for a variant that is no parametrisation of the family, and h as (h on U >= 0, h on the plastic
+# branch, U_y, U_Y)).  A registered kind without an entry here has no derivation (``derive`` says so).
+def _power_forms(exponent):
+    return lambda: ((U / U_Y) ** exponent, (U / U_Y) ** exponent, sp.Integer(0), U_Y)
+
+
+_SYMPY_FORMS = {
+    "heaviside": {
+        "heaviside": ("Heaviside yield function (abrupt transition), eq.~(eq:hHeaviside)", {},
+                      lambda: (sp.Piecewise((0, U < U_Y), (1, True)), sp.Integer(0), U_Y, U_Y)),
+    },
+    "linear": {
+        "linear": ("Piecewise-linear yield function between $U_y$ and $U_Y$, eq.~(h\\_interpolate)", {},
+                   lambda: (sp.Piecewise((0, U <= U_y), ((U - U_y) / (U_Y - U_y), True)),
+                            (U - U_y) / (U_Y - U_y), U_y, U_Y)),
+    },
+    "power": {
+        "power1": ("Power law $n = 1$", {"n": 1}, _power_forms(1)),
+        "power2": ("Power law $n = 2$", {"n": 2}, _power_forms(2)),
+        "power": ("Power law, general exponent $n$, eq.~(eq:hpowerlaw)", {}, _power_forms(n)),
+    },
+    "sin2": {
+        "sin2": ("$\\sin^2$ yield function as implemented ($U_Y$ is the saturation yield)", {},
+                 lambda: (sp.Piecewise((sp.sin(sp.pi * U / (2 * U_Y)) ** 2, U < U_Y), (1, True)),
+                          sp.sin(sp.pi * U / (2 * U_Y)) ** 2, sp.Integer(0), U_Y)),
+        # Table I's sin^2(U/U_Y), which saturates at (pi/2) U_Y: no parametrisation of Sin2 by its U_Y
+        "sin2_paper": ("$\\sin^2(U/U_Y)$ as printed in Table I", None,
+                       lambda: (sp.sin(U / U_Y) ** 2, sp.sin(U / U_Y) ** 2, sp.Integer(0), sp.pi * U_Y / 2)),
+    },
+}
+
+
+def derivable_kinds():
+    """The derivation kinds, in registry order: each registered family with a sympy form, by variant
+    ("power1", "power2", "power" for the power law; "sin2_paper" is Table I's parametrisation)."""
+    from . import families
+
+    return tuple(v for kind in families.builtin_kinds() for v in _SYMPY_FORMS.get(kind, {}))
+
+
+def _variant(kind):
+    for family_kind, variants in _SYMPY_FORMS.items():
+        if kind in variants:
+            return family_kind, variants[kind]
+    raise InvalidParameter(f"kind={kind!r} must be one of {derivable_kinds()}")
+
+
+def title(kind):
+    """The title of the derivation of ``kind`` (LaTeX)."""
+    return _variant(kind)[1][0]
+
+
+def family_of(kind):
+    """(registry kind, the parameters the variant fixes) of a derivation kind, or None (no family)."""
+    family_kind, (_, fixed, _) = _variant(kind)
+    return None if fixed is None else (family_kind, dict(fixed))
+
+
+#: the derivation kinds (see :func:`derivable_kinds`)
+BUILTIN_KINDS = derivable_kinds()
+
+
 def yield_expression(kind):
     """(h on U >= 0, h on the plastic branch, U_y, U_Y) as sympy expressions.
 
@@ -158,24 +218,23 @@ def yield_expression(kind):
     beyond U_Y (U_Y is its saturation yield); "sin2_paper" is Table I's
     sin^2(U/U_Y), which saturates at (pi/2) U_Y.
     """
-    if kind == "heaviside":
-        return sp.Piecewise((0, U < U_Y), (1, True)), sp.Integer(0), U_Y, U_Y
-    if kind == "linear":
-        hb = (U - U_y) / (U_Y - U_y)
-        return sp.Piecewise((0, U <= U_y), (hb, True)), hb, U_y, U_Y
-    if kind == "power1":
-        return U / U_Y, U / U_Y, sp.Integer(0), U_Y
-    if kind == "power2":
-        return (U / U_Y) ** 2, (U / U_Y) ** 2, sp.Integer(0), U_Y
-    if kind == "power":
-        return (U / U_Y) ** n, (U / U_Y) ** n, sp.Integer(0), U_Y
-    if kind == "sin2":
-        hb = sp.sin(sp.pi * U / (2 * U_Y)) ** 2
-        return sp.Piecewise((hb, U < U_Y), (1, True)), hb, sp.Integer(0), U_Y
-    if kind == "sin2_paper":
-        hb = sp.sin(U / U_Y) ** 2
-        return hb, hb, sp.Integer(0), sp.pi * U_Y / 2
-    raise InvalidParameter(f"kind={kind!r} must be one of {BUILTIN_KINDS}")
+    return _variant(kind)[1][2]()
+
+
+def family_instance(kind, values):
+    """The run-time yield function of a derivation kind at the sympy parameter values ``values``
+    ({U_Y: ..., U_y: ..., n: ...}), its parameters given as Fractions (mp reads them exactly)."""
+    from . import families
+
+    got = family_of(kind)
+    if got is None:
+        raise InvalidParameter(f"kind={kind!r} is no parametrisation of a registered family")
+    family_kind, fixed = got
+    symbols = {"U_Y": U_Y, "U_y": U_y, "n": n}
+    rational = lambda v: Fraction(int(v.p), int(v.q))  # noqa: E731
+    params = {name: (fixed[name] if name in fixed else rational(sp.Rational(values[symbols[name]])))
+              for name in families.parameters(family_kind)}
+    return families.make(family_kind, **params)
 
 
 # ----------------------------------------------------------------- helpers
@@ -366,152 +425,6 @@ def derive_all():
     return {k: derive(k) for k in BUILTIN_KINDS}
 
 
-def derive_from_h(h_expr, U_y_value, U_Y_value, var=None, *, timeout=10.0):
-    """Steps of the derivation for a user yield function, as far as sympy carries them.
-
-    Returns ``(steps, stopped)``: ``steps`` a list of (text, expression) pairs,
-    ``stopped`` a sentence saying where the derivation stopped (or None).
-    Each sympy step runs in a child process killed after ``timeout`` seconds,
-    so sympy cannot hang the caller.
-    """
-    var = var if var is not None else sp.Symbol("U", real=True)
-    hU = h_expr.subs(var, U)
-    steps = [("Yield function $h(U)$:", sp.Eq(sp.Symbol("h"), hU)),
-             ("Plasticity and saturation yields (numerical, largest $U$ with $h=0$ and smallest with $h=1$):",
-              sp.Eq(sp.Tuple(U_y, U_Y), sp.Tuple(_threshold_number(U_y_value), _threshold_number(U_Y_value))))]
-    # on the branch U_y < U < U_Y: drop Abs, Min, Max, Piecewise pieces by evaluating them at a sample point
-    Uyv, UYv = _threshold_number(U_y_value), _threshold_number(U_Y_value)
-    mid = (Uyv + UYv) / 2
-    hb = _branch_piece(hU, mid)
-    steps.append((f"On the plastic branch $U_y < U < U_Y$ (the piece of $h$ active at $U = {float(mid):.6g}$; "
-                  "where $h$ has further kinks between $U_y$ and $U_Y$ the formulas below hold on that piece):",
-                  sp.Eq(sp.Symbol("h"), hb)))
-    steps.append(("Hardening modulus $K = 1/h - 1$:",
-                  sp.Eq(sp.Symbol("K"), _safe_simplify(1 / hb - 1, timeout))))
-    sample = {U: mid, V: mid, u0: (Uyv * 3 + UYv) / 4}
-    integral = sp.Integral(1 / (1 - hb.subs(U, V)), (V, u0, U))
-    F = _with_timeout(_antiderivative_job, (hb, sample), timeout)
-    if F is None or F == "timeout":
-        why = "sympy found no closed antiderivative" if F is None else f"sympy exceeded {timeout:g} s"
-        steps.append(("Plastic-branch strain (eq. gamma\\_(U)):", sp.Eq(sp.Symbol("varepsilon"), integral)))
-        steps.append(("Periodic cycle of amplitude $\\gamma$:",
-                      sp.Eq(U_m + U_y + integral.subs({u0: U_y, U: U_m}), 2 * gamma)))
-        return steps, (f"The derivation stops at the plastic-branch integral ({why}); "
-                       "the library integrates it numerically.")
-    strain = _safe_simplify(F - F.subs(U, u0), timeout)
-    steps.append(("Plastic-branch strain from any state $u_0$ (eq. gamma\\_(U)):", sp.Eq(integral, strain)))
-    from_rest_strain = _safe_simplify(Uyv + strain.subs(u0, Uyv), timeout) if Uyv != 0 else \
-        _safe_simplify(strain.subs(u0, 0), timeout)
-    steps.append(("Strain from rest, for $U_y \\le U < U_Y$:", sp.Eq(sp.Symbol("varepsilon"), from_rest_strain)))
-    steps.append(("Periodic cycle of amplitude $\\gamma$ (for $U_m > U_y$):",
-                  sp.Eq(U_m + from_rest_strain.subs(U, U_m), 2 * gamma)))
-    stopped = None
-    creep = _with_timeout(_creep_job, (hb, sample), timeout)
-    if creep is None or creep == "timeout":
-        why = "not a rational integrand, or no closed form" if creep is None else f"sympy exceeded {timeout:g} s"
-        steps.append(("Creep at $\\sigma = \\mu s$ along the loading branch (not closed: " + why + "):",
-                      sp.Eq(sp.Symbol("t") / lam, sp.Integral(1 / ((s - V) * (1 - hb.subs(U, V))), (V, u0, U)))))
-    else:
-        steps.append(("Creep at $\\sigma = \\mu s$ along the loading branch:", sp.Eq(sp.Symbol("t") / lam, creep)))
-    inv = _with_timeout(_invert_job, (F, sample), timeout)
-    if inv is None or inv == "timeout":
-        why = "sympy found no inverse" if inv is None else f"sympy exceeded {timeout:g} s"
-        return steps, (f"The derivation stops before U(delta) ({why}); "
-                       "the library inverts the strain numerically.")
-    inv = _simplify_loading(inv)
-    steps.append(("Its inverse, $U$ after a loading strain $\\delta$ from $u_0$:", sp.Eq(sp.Symbol("U"), inv)))
-    rest = inv.subs({u0: Uyv, delta: eps - Uyv}) if Uyv != 0 else inv.subs({u0: 0, delta: eps})
-    steps.append(("Elastic strain from rest, for $\\varepsilon \\ge U_y$:",
-                  sp.Eq(sp.Symbol("U"), _safe_simplify(rest, timeout))))
-    return steps, stopped
-
-
-def _safe_simplify(expr, timeout):
-    """sympy.simplify under a time limit (the expression unchanged when it runs out)."""
-    out = _with_timeout(sp.simplify, (expr,), timeout)
-    return expr if out is None or (isinstance(out, str) and out == "timeout") else out
-
-
-def _creep_job(hb, sample):
-    d = dict(sample)
-    d[s] = 3 * sample[U]
-    return _creep(hb, d)
-
-
-def _threshold_number(text):
-    """A threshold string as an exact rational when it is a short decimal, else a 30-digit Float."""
-    text = str(text)
-    if len(text) <= 14:
-        return sp.Rational(text)
-    return sp.Float(text, 30)
-
-
-def _branch_piece(expr, at):
-    """expr with Piecewise/Min/Max/Abs resolved to the piece active at U = at."""
-    def resolve(e):
-        if e.is_Atom:
-            return e
-        args = [resolve(a) for a in e.args] if not isinstance(e, sp.Piecewise) else None
-        if isinstance(e, sp.Piecewise):
-            for val, cond in e.args:
-                c = cond.subs(U, at)
-                if c == sp.true or bool(c) is True:
-                    return resolve(val)
-            return e
-        if isinstance(e, (sp.Min, sp.Max)):
-            vals = [(float(a.subs(U, at)), a) for a in args]
-            pick = min(vals, key=lambda t: t[0]) if isinstance(e, sp.Min) else max(vals, key=lambda t: t[0])
-            return pick[1]
-        if isinstance(e, sp.Abs):
-            return args[0] if float(args[0].subs(U, at)) >= 0 else -args[0]
-        if isinstance(e, sp.Heaviside):
-            v = float(args[0].subs(U, at))
-            return sp.Integer(1) if v > 0 else sp.Integer(0) if v < 0 else e
-        return e.func(*args)
-    return resolve(expr)
-
-
-def _antiderivative_job(hb, sample):
-    return _antiderivative(hb, U, sample)
-
-
-def _invert_job(F, sample):
-    return _invert(F, F.subs(U, u0) + delta, U, sample)
-
-
-def _with_timeout(func, args, timeout):
-    """Run func(*args) in a forked child; its result, or 'timeout'."""
-    import multiprocessing as mpr
-
-    try:
-        ctx = mpr.get_context("fork")
-    except ValueError:  # pragma: no cover - no fork on this platform
-        return func(*args)
-    parent, child = ctx.Pipe(duplex=False)
-
-    def target(conn):
-        try:
-            conn.send(("ok", func(*args)))
-        except Exception as exc:  # noqa: BLE001 - reported to the parent
-            conn.send(("error", repr(exc)))
-        conn.close()
-
-    proc = ctx.Process(target=target, args=(child,), daemon=True)
-    proc.start()
-    child.close()
-    result = "timeout"
-    if parent.poll(timeout):
-        try:
-            status, value = parent.recv()
-            result = value if status == "ok" else None
-        except EOFError:
-            result = None
-    if proc.is_alive():
-        proc.kill()
-    proc.join()
-    return result
-
-
 # ----------------------------------------------------------------- checks (a)
 def loading_residual(kind):
     """(residual of U(u0, delta) in dU/d(delta) = 1 - h(U), U(u0, 0) - u0), simplified; both 0."""
@@ -543,42 +456,43 @@ def strain_residual(kind):
 
 
 # ----------------------------------------------------------------- checks (b)
-def runtime_forms(kind):
-    """The stable forms used at run time in :mod:`vep_exact.families`, as sympy expressions.
+def runtime_deviation(kind, values, dps=60, samples=12, seed=11):
+    """The run-time code of the family against the derivation: largest relative differences of its
+    ``plastic_branch`` and ``plastic_strain`` at mp(dps) from the derived closed forms, at random points
+    of the branch (U_y <= v0 < U_Y, loading strains 1e-8 .. 30 U_Y), as {"loading": ..., "strain": ...}.
 
-    Returns a dict {"loading": U(v0=u0, delta), "strain": eps(v0=u0 -> v1=U)}.
-    These are sympy transcriptions of the code (expm1(x) written exp(x) - 1 and
-    log1p(x) written log(1 + x): the same functions); the tests compare them with
-    :func:`derive` symbolically and compare the code itself numerically.
+    ``values``: the sympy parameter values ({U_Y: ..., U_y: ..., n: ...}, rationals).  Where the inverse is
+    not closed (the general power law) "loading" measures the derived strain of the code's branch
+    against the loading strain asked.
     """
-    if kind == "linear":
-        a = U_Y - U_y
-        return {"loading": u0 - (U_Y - u0) * (-1 + sp.exp(-delta / a)),
-                "strain": -a * sp.log(1 + (-(U - u0) / (U_Y - u0)))}
-    if kind == "power1":
-        return {"loading": u0 - (U_Y - u0) * (-1 + sp.exp(-delta / U_Y)),
-                "strain": -U_Y * sp.log(1 + (-(U - u0) / (U_Y - u0)))}
-    if kind == "power2":
-        t = sp.tanh(delta / U_Y)
-        x0, x1 = u0 / U_Y, U / U_Y
-        return {"loading": U_Y * (t + x0) / (1 + t * x0),
-                "strain": U_Y * sp.atanh((x1 - x0) / (1 - x0 * x1))}
-    if kind == "sin2":
-        k = sp.pi / (2 * U_Y)
-        T0 = sp.tan(k * u0)
-        kd = k * delta
-        return {"loading": u0 + sp.atan(kd / (1 + T0 * (T0 + kd))) / k,
-                "strain": sp.sin(k * (U - u0)) / (k * sp.cos(k * u0) * sp.cos(k * U))}
-    raise InvalidParameter(f"kind={kind!r} has no closed-form run-time branch")
+    import random
 
+    from .context import mp
 
-def runtime_form_difference(kind, which):
-    """simplify(run-time form - derived form) for which in {"loading", "strain"}; 0 when they agree."""
     sol = derive(kind)
-    rt = runtime_forms(kind)[which].rewrite(sp.exp) if which == "loading" else runtime_forms(kind)[which]
-    ref = sol.loading if which == "loading" else sol.strain
-    diff = sp.expand_log(sp.simplify((rt - ref).rewrite(sp.exp)), force=True)
-    return sp.simplify(diff)
+    yf = family_instance(kind, values)
+    ctx = mp(dps)
+    m = ctx.mp
+    strain = mp_function(sol.strain.subs(values), [u0, U])(m)
+    load = mp_function(sol.loading.subs(values), [u0, delta])(m) if sol.loading is not None else None
+    UYv, Uyv = m.mpf(sp.Rational(sol.U_Y.subs(values))), m.mpf(sp.Rational(sol.U_y.subs(values)))
+    rng = random.Random(seed)
+    worst = {"loading": m.zero, "strain": m.zero}
+    for _ in range(samples):
+        v0 = Uyv + (UYv - Uyv) * m.mpf(rng.uniform(0, 0.985))
+        d = UYv * m.mpf(10) ** m.mpf(rng.uniform(-8, 1.5))
+        got = yf.plastic_branch(ctx.array([v0]), ctx.array([d]), ctx)[0]
+        if load is not None:
+            ref = load(v0, d)
+            dev = abs(got - ref) / abs(ref)
+        else:
+            dev = abs(strain(v0, got) - d) / d
+        worst["loading"] = max(worst["loading"], dev)
+        v1 = v0 + (UYv - v0) * m.mpf(rng.random())
+        got = yf.plastic_strain(ctx.array([v0]), ctx.array([v1]), ctx)[0]
+        ref = strain(v0, v1)
+        worst["strain"] = max(worst["strain"], abs(got - ref) / (abs(ref) + m.mpf(10) ** -10))
+    return worst
 
 
 # ----------------------------------------------------------------- Table I
@@ -653,122 +567,7 @@ def table_I_discrepancies():
     return out
 
 
-# ----------------------------------------------------------------- compilation
-class _Printer(MpmathPrinter):
-    """MpmathPrinter with the functions the yield functions use."""
-
-    def _print_LambertW(self, e):
-        return f"mpmath.lambertw({', '.join(self._print(a) for a in e.args)})"
-
-    def _print_Heaviside(self, e):
-        x = self._print(e.args[0])
-        h0 = self._print(e.args[1]) if len(e.args) > 1 else "(mpmath.mpf(1)/2)"
-        return f"(mpmath.mpf(1) if ({x}) > 0 else (mpmath.mpf(0) if ({x}) < 0 else mpmath.mpf({h0})))"
-
-    def _print_hyper(self, e):
-        ap = ", ".join(self._print(a) for a in e.ap)
-        bq = ", ".join(self._print(b) for b in e.bq)
-        return f"mpmath.hyper([{ap}], [{bq}], {self._print(e.argument)})"
-
-    def _print_Pow(self, expr, rational=False):
-        # a power whose exponent depends on the variables goes through mpmath.power (guardable)
-        if expr.exp.free_symbols:
-            return f"mpmath.power({self._print(expr.base)}, {self._print(expr.exp)})"
-        return super()._print_Pow(expr, rational=rational)
-
-    def _print_expm1(self, e):
-        return f"mpmath.expm1({self._print(e.args[0])})"
-
-    def _print_log1p(self, e):
-        return f"mpmath.log1p({self._print(e.args[0])})"
-
-
-def mp_function(expr, args):
-    """Compile ``expr`` once; returns bind(mpctx) -> a function of ``args`` on that private context.
-
-    The generated code refers to ``mpmath.<name>`` only, and ``mpmath`` is bound
-    to the given :class:`mpmath.MPContext`, so the global context is never used.
-
-    >>> import mpmath
-    >>> m = mpmath.MPContext(); m.dps = 30
-    >>> f = mp_function(sp.exp(U) - 1, [U])(m)
-    >>> m.nstr(f(m.mpf(1)), 20)
-    '1.718281828459045235'
-    """
-    args = list(args) if isinstance(args, (list, tuple)) else [args]
-    f = sp.lambdify(args, expr, modules="mpmath", printer=_Printer({"fully_qualified_modules": True}))
-    code = f.__code__
-    allowed = {"mpmath", "min", "max", "abs"}
-    names = set(code.co_names)
-    attrs = names - allowed
-    # every non-builtin global must be an attribute of mpmath (accessed as mpmath.<name>)
-    import mpmath as _mpmath_module
-
-    for name in attrs:
-        if not hasattr(_mpmath_module.mp, name):
-            raise ValueError(f"cannot compile {expr} for mpmath: unknown name {name!r}")
-
-    def bind(mpctx, guard=False):
-        ns = _guarded(mpctx, attrs) if guard else mpctx
-        return types.FunctionType(code, {"mpmath": ns, "__builtins__": {"min": min, "max": max, "abs": abs}},
-                                  "compiled")
-
-    return bind
-
-
-#: bounds of the guarded evaluation (see :func:`_guarded`)
-EXP_ARGUMENT_LIMIT = 1e6
-TRIG_ARGUMENT_LIMIT = 1e30
-
-
-def _guarded(m, names):
-    """A namespace with the mpmath functions ``names`` of context m, where exp, sinh, cosh, power
-    refuse arguments whose result would have an exponent beyond ~1e6 (e.g. exp(exp(exp(U))) at
-    large U, which would otherwise never finish) and sin, cos, tan refuse |x| > 1e30 (argument
-    reduction of huge numbers costs their digit count).  They raise OverflowError instead."""
-    ns = types.SimpleNamespace()
-    for name in names:
-        setattr(ns, name, getattr(m, name))
-    lim = m.mpf(EXP_ARGUMENT_LIMIT)
-    tlim = m.mpf(TRIG_ARGUMENT_LIMIT)
-
-    def big_exp(fn, label):
-        def g(x):
-            if abs(x) > lim:
-                raise OverflowError(f"{label} of {m.nstr(x, 6)} is too large")
-            return fn(x)
-        return g
-
-    def big_trig(fn, label):
-        def g(x):
-            if abs(x) > tlim:
-                raise OverflowError(f"{label} of {m.nstr(x, 6)}: argument too large")
-            return fn(x)
-        return g
-
-    def power(b, e):
-        if b != 0 and abs(e * m.log(abs(b))) > lim:
-            raise OverflowError(f"power {m.nstr(b, 6)}**{m.nstr(e, 6)} is too large")
-        return m.power(b, e)
-
-    for name in ("exp", "sinh", "cosh"):
-        if name in names:
-            setattr(ns, name, big_exp(getattr(m, name), name))
-    for name in ("sin", "cos", "tan"):
-        if name in names:
-            setattr(ns, name, big_trig(getattr(m, name), name))
-    if "power" in names:
-        ns.power = power
-    return ns
-
-
-def numpy_function(expr, args):
-    """Compile ``expr`` to a vectorised numpy float64 function (erf through math.erf)."""
-    import math
-
-    import numpy as np
-
-    args = list(args) if isinstance(args, (list, tuple)) else [args]
-    erf = np.vectorize(math.erf, otypes=[float])
-    f = sp.lambdify(args, expr, modules=[{"erf": erf}, "numpy"])
-    return f
+# the compilation and the derivation for a user h live in modules of their own; their public names are
+# reachable from here too (symbolic_custom imports this module, so it comes last)
+from .symbolic_compile import mp_function, numpy_function  # noqa: E402
+from .symbolic_custom import derive_from_h  # noqa: E402

@@ -29,7 +29,7 @@ the digits of the context.
 
 Numerics: h is compiled once at construction to numpy (float64) and to
 Python code whose ``mpmath.*`` names are bound to a *private* mpmath context
-(:func:`vep_exact.symbolic.mp_function`); construction imports sympy,
+(:func:`vep_exact.symbolic_compile.mp_function`); construction imports sympy,
 numeric calls afterwards do not.  The plastic strain
 eps(v0 -> v1) = int dU/(1 - h) (eq. ``gamma_(U)``) is computed by mpmath
 quadrature in the variable s = -log|U_Y - U|, in which the integrand
@@ -275,7 +275,7 @@ class CustomYield(YieldFunction):
     def __init__(self, formula):
         import sympy as sp
 
-        from ..symbolic import mp_function, numpy_function
+        from ..symbolic_compile import mp_function, numpy_function
 
         Usym = sp.Symbol("U", real=True)
         if isinstance(formula, str):
