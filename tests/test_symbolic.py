@@ -1,14 +1,10 @@
-"""Symbolic derivations (vep_exact.symbolic) checked three ways.
+"""Symbolic derivations (vep_exact.symbolic) across the families: Table I, creep, compilation.
 
-(a) residuals of the closed forms in dU/d(eps) = 1 - h(U) vanish (sympy simplify);
-(b) the stable run-time forms of vep_exact.families equal the derived ones
-    (symbolically, and the *code itself* at 60 digits at random points);
-(c) Table I as derived equals mpmath quadrature of eps(U) = int dU/(1-h) and the
-    numeric code (vep_exact.shear.leg at mp(50)); the printed table's slips are
-    shown to be slips by the same quadrature.
+Each family's own residuals and the agreement of its run-time code with its derivation are in
+tests/families/test_<family>.py.  Here: Table I as derived equals mpmath quadrature of
+eps(U) = int dU/(1-h) and the numeric code (vep_exact.shear.leg at mp(50)); the printed table's
+slips are shown to be slips by the same quadrature; the creep times; the registry of derivations.
 """
-
-import random
 
 import mpmath
 import pytest
@@ -19,7 +15,6 @@ from vep_exact.context import mp
 from vep_exact.shear import leg
 from vep_exact.families import Heaviside, Linear, PowerLaw, Sin2
 
-CLOSED = ["heaviside", "linear", "power1", "power2", "sin2", "sin2_paper"]
 PARAMS = {S.U_Y: sp.Rational(7, 10), S.U_y: sp.Rational(1, 5), S.n: sp.Rational(5, 2)}
 
 
@@ -32,88 +27,6 @@ def _m(dps):
 def _yf(kind):
     return {"heaviside": Heaviside("0.7"), "linear": Linear("0.7", "0.2"), "power1": PowerLaw("0.7", 1),
             "power2": PowerLaw("0.7", 2), "sin2": Sin2("0.7"), "power": PowerLaw("0.7", "2.5")}[kind]
-
-
-# ------------------------------------------------------------------ (a) residuals
-@pytest.mark.parametrize("kind", CLOSED)
-def test_loading_residual_is_zero(kind):
-    r, start = S.loading_residual(kind)
-    assert r == 0
-    assert start == 0
-
-
-@pytest.mark.parametrize("kind", ["heaviside", "linear", "power1", "power2", "sin2", "sin2_paper"])
-def test_strain_residual_is_zero(kind):
-    r, start = S.strain_residual(kind)
-    assert r == 0
-    assert start == 0
-
-
-def test_general_power_strain_solves_the_branch_equation_numerically():
-    # d/dU [U 2F1(1, 1/n; 1+1/n; (U/U_Y)^n)] = 1/(1 - (U/U_Y)^n), at 50 digits
-    m = _m(50)
-    sol = S.derive("power")
-    F = S.mp_function(sol.antiderivative.subs(PARAMS), [S.U])(m)
-    rng = random.Random(1)
-    for _ in range(5):
-        x = m.mpf(rng.uniform(0.05, 0.65))
-        d = m.diff(F, x)
-        exact = 1 / (1 - (x / m.mpf("0.7")) ** m.mpf("2.5"))
-        assert abs(d - exact) < m.mpf(10) ** -40 * abs(exact)
-
-
-def test_derived_loading_forms_are_the_expected_closed_forms():
-    # the derivations reproduce the textbook forms (Table I corrected)
-    checks = {
-        "linear": S.U_Y - (S.U_Y - S.u0) * sp.exp(-S.delta / (S.U_Y - S.U_y)),
-        "power2": S.U_Y * sp.tanh(S.delta / S.U_Y + sp.atanh(S.u0 / S.U_Y)),
-        "sin2": 2 * S.U_Y / sp.pi * sp.atan(sp.tan(sp.pi * S.u0 / (2 * S.U_Y)) + sp.pi * S.delta / (2 * S.U_Y)),
-    }
-    m = _m(60)
-    for kind, expected in checks.items():
-        got = S.derive(kind).loading
-        f = S.mp_function((got - expected).subs(PARAMS), [S.u0, S.delta])(m)
-        for u, d in [("0.3", "0.1"), ("0.45", "2.5"), ("0.21", "0.001")]:
-            assert abs(f(m.mpf(u), m.mpf(d))) < m.mpf(10) ** -55
-
-
-# ------------------------------------------------------------------ (b) run-time forms
-@pytest.mark.parametrize("kind", ["linear", "power1", "power2", "sin2"])
-@pytest.mark.parametrize("which", ["loading", "strain"])
-def test_runtime_form_equals_derived_form(kind, which):
-    diff = S.runtime_form_difference(kind, which)
-    if diff != 0:
-        # not simplified to 0 by sympy: it must vanish numerically at 60 digits
-        m = _m(60)
-        var = S.delta if which == "loading" else S.U
-        f = S.mp_function(diff.subs(PARAMS), [S.u0, var])(m)
-        rng = random.Random(7)
-        for _ in range(20):
-            a = m.mpf(rng.uniform(0.2, 0.69))
-            b = m.mpf(rng.uniform(0.0, 3.0)) if which == "loading" else a + (m.mpf("0.7") - a) * m.mpf(rng.random())
-            assert abs(f(a, b)) < m.mpf(10) ** -50
-
-
-@pytest.mark.parametrize("kind", ["linear", "power1", "power2", "sin2"])
-def test_runtime_code_matches_derivation_at_60_digits(kind):
-    yf = _yf(kind)
-    ctx = mp(60)
-    m = ctx.mp
-    sol = S.derive(kind)
-    load = S.mp_function(sol.loading.subs(PARAMS), [S.u0, S.delta])(m)
-    strain = S.mp_function(sol.strain.subs(PARAMS), [S.u0, S.U])(m)
-    rng = random.Random(11)
-    Uy = 0.2 if kind == "linear" else 0.0
-    for _ in range(12):
-        v0 = m.mpf(rng.uniform(Uy, 0.69))
-        d = m.mpf(10) ** rng.uniform(-8, 1.5)
-        got = yf.plastic_branch(ctx.array([v0]), ctx.array([d]), ctx)[0]
-        ref = load(v0, d)
-        assert abs(got - ref) <= m.mpf(10) ** -55 * abs(ref)
-        v1 = v0 + (m.mpf("0.7") - v0) * m.mpf(rng.random())
-        got = yf.plastic_strain(ctx.array([v0]), ctx.array([v1]), ctx)[0]
-        ref = strain(v0, v1)
-        assert abs(got - ref) <= m.mpf(10) ** -50 * (abs(ref) + m.mpf(10) ** -10)
 
 
 # ------------------------------------------------------------------ (c) Table I vs quadrature
@@ -177,34 +90,6 @@ def test_printed_table_I_slips_are_real():
     assert rows["(U/U_Y)^0"][2] == rows["(U/U_Y)^0"][3]
 
 
-def test_printed_sin2_row_is_right_for_its_own_h():
-    m = _m(30)
-    f = S.mp_function(S.derive("sin2_paper").from_rest.subs(PARAMS), [S.eps])(m)
-    a = m.mpf("0.7")
-    for e in ("0.2", "1.1"):
-        Uv = f(m.mpf(e))
-        q = m.quad(lambda v: 1 / (1 - m.sin(v / a) ** 2), [0, Uv])
-        assert abs(q - m.mpf(e)) < m.mpf(10) ** -25
-
-
-# ------------------------------------------------------------------ cycle and creep
-def test_linear_cycle_lambert_w_solves_the_cycle_equation():
-    m = _m(40)
-    sol = S.derive("linear")
-    Um = S.mp_function(sol.cycle_solution.subs(PARAMS), [S.gamma])(m)
-    a, Uy = m.mpf("0.5"), m.mpf("0.2")
-    for g in ("0.1", "0.3", "0.8", "5"):
-        g = m.mpf(g)
-        u = Um(g)
-        # U_m + eps(0 -> U_m) = 2 gamma, eps by quadrature
-        e = u if u <= Uy else Uy + m.quad(lambda v: a / (m.mpf("0.7") - v), [Uy, u])
-        assert abs(u + e - 2 * g) < m.mpf(10) ** -30
-
-
-def test_heaviside_cycle_solution():
-    assert S.derive("heaviside").cycle_solution == sp.Min(S.gamma, S.U_Y)
-
-
 @pytest.mark.parametrize("kind", ["linear", "power2", "heaviside"])
 def test_creep_time_matches_quadrature(kind):
     m = _m(40)
@@ -242,3 +127,20 @@ def test_approach_to_saturation_exponential_vs_algebraic():
     for w in (m.mpf("1e-4"), m.mpf("1e-6")):
         e = m.quad(lambda v: 1 / m.cos(k * v) ** 2, [0, a - w])
         assert abs(e * w - 4 * a ** 2 / m.pi ** 2) < 10 * w
+
+
+def test_derivations_follow_the_registry():
+    """The derivation kinds are the registered families with a sympy form, in registry order; each one
+    that parametrises a family builds that family through the registry."""
+    from vep_exact import families
+
+    assert S.BUILTIN_KINDS == S.derivable_kinds() == (
+        "heaviside", "linear", "power1", "power2", "power", "sin2", "sin2_paper")
+    for kind in S.BUILTIN_KINDS:
+        got = S.family_of(kind)
+        if got is None:
+            continue
+        assert got[0] in families.builtin_kinds()
+        assert S.family_instance(kind, PARAMS).kind == got[0]
+    assert S.family_of("sin2_paper") is None
+    assert S.family_instance("power1", PARAMS).n == 1

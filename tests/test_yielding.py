@@ -98,39 +98,6 @@ def test_loading_inverts_loading_strain(yf):
     np.testing.assert_allclose(yf.loading(0.0, e), u, rtol=2e-15)
 
 
-def test_table_one_rows():
-    """Table I: n = 1 -> 1 - exp(-eps/U_Y); n = 2 -> tanh; Heaviside -> min(eps, U_Y) (printed row is a slip)."""
-    eps = np.linspace(0, 5, 11)
-    np.testing.assert_allclose(PowerLaw(1.0, 1).loading(0.0, eps), -np.expm1(-eps), rtol=1e-15, atol=0)
-    np.testing.assert_allclose(PowerLaw(1.0, 2).loading(0.0, eps), np.tanh(eps), rtol=1e-15, atol=0)
-    np.testing.assert_allclose(Heaviside(1.0).loading(0.0, eps), np.minimum(eps, 1.0), rtol=0, atol=0)
-    printed = eps - np.heaviside(eps - 1, 1) * eps  # Table I as printed: 0 above the yield strain
-    assert np.any(np.abs(printed - np.minimum(eps, 1.0)) > 0.5)
-
-
-def test_finite_Um_corrected():
-    """eq. finite_Um: U = U_Y - (U_Y - U_y) exp(-(eps - U_y)/(U_Y - U_y)) for eps >= U_y (printed form differs)."""
-    UY, Uy = 0.2, 0.15
-    yf = Linear(UY, Uy)
-    eps = np.array([0.16, 0.2, 0.5, 1.0])
-    right = UY - (UY - Uy) * np.exp(-(eps - Uy) / (UY - Uy))
-    np.testing.assert_allclose(yf.loading(0.0, eps), right, rtol=1e-15)
-    printed = UY / (UY - Uy) - (UY / (UY - Uy) - Uy) * np.exp(-(eps - Uy) / (UY - Uy))
-    assert np.all(np.abs(printed - right) > 0.1)
-
-
-def test_sin2_saturates_at_U_Y():
-    yf = Sin2(0.3)
-    assert float(yf.h(0.3)) == 1.0 and float(yf.h(0.45)) == 1.0
-    assert 0 < float(yf.h(0.15)) < 1
-    # the paper's parametrisation sin^2(U/a): saturation at pi a / 2, response a*atan(eps/a)
-    a = 0.2
-    p = Sin2.from_paper(a)
-    assert math.isclose(p.U_Y, math.pi * a / 2, rel_tol=1e-15)
-    eps = np.array([0.01, 0.1, 1.0, 10.0])
-    np.testing.assert_allclose(p.loading(0.0, eps), a * np.arctan(eps / a), rtol=1e-14)
-
-
 @pytest.mark.parametrize("bad, match", [
     (lambda: Heaviside(0), "U_Y"), (lambda: Heaviside(-1), "U_Y"), (lambda: Heaviside(float("nan")), "U_Y"),
     (lambda: Heaviside(float("inf")), "U_Y"), (lambda: Linear(1.0, 1.0), "U_y"), (lambda: Linear(1.0, 1.2), "U_y"),

@@ -1,14 +1,20 @@
-"""The Chebyshev representation of the power-law strain phi and the loss integral (vep_exact.families.power_strain).
+"""The power-law family (vep_exact.families.power, power_strain): residuals, derivation agreement, Table I
+rows, and the Chebyshev representation of the strain phi and of the loss integral.
 
-Independent route: mpmath's hypergeometric function at 60 digits,
+Independent route for the representation: mpmath's hypergeometric function at 60 digits,
 f0 = x 2F1(1, 1/n; 1 + 1/n; x^n), f1 = x^2 x^n/(n + 2) 2F1(1, c; 1 + c; x^n), c = (n + 2)/n.
 """
 
 import math
+import random
 
 import mpmath
 import numpy as np
 import pytest
+import sympy as sp
+
+from vep_exact import symbolic as S
+from vep_exact.families import PowerLaw
 
 from vep_exact.context import FLOAT64, mp
 from vep_exact.families.power_strain import PowerStrain, power_strain
@@ -115,3 +121,65 @@ def test_float64_build_needs_no_mpmath():
             "PowerStrain('1.5', FLOAT64).f0([-0.5]); print('mpmath' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
     assert out == "False"
+
+
+# ------------------------------------------------------------------ the derivation and the code
+@pytest.mark.parametrize("kind", ["power1", "power2"])
+def test_loading_residual_is_zero(kind, checks):
+    checks.loading_residual_is_zero(kind)
+
+
+@pytest.mark.parametrize("kind", ["power1", "power2"])
+def test_strain_residual_is_zero(kind, checks):
+    checks.strain_residual_is_zero(kind)
+
+
+@pytest.mark.parametrize("kind", ["power1", "power2", "power"])
+def test_runtime_code_equals_derived_form(kind, checks):
+    """n = 1, 2: the closed forms; general n: the code's strain (power_strain's f0) against the derived
+    U 2F1(1, 1/n; 1 + 1/n; (U/U_Y)^n), and its branch (findroot on f0) against that strain."""
+    checks.runtime_form_equals_derived_form(kind)
+
+
+@pytest.mark.parametrize("kind", ["power1", "power2"])
+def test_runtime_code_matches_derivation_at_60_digits(kind, checks):
+    checks.runtime_code_matches_derivation_at_60_digits(kind)
+
+
+def test_derived_loading_form_is_the_expected_closed_form(checks):
+    expected = S.U_Y * sp.tanh(S.delta / S.U_Y + sp.atanh(S.u0 / S.U_Y))
+    m = checks.private_mp(60)
+    got = S.derive("power2").loading
+    f = S.mp_function((got - expected).subs(checks.PARAMS), [S.u0, S.delta])(m)
+    for u, d in [("0.3", "0.1"), ("0.45", "2.5"), ("0.21", "0.001")]:
+        assert abs(f(m.mpf(u), m.mpf(d))) < m.mpf(10) ** -55
+
+
+def test_general_power_strain_solves_the_branch_equation_numerically(checks):
+    # d/dU [U 2F1(1, 1/n; 1+1/n; (U/U_Y)^n)] = 1/(1 - (U/U_Y)^n), at 50 digits
+    m = checks.private_mp(50)
+    sol = S.derive("power")
+    F = S.mp_function(sol.antiderivative.subs(checks.PARAMS), [S.U])(m)
+    rng = random.Random(1)
+    for _ in range(5):
+        x = m.mpf(rng.uniform(0.05, 0.65))
+        d = m.diff(F, x)
+        exact = 1 / (1 - (x / m.mpf("0.7")) ** m.mpf("2.5"))
+        assert abs(d - exact) < m.mpf(10) ** -40 * abs(exact)
+
+
+def test_general_power_code_is_the_representation_f0():
+    """One phi_n: the family's plastic strain from 0 is power_strain's f0 at s = log(1 - U/U_Y)."""
+    for n in ("1.5", "0.3", "7.3"):
+        yf = PowerLaw(1.0, n)
+        x = np.array([1e-6, 0.2, 0.7, 0.95, 0.999999])
+        got = yf.plastic_strain(0 * x, x, FLOAT64)
+        ref = power_strain(n, FLOAT64).f0(np.log1p(-x))
+        np.testing.assert_allclose(got, ref, rtol=8e-16)
+
+
+def test_table_one_rows():
+    """Table I: n = 1 -> 1 - exp(-eps/U_Y); n = 2 -> tanh."""
+    eps = np.linspace(0, 5, 11)
+    np.testing.assert_allclose(PowerLaw(1.0, 1).loading(0.0, eps), -np.expm1(-eps), rtol=1e-15, atol=0)
+    np.testing.assert_allclose(PowerLaw(1.0, 2).loading(0.0, eps), np.tanh(eps), rtol=1e-15, atol=0)
