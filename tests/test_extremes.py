@@ -10,7 +10,7 @@ is marked ``xfail(strict=True)`` with the reason, and said so in the table.
 Inputs are floats and reach the mp context exactly (their binary value), so
 the comparison measures the algorithm, not the decimal rounding of the inputs.
 
-The same CASES list generates docs/accuracy.md:  python bench/accuracy_table.py
+The same CASES list generates docs/accuracy.md:  python bench/bench_error_vs_time.py --accuracy
 """
 
 from __future__ import annotations

@@ -468,10 +468,14 @@ def test_custom_long_decimal_power():
         pytest.fail("CustomYield construction did not finish within 15 s")
     assert out.returncode == 0, out.stderr.decode()[-300:]
     from vep_exact.errors import InvalidParameter
+    # the exponent 1.214: either the yield function builds and is the clipped power law, or it is refused
+    # with InvalidParameter (not ValueError)
     try:
-        custom.CustomYield("Min(1, (Abs(U)/0.5205726772698942)**1.214)")
+        yf = custom.CustomYield("Min(1, (Abs(U)/0.5205726772698942)**1.214)")
     except InvalidParameter:
-        pass
+        return
+    assert yf.U_Y == pytest.approx(0.5205726772698942, rel=1e-14)
+    assert float(yf.h(0.3)) == pytest.approx((0.3 / 0.5205726772698942) ** 1.214, rel=1e-14)
 
 
 # ----------------------------------------------------------------------------- found by the thorough profile

@@ -15,8 +15,9 @@ PowerLaw(U_Y=0.2, n=3)
 
 Adding a family is one new module here (a subclass of ``YieldFunction``
 with ``kind``, ``parameters``, ``h``, ``plastic_branch`` and
-``plastic_strain``) and one line in ``_FAMILIES`` (docs/guide.md,
-"Adding a yield function").
+``plastic_strain``) and one line in ``_FAMILIES``; a family defined
+elsewhere joins the registry with :func:`register`
+(tests/families/test_new_family.py does both).
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ from .power import PowerLaw
 from .sin2 import Sin2
 
 __all__ = ["YieldFunction", "Heaviside", "Linear", "PowerLaw", "Sin2", "CustomYield",
-           "kinds", "builtin_kinds", "family", "parameters", "defaults", "make"]
+           "kinds", "builtin_kinds", "family", "parameters", "defaults", "make", "register"]
 
 # kind -> (class, defaults of the parameters other than U_Y): the one list of families
 _FAMILIES = {
@@ -87,3 +88,24 @@ def make(kind: str, **params) -> YieldFunction:
     if missing:
         raise InvalidParameter(f"the {kind!r} yield function needs {', '.join(missing)}")
     return cls(**given)
+
+
+def register(kind: str, cls: type, defaults: dict | None = None) -> None:
+    """Add the family ``cls`` to the registry under ``kind`` (its ``cls.kind``), with the defaults of its
+    parameters other than U_Y; the command line, the fits and :func:`make` then know it.
+
+    ``cls`` is a subclass of :class:`YieldFunction` whose ``parameters`` name its constructor keywords;
+    a kind already registered is refused.
+    """
+    if not (isinstance(cls, type) and issubclass(cls, YieldFunction)):
+        raise InvalidParameter(f"cls={cls!r} must be a subclass of YieldFunction")
+    if not isinstance(kind, str) or kind != cls.kind:
+        raise InvalidParameter(f"kind={kind!r} must be the family's own kind ({cls.kind!r})")
+    if kind in _FAMILIES:
+        raise InvalidParameter(f"yield function kind={kind!r} is already registered")
+    defaults = dict(defaults or {})
+    unknown = sorted(set(defaults) - set(cls.parameters))
+    if unknown or not cls.parameters:
+        raise InvalidParameter(f"defaults {unknown} are not parameters of {cls.__name__} "
+                               f"(it takes {', '.join(cls.parameters) or 'none'})")
+    _FAMILIES[kind] = (cls, defaults)
