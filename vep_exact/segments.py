@@ -148,7 +148,7 @@ class Path:
                     raise InvalidParameter(f"U jumps at joint {i}: {p.U1} -> {s.U0} (U must be continuous)")
             bps.append(bps[-1] + s.length)
         object.__setattr__(self, "segments", segs)
-        arr = np.array(bps, dtype=object if ctx.is_mp else float)
+        arr = ctx.array(bps)
         object.__setattr__(self, "breakpoints", arr)
 
     def __len__(self):

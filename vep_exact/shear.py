@@ -130,8 +130,7 @@ def imposed_shear(material: Material, strain, U0=0.0, rate=0.0, ctx=None, *, dps
         raise InvalidParameter(f"material={material!r} must be a Material")
     ctx = as_context(ctx, dps)
     check_positive("rate", rate, allow_zero=True)
-    eps = _finite_array("strain", np.atleast_1d(strain) if not ctx.is_mp else strain, ctx)
-    eps = eps if np.ndim(eps) else np.atleast_1d(eps)
+    eps = np.atleast_1d(_finite_array("strain", strain, ctx))
     U = np.atleast_1d(leg(material, U0, eps, ctx))
     mu, eta = material.params(ctx)
     r = ctx.convert(rate)
@@ -147,6 +146,7 @@ def startup(material: Material, rate, times, U0=0.0, ctx=None, *, dps=None):
     """
     ctx = as_context(ctx, dps)
     r = check_real("rate", rate)
+    # float64 returns arrays even for one time (numpy's habit), mp keeps a scalar a scalar (an mpf)
     t = _finite_array("times", np.atleast_1d(times) if not ctx.is_mp else times, ctx)
     if np.any(ctx.to_float(t) < 0):
         raise InvalidParameter("times must be >= 0")
@@ -165,7 +165,7 @@ def flow_curve(material: Material, rates, ctx=None, *, dps=None):
     rate = 0 gives 0 (the flow curve is discontinuous there).
     """
     ctx = as_context(ctx, dps)
-    g = _finite_array("rates", np.atleast_1d(rates) if not ctx.is_mp else rates, ctx)
+    g = _finite_array("rates", np.atleast_1d(rates) if not ctx.is_mp else rates, ctx)  # as in startup
     mu, eta = material.params(ctx)
     UY = material.yield_function.U_Y_in(ctx)
     sign = ctx.where(g > 0, 1 + 0 * g, ctx.where(g < 0, -1 + 0 * g, 0 * g))
