@@ -92,7 +92,7 @@ def _trim(C, tol, ctx):
 
     Returns (coefficients with C_0 halved, sum of |dropped|, sum of |kept|): the series changes by at
     most the dropped sum anywhere on [-1, 1], and rounding the kept ones moves it by ~eps * their sum."""
-    mag = np.abs(np.asarray(ctx.to_float(np.array(C, dtype=object) if ctx.is_mp else np.array(C)), dtype=float))
+    mag = np.abs(np.asarray(ctx.to_float(ctx.array(C)), dtype=float))
     scale = float(mag.max()) if mag.size else 0.0
     keep = len(C)
     dropped = 0.0
@@ -278,7 +278,7 @@ class PowerStrain:
             width = max(len(p) for p in pieces)
             zero = pieces[0][0] * 0
             table = [[(p[k] if k < len(p) else zero) for p in pieces] for k in range(width)]
-            table = [np.array(col, dtype=object if ctx.is_mp else float) for col in table]
+            table = [ctx.array(col) for col in table]
         return {"alpha": alpha, "c": c, "A": CA, "edges": edges, "y_edges": y_edges, "B1": table,
                 "Y1": Y1, "Y1_f": float(Y1), "v1": v1, "B2": CG}
 
@@ -332,7 +332,7 @@ class PowerStrain:
     def _series(self, part, key, t, idx=None):
         """A Chebyshev series of ``part`` at t (``idx``: the y-piece of each point for the B1 table)."""
         ctx = self.ctx
-        if not ctx.is_mp:
+        if not ctx.is_mp:  # float64 Clenshaw; mp: Clenshaw in fixed point on Python integers (below)
             if t.size <= _FEW:
                 rows = part[key + "_rows"]
                 if idx is None:
@@ -392,7 +392,8 @@ class PowerStrain:
         ctx = self.ctx
         sf = np.asarray(ctx.to_float(s), dtype=float)
         # w = e^s and x = 1 - w from one transcendental function: x = -expm1(s) near s = 0 (then w = 1 - x
-        # has no cancellation), w = exp(s) below s = -1/2 (then x = 1 - w >= 0.39 has none)
+        # has no cancellation), w = exp(s) below s = -1/2 (then x = 1 - w >= 0.39 has none); mp runs each
+        # function on its region's points only (an mpf exp costs more than numpy's whole array)
         if ctx.is_mp:
             w = ctx.zeros_like(s)
             x = ctx.zeros_like(s)
@@ -415,9 +416,9 @@ class PowerStrain:
         part = self._part(kind)
         n = self.n
         shape = np.shape(x)
-        f = ctx.zeros_like(x) if ctx.is_mp else np.zeros(shape)
-        z = ctx.zeros_like(x) if ctx.is_mp else np.zeros(shape)
-        v = ctx.zeros_like(x) if ctx.is_mp else np.zeros(shape)
+        f = ctx.zeros_like(x)
+        z = ctx.zeros_like(x)
+        v = ctx.zeros_like(x)
         inA = sf >= self.s_A_f
         # region A: z = x^n by the power function where x < 1/2 (error ~ n/2 ulp: the rounding of x),
         # from log1p(-w) where x >= 1/2 (error ~ ulp of z even for large n)
@@ -437,7 +438,7 @@ class PowerStrain:
         if np.any(inB):
             nb = inB & near
             fb = inB & ~near
-            logx = ctx.zeros_like(x) if ctx.is_mp else np.zeros(shape)
+            logx = ctx.zeros_like(x)
             if np.any(nb):
                 logx[nb] = ctx.log(x[nb])
             if np.any(fb):
@@ -445,14 +446,14 @@ class PowerStrain:
             vB = -ctx.expm1(logx[inB] * n)
             v[inB] = vB
             z[inB] = 1 - vB
-            if ctx.is_mp:
+            if ctx.is_mp:  # no underflow at mp: y = -log v throughout
                 y = -ctx.log(vB)
             else:
                 # where v underflows (s < -700) y = -s - log n (the O(w) rest is below eps)
                 tiny = sf[inB] < -700.0
                 y = np.where(tiny, -sf[inB] - math.log(float(n)), -np.log(np.where(tiny, 1.0, vB)))
             yf = np.asarray(ctx.to_float(y), dtype=float)
-            res = ctx.zeros_like(y) if ctx.is_mp else np.zeros(y.shape)
+            res = ctx.zeros_like(y)
             b2 = yf >= part["Y1_f"]
             if np.any(b2):
                 t = 2 * vB[b2] / part["v1"] - 1
@@ -462,7 +463,7 @@ class PowerStrain:
                 yy = y[b1]
                 edges_f = part["y_edges"]
                 idx = np.clip(np.searchsorted(edges_f, yf[b1], side="right") - 1, 0, len(edges_f) - 2)
-                if ctx.is_mp:
+                if ctx.is_mp:  # the piece edges at the build precision, as the fixed-point tables were fitted
                     e = np.array(part["edges"], dtype=object)
                     lo, hi = e[idx], e[idx + 1]
                 else:
