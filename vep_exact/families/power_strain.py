@@ -202,6 +202,8 @@ class PowerStrain:
         total = 0 * z + 1 / alpha
         zk = 0 * z + 1
         eps = float(self.tol) * 0.01
+        # a loop of its own, not ctx.series_sum: it stops at the representation's target (tol / 100, at
+        # mp far above the build context's eps), not at the context's eps
         for k in range(1, 100000):
             zk = zk * z
             term = zk / (alpha + K.n * k)
