@@ -9,6 +9,7 @@ import sympy as sp
 
 from vep_exact import derivation_doc as D
 from vep_exact import symbolic as S
+from vep_exact.symbolic_custom import derive_from_h
 from vep_exact.cli import main
 from vep_exact.families.custom import CustomYield
 
@@ -88,13 +89,13 @@ def test_custom_derivation_closed_case():
 
 def test_custom_derivation_says_where_it_stops():
     yf = CustomYield("Min(1, erf(Abs(U))*2)")
-    steps, stopped = S.derive_from_h(yf.sympy_h, yf.U_y, yf.U_Y, timeout=10)
+    steps, stopped = derive_from_h(yf.sympy_h, yf.U_y, yf.U_Y, timeout=10)
     assert stopped is not None and "plastic-branch integral" in stopped
 
 
 def test_custom_derivation_time_limit():
     yf = CustomYield("Min(1, (Abs(U)/0.3)**2 + sin(Abs(U))**2*0.01)")
-    steps, stopped = S.derive_from_h(yf.sympy_h, yf.U_y, yf.U_Y, timeout=0.01)
+    steps, stopped = derive_from_h(yf.sympy_h, yf.U_y, yf.U_Y, timeout=0.01)
     assert stopped is not None and "exceeded" in stopped
 
 

@@ -56,3 +56,19 @@ def test_loop_area_equals_numeric_loss_modulus(kind, yf, extra, g):
     val = sp.N(2 / (sp.pi * sp.Rational(g) ** 2) * area.subs(subs), 120)
     r = moduli(m, g, dps=DPS)
     assert abs(M.mpf(str(val)) - M.mpf(r.loss)) < M.mpf(10) ** -(DPS - 4) * max(1, abs(M.mpf(r.loss)))
+
+
+@pytest.mark.parametrize("yf", [PowerLaw(1.0, 2), PowerLaw(0.7, 1.5), PowerLaw(2.0, 0.5), Sin2(1.3)], ids=repr)
+def test_small_amplitude_law_sympy_against_the_numeric_asymptotes(yf):
+    """B_n integrated by sympy against the Gamma-function form the numeric asymptotes use, per yield function."""
+    from vep_exact.asymptotes import moduli_asymptotes
+    from vep_exact.moduli_symbolic import small_amplitude_coefficients
+
+    sym = small_amplitude_coefficients()
+    small = moduli_asymptotes(yf, dps=30)["small"]
+    n = sp.nsimplify(small["n"])
+    UY = sp.nsimplify(yf.U_Y)
+    c0 = (sp.pi / (2 * UY)) ** 2 if yf.kind == "sin2" else UY ** -n
+    subs = {sym["n"]: n, sym["c0"]: c0}
+    assert abs(float(sym["storage"].subs(subs).evalf(30)) / small["storage"] - 1) < 1e-14
+    assert abs(float(sym["loss"].subs(subs).evalf(30)) / small["loss"] - 1) < 1e-14

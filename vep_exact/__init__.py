@@ -52,7 +52,7 @@ _EXPORTS = {
     "recipe": "fitting", "fit_sweep": "fitting", "compare_yield_functions": "fitting", "FitResult": "fitting",
     "Waveform": "waveform", "fft_harmonics": "waveform", "read_laos": "waveform",
     # custom yield functions
-    "parse_formula": "families.custom",
+    "parse_formula": "formula",
 }
 
 # Functions named like their module (creep.creep, stress_history.stress_history, waveform.waveform)

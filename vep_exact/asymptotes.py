@@ -5,8 +5,8 @@ The one computation of the large-amplitude coefficient of G' in the library
 expansions): the closed form of the family where it has one
 (``yf.large_amplitude_closed_form``: Heaviside, A = 16/(3 pi), where the paper
 prints 4/pi), else the integrals of the family's loading branch in the
-variable s of :mod:`vep_exact.cycle_moduli`, by ``ctx.quad``.  Numbers only:
-sympy enters only the ``symbolic`` entry of :func:`moduli_asymptotes`.
+variable s of :mod:`vep_exact.cycle_moduli`, by ``ctx.quad``.  Numbers only: no sympy
+(the symbolic side of the small-amplitude law is :mod:`vep_exact.moduli_symbolic`).
 """
 
 from __future__ import annotations
@@ -86,16 +86,6 @@ def _small_amplitude(yf, ctx):
     return float(n), 2 * c0 * Bn / (m.pi * (n + 1)), 2 * c0 / (m.pi * (n + 2))
 
 
-@lru_cache(maxsize=1)
-def _small_amplitude_symbolic():
-    """sympy: B_n = int_0^1 t^(n+2)/sqrt(1-t^2) dt and the first-order small-amplitude coefficients."""
-    import sympy as sp_
-
-    n_, c0_, t_ = sp_.symbols("n c0 t", positive=True)
-    Bn = sp_.simplify(sp_.integrate(t_ ** (n_ + 2) / sp_.sqrt(1 - t_ ** 2), (t_, 0, 1)))
-    return n_, c0_, Bn, 2 * c0_ * Bn / (sp_.pi * (n_ + 1)), 2 * c0_ / (sp_.pi * (n_ + 2))
-
-
 def moduli_asymptotes(yield_function, dps=30):
     """Small- and large-amplitude expansions of G'/mu and G''/mu (paper eqs. G-low-amplitude, Gsecondhigh).
 
@@ -127,8 +117,10 @@ def moduli_asymptotes(yield_function, dps=30):
     Returns
     -------
     dict with ``small`` (None or dict(n, storage, loss): G'/mu ~ 1 - storage gamma^n,
-    G''/mu ~ loss gamma^n), ``large`` (dict(A, B)), ``symbolic`` (sympy expressions
-    of the small-amplitude coefficients in n and c0, the only use of sympy here).
+    G''/mu ~ loss gamma^n) and ``large`` (dict(A, B)).  The same small-amplitude
+    coefficients as sympy expressions in n and c0 (B_n by sympy's integration, an
+    independent route to the Gamma-function form used here) are
+    :func:`vep_exact.moduli_symbolic.small_amplitude_coefficients`.
     """
     yf = _yield_function(yield_function)
     ctx = as_context(dps=int(dps))
@@ -137,9 +129,7 @@ def moduli_asymptotes(yield_function, dps=30):
         small = {"n": small[0], "storage": float(small[1]), "loss": float(small[2])}
     A = _storage_coefficient(yf, ctx)
     B = _loss_coefficient(yf, ctx)
-    n_, c0_, Bn, storage_sym, loss_sym = _small_amplitude_symbolic()
-    return {"small": small, "large": {"A": float(A), "B": None if B is None else float(B)},
-            "symbolic": {"B_n": Bn, "storage": storage_sym, "loss": loss_sym}}
+    return {"small": small, "large": {"A": float(A), "B": None if B is None else float(B)}}
 
 
 #: large-amplitude coefficient of G' for the Heaviside yield function, 16/(3 pi) (eq. ``Gsecondhigh``, corrected)

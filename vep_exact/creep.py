@@ -135,7 +135,7 @@ def creep_segments(material: Material, sigma, U0, ctx, t0=0):
     parameters (str, float) or numbers of ``ctx``.
     """
     yf = material.yield_function
-    mu_raw, eta_raw = material.mu, material.eta
+    mu_raw = material.mu
     mu, eta = material.params(ctx)
     t0 = ctx.convert(t0)
     U0 = ctx.convert(U0)

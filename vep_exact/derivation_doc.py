@@ -19,63 +19,47 @@ Sections come from a registry, so other modules can contribute::
 
 A section function returns ``(title, items)``; each item is ``(text,
 expression or None)``.  Texts are LaTeX; wrap plain text in :func:`plain`.
-Modules listed in :data:`CONTRIBUTOR_MODULES` are imported (when they exist)
-before the document is built, so their ``register_section`` calls run; only
-sections registered by those modules (and this one) enter the library's
-document, so it never depends on what else happens to be imported.
+The contributor modules (:data:`CONTRIBUTOR_MODULES`: the moduli's
+derivations) are imported explicitly before the document is built, so their
+``register_section`` calls run; only sections registered by those modules
+(and this one) enter the library's document, so it never depends on what else
+happens to be imported.  The registry itself is
+:mod:`vep_exact.derivation_sections`.
 Each expression is set with breqn's ``dmath`` environment, which breaks long
 lines automatically.
 """
 
 from __future__ import annotations
 
-import importlib
-import importlib.util
 import os
 import re
 import shutil
 import subprocess
 import tempfile
 
+from .derivation_sections import _REGISTRY, plain, register_section, sorted_sections  # noqa: F401 (re-exported)
 from .errors import InvalidParameter, VepError
 
 __all__ = ["register_section", "registered_sections", "document_sections", "plain", "latex_document", "builtin_document",
            "custom_section", "write_document", "compile_pdf", "overfull_boxes", "CONTRIBUTOR_MODULES",
            "DEFAULT_DOCUMENT"]
 
-#: modules imported before building the full document (each may call register_section)
-CONTRIBUTOR_MODULES: list = ["vep_exact.moduli_symbolic"]
+#: modules whose sections enter the library's document (imported in :func:`registered_sections`)
+CONTRIBUTOR_MODULES = ("vep_exact.moduli_symbolic",)
 
 #: the checked-in document of the built-in yield functions, relative to the repository root
 DEFAULT_DOCUMENT = os.path.join("derivations", "vep_derivations.tex")
 
-_REGISTRY: dict = {}
-
-
-def register_section(key, order=100):
-    """Decorator: register ``func() -> (title, items)`` under ``key`` (sorted by ``order``, then key)."""
-    def deco(func):
-        _REGISTRY[key] = (order, func)
-        return func
-    return deco
-
 
 def registered_sections():
-    """[(key, func)] of every registered section, after importing the contributor modules."""
-    for name in CONTRIBUTOR_MODULES:
-        if importlib.util.find_spec(name) is not None:
-            importlib.import_module(name)
-    return [(k, f) for k, (o, f) in sorted(_REGISTRY.items(), key=lambda kv: (kv[1][0], kv[0]))]
+    """[(key, func)] of every registered section, sorted by order, then key.
 
+    The sections of the yield functions are this module's own; the moduli's come from
+    :mod:`vep_exact.moduli_symbolic`, imported here so that it registers them.
+    """
+    from . import moduli_symbolic  # noqa: F401  (registers its sections; CONTRIBUTOR_MODULES)
 
-_ESC = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#", "_": r"\_",
-        "{": r"\{", "}": r"\}", "~": r"\textasciitilde{}", "^": r"\textasciicircum{}"}
-
-
-def plain(text):
-    """Plain text escaped for LaTeX ('->' becomes an arrow)."""
-    out = "".join(_ESC.get(c, c) for c in text)
-    return out.replace("->", r"$\to$")
+    return sorted_sections()
 
 
 # ------------------------------------------------------------------ built-in sections
@@ -116,15 +100,14 @@ _register_builtins()
 # ------------------------------------------------------------------ custom yield functions
 def custom_section(yield_function, timeout=10.0):
     """(title, items) for a :class:`vep_exact.families.CustomYield`, as far as sympy carries it."""
-    from . import symbolic as S
-
     import mpmath
 
     from .context import mp
+    from .symbolic_custom import derive_from_h
 
     ctx = mp(30)
     U_y, U_Y = (mpmath.nstr(t, 30) if t != 0 else "0" for t in (yield_function.U_y_in(ctx), yield_function.U_Y_in(ctx)))
-    steps, stopped = S.derive_from_h(yield_function.sympy_h, U_y, U_Y, timeout=timeout)
+    steps, stopped = derive_from_h(yield_function.sympy_h, U_y, U_Y, timeout=timeout)
     items = list(steps)
     if stopped:
         items.append((r"\textbf{Where the derivation stops:} " + plain(stopped), None))

@@ -23,9 +23,10 @@ from functools import lru_cache
 
 import sympy as sp
 
-from .derivation_doc import plain, register_section
+from .derivation_sections import plain, register_section
 
-__all__ = ["heaviside_moduli", "heaviside_series", "loop_area", "LOOP_AREA_KINDS", "storage_integral"]
+__all__ = ["heaviside_moduli", "heaviside_series", "loop_area", "LOOP_AREA_KINDS", "storage_integral",
+           "small_amplitude_coefficients"]
 
 gamma, UY, Uy, mu, eta, omega, theta, U, Um, r, n = sp.symbols(
     "gamma U_Y U_y mu eta omega theta U U_m r n", positive=True)
@@ -106,6 +107,21 @@ def storage_integral():
     eps_up = sp.Function(r"\varepsilon_{\mathrm{up}}")(U)
     return sp.Eq(sp.Symbol("G'"), 2 * mu / (sp.pi * gamma ** 2)
                  * sp.Integral(sp.sqrt(gamma ** 2 - eps_up ** 2), (U, -Um, Um)))
+
+
+@lru_cache(maxsize=1)
+def small_amplitude_coefficients():
+    """The first-order small-amplitude law of the moduli as sympy expressions in n and c0 (eq. ``eq:G-low-amplitude``).
+
+    For h ~ c0 |U|^n at U -> 0 (U_y = 0): G'/mu = 1 - storage gamma^n, G''/mu = loss gamma^n with
+    storage = 2 c0 B_n/(pi (n+1)), loss = 2 c0/(pi (n+2)) and B_n = int_0^1 t^(n+2)/sqrt(1-t^2) dt,
+    integrated here by sympy (the numeric side, :func:`vep_exact.asymptotes.moduli_asymptotes`,
+    uses the Gamma-function form of B_n).  Returns a dict of the symbols and expressions.
+    """
+    n_, c0_, t_ = sp.symbols("n c0 t", positive=True)
+    Bn = sp.simplify(sp.integrate(t_ ** (n_ + 2) / sp.sqrt(1 - t_ ** 2), (t_, 0, 1)))
+    return {"n": n_, "c0": c0_, "B_n": Bn, "storage": 2 * c0_ * Bn / (sp.pi * (n_ + 1)),
+            "loss": 2 * c0_ / (sp.pi * (n_ + 2))}
 
 
 @register_section("moduli", order=60)

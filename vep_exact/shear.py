@@ -145,7 +145,7 @@ def startup(material: Material, rate, times, U0=0.0, ctx=None, *, dps=None):
     Returns (U, stress) arrays over ``times`` (s, >= 0).
     """
     ctx = as_context(ctx, dps)
-    r = check_real("rate", rate)
+    check_real("rate", rate)
     # float64 returns arrays even for one time (numpy's habit), mp keeps a scalar a scalar (an mpf)
     t = _finite_array("times", np.atleast_1d(times) if not ctx.is_mp else times, ctx)
     if np.any(ctx.to_float(t) < 0):

@@ -55,7 +55,7 @@ __all__ = [
     "BUILTIN_KINDS", "BranchSolution", "derivable_kinds", "title", "family_of", "family_instance",
     "yield_expression", "derive", "derive_all", "realify_logs", "loading_residual", "strain_residual",
     "runtime_deviation", "table_I", "table_I_discrepancies", "saturation_gap", "mp_function",
-    "numpy_function", "derive_from_h",
+    "numpy_function",
 ]
 
 # ----------------------------------------------------------------- symbols
@@ -567,7 +567,7 @@ def table_I_discrepancies():
     return out
 
 
-# the compilation and the derivation for a user h live in modules of their own; their public names are
-# reachable from here too (symbolic_custom imports this module, so it comes last)
+# the compilation of expressions lives in a module of its own (below the families, which compile a
+# user's h with it); its public names are reachable from here too.  The derivation for a user h is
+# vep_exact.symbolic_custom (it builds on this module).
 from .symbolic_compile import mp_function, numpy_function  # noqa: E402
-from .symbolic_custom import derive_from_h  # noqa: E402

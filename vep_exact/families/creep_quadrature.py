@@ -35,9 +35,8 @@ def _tanh_sinh(hstep=1.0 / 8, tmax=3.3):
         k = np.arange(-int(round(tmax / hstep)), int(round(tmax / hstep)) + 1)
         t = k * hstep
         u = 0.5 * math.pi * np.sinh(t)
-        x = np.tanh(u)
         wt = hstep * 0.5 * math.pi * np.cosh(t) / np.cosh(u) ** 2
-        # (1 + x)/2 and (1 - x)/2 without cancellation
+        # (1 + x)/2 and (1 - x)/2 of the node x = tanh(u), without cancellation
         e = np.exp(-2 * np.abs(u))
         small = e / (1 + e)
         # distance of each node from the upper end, as a fraction of the interval

@@ -417,7 +417,6 @@ class PowerStrain:
         ctx = self.ctx
         part = self._part(kind)
         n = self.n
-        shape = np.shape(x)
         f = ctx.zeros_like(x)
         z = ctx.zeros_like(x)
         v = ctx.zeros_like(x)
