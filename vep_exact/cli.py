@@ -17,10 +17,9 @@ from __future__ import annotations
 
 import argparse
 import importlib
-import math
 import sys
 
-from .errors import InvalidParameter, VepError
+from .errors import InvalidParameter, VepError, finite_float
 from .formatting import write_records
 
 __all__ = ["main", "build_parser"]
@@ -131,12 +130,7 @@ def _default_text(value):
 
 def _number(name, text):
     """Check that a text is a finite real number; keep the text (exact for mp contexts)."""
-    try:
-        x = float(text)
-    except ValueError:
-        raise InvalidParameter(f"{name}={text!r} is not a number") from None
-    if not math.isfinite(x):
-        raise InvalidParameter(f"{name}={text!r} must be finite")
+    finite_float(text, f"{name}={text!r}")
     return text
 
 

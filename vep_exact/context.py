@@ -210,23 +210,13 @@ class MPContext(_Algorithms):
         u = lambda f: np.frompyfunc(f, 1, 1)  # noqa: E731
         self.exp = u(m.exp)
         self.expm1 = u(self._expm1)
-        self.log = u(m.log)
         self.log1p = u(self._log1p)
-        self.sqrt = u(m.sqrt)
-        self.sin = u(m.sin)
-        self.cos = u(m.cos)
-        self.tan = u(m.tan)
-        self.asin = u(m.asin)
-        self.acos = u(m.acos)
-        self.atan = u(m.atan)
+        # mpmath's own functions, elementwise over object arrays, under the numpy names of Float64Context
+        for name in ("log", "sqrt", "sin", "cos", "tan", "asin", "acos", "atan", "tanh", "atanh", "sinh", "cosh",
+                     "fabs", "digamma"):
+            setattr(self, name, u(getattr(m, name)))
         self.atan2 = np.frompyfunc(m.atan2, 2, 1)
-        self.tanh = u(m.tanh)
-        self.atanh = u(m.atanh)
-        self.sinh = u(m.sinh)
-        self.cosh = u(m.cosh)
-        self.fabs = u(m.fabs)
         self.power = np.frompyfunc(m.power, 2, 1)
-        self.digamma = u(m.digamma)
         self.wright_omega = u(lambda x: m.lambertw(m.exp(x)) if x < 600 else self._omega_large(x))
 
     def _expm1(self, x):

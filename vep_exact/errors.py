@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["VepError", "InvalidParameter", "NoConvergence", "check_real", "check_positive"]
+__all__ = ["VepError", "InvalidParameter", "NoConvergence", "check_real", "check_positive", "finite_float"]
 
 
 class VepError(Exception):
@@ -51,4 +51,19 @@ def check_positive(name: str, value, *, allow_zero: bool = False) -> float:
             raise InvalidParameter(f"{name}={value!r} must be >= 0")
     elif x <= 0:
         raise InvalidParameter(f"{name}={value!r} must be > 0")
+    return x
+
+
+def finite_float(text, label: str) -> float:
+    """``float(text)`` of a number read from text (a command-line value, a file field), or raise.
+
+    ``label`` names the value where it was read (``"gamma='abc'"``, ``"sweep.csv: line 3, column 2: 'x'"``);
+    the messages are ``"<label> is not a number"`` and ``"<label> must be finite"``.
+    """
+    try:
+        x = float(text)
+    except (TypeError, ValueError):
+        raise InvalidParameter(f"{label} is not a number") from None
+    if not math.isfinite(x):
+        raise InvalidParameter(f"{label} must be finite")
     return x

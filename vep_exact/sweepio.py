@@ -68,7 +68,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import InvalidParameter
+from .errors import InvalidParameter, finite_float
 
 __all__ = ["Sweep", "read_sweep", "read_sweep_text", "write_sweep", "parse_columns"]
 
@@ -374,12 +374,7 @@ def read_sweep_text(text, columns=None, strain_unit=None, frequency_unit=None, d
         for role, j in index.items():
             txt = fields[j]
             label = f"column {j + 1}" + (f" ({names[role]!r})" if role in names else f" ({role})")
-            try:
-                v = float(txt)
-            except ValueError:
-                raise InvalidParameter(f"{source}: line {no}, {label}: {txt!r} is not a number") from None
-            if not math.isfinite(v):
-                raise InvalidParameter(f"{source}: line {no}, {label}: {txt!r} must be finite")
+            v = finite_float(txt, f"{source}: line {no}, {label}: {txt!r}")
             if v < 0:
                 raise InvalidParameter(f"{source}: line {no}, {label}: {txt!r} is negative; {role} must be > 0")
             if v == 0:

@@ -63,8 +63,7 @@ def add_arguments(p):
 
 
 def _parse_fix(items):
-    from ..errors import InvalidParameter
-    import math
+    from ..errors import InvalidParameter, finite_float
 
     names = _parameter_names()
     listed = ", ".join(names)
@@ -79,13 +78,7 @@ def _parse_fix(items):
             k, v = (s.strip() for s in part.split("=", 1))
             if k not in names:
                 raise InvalidParameter(f"--fix {part!r}: unknown parameter {k!r} ({listed})")
-            try:
-                x = float(v)
-            except ValueError:
-                raise InvalidParameter(f"--fix {part!r}: {v!r} is not a number") from None
-            if not math.isfinite(x):
-                raise InvalidParameter(f"--fix {part!r}: {v!r} must be finite")
-            out[k] = x
+            out[k] = finite_float(v, f"--fix {part!r}: {v!r}")
     return out
 
 
