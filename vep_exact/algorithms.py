@@ -8,8 +8,8 @@ as methods (``ctx.findroot``, ``ctx.series_sum``); every stopping rule
 lives here, one per algorithm, scaled by the context's ``eps``:
 
 * :func:`findroot` stops when two consecutive safeguarded Newton steps are
-  below ``tol |x|`` (``tol = 4 eps`` by default), or when the bracket has
-  shrunk to ``2 tol |x|``, or where f = 0 exactly.  Newton converges
+  below ``tol |x|`` (``tol = 4 eps`` by default; a bracket shrunk to
+  ``2 tol |x|`` counts as such a step), or where f = 0 exactly.  Newton converges
   quadratically, so the error left after the second small step is far below
   ``tol``.
 * :func:`series_sum` stops when a term is below ``eps / 8`` of the partial
@@ -108,9 +108,11 @@ def findroot(ctx, f, lo, hi, *, df=None, x0=None, increasing=True, tol=None, max
         xn = ctx.where(root, x, xn)
         small = np.asarray(ctx.fabs(xn - x) <= tol * ctx.fabs(xn), dtype=bool) | tiny | root
         x = xn
+        # a bracket narrower than the tolerance counts like a small step: the iteration still has to be
+        # quiet twice (a Newton step from the bracket's end then lands on the root, not just near it)
         narrow = np.asarray(hi - lo <= 2 * tol * ctx.fabs(x), dtype=bool)
-        quiet = np.where(small, quiet + 1, 0)
-        if np.all((quiet >= 2) | narrow | root):
+        quiet = np.where(small | narrow, quiet + 1, 0)
+        if np.all((quiet >= 2) | root):
             return x
     raise NoConvergence(f"{what} did not converge in {maxiter} iterations")
 

@@ -128,3 +128,30 @@ def test_register_refuses_what_is_no_family():
     with pytest.raises(InvalidParameter, match="own kind"):
         families.register("other", PowerLaw)
 
+
+
+def test_moduli_and_creep_through_the_generic_fallbacks(clipped_square):
+    """The new family writes no cycle, moduli or creep code: the protocol's generic routes (quadrature in s,
+    quadrature in log w) give the same numbers as the power law's closed forms, which it equals below U_Y."""
+    from vep_exact import Material
+    from vep_exact.creep import creep
+    from vep_exact.cycle_moduli import moduli
+
+    new = Material(2.0, 0.3, families.make("clipped_square", U_Y=0.5))
+    ref = Material(2.0, 0.3, PowerLaw(0.5, 2))
+    gamma = [0.1, 0.6, 1.5]   # the generic route stops where U_m is within 64 ulp of U_Y (gamma/U_Y >~ 8 here)
+    a, b = moduli(new, gamma, omega=1.5), moduli(ref, gamma, omega=1.5)
+    np.testing.assert_allclose(np.asarray(a.storage, float), np.asarray(b.storage, float), rtol=1e-12)
+    np.testing.assert_allclose(np.asarray(a.loss, float), np.asarray(b.loss, float), rtol=1e-12)
+    assert np.all(np.asarray(a.storage_error, float) <= 1e-10 * np.asarray(a.storage, float))
+    times = [0.0, 0.05, 0.4, 3.0]
+    for sigma in (0.6, 1.5):                      # below and above the yield stress mu U_Y = 1
+        c, d = creep(new, sigma, times), creep(ref, sigma, times)
+        # the generic creep route in float64 (quadrature in log w, then Newton) holds ~1e-10 relative at
+        # long times, the closed form of the power law a few ulp; at 30 digits both agree to the last ones
+        np.testing.assert_allclose(np.asarray(c.U, float), np.asarray(d.U, float), rtol=1e-10, atol=1e-14)
+        np.testing.assert_allclose(np.asarray(c.strain, float), np.asarray(d.strain, float), rtol=1e-9, atol=1e-14)
+        c30 = creep(new, str(sigma), ["0.4", "3"], dps=30)
+        d30 = creep(ref, str(sigma), ["0.4", "3"], dps=30)
+        for x, y in zip(list(c30.strain) + list(c30.U), list(d30.strain) + list(d30.U)):
+            assert abs(x - y) <= 1e-26 * abs(y)

@@ -20,7 +20,27 @@ is a subclass of :class:`YieldFunction` and provides
   for U_y <= v0, in the frame where loading is towards positive U.
 
 The base class builds the whole loading branch (elastic up to U_y, then
-plastic) from those two, once for every family.
+plastic) from those two, once for every family.  Those three are all a new
+family must write; everything else the scenes ask has a generic numerical
+fallback here, which a family overrides where it has a closed form:
+
+=============================================  =========================================================
+scene (module that asks)                       protocol (fallback in this module)
+=============================================  =========================================================
+legs, strain histories (shear, stitch)         ``loading``, ``loading_strain`` (from the two above)
+periodic cycle, moduli (cycle, cycle_moduli)   ``moduli_parametrisation(ctx)`` (``GenericParametrisation``:
+                                               eq. (C) and the G', G'' integrands by quadrature in s);
+                                               ``abrupt`` with ``abrupt_cycle``, ``abrupt_moduli``
+amplitude sweeps (amplitude_interpolant)       ``interpolates_moduli``, ``small_amplitude_exponent()``
+asymptotes                                     ``small_amplitude_law(ctx)``, ``large_amplitude_closed_form``,
+                                               ``finite_loss_asymptote``
+creep (creep)                                  ``creep_plastic_segment`` (quadrature in log w,
+                                               :mod:`.creep_quadrature`), ``creep_above_saturation``,
+                                               ``one_minus_h_near_saturation(ctx)``
+stress oscillation (stress_history)            ``stress_oscillation_half`` (ODE, :mod:`.stress_ode`),
+                                               ``loading_h_function``, ``h_analytic_at_zero``,
+                                               ``stress_oscillation_rtol``
+=============================================  =========================================================
 
 Conventions: U and the strains are the paper's *scalar* strain (twice the
 tensor component epsilon_12 measured by a Couette rheometer); all thresholds
@@ -49,6 +69,15 @@ class YieldFunction:
     #: True when h stays 1 above U_Y (U above saturation stays put under loading);
     #: False when h > 1 there (U relaxes back to U_Y from above)
     clipped = True
+    #: True when h jumps from 0 to 1 at U_y = U_Y (eq. ``eq:hHeaviside``): loading reaches U_Y at a finite
+    #: strain and the plastic branch is the single point U_Y; the periodic cycle and its moduli are then the
+    #: closed forms :meth:`abrupt_cycle` and :meth:`abrupt_moduli`, creep and stress oscillation have theirs
+    abrupt = False
+    #: whether float64 sweeps of many amplitudes may go through the verified interpolant of
+    #: :mod:`vep_exact.amplitude_interpolant` (its models need the closed-form parametrisation of a family)
+    interpolates_moduli = False
+    #: False when int_{U_y}^{U_Y} Lp dU diverges, so that G'' has no 1/gamma^2 term at large amplitude
+    finite_loss_asymptote = True
 
     # -- thresholds as numbers of a context (the parameters as given are the attributes U_Y, U_y)
     def U_Y_in(self, ctx):
@@ -81,9 +110,6 @@ class YieldFunction:
 
     # -- stress-controlled scenes (creep, stress histories, stress oscillation): the generic fallbacks,
     #    which a family overrides where it has a closed form
-    #: True when h jumps from 0 to 1 at U_y = U_Y (eq. ``eq:hHeaviside``): loading reaches U_Y at a
-    #: finite strain and the plastic branch is the point U_Y
-    abrupt = False
 
     def creep_plastic_segment(self, fr, ctx):
         """The plastic loading segment of a creep, t = lambda int dU/((s - U)(1 - h(U))).
@@ -203,15 +229,6 @@ class YieldFunction:
 
     # ---- oscillating shear: the periodic cycle, its moduli and their asymptotes (vep_exact.cycle,
     # vep_exact.cycle_moduli, vep_exact.asymptotes ask these; a family overrides where it has a closed form)
-
-    #: True when h jumps from 0 to 1 at U_Y, so that the plastic branch is the single point U = U_Y: the
-    #: periodic cycle and its moduli are then the closed forms :meth:`abrupt_cycle` and :meth:`abrupt_moduli`
-    abrupt = False
-    #: whether float64 sweeps of many amplitudes may go through the verified interpolant of
-    #: :mod:`vep_exact.amplitude_interpolant` (its models need the closed-form parametrisation of a family)
-    interpolates_moduli = False
-    #: False when int_{U_y}^{U_Y} Lp dU diverges, so that G'' has no 1/gamma^2 term at large amplitude
-    finite_loss_asymptote = True
 
     def moduli_parametrisation(self, ctx):
         """The plastic loading branch in the variable s = log((U_Y - U)/(U_Y - U_y)) in which eq. (C) of the

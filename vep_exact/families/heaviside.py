@@ -71,12 +71,11 @@ class Heaviside(YieldFunction):
     kind = "heaviside"
     parameters = ("U_Y",)
     clipped = True
+    #: h jumps from 0 to 1 at U_Y (see :attr:`YieldFunction.abrupt`)
+    abrupt = True
 
     def __post_init__(self):
         check_positive("U_Y", self.U_Y)
-
-    #: h jumps from 0 to 1 at U_Y (see :attr:`YieldFunction.abrupt`)
-    abrupt = True
 
     def stress_oscillation_half(self, load, u0, ctx):
         """The half period under s0 sin(w t) in closed form (eq. ``eq:hHeaviside``,
@@ -105,7 +104,6 @@ class Heaviside(YieldFunction):
         return ctx.where(v1 > v0, ctx.inf + 0 * v0, 0 * v0)
 
     # ---- oscillating shear: the cycle, its moduli and their large-amplitude coefficients in closed form
-    abrupt = True
 
     def abrupt_cycle(self, gamma, ctx):
         """(U_m, Lp_m): U_m = min(gamma, U_Y) (eq. (C)), and the plastic strain 2 (gamma - U_Y) of the up-leg."""

@@ -237,7 +237,16 @@ def _power_loading_below(x0, d, n, ctx):
     s0 = ctx.where(far, s_far, ctx.log1p(-x_near))
     lo = -P * (nc if float(n) > 1 else 1)
     s = ctx.findroot(g, lo, 0 * P, df=dg, x0=s0, increasing=True, what=f"power-law loading (n={n})")
-    return -ctx.expm1(s)
+    x = -ctx.expm1(s)
+    # below z = x^n = 1/2 the variable s carries x only to a few ulp (dx/x = (1 - x)/x ds): one Newton step
+    # in x itself, d phi/dx = 1/(1 - x^n), gives x to the rounding of phi there (phi = x F(z), F = 1 + z H:
+    # well conditioned); above, s keeps 1 - x to full accuracy and x is left as it is
+    inA = np.asarray(x < table.x_h, dtype=bool)
+    if np.any(inA):
+        xA = ctx.where(inA, x, 0 * x)
+        fA = table.evaluate_x(0, xA)[0]
+        x = ctx.where(inA, xA + (P - fA) * (1 - ctx.power(xA, nc)), x)
+    return x
 
 
 def _power_loading(x0, d, n, ctx):

@@ -212,6 +212,21 @@ class PowerStrain:
                 return total
         raise NoConvergence("power-law series did not converge")  # pragma: no cover
 
+    def _series_H(self, K, z, alpha):
+        """H(z) = (F(z) - 1/alpha)/z = sum_{k>=1} z^(k-1)/(alpha + n k), 0 <= z <= 1/2 (positive terms)."""
+        ctx = K.ctx
+        total = 0 * z + 1 / (alpha + K.n)
+        zk = 0 * z + 1
+        eps = float(self.tol) * 0.01
+        # the stopping rule of _series_F (the representation's target, not the context's eps)
+        for k in range(2, 100000):
+            zk = zk * z
+            term = zk / (alpha + K.n * k)
+            total = total + term
+            if np.all(np.asarray(ctx.fabs(term) <= eps * ctx.fabs(total), dtype=bool)):
+                return total
+        raise NoConvergence("power-law series did not converge")  # pragma: no cover
+
     def _build(self, kind, K):
         """The representation of f0 (kind 0) or f1 (kind 1) in the build context of K; records its bound."""
         ctx = K.ctx
@@ -219,8 +234,9 @@ class PowerStrain:
         alpha = 1 + 0 * n if kind == 0 else n + 2
         c = alpha * b
         tol = self.tol
-        # A: F(z) on z = (t + 1)/4
-        aA = _chebfit(lambda t: self._series_F(K, (t + 1) / 4, alpha), ctx, tol)
+        # A: F(z) = 1/alpha + z H(z), H on z = (t + 1)/4 (the leading term exact, so that f = x^alpha/alpha
+        # to the rounding of x where z is small, as the series itself gives)
+        aA = _chebfit(lambda t: self._series_H(K, (t + 1) / 4, alpha), ctx, tol)
         CA, dA, sA = _trim(list(aA), tol * 0.1, ctx)
         # F >= F(0) = 1/alpha: the relative bound of region A
         bound = (sA * (tol + self.u_coef) + dA) * float(alpha)
@@ -432,7 +448,7 @@ class PowerStrain:
         if np.any(inA):
             zA = z[inA]
             v[inA] = 1 - zA
-            F = self._series(part, "A", 4 * zA - 1)
+            F = 1 / part["alpha"] + zA * self._series(part, "A", 4 * zA - 1)
             xA = x[inA]
             f[inA] = xA * F if kind == 0 else xA * xA * zA * F
         inB = ~inA
