@@ -77,7 +77,7 @@ def _gamma_array(gamma, ctx):
         if f <= 0:
             raise InvalidParameter(f"gamma={v!r} must be > 0 (a strain amplitude)")
         fl.append(f)
-    if ctx.is_mp:
+    if ctx.is_mp:  # mp reads each amplitude as given (a str keeps its digits); float64 takes the floats
         arr = ctx.array([v if not isinstance(v, (np.floating,)) else float(v) for v in vals])
     else:
         arr = np.asarray(fl, dtype=float)

@@ -104,7 +104,7 @@ def harmonics(cycle_or_material, gamma=None, omega=1, nmax=15, ctx=None, dps=Non
     # switch phases on the up-leg
     cuts = sorted({-math.pi / 2, math.pi / 2} | {float(c.omega * t) for t in c.switch_times
                                                   if -math.pi / 2 < float(c.omega * t) < math.pi / 2})
-    if ctx.is_mp:
+    if ctx.is_mp:  # mp: mpmath quadrature split at the switches; float64: fixed Gauss rules below
         m = ctx.mp
 
         def sig(th):
@@ -179,7 +179,7 @@ def lissajous(cycle_or_material, gamma=None, omega=1, points=256, ctx=None, dps=
         raise InvalidParameter(f"points={points!r} must be >= 2")
     T = float(c.period)
     t = np.arange(n) * T / n
-    if c.ctx.is_mp:
+    if c.ctx.is_mp:  # the sample times at the working precision (k T / n rounded once, not in float64)
         t = c.ctx.array([c.period * k / n for k in range(n)])
     _, e, U, s = c.sample(t)
     rate = c.gamma * c.omega * c.ctx.cos(c.omega * t)
@@ -227,6 +227,7 @@ def srfs(material, rate_amplitude, omegas, ctx=None, dps=None):
         r = moduli(material, float(gg), omega=float(o), ctx=ctx)
         G1.append(r.storage)
         G2.append(r.loss)
+    # object arrays keep mp numbers as they are; float64 results become a float array
     return {"omega": om, "gamma": gam, "storage": np.array(G1, dtype=object if ctx.is_mp else float),
             "loss": np.array(G2, dtype=object if ctx.is_mp else float),
             "rescaled_omega": om / (float(rate_amplitude) / material.U_Y)}

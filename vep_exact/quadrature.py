@@ -256,6 +256,7 @@ def _graded_ratios(n, ctx):
         (xf, _), (xc, _) = _rules(ctx, level)
         return (len(xf), len(xc))
 
+    # the ratios depend on the precision only through the node counts in mp (one cache entry per dps)
     return _graded_ratio_cache(float(n), None if not ctx.is_mp else ctx.dps, counts(0), counts(1), counts(-1))
 
 
