@@ -362,7 +362,7 @@ def write_performance(rows, mem, imp, path, cmd, elapsed):
         + (f"`python -X importtime`: {imp['importtime_cumulative'] * 1e3:.1f} ms cumulative for the package itself "
            "(its `__init__` is lazy: numpy and the modules load on first use of a name). "
            if imp['importtime_cumulative'] is not None else "")
-        + (f"First use, `vep_exact.Material; vep_exact.Linear` (loads numpy, material, yielding): "
+        + (f"First use, `vep_exact.Material; vep_exact.Linear` (loads numpy, material, the families): "
            f"{imp['first_use'] * 1e3:.0f} ms; `from vep_exact.cycle_moduli import moduli`: "
            f"{imp['oscillation'] * 1e3:.0f} ms (start-up subtracted). " if 'first_use' in imp else "")
         + ("Heavy modules imported: " + ", ".join(imp["heavy_modules"]) + "." if imp["heavy_modules"]
