@@ -26,9 +26,9 @@ from functools import lru_cache
 import numpy as np
 
 from . import algorithms as _algorithms
-from .errors import InvalidParameter
+from .errors import InvalidParameter, shown
 
-__all__ = ["FLOAT64", "Float64Context", "MPContext", "mp", "as_context", "MIN_DPS", "MAX_DPS"]
+__all__ = ["FLOAT64", "Float64Context", "MPContext", "mp", "as_context", "MIN_DPS", "MAX_DPS", "MAX_WORK_DPS"]
 
 MIN_DPS = 15
 MAX_DPS = 5000
@@ -302,14 +302,20 @@ class MPContext(_Algorithms):
 FLOAT64 = Float64Context()
 
 
-def _check_dps(dps) -> int:
+#: the working precision the library itself may use above a user's MAX_DPS digits (guard digits, thresholds
+#: refined at twice the digits): a context asked of :func:`mp` by the library, never a user's limit
+MAX_WORK_DPS = 2 * MAX_DPS + 100
+
+
+def _check_dps(dps, limit=MAX_DPS) -> int:
     if isinstance(dps, bool) or not isinstance(dps, (int, np.integer)):
-        raise InvalidParameter(f"dps={dps!r} must be an integer number of decimal digits")
+        raise InvalidParameter(f"dps={shown(dps)} must be an integer number of decimal digits")
     dps = int(dps)
     if dps < MIN_DPS:
         raise InvalidParameter(f"dps={dps} must be >= {MIN_DPS} (use the float64 context below that)")
-    if dps > MAX_DPS:
-        raise InvalidParameter(f"dps={dps} must be <= {MAX_DPS}")
+    if dps > limit:
+        raise InvalidParameter(f"dps={dps} must be <= {MAX_DPS}" if limit == MAX_DPS else
+                               f"dps={dps}: the working precision must be <= {limit} digits")
     return dps
 
 
@@ -319,18 +325,27 @@ def _mp_cached(dps: int) -> MPContext:
 
 
 def mp(dps: int) -> MPContext:
-    """The arbitrary-precision context at ``dps`` decimal digits (cached per dps)."""
-    return _mp_cached(_check_dps(dps))
+    """The arbitrary-precision context at ``dps`` decimal digits (cached per dps).
+
+    A user asks at most :data:`MAX_DPS` digits: every public function checks its ``dps`` or ``ctx``
+    against that limit (:func:`as_context`).  The library's own working contexts carry guard digits
+    above a user's precision, so this constructor accepts up to :data:`MAX_WORK_DPS`.
+    """
+    return _mp_cached(_check_dps(dps, MAX_WORK_DPS))
 
 
 def as_context(ctx=None, dps=None):
-    """Resolve the ``ctx`` / ``dps`` arguments of a public function to a context."""
+    """Resolve the ``ctx`` / ``dps`` arguments of a public function to a context (at most MAX_DPS digits)."""
     if ctx is not None and dps is not None:
         raise InvalidParameter("give either ctx or dps, not both")
     if dps is not None:
-        return mp(dps)
+        return _mp_cached(_check_dps(dps))
     if ctx is None:
         return FLOAT64
-    if isinstance(ctx, (Float64Context, MPContext)):
+    if isinstance(ctx, Float64Context):
+        return ctx
+    if isinstance(ctx, MPContext):
+        if ctx.dps > MAX_DPS:
+            raise InvalidParameter(f"ctx=mp(dps={ctx.dps}) must have dps <= {MAX_DPS}")
         return ctx
     raise InvalidParameter(f"ctx={ctx!r} must be FLOAT64 or mp(dps)")

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import ast
 import math
+from fractions import Fraction
 from dataclasses import dataclass
 
 from .errors import InvalidParameter
@@ -23,6 +24,8 @@ __all__ = ["parse_formula", "compile_formula", "CompiledFormula", "MAX_FORMULA_L
 
 MAX_FORMULA_LENGTH = 500
 _MAX_NODES = 400
+#: numbers of a formula (literals, powers of numbers, their products) stay within 1e-300 .. 1e300 in magnitude
+_MAX_EXP10 = 300
 #: functions a formula may call, with their allowed argument counts
 ALLOWED_FUNCTIONS = {
     "Abs": (1, 1), "Min": (2, 16), "Max": (2, 16), "exp": (1, 1), "log": (1, 1), "sqrt": (1, 1),
@@ -75,9 +78,13 @@ def parse_formula(text, symbol=None):
             raise bad(f"the constant {v!r} is not allowed")
         seg = ast.get_source_segment(src, node) or repr(v)
         if isinstance(v, float) and not math.isfinite(v):
-            raise bad(f"the number {seg} is too large")
+            raise bad(f"the number {seg} is too large (at most 1e{_MAX_EXP10} in magnitude)")
         if isinstance(v, int) and abs(v) > 10 ** 100:
-            raise bad(f"the number {seg} is too large")
+            raise bad(f"the number {seg} is too large (an integer literal is at most 1e100)")
+        if isinstance(v, float) and v != 0 and abs(v) < 10.0 ** -_MAX_EXP10:
+            raise bad(f"the number {seg} is too small (a non-zero number is at least 1e-{_MAX_EXP10} in magnitude)")
+        if isinstance(v, float) and v == 0 and Fraction(seg.replace("_", "")) != 0:
+            raise bad(f"the number {seg} is too small (a non-zero number is at least 1e-{_MAX_EXP10} in magnitude)")
         return sp.Rational(seg.replace("_", "")) if isinstance(v, float) else sp.Integer(v)
 
     def power(b, e):
@@ -86,8 +93,8 @@ def parse_formula(text, symbol=None):
                 bf, ef = abs(complex(b)), float(e)
             except (TypeError, ValueError):
                 raise bad("a power of numbers that is not real") from None
-            if bf > 0 and abs(ef * math.log10(bf)) > 300:
-                raise bad("a power of numbers that is too large")
+            if bf > 0 and abs(ef * math.log10(bf)) > _MAX_EXP10:
+                raise bad(f"a power of numbers that is too large or too small (beyond 1e+-{_MAX_EXP10})")
         elif e.is_number and abs(float(e)) > 1e4:
             raise bad(f"the exponent {e} is too large (at most 1e4)")
         return b ** e
@@ -240,6 +247,11 @@ def compile_formula(formula) -> CompiledFormula:
         raise InvalidParameter(f"formula={formula!r} must be a string or a sympy expression")
     if not expr.free_symbols:
         raise InvalidParameter(f"custom yield function {text!r} does not depend on U")
+    limit = 10 ** _MAX_EXP10   # a constant of the expression beyond 1e+-300 (products of literals): refused,
+    for q in expr.atoms(sp.Rational):   # never printed (Python refuses to print integers of 4300 digits)
+        if abs(q.p) > limit * abs(q.q) or (q.p != 0 and abs(q.p) * limit < abs(q.q)):
+            raise InvalidParameter(f"custom yield function {text[:60]!r}: a constant beyond 1e+-{_MAX_EXP10} "
+                                   f"in magnitude (numbers must stay within 1e-{_MAX_EXP10} .. 1e{_MAX_EXP10})")
     try:
         numpy_h = numpy_function(expr, [Usym])
         mp_h = mp_function(expr, [Usym])

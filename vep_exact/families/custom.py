@@ -55,9 +55,13 @@ from .base import YieldFunction
 
 from ..formula import ALLOWED_FUNCTIONS, MAX_FORMULA_LENGTH, parse_formula  # noqa: F401 (re-exported)
 
-__all__ = ["CustomYield", "parse_formula", "MAX_FORMULA_LENGTH", "ALLOWED_FUNCTIONS"]
+__all__ = ["CustomYield", "MAX_CUSTOM_DPS", "parse_formula", "MAX_FORMULA_LENGTH", "ALLOWED_FUNCTIONS"]
 
 _GRID_MAX = 1e6
+#: the smallest saturation yield U_Y of a user formula: a float64 U_Y (and U_Y^2) stays a normal number
+_SCALE_MIN = 1e-150
+#: the most digits a custom yield function computes (it works at up to 4 dps + 50 digits inside)
+MAX_CUSTOM_DPS = 1000
 _FLOAT_PATH_DPS = 20
 _VALIDATION_DPS = 30
 
@@ -171,7 +175,18 @@ class CustomYield(YieldFunction):
                 break
             prev, prev_v = x, v
         if hit is None:
-            raise self._fail(f"h never reaches 1 for 0 <= U <= {_GRID_MAX:g} (h({_GRID_MAX:g}) = {m.nstr(v, 8)})")
+            raise self._fail(f"h never reaches 1 for 0 <= U <= {_GRID_MAX:g} "
+                             f"({'1 - ' if v > 0.5 else ''}h({_GRID_MAX:g}) = {m.nstr(1 - v if v > 0.5 else v, 3)})")
+        if prev == 0.0:
+            # h reaches 1 below the grid's first point: the model is scale-free (it depends on U/U_Y only),
+            # so look for the decade of U_Y downwards, to the smallest normal float64 scale
+            lo = hit
+            while f(m.mpf(lo)) >= 1:
+                hit, lo = lo, lo / 1024
+                if lo < _SCALE_MIN:
+                    raise self._fail(f"h reaches 1 below U = {_SCALE_MIN:g} (h({hit:.3g}) = 1): "
+                                     f"the saturation yield U_Y must be >= {_SCALE_MIN:g}")
+            prev = lo
         self._UY_bracket = (prev, hit)
         m2 = self._ctx(2 * _VALIDATION_DPS)   # twice the digits: U_Y to full precision when h'(U_Y) = 0
         UY = m.mpf(self._bisect_UY(m2, prev, hit, self._fn(m2)))
@@ -324,6 +339,10 @@ class CustomYield(YieldFunction):
     def _work(self, ctx):
         """(private mpmath context for the computation, output converter)."""
         if ctx.is_mp:  # 10 guard digits over the context's; float64: 20 digits, rounded once at the end
+            if ctx.dps > MAX_CUSTOM_DPS:
+                raise InvalidParameter(f"dps={ctx.dps}: a custom yield function computes at most "
+                                       f"{MAX_CUSTOM_DPS} digits (its quadratures and thresholds work at up "
+                                       "to four times the digits asked)")
             return self._ctx(ctx.dps + 10), ctx.mp.mpf
         return self._ctx(_FLOAT_PATH_DPS), float
 
@@ -359,7 +378,11 @@ class CustomYield(YieldFunction):
         if b <= a:
             return wm.zero
         pts = [a] + self._s_breaks(wm, UY, sign, a, b) + [b]
-        return wm.quad(g, pts)
+        # scale-free (the model depends on U/U_Y only): g/U_Y in t = s + log U_Y (w = U_Y e^-t) is of order 1
+        # at every U_Y; mpmath's quad stops on an absolute error, so an integrand of order U_Y = 1e-100 was
+        # accepted after its first level (U off in the 14th digit, a float64 leg of the wrong sign)
+        shift = -wm.log(UY)
+        return UY * wm.quad(lambda t: g(t + shift) / UY, [p - shift for p in pts])
 
     def _strain_one(self, v0, v1, wm):
         UY = self._thresholds(wm)[1]
@@ -382,7 +405,8 @@ class CustomYield(YieldFunction):
         s0 = -wm.log(abs(v0 - UY))
         s1 = -wm.log(abs(v1 - UY))
         # extra digits for the cancellation in 1 - h near U_Y
-        extra = int(max(float(s0), float(s1)) / math.log(10)) + 5
+        # (s counts from -log U_Y: the model is scale-free, only w/U_Y = e^-s/U_Y costs digits)
+        extra = int((max(float(s0), float(s1)) + math.log(float(UY))) / math.log(10)) + 5
         hm = self._ctx(wm.dps + max(extra, 0))
         UYh = self._thresholds(hm)[1]
         g = self._g(hm, UYh, sign)
@@ -415,7 +439,7 @@ class CustomYield(YieldFunction):
         s0 = -wm.log(abs(v0 - UY))
         # beyond s_max, U = U_Y to the target precision
         s_max = max(s0, -wm.log(UY)) + math.log(10) * (target_dps + 5)
-        extra = int(float(s_max) / math.log(10)) + 5
+        extra = int((float(s_max) + math.log(float(UY))) / math.log(10)) + 5   # as in _strain_one
         hm = self._ctx(wm.dps + extra)
         UYh = self._thresholds(hm)[1]
         g = self._g(hm, UYh, sign)

@@ -1,0 +1,132 @@
+"""Bad or extreme inputs of the Python API probed from outside: no confident wrong answer.
+
+Each class of defect has its test, named after what it checks: a refusal is one line naming the value as
+the user wrote it, the rule and the limit; a number is right at every absolute scale (the model depends on
+U/U_Y and sigma/(mu U_Y) only) or refused naming the limit.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from vep_exact import CustomYield, Heaviside, InvalidParameter, Linear, Material, PowerLaw, leg
+from vep_exact.context import MAX_DPS, as_context, mp
+from vep_exact.errors import MAX_POINTS, check_count, check_positive, check_range, check_real, check_size, shown
+
+
+def _one_line(exc):
+    msg = str(exc.value)
+    assert "\n" not in msg
+    return msg
+
+
+# ---- the validation layer
+def test_messages_show_numpy_scalars_as_the_numbers_they_hold():
+    with pytest.raises(InvalidParameter) as exc:
+        check_positive("gamma", np.float64(0.0))
+    assert _one_line(exc) == "gamma=0.0 must be > 0"
+    assert shown(np.float32(2.5)) == "2.5" and shown("1e-400") == "'1e-400'"
+
+
+def test_strings_are_checked_exactly_not_through_a_float():
+    assert check_positive("U_Y", "1e-400") == 0.0          # positive, although it rounds to 0.0
+    for bad, rule in (("-1e-400", "> 0"), ("0e5", "> 0"), ("inf", "finite"), ("nan", "finite"), ("x", "real")):
+        with pytest.raises(InvalidParameter, match=rule):
+            check_positive("U_Y", bad)
+    with pytest.raises(InvalidParameter, match="beyond the float range"):
+        check_real("x", "1e400")
+
+
+def test_heaviside_of_a_string_below_the_float_range_at_high_precision():
+    yf = Heaviside("1e-400")
+    U = leg(yf, 0, "3e-400", dps=50)                        # loads to U_Y = 1e-400 exactly
+    assert U == mp(50).mpf("1e-400")
+    U = leg(yf, 0, "0.5e-400", dps=50)
+    assert U == mp(50).mpf("0.5e-400")
+
+
+def test_check_range_names_the_bound_broken():
+    with pytest.raises(InvalidParameter) as exc:
+        check_range("n", 300, 1, 200)
+    assert _one_line(exc) == "n=300 must be <= 200"
+    with pytest.raises(InvalidParameter, match="must be > 0"):
+        check_range("x", 0, 0, lo_open=True)
+
+
+def test_sizes_are_capped_with_the_limit_named():
+    with pytest.raises(InvalidParameter) as exc:
+        check_count("strain", MAX_POINTS + 1)
+    assert str(MAX_POINTS) in _one_line(exc)
+    assert check_size("strain", [1.0, 2.0]) == [1.0, 2.0]
+
+
+# ---- precision: the user's limit, not the library's guard digits
+def test_dps_limit_names_the_digits_the_user_asked():
+    with pytest.raises(InvalidParameter) as exc:
+        leg(Heaviside(1.0), 0, 1.0, dps=MAX_DPS + 1)
+    assert _one_line(exc) == f"dps={MAX_DPS + 1} must be <= {MAX_DPS}"
+    with pytest.raises(InvalidParameter, match=f"dps <= {MAX_DPS}"):
+        as_context(mp(MAX_DPS + 1))
+
+
+def test_dps_at_the_limit_is_accepted():
+    # the user may ask MAX_DPS digits; the library's working contexts may carry guard digits above them
+    U = leg(PowerLaw(1, 2), 0, 1, ctx=mp(MAX_DPS))
+    m = mp(MAX_DPS).mp
+    assert abs(U - m.tanh(1)) < m.mpf(10) ** -(MAX_DPS - 2)
+
+
+def test_custom_precision_is_capped_with_the_limit_named():
+    from vep_exact.families.custom import MAX_CUSTOM_DPS
+
+    yf = CustomYield("Min(1, Abs(U)/0.3)")
+    with pytest.raises(InvalidParameter) as exc:
+        leg(yf, 0, "0.03", dps=MAX_CUSTOM_DPS + 1)
+    assert f"at most {MAX_CUSTOM_DPS} digits" in _one_line(exc)
+
+
+# ---- the custom family: messages and scale
+def test_custom_h_never_reaching_one_shows_how_far_it_stays():
+    with pytest.raises(InvalidParameter) as exc:
+        CustomYield("Abs(U)/(1e-10 + Abs(U))")
+    msg = _one_line(exc)
+    assert "1 - h(1e+06) = 1.0e-16" in msg and "= 1.0)" not in msg
+
+
+@pytest.mark.parametrize("formula, rule", [
+    ("Min(1, Abs(U)*1e-10000)", "at least 1e-300"),
+    ("Min(1, Abs(U)*1e4000)", "at most 1e300"),
+    ("Min(1, Abs(U)*1e-200*1e-200)", "1e-300 .. 1e300"),
+    ("Min(1, Abs(U)*10**(-400))", "beyond 1e+-300"),
+])
+def test_custom_numbers_beyond_the_range_are_refused_naming_it(formula, rule):
+    with pytest.raises(InvalidParameter) as exc:
+        CustomYield(formula)
+    msg = _one_line(exc)
+    assert rule in msg and "int_max_str_digits" not in msg
+
+
+@pytest.mark.parametrize("scale", ["1e-140", "1e-100", "1e-30", "0.3", "1e5"])
+def test_custom_leg_is_scale_free(scale):
+    """U(eps) = U_Y (1 - exp(-eps/U_Y)) for h = |U|/U_Y at every U_Y, float64 and mp (against the closed form)."""
+    yf = CustomYield(f"Min(1, Abs(U)/{scale})")
+    x = float(scale)
+    assert yf.U_Y == x and yf.U_y == 0
+    exact = -math.expm1(-0.1)
+    assert leg(yf, 0, 0.1 * x) / x == pytest.approx(exact, rel=4e-16)
+    m = mp(40).mp
+    U = leg(yf, 0, m.mpf(scale) / 10, dps=40)
+    assert abs(U / m.mpf(scale) + m.expm1(m.mpf("-0.1"))) < m.mpf(10) ** -37
+
+
+def test_custom_shear_at_a_tiny_scale_is_positive_and_saturates():
+    yf = CustomYield("Min(1, Abs(U)/1e-100)")
+    assert leg(yf, 0, 0.1) == pytest.approx(1e-100, rel=1e-15)    # saturated at U_Y, not -1e-75
+
+
+def test_custom_saturation_below_the_float_range_is_refused_naming_the_limit():
+    with pytest.raises(InvalidParameter, match="must be >= 1e-150"):
+        CustomYield("Min(1, Abs(U)/1e-200)")
