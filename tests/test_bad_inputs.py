@@ -411,15 +411,13 @@ def test_creep_eta_zero_str_parameters():
     assert float(r.U[0]) == pytest.approx(0.05, rel=1e-15)
 
 
-def test_cli_creep_eta_zero_is_valid(capsys):
-    """eta = 0 is the instantaneous limit, not a bad input: above yield the flow is instantaneous (rate inf)."""
-    import json
-
+def test_cli_creep_eta_zero_above_yield_is_refused_as_unbounded(capsys):
+    """eta = 0 above the yield stress: the flow is unbounded, refused in one line (exit 2), not printed as inf."""
     from vep_exact.cli import main
 
     code = main(["creep", "--yield", "heaviside", "--U_Y", "0.1", "--mu", "100", "--eta", "0",
                  "--stress", "20", "--time", "0:1:3", "--json"])
-    out = json.loads(capsys.readouterr().out)
-    assert code == 0
-    assert out["long_time_rate"] == "inf" and out["effective_viscosity"] == 0.0
-    assert out["records"][-1]["U"] == pytest.approx(0.1, rel=1e-15)
+    captured = capsys.readouterr()
+    assert code == 2 and captured.out == ""
+    lines = [ln for ln in captured.err.splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith("vep: error:") and "unbounded" in lines[0]

@@ -255,17 +255,31 @@ def test_heaviside_explicit_formulas():
 @pytest.mark.parametrize("name", list(YIELDS))
 def test_eta_to_zero_limit(name):
     yf = YIELDS[name]
-    for ratio in (0.6, 1.4):
-        inst = creep(Material(1.0, 0.0, yf), ratio, [0.0, 1.0])
-        small = creep(Material(1.0, 1e-14, yf), ratio, [1.0])
-        assert inst.U[0] == 0.0
-        assert abs(float(inst.U[1]) - float(small.U[0])) < 1e-12
-        if ratio < 1:
-            assert inst.strain_rate[1] == 0
-            assert abs(float(inst.strain[1]) - float(small.strain[0])) < 1e-9
-        else:
-            assert math.isinf(inst.strain[1]) and math.isinf(inst.strain_rate[1])
-            assert float(inst.effective_viscosity) == 0.0
+    inst = creep(Material(1.0, 0.0, yf), 0.6, [0.0, 1.0])
+    small = creep(Material(1.0, 1e-14, yf), 0.6, [1.0])
+    assert inst.U[0] == 0.0
+    assert abs(float(inst.U[1]) - float(small.U[0])) < 1e-12
+    assert inst.strain_rate[1] == 0
+    assert abs(float(inst.strain[1]) - float(small.strain[0])) < 1e-9
+
+
+@pytest.mark.parametrize("name", list(YIELDS))
+def test_eta_zero_below_yield_is_a_step_with_a_finite_rate(name):
+    """Below the yield stress the jump at t = 0 is a step of U and strain; no rate is infinite."""
+    inst = creep(Material(1.0, 0.0, YIELDS[name]), 0.6, [0.0, 0.0, 1.0])
+    assert np.all(np.isfinite(np.asarray(inst.strain_rate, float))) and inst.strain_rate[0] == 0
+    assert inst.strain[0] == 0 and inst.U[0] == 0 and float(inst.U[2]) == pytest.approx(0.6, rel=1e-15)
+
+
+@pytest.mark.parametrize("name", list(YIELDS))
+def test_eta_zero_at_or_above_yield_is_refused_as_unbounded(name):
+    """sigma >= mu U_Y with eta = 0: the flow is unbounded, said in one line (not inf strain and rate)."""
+    yf = YIELDS[name]
+    for sigma in (1.4, float(yf.U_Y_in(FLOAT64)) if not yf.abrupt else 1.4):
+        with pytest.raises(InvalidParameter) as exc:
+            creep(Material(1.0, 0.0, yf), sigma, [0.0, 1.0])
+        msg = str(exc.value)
+        assert "unbounded" in msg and "eta > 0" in msg and "\n" not in msg
 
 
 @pytest.mark.parametrize("name", ["power1", "power2", "sin2", "power3.5"])

@@ -57,7 +57,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .context import as_context
-from .errors import InvalidParameter, NoConvergence, check_real
+from .errors import InvalidParameter, NoConvergence, check_real, shown
 from .material import Material
 from .stress_segments import (LoadingFrame, Segment, elastic_segment, evaluate_segments, flow_segment,
                               scalar as _sc, stationary_segment, stress_difference)
@@ -74,7 +74,12 @@ class _CreepInfo:
 
 
 def _instant_segments(ctx, yf, mu, sigma, U0, t0):
-    """eta = 0: U jumps at t0 to its final state; the strain jumps by the loading strain."""
+    """eta = 0: U jumps at t0 to its final state; the strain jumps by the loading strain (a step).
+
+    Below the yield stress the final state is elastic-plastic equilibrium, mu U = sigma, and the strain rate
+    is 0 after the step; at or above it (sigma >= mu U_Y in the loading direction) the flow is unbounded,
+    which is refused (InvalidParameter) rather than answered with inf.
+    """
     D = stress_difference(ctx, sigma, mu, U0)
     mu_raw, mu = mu, ctx.convert(mu)   # the raw value for the one-rounding differences, a number for the rest
     info = _CreepInfo()
@@ -102,14 +107,18 @@ def _instant_segments(ctx, yf, mu, sigma, U0, t0):
             final, above = Y, True
         else:
             final, above = sp, False
+        if not above:
+            with np.errstate(divide="ignore"):     # an infinite strain is refused below, not warned of
+                jump = jump + _sc(yf.loading_strain(start, final, ctx))
+            # sigma = mu U_Y exactly and a smooth h: U_Y is reached only after an infinite strain
+            above = not np.isfinite(float(jump))
         if above:
-            jump = ctx.inf
-            info.long_time_rate = d * ctx.inf
-            info.onset_time = t0
-            if yf.abrupt or start >= Y:               # U_Y reached at once, not only asymptotically
-                info.yield_time = t0
+            # sigma - mu U_Y = eta d(eps)/dt > 0 with eta = 0: no finite strain or strain rate answers
+            raise InvalidParameter(
+                f"sigma={shown(sigma)} with eta = 0 is at or above the yield stress mu U_Y = "
+                f"{float(mu) * float(Y):.6g} (from U = {float(U0):.6g} at t = {float(t0):.6g}): the flow is "
+                "unbounded (infinite strain and strain rate); give eta > 0 or a stress below the yield stress")
         else:
-            jump = jump + _sc(yf.loading_strain(start, final, ctx))
             # flow starts at U_y, except for an abrupt h, which needs sigma > mu U_Y
             if final > yf.U_y_in(ctx) or (final == yf.U_y_in(ctx) and not yf.abrupt):
                 info.onset_time = t0
@@ -121,7 +130,9 @@ def _instant_segments(ctx, yf, mu, sigma, U0, t0):
         at0 = tau == 0
         U = ctx.where(at0, U0 + 0 * tau, fU + 0 * tau)
         strain = ctx.where(at0, 0 * tau, fj + 0 * tau)
-        rate = ctx.where(at0, d * ctx.inf + 0 * tau, rate_after + 0 * tau)
+        # the jump at t0 is a step of U and of the strain (the values at t0 are those before it); the
+        # strain rate reported is the one after the step (a Dirac delta at t0 is not a number)
+        rate = rate_after + 0 * tau
         return U, rate, strain
 
     return [Segment("instant", t0, ctx.inf, U0, evaluate, rate_inf=rate_after)], info
