@@ -130,3 +130,36 @@ def test_custom_shear_at_a_tiny_scale_is_positive_and_saturates():
 def test_custom_saturation_below_the_float_range_is_refused_naming_the_limit():
     with pytest.raises(InvalidParameter, match="must be >= 1e-150"):
         CustomYield("Min(1, Abs(U)/1e-200)")
+
+
+# ---- enormous requests: refused up front with the limit named (no memory, no time spent)
+def _huge(n):
+    """A request of n strains that costs nothing to build (a broadcast view)."""
+    return np.broadcast_to(np.float64(0.5), (n,))
+
+
+@pytest.mark.parametrize("call", [
+    lambda n: leg(Linear(1.0, 0.3), 0.0, _huge(n)),
+    lambda n: __import__("vep_exact").imposed_shear(Material(1, 0, Linear(1.0, 0.3)), _huge(n)),
+    lambda n: __import__("vep_exact").startup(Material(1, 1, Linear(1.0, 0.3)), 1.0, _huge(n)),
+    lambda n: __import__("vep_exact").flow_curve(Material(1, 1, Linear(1.0, 0.3)), _huge(n)),
+    lambda n: __import__("vep_exact").strain_history(Linear(1.0, 0.3), range(n)),
+    lambda n: __import__("vep_exact.creep").creep.creep(Material(1, 1, Linear(1.0, 0.3)), 0.5, _huge(n)),
+], ids=["leg", "imposed_shear", "startup", "flow_curve", "strain_history", "creep"])
+def test_enormous_requests_are_refused_naming_the_limit(call):
+    with pytest.raises(InvalidParameter) as exc:
+        call(10 ** 7)
+    assert f"at most {MAX_POINTS}" in _one_line(exc)
+
+
+def test_stress_history_steps_are_capped():
+    from vep_exact.stress_history import MAX_STEPS, stress_history
+
+    with pytest.raises(InvalidParameter, match=f"at most {MAX_STEPS}"):
+        stress_history(Material(1, 1, Linear(1.0, 0.3)), [(k, 0.1) for k in range(MAX_STEPS + 1)], [1.0])
+
+
+def test_non_finite_strain_message_shows_the_value():
+    with pytest.raises(InvalidParameter) as exc:
+        leg(Linear(1.0, 0.3), 0.0, np.float64("nan"))
+    assert _one_line(exc) == "increment=nan must be finite"

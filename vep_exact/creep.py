@@ -57,7 +57,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .context import as_context
-from .errors import InvalidParameter, NoConvergence, check_real, shown
+from .errors import InvalidParameter, NoConvergence, check_real, check_size, shown
 from .material import Material
 from .stress_segments import (LoadingFrame, Segment, elastic_segment, evaluate_segments, flow_segment,
                               scalar as _sc, stationary_segment, stress_difference)
@@ -219,6 +219,7 @@ def creep_segments(material: Material, sigma, U0, ctx, t0=0):
 
 
 def _check_times(times, ctx, name="times"):
+    check_size(name, times)          # at most MAX_POINTS times, refused before any conversion
     arr = np.atleast_1d(np.asarray(times, dtype=object))
     try:
         f = np.array([float(x) for x in arr.reshape(-1)], dtype=float)

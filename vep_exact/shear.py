@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .context import as_context
-from .errors import InvalidParameter, NoConvergence, check_positive, check_real
+from .errors import InvalidParameter, NoConvergence, check_positive, check_real, check_size, shown
 from .material import Material
 from .families import YieldFunction
 
@@ -34,14 +34,16 @@ def _yield_of(obj) -> YieldFunction:
 
 
 def _finite_array(name, values, ctx):
-    """``values`` (number, str, list or array) as numbers of ``ctx``, or InvalidParameter if not finite reals."""
+    """``values`` (number, str, list or array) as numbers of ``ctx``, or InvalidParameter if not finite reals
+    or more than :data:`~vep_exact.errors.MAX_POINTS` of them (refused before any conversion)."""
+    check_size(name, values)
     try:
         arr = ctx.array(values)
         f = np.asarray(ctx.to_float(arr), dtype=float)
     except (TypeError, ValueError, ArithmeticError) as exc:
         raise InvalidParameter(f"{name}={values!r} must be a real number or an array of real numbers ({exc})") from None
     if not np.all(np.isfinite(f)):
-        raise InvalidParameter(f"{name} must be finite (got {values!r})")
+        raise InvalidParameter(f"{name}={shown(values)} must be finite")
     return arr
 
 

@@ -31,7 +31,7 @@ from __future__ import annotations
 import numpy as np
 
 from .context import as_context
-from .errors import InvalidParameter, check_real
+from .errors import InvalidParameter, check_real, check_size
 from .segments import ELASTIC, PLASTIC, Path, Segment
 
 __all__ = ["strain_history", "leg_segments", "evaluate", "turning_states", "half_cycle_map"]
@@ -118,6 +118,8 @@ def strain_history(yield_function, turning_points, U0=0, ctx=None, *, dps=None) 
     """
     yf = _yf(yield_function)
     ctx = as_context(ctx, dps)
+    if not isinstance(turning_points, (str, bytes)) and hasattr(turning_points, "__len__"):
+        check_size("turning_points", turning_points)        # refused before any work, the limit named
     pts = list(turning_points) if not isinstance(turning_points, (str, bytes)) else None
     if pts is None or len(pts) < 2:
         raise InvalidParameter("turning_points must hold at least two strains (a start and one turning point)")

@@ -22,8 +22,11 @@ import numpy as np
 
 from .context import as_context
 from .creep import _check_material, _check_stress, _check_times, creep_segments
-from .errors import InvalidParameter, check_positive, check_real
+from .errors import InvalidParameter, check_count, check_positive, check_real
 from .stress_segments import SineStress, evaluate_segments
+
+#: the most stress steps of one history (each is a creep solved from the state the previous one left)
+MAX_STEPS = 10_000
 
 __all__ = ["stress_history", "recovery", "StressHistoryResult", "StepInfo", "stress_oscillation",
            "StressOscillationResult"]
@@ -74,6 +77,8 @@ def _normalise_steps(steps):
     """Steps as a list of (t_start, t_end or None, sigma) with zero-stress gaps filled in."""
     if isinstance(steps, (str, bytes)) or not hasattr(steps, "__iter__"):
         raise InvalidParameter("steps must be a list of (t_start, sigma) or (t_start, t_end, sigma)")
+    if hasattr(steps, "__len__"):
+        check_count("steps", len(steps), MAX_STEPS)
     raw = list(steps)
     if not raw:
         raise InvalidParameter("steps is empty")
