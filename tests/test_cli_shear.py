@@ -43,10 +43,12 @@ def test_ranges_and_csv(capsys):
     code, out, _ = run(capsys, "shear", "--U_Y", "1", "--strain", "1e-3:1e3:7:log", "--csv")
     assert code == 0
     lines = out.strip().splitlines()
-    assert lines[0] == "strain,U,stress" and len(lines) == 8
-    assert float(lines[1].split(",")[0]) == 1e-3 and float(lines[-1].split(",")[0]) == 1e3
+    assert lines[0] == "# units: strain=1,U=1,stress=Pa"
+    assert lines[1] == "strain,U,stress" and len(lines) == 9
+    assert float(lines[2].split(",")[0]) == 1e-3 and float(lines[-1].split(",")[0]) == 1e3
     code, out, _ = run(capsys, "shear", "--U_Y", "1", "--strain", "0:2:5")
-    assert code == 0 and len(out.strip().splitlines()) == 6
+    lines = out.strip().splitlines()
+    assert code == 0 and len(lines) == 7 and lines[1].split() == ["[1]", "[1]", "[Pa]"]
 
 
 @pytest.mark.parametrize("argv, words", [

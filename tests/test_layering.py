@@ -21,6 +21,7 @@ PKG = pathlib.Path(vep_exact.__file__).parent
 # graph must still be acyclic).  A module not listed here fails the test: every module has a place.
 LAYERS = [
     ("errors",),
+    ("outputs",),
     ("algorithms", "quadrature", "context"),
     ("chebyshev", "circular_segment", "stress_segments", "symbolic_compile", "formula"),
     ("families",),

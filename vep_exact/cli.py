@@ -7,10 +7,17 @@ Conventions shared by every sub-command:
   options are those of the registry :mod:`vep_exact.families`;
 * a LIST_OR_RANGE is comma-separated values (``0.1,0.5,2``) or
   ``start:stop:count`` with an optional ``:log`` suffix for log spacing;
-* ``--dps N`` computes at N decimal digits; ``--json`` prints a JSON array of
-  records, ``--csv`` a CSV table; with ``--dps`` every number keeps all its
+* a LIST_OR_RANGE holds at most :data:`MAX_COUNT` values; a linear range is exact in decimal
+  (``0:1:11`` gives 0.7, each value the correctly rounded number of start + (stop - start) k/(count - 1));
+* values starting with ``-`` are read as values (``--strain -0.5,-0.1``, ``--formula "-Abs(U)"``);
+* ``--dps N`` computes at N decimal digits; ``--digits N`` prints N significant digits;
+  ``--json`` prints a JSON array of records, ``--csv`` a CSV table whose first line is a
+  units comment ``# units: strain=1,U=1,stress=Pa`` (``1`` = dimensionless; the table format
+  prints the units under the header); with ``--dps`` every number keeps all its
   digits (a JSON string where a JSON number would round it);
-* a bad input prints one line ``vep: error: ...`` on stderr and exits with status 2.
+* a bad input, an output path that cannot be written (checked before any work) or a failed write
+  prints one line ``vep: error: ...`` on stderr and exits with status 2 (130 on Ctrl-C); output
+  files are written atomically (:mod:`vep_exact.outputs`).
 """
 
 from __future__ import annotations
@@ -20,17 +27,36 @@ import importlib
 import sys
 
 from .errors import InvalidParameter, VepError, finite_float
-from .formatting import write_records
+from .formatting import check_digits, write_records
 
 __all__ = ["main", "build_parser"]
+
+#: largest count of a LIST_OR_RANGE (the values and their results are held in memory)
+MAX_COUNT = 1_000_000
 
 #: sub-command modules under vep_exact.commands, in the order of ``vep --help``
 COMMAND_MODULES = ["shear", "moduli", "cycle", "creep", "waveform", "fit", "derive", "paper"]
 
 
 class _Parser(argparse.ArgumentParser):
+    def __init__(self, *a, **kw):
+        kw.setdefault("formatter_class", argparse.RawDescriptionHelpFormatter)  # examples keep their lines
+        super().__init__(*a, **kw)
+
     def error(self, message):  # one line, exit status 2, no usage dump
         raise _UsageError(message)
+
+    def _parse_optional(self, arg_string):
+        """An argument that starts with a single '-' and is no option of this parser is a value, not an
+        unknown option: ``--strain -0.5,-0.1`` and ``--formula "-Abs(U)"`` read as typed (argparse
+        alone takes only plain negative numbers such as ``-0.5``).  A mistyped ``--option`` is still
+        an error."""
+        got = super()._parse_optional(arg_string)
+        tuples = got if isinstance(got, list) else [got]   # a list of candidates in newer Pythons
+        unknown = got is not None and all(t[0] is None for t in tuples)
+        if unknown and not arg_string.startswith("--"):
+            return None
+        return got
 
 
 class _UsageError(Exception):
@@ -66,15 +92,18 @@ def add_material_options(p):
     g.add_argument("--yield", dest="yield_kind", default="heaviside", choices=list(families.kinds()),
                    help="yield function h(U) (default heaviside)")
     for name, owners in _yield_options().items():
-        g.add_argument(f"--{name}", default=None,
+        g.add_argument(f"--{name}", default=None, metavar="FORMULA" if name == "formula" else "NUMBER",
                        help=_PARAMETER_HELP.get(name, f"parameter {name} of the {', '.join(owners)} yield function"))
-    g.add_argument("--mu", default="1", help="shear modulus mu in Pa (default 1)")
-    g.add_argument("--eta", default="0", help="viscosity eta in Pa s (default 0)")
+    g.add_argument("--mu", default="1", metavar="NUMBER", help="shear modulus mu in Pa (default 1)")
+    g.add_argument("--eta", default="0", metavar="NUMBER", help="viscosity eta in Pa s (default 0)")
 
 
 def add_output_options(p):
     g = p.add_argument_group("output")
-    g.add_argument("--dps", type=_int_arg("dps"), default=None, help="decimal digits (mp context); default float64")
+    g.add_argument("--dps", type=_int_arg("dps"), default=None, metavar="N",
+                   help="compute at N decimal digits (mp context); default float64")
+    g.add_argument("--digits", type=_int_arg("digits"), default=None, metavar="N",
+                   help="print N significant digits (default: every digit the number holds)")
     f = g.add_mutually_exclusive_group()
     f.add_argument("--json", action="store_true", help="print a JSON array of records")
     f.add_argument("--csv", action="store_true", help="print a CSV table")
@@ -151,8 +180,8 @@ def parse_list_or_range(name, text, ctx):
             count = int(parts[2])
         except ValueError:
             raise InvalidParameter(f"--{name}={text!r}: count {parts[2]!r} must be an integer") from None
-        if count < 1 or count > 10_000_000:
-            raise InvalidParameter(f"--{name}={text!r}: count must be between 1 and 1e7")
+        if not 1 <= count <= MAX_COUNT:
+            raise InvalidParameter(f"--{name}={text!r}: count={count} must be between 1 and {MAX_COUNT}")
         a, b = ctx.convert(start), ctx.convert(stop)
         if log:
             if float(a) <= 0 or float(b) <= 0:
@@ -163,14 +192,36 @@ def parse_list_or_range(name, text, ctx):
             vals = ctx.array(vals)
             vals[0], vals[-1] = a, b
             return vals
-        k = ctx.array(list(range(count)))
-        vals = ctx.array(a + (b - a) * k / max(count - 1, 1)) if count > 1 else ctx.array([a])
-        vals[-1] = b
-        return vals
+        return _exact_linear_range(start, stop, count, ctx)
     items = [t.strip() for t in text.split(",")]
     if any(not t for t in items):
         raise InvalidParameter(f"--{name}={text!r}: empty item in the list")
     return ctx.array([_number(name, t) for t in items])
+
+
+def _exact_fraction(text):
+    from fractions import Fraction
+
+    try:
+        return Fraction(text.strip().replace("_", ""))
+    except (ValueError, ZeroDivisionError):
+        return Fraction(float(text))
+
+
+def _exact_linear_range(start, stop, count, ctx):
+    """start + (stop - start) k / (count - 1), k = 0 .. count - 1, each value the correctly rounded
+    number of the exact decimal (``0:1:11`` gives 0.7, not 0.7000000000000001): the values are
+    ratios of integers (``start`` and ``stop`` read exactly from their text), divided once."""
+    a, b = _exact_fraction(start), _exact_fraction(stop)
+    if count == 1:
+        return ctx.array([ctx.convert(start)])
+    d, m = b - a, count - 1
+    den = a.denominator * d.denominator * m
+    n0, step = a.numerator * d.denominator * m, d.numerator * a.denominator
+    if ctx.is_mp:
+        D = ctx.mp.mpf(den)
+        return ctx.array([ctx.mp.mpf(n0 + step * k) / D for k in range(count)])
+    return ctx.array([(n0 + step * k) / den for k in range(count)])  # int / int: correctly rounded
 
 
 # ---------------------------------------------------------------- output
@@ -181,9 +232,16 @@ def output_format(args):
     return "csv" if getattr(args, "csv", False) else "table"
 
 
-def emit(records, args, ctx, columns=None, stream=None):
-    """Print records (list of dicts) in the format of the output options (:mod:`vep_exact.formatting`)."""
-    write_records(records, ctx, columns=columns, fmt=output_format(args), stream=stream)
+def emit(records, args, ctx, columns=None, stream=None, units=None):
+    """Print records (list of dicts) in the format of the output options (:mod:`vep_exact.formatting`),
+    with a units line (``units``: {column: unit}) and ``--digits`` significant digits."""
+    write_records(records, ctx, columns=columns, fmt=output_format(args), stream=stream, units=units,
+                  digits=digits_from_args(args))
+
+
+def digits_from_args(args):
+    """The ``--digits`` of the output options (None: every digit)."""
+    return check_digits(getattr(args, "digits", None))
 
 
 def context_from_args(args):
@@ -207,26 +265,58 @@ def build_parser():
     return parser
 
 
+def _fail(message, status=2):
+    try:
+        print(f"vep: error: {message}", file=sys.stderr)
+    except OSError:  # pragma: no cover - stderr itself unwritable
+        pass
+    return status
+
+
+def _silence_stdout():
+    """After a failed write to stdout (full disk, closed pipe), point it at /dev/null so that the
+    interpreter's last flush does not print a second error."""
+    import os
+
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError, AttributeError):  # pragma: no cover - stdout without a descriptor
+        pass
+
+
 def main(argv=None) -> int:
+    """Run one sub-command; every failure is one line ``vep: error: ...`` on stderr and exit status 2
+    (130 on Ctrl-C).  numpy's floating-point warnings are not printed: a non-finite result is the
+    validation layer's to refuse, with its own message."""
+    import warnings
+
+    import numpy as np
+
     argv = sys.argv[1:] if argv is None else list(argv)
     try:
-        parser = build_parser()
-        args = parser.parse_args(argv)
-        if not getattr(args, "_run", None):
-            parser.print_help()
-            return 2
-        return int(args._run(args) or 0)
-    except _UsageError as exc:
-        print(f"vep: error: {exc}", file=sys.stderr)
-        return 2
-    except VepError as exc:
-        print(f"vep: error: {exc}", file=sys.stderr)
-        return 2
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore", RuntimeWarning)
+            parser = build_parser()
+            args = parser.parse_args(argv)
+            if not getattr(args, "_run", None):
+                parser.print_help()
+                return 2
+            code = int(args._run(args) or 0)
+            sys.stdout.flush()  # a full disk is reported here, not at the interpreter's exit
+            return code
+    except (_UsageError, VepError) as exc:
+        return _fail(exc)
     except BrokenPipeError:
+        _silence_stdout()
         return 0
     except KeyboardInterrupt:
-        print("vep: interrupted", file=sys.stderr)
-        return 130
+        return _fail("interrupted (no partial output file is left)", 130)
+    except OSError as exc:  # writing an output: full disk, permission, a vanished directory
+        _silence_stdout()
+        where = f" {exc.filename!r}" if exc.filename else " the output"
+        return _fail(f"cannot write{where}: {exc.strerror or exc}")
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -168,12 +168,12 @@ def builtin_document():
 
 
 def write_document(path, text):
-    """Write ``text`` to ``path`` (directories created)."""
-    d = os.path.dirname(os.path.abspath(path))
-    os.makedirs(d, exist_ok=True)
-    with open(path, "w", encoding="utf-8") as fh:
-        fh.write(text)
-    return path
+    """Write ``text`` to the ``.tex`` file ``path`` atomically; its directory must exist (it is not
+    created: :func:`vep_exact.outputs.check_output_file`)."""
+    from .outputs import check_output_file, write_text
+
+    check_output_file(path, suffixes=("tex",), what="out")
+    return write_text(path, text)
 
 
 def compile_pdf(tex_path, timeout=300):
@@ -182,6 +182,8 @@ def compile_pdf(tex_path, timeout=300):
     The PDF is copied next to the .tex file.  Raises :class:`VepError` when
     pdflatex is absent or reports an error.
     """
+    from .outputs import atomic_path
+
     exe = shutil.which("pdflatex")
     if exe is None:
         raise VepError("pdflatex not found: install texlive-latex-base, texlive-latex-recommended "
@@ -202,7 +204,8 @@ def compile_pdf(tex_path, timeout=300):
             first = re.search(r"^! .*$", log, re.M)
             raise VepError(f"pdflatex failed on {tex_path}: {first.group(0) if first else proc.returncode}")
         pdf = os.path.splitext(tex_path)[0] + ".pdf"
-        shutil.copy(os.path.join(tmp, base + ".pdf"), pdf)
+        with atomic_path(pdf) as part:   # no truncated PDF beside the .tex on an interruption
+            shutil.copyfile(os.path.join(tmp, base + ".pdf"), part)
     return pdf, log
 
 

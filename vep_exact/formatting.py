@@ -13,8 +13,8 @@ number would round it), infinities are the strings ``"inf"`` / ``"-inf"``.
 Tables are right-aligned text columns, CSV tables the ``csv`` module's
 dialect with ``\\n`` line ends; comment lines start with ``# ``.
 
-This module imports only the standard library (numpy where it is handed a
-numpy number); the command line (:mod:`vep_exact.cli`) and the library
+This module imports only the standard library and :mod:`vep_exact.errors` (numpy where it is
+handed a numpy number); the command line (:mod:`vep_exact.cli`) and the library
 modules that write files (:mod:`vep_exact.waveform`,
 :mod:`vep_exact.plotting`) both sit above it.
 
@@ -30,28 +30,61 @@ import json
 import math
 import sys
 
-__all__ = ["format_number", "format_value", "json_value", "write_json", "write_records", "write_comments"]
+from .errors import InvalidParameter
+
+__all__ = ["check_digits", "units_comment", "format_number", "format_value", "json_value", "write_json", "write_records", "write_comments"]
 
 
 def _is_mp(ctx):
     return ctx is not None and ctx.is_mp
 
 
-def format_number(x, ctx):
-    """A number as text: float64 -> shortest round-trip repr; mp -> all ``ctx.dps`` digits.
+def check_digits(digits, what="--digits"):
+    """``digits`` (significant digits of printed numbers) as an int between 1 and 10000, or None."""
+    if digits is None:
+        return None
+    try:
+        d = int(digits)
+    except (TypeError, ValueError):
+        raise InvalidParameter(f"{what}={digits!r} must be an integer") from None
+    if d != digits and not isinstance(digits, str) or not 1 <= d <= 10_000:
+        raise InvalidParameter(f"{what}={digits!r} must be an integer between 1 and 10000")
+    return d
+
+
+def format_number(x, ctx, digits=None):
+    """A number as text: float64 -> shortest round-trip repr; mp -> all ``ctx.dps`` digits;
+    with ``digits``, rounded to that many significant digits (never more than the number holds:
+    17 in float64, ``ctx.dps`` in mp).
 
     ``None``, strings and booleans are returned unchanged.
+
+    >>> format_number(0.1 + 0.2, None), format_number(0.1 + 0.2, None, digits=6)
+    ('0.30000000000000004', '0.3')
     """
     if isinstance(x, str) or x is None or isinstance(x, bool):
         return x
     if _is_mp(ctx):
         if ctx.mp.isinf(x):
             return "inf" if x > 0 else "-inf"
-        return ctx.mp.nstr(x, ctx.dps, min_fixed=-4, max_fixed=ctx.dps)
+        n = ctx.dps if digits is None else min(int(digits), ctx.dps)
+        return ctx.mp.nstr(x, n, min_fixed=-4, max_fixed=n)
     f = float(x)
     if math.isinf(f):
         return "inf" if f > 0 else "-inf"
+    if digits is not None and int(digits) < 17:
+        return repr(float(f"{f:.{int(digits)}g}"))
     return repr(f)
+
+
+def units_comment(columns, units):
+    """The units line of a CSV table: ``# units: col=unit,...`` (``1`` = dimensionless), read as a
+    comment by :func:`vep_exact.sweepio.read_sweep` and by ``pandas.read_csv(..., comment="#")``.
+
+    >>> units_comment(["strain", "stress"], {"strain": "1", "stress": "Pa"})
+    '# units: strain=1,stress=Pa\\n'
+    """
+    return "# units: " + ",".join(f"{c}={units.get(c, '')}" for c in columns) + "\n"
 
 
 def format_value(x, ctx):
@@ -73,12 +106,13 @@ def format_value(x, ctx):
     return format_number(x, ctx)
 
 
-def json_value(x, ctx):
-    """A number as a JSON value: a float in float64, a string of all digits in mp, "inf"/"-inf".
+def json_value(x, ctx, digits=None):
+    """A number as a JSON value: a float in float64, a string of all digits in mp, "inf"/"-inf"
+    (``digits``: rounded as :func:`format_number`).
 
     ``None``, strings and booleans are returned unchanged.
     """
-    s = format_number(x, ctx)
+    s = format_number(x, ctx, digits)
     if isinstance(s, str) and not _is_mp(ctx) and s not in ("inf", "-inf") and not isinstance(x, str):
         return float(s)
     return s
@@ -98,7 +132,7 @@ def write_comments(pairs, stream=None, *, prefix="# ", sep="="):
         stream.write(f"{prefix}{key}{sep}{text}\n")
 
 
-def write_records(records, ctx, *, columns=None, fmt="table", stream=None):
+def write_records(records, ctx, *, columns=None, fmt="table", stream=None, units=None, digits=None):
     """Write records (a list of dicts) as an aligned text table, a CSV table or a JSON array.
 
     Parameters
@@ -110,23 +144,32 @@ def write_records(records, ctx, *, columns=None, fmt="table", stream=None):
         Columns of the table and CSV formats, in order (default: the keys of the first record).
         JSON writes every key of every record.
     fmt : {"table", "csv", "json"}
+    units : dict, optional
+        {column: unit} (``"1"`` = dimensionless): a first comment line ``# units: ...`` in CSV
+        (:func:`units_comment`), a second header line of bracketed units in the table.
+    digits : int, optional
+        Significant digits of every printed number (default: all, :func:`format_number`).
     """
     stream = stream or sys.stdout
     if fmt == "json":
-        write_json([{k: json_value(v, ctx) for k, v in r.items()} for r in records], stream)
+        write_json([{k: json_value(v, ctx, digits) for k, v in r.items()} for r in records], stream)
         return
     if columns is None:
         columns = list(records[0].keys()) if records else []
-    rows = [[format_number(r.get(c), ctx) for c in columns] for r in records]
+    rows = [[format_number(r.get(c), ctx, digits) for c in columns] for r in records]
     rows = [["" if v is None else str(v) for v in row] for row in rows]
     if fmt == "csv":
         import csv
 
+        if units:
+            stream.write(units_comment(columns, units))
         w = csv.writer(stream, lineterminator="\n")
         w.writerow(columns)
         w.writerows(rows)
         return
-    widths = [max(len(c), *(len(r[i]) for r in rows)) if rows else len(c) for i, c in enumerate(columns)]
-    stream.write("  ".join(c.rjust(w) for c, w in zip(columns, widths)) + "\n")
+    heads = [columns] + ([[f"[{units.get(c, '')}]" for c in columns]] if units else [])
+    widths = [max(*(len(h[i]) for h in heads), *(len(r[i]) for r in rows), 0) for i in range(len(columns))]
+    for h in heads:
+        stream.write("  ".join(c.rjust(w) for c, w in zip(h, widths)) + "\n")
     for r in rows:
         stream.write("  ".join(v.rjust(w) for v, w in zip(r, widths)) + "\n")

@@ -591,7 +591,8 @@ def generate(out_dir=DEFAULT_OUT, *, quick=False, formats=("png", "pdf"), dpi=15
     Parameters
     ----------
     out_dir : str
-        Output directory (created if needed).
+        Output directory: an existing directory, or a new one (created) whose parent exists.
+        Every file is written atomically (:mod:`vep_exact.outputs`).
     quick : bool
         Fewer points per curve (for tests); same figures and files.
     formats : sequence of 'png', 'pdf', 'svg'
@@ -607,6 +608,7 @@ def generate(out_dir=DEFAULT_OUT, *, quick=False, formats=("png", "pdf"), dpi=15
         stem -> list of the paths written (CSV first), plus ``"index"`` -> [README.md path].
     """
     from .errors import InvalidParameter
+    from .outputs import check_formats, make_output_dir, write_text
     from .plotting import require_matplotlib, save_figure, write_csv
 
     require_matplotlib()
@@ -620,7 +622,8 @@ def generate(out_dir=DEFAULT_OUT, *, quick=False, formats=("png", "pdf"), dpi=15
         raise InvalidParameter(f"dpi={dpi!r} must be an integer") from None
     if not 20 <= dpi <= 1200:
         raise InvalidParameter(f"dpi={dpi} must be between 20 and 1200")
-    os.makedirs(out_dir, exist_ok=True)
+    formats = check_formats(formats, "format")
+    make_output_dir(out_dir, "out")
     written = {}
     titles = dict(FIGURES)
     for i, stem in enumerate(stems, 1):
@@ -636,8 +639,7 @@ def generate(out_dir=DEFAULT_OUT, *, quick=False, formats=("png", "pdf"), dpi=15
                            f"({len(rows)} rows, {time.perf_counter() - t0:.1f} s)\n")
             progress.flush()
     index = os.path.join(out_dir, "README.md")
-    with open(index, "w") as fh:
-        fh.write(_index_text(written, quick))
+    write_text(index, _index_text(written, quick))
     written["index"] = [index]
     return written
 

@@ -18,8 +18,9 @@ import csv
 import os
 
 from .errors import InvalidParameter
+from .outputs import atomic_file, check_formats
 
-__all__ = ["require_matplotlib", "new_figure", "save_figure", "write_csv", "MODEL_STYLE", "COLOURS",
+__all__ = ["require_matplotlib", "new_figure", "save_figure", "save_figure_file", "write_csv", "lissajous_figure", "MODEL_STYLE", "COLOURS",
            "asymptote_style"]
 
 #: line style of each oscillation model (paper's suggestion in the source comments of Figs. 9-11:
@@ -67,28 +68,39 @@ def new_figure(nrows=1, ncols=1, *, figsize=(6.4, 4.8), **subplot_kw):
 def save_figure(fig, out_dir, stem, formats=("png", "pdf"), dpi=150):
     """Write ``fig`` as ``out_dir/stem.<fmt>`` for each format; return the paths written.
 
-    PNG goes through Agg (``dpi`` dots per inch); PDF is vector output.
+    PNG goes through Agg (``dpi`` dots per inch); PDF is vector output.  The formats are checked
+    before the first file is written, and each file is written atomically
+    (:func:`vep_exact.outputs.atomic_file`): an interruption leaves no truncated figure.
     """
+    formats = check_formats(formats, "format")
     paths = []
     for fmt in formats:
-        fmt = fmt.lower().lstrip(".")
-        if fmt not in ("png", "pdf", "svg"):
-            raise InvalidParameter(f"format={fmt!r} must be png, pdf or svg")
         path = os.path.join(out_dir, f"{stem}.{fmt}")
-        kw = {"dpi": dpi} if fmt == "png" else {}
-        if fmt == "pdf":
-            kw["metadata"] = {"CreationDate": None}   # reproducible bytes
-        fig.savefig(path, format=fmt, bbox_inches="tight", pad_inches=0.05, **kw)
+        save_figure_file(fig, path, fmt, dpi=dpi)
         paths.append(path)
     return paths
 
 
-def write_csv(path, columns, rows):
-    """Write ``rows`` (dicts) to ``path``; floats are written with repr (shortest round trip,
-    :func:`vep_exact.formatting.format_number`)."""
-    from .formatting import format_number
+def save_figure_file(fig, path, fmt=None, dpi=150):
+    """Write ``fig`` to the file ``path`` atomically, in ``fmt`` (default: the suffix of ``path``)."""
+    fmt = check_formats([fmt if fmt is not None else os.path.splitext(path)[1]], "format")[0]
+    kw = {"dpi": dpi} if fmt == "png" else {}
+    if fmt == "pdf":
+        kw["metadata"] = {"CreationDate": None}   # reproducible bytes
+    with atomic_file(path, "wb") as fh:
+        fig.savefig(fh, format=fmt, bbox_inches="tight", pad_inches=0.05, **kw)
+    return path
 
-    with open(path, "w", newline="") as fh:
+
+def write_csv(path, columns, rows, units=None):
+    """Write ``rows`` (dicts) to ``path`` atomically; floats are written with repr (shortest round
+    trip, :func:`vep_exact.formatting.format_number`).  ``units`` ({column: unit}) adds a first
+    comment line ``# units: column=unit,...`` (:func:`vep_exact.formatting.units_comment`)."""
+    from .formatting import format_number, units_comment
+
+    with atomic_file(path, "w", newline="") as fh:
+        if units:
+            fh.write(units_comment(columns, units))
         w = csv.writer(fh, lineterminator="\n")
         w.writerow(columns)
         for r in rows:
@@ -100,3 +112,24 @@ def write_csv(path, columns, rows):
                 out.append(v)
             w.writerow(out)
     return path
+
+
+def lissajous_figure(strain, rate, stress, title=None):
+    """The elastic (stress against strain) and viscous (stress against strain rate) Lissajous-Bowditch
+    curves of one period, closed, on a new Figure with ``title`` above both panels."""
+    import numpy as np
+
+    e, r, s = (np.asarray(v, dtype=float) for v in (strain, rate, stress))
+    fig, axes = new_figure(1, 2, figsize=(9, 4))
+    ax = axes[0]
+    ax[0].plot(np.append(e, e[0]), np.append(s, s[0]), color=COLOURS[0])
+    ax[0].set_xlabel("strain (dimensionless)")
+    ax[0].set_ylabel("stress (Pa)")
+    ax[0].set_title("elastic")
+    ax[1].plot(np.append(r, r[0]), np.append(s, s[0]), color=COLOURS[1])
+    ax[1].set_xlabel("strain rate (1/s)")
+    ax[1].set_ylabel("stress (Pa)")
+    ax[1].set_title("viscous")
+    if title:
+        fig.suptitle(title)
+    return fig

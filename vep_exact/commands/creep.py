@@ -4,22 +4,28 @@ Output: a table of time, U, strain_rate, strain, followed by the yield time
 (time at which |U| reaches U_Y; "none" when never reached) and the effective
 viscosity eta_eff = sigma / rate(t -> inf) ("inf" where the flow stops).
 
-With --json the output is one object:
+With --json an array of records, one per time, each also holding the results
+of the whole creep (the same in every record):
 
-    {"yield_time": <number or null>, "onset_time": <number or null>,
-     "long_time_rate": <number>, "effective_viscosity": <number or "inf">,
-     "records": [{"time": .., "U": .., "strain_rate": .., "strain": ..}, ...]}
+    [{"time": .., "U": .., "strain_rate": .., "strain": ..,
+      "yield_time": <number or null>, "onset_time": <number or null>,
+      "long_time_rate": <number>, "effective_viscosity": <number or "inf">}, ...]
 
 (with --dps every number is a string holding all its digits).  With --csv the
-records only, then two comment lines "# yield_time=.." and
+units line, the records, then two comment lines "# yield_time=.." and
 "# effective_viscosity=..".
 
-Example: vep creep --yield heaviside --U_Y 0.05 --mu 100 --eta 10 --stress 7 --time 0:2:5
+Example::
+
+    vep creep --yield heaviside --U_Y 0.05 --mu 100 --eta 10 --stress 7 --time 0:2:5
 """
 
 from __future__ import annotations
 
 HELP = "creep under a constant applied stress (yield time, effective viscosity)"
+
+#: units of the printed columns
+UNITS = {"time": "s", "U": "1", "strain_rate": "1/s", "strain": "1"}
 
 
 def add_arguments(p):
@@ -35,7 +41,7 @@ def add_arguments(p):
 def run(args):
     import sys
 
-    from ..cli import _number, context_from_args, emit, material_from_args, parse_list_or_range
+    from ..cli import _number, context_from_args, digits_from_args, emit, material_from_args, parse_list_or_range
     from ..creep import creep
     from ..formatting import format_number, json_value, write_comments, write_json
 
@@ -44,17 +50,14 @@ def run(args):
     times = parse_list_or_range("time", args.time, ctx)
     res = creep(material, _number("stress", args.stress), times, U0=_number("U0", args.U0), ctx=ctx)
     cols = ["time", "U", "strain_rate", "strain"]
+    digits = digits_from_args(args)
     if args.json:
-        write_json({
-            "yield_time": json_value(res.yield_time, ctx),
-            "onset_time": json_value(res.onset_time, ctx),
-            "long_time_rate": json_value(res.long_time_rate, ctx),
-            "effective_viscosity": json_value(res.effective_viscosity, ctx),
-            "records": [{k: json_value(v, ctx) for k, v in r.items()} for r in res.records()],
-        })
+        whole = {"yield_time": res.yield_time, "onset_time": res.onset_time,
+                 "long_time_rate": res.long_time_rate, "effective_viscosity": res.effective_viscosity}
+        write_json([{k: json_value(v, ctx, digits) for k, v in {**r, **whole}.items()} for r in res.records()])
         return 0
-    emit(res.records(), args, ctx, columns=cols)
-    yt = "none" if res.yield_time is None else format_number(res.yield_time, ctx)
-    write_comments([("yield_time", yt), ("effective_viscosity", format_number(res.effective_viscosity, ctx))],
+    emit(res.records(), args, ctx, columns=cols, units=UNITS)
+    yt = "none" if res.yield_time is None else format_number(res.yield_time, ctx, digits)
+    write_comments([("yield_time", yt), ("effective_viscosity", format_number(res.effective_viscosity, ctx, digits))],
                    sys.stdout, prefix="# " if args.csv else "")
     return 0

@@ -14,6 +14,22 @@ from __future__ import annotations
 
 HELP = "the exact periodic cycle (t, strain, U, stress) and its harmonics"
 
+#: largest --points (samples of one period held in memory)
+MAX_POINTS = 1_000_000
+#: largest --harmonics (each odd harmonic is one quadrature over the period)
+MAX_HARMONIC = 999
+#: units of the printed columns
+UNITS = {"t": "s", "strain": "1", "U": "1", "stress": "Pa"}
+
+
+def _title(material, args):
+    """The plot title: the yield function and its parameters, mu, eta, gamma and omega, as typed."""
+    from ..families import parameters
+
+    given = [f"{k} = {getattr(args, k)}" for k in parameters(args.yield_kind) if getattr(args, k) is not None]
+    yf = f"{args.yield_kind} ({', '.join(given)})" if given else args.yield_kind
+    return f"{yf}, mu = {args.mu} Pa, eta = {args.eta} Pa s, gamma = {args.gamma}, omega = {args.omega} rad/s"
+
 
 def add_arguments(p):
     from ..cli import _int_arg, add_material_options, add_output_options
@@ -23,7 +39,7 @@ def add_arguments(p):
     p.add_argument("--omega", default="1", help="pulsation in rad/s (> 0, default 1)")
     p.add_argument("--points", type=_int_arg("points"), default=32, help="samples per period (default 32)")
     p.add_argument("--harmonics", type=_int_arg("harmonics"), default=9, help="highest odd harmonic (default 9)")
-    p.add_argument("--plot", default=None, metavar="FILE", help="write the Lissajous curves to FILE (matplotlib)")
+    p.add_argument("--plot", default=None, metavar="FILE", help="write the Lissajous curves to FILE.png, .pdf or .svg (matplotlib)")
     add_output_options(p)
 
 
@@ -33,7 +49,9 @@ def run(args):
     from ..cli import _number, context_from_args, emit, material_from_args
     from ..errors import InvalidParameter
     from ..formatting import format_number, format_value, write_comments
-    from ..laos import harmonics, laos_measures, plot_lissajous
+    from ..laos import harmonics, laos_measures, lissajous
+    from ..outputs import FIGURE_FORMATS, check_output_file
+    from ..plotting import lissajous_figure, require_matplotlib, save_figure_file
     from ..cycle import periodic_cycle
     from ..cycle_moduli import moduli
 
@@ -41,17 +59,18 @@ def run(args):
     ctx = context_from_args(args)
     gamma = _number("gamma", args.gamma)
     omega = _number("omega", args.omega)
-    if args.points < 2 or args.points > 10_000_000:
-        raise InvalidParameter(f"--points={args.points} must be between 2 and 1e7")
-    if args.harmonics < 1:
-        raise InvalidParameter(f"--harmonics={args.harmonics} must be >= 1")
+    if not 2 <= args.points <= MAX_POINTS:
+        raise InvalidParameter(f"--points={args.points} must be between 2 and {MAX_POINTS}")
+    if not 1 <= args.harmonics <= MAX_HARMONIC:
+        raise InvalidParameter(f"--harmonics={args.harmonics} must be between 1 and {MAX_HARMONIC}")
+    if args.plot is not None:  # before any work: a bad path or a missing matplotlib costs nothing
+        check_output_file(args.plot, suffixes=FIGURE_FORMATS, what="--plot")
+        require_matplotlib()
     c = periodic_cycle(material, gamma, omega=omega, ctx=ctx)
-    emit(c.records(args.points), args, ctx, columns=["t", "strain", "U", "stress"])
-    if args.plot:
-        try:
-            plot_lissajous(c, args.plot, points=max(args.points, 256))
-        except OSError as exc:
-            raise InvalidParameter(f"--plot {args.plot!r}: {exc.strerror}") from None
+    emit(c.records(args.points), args, ctx, columns=["t", "strain", "U", "stress"], units=UNITS)
+    if args.plot is not None:
+        e, rate, s = lissajous(c, points=max(args.points, 256))
+        save_figure_file(lissajous_figure(e, rate, s, title=_title(material, args)), args.plot)
     if args.json or args.csv:
         return 0
     r = moduli(material, gamma, omega=omega, ctx=ctx)

@@ -19,7 +19,8 @@ def add_arguments(p):
     p.add_argument("--yield", dest="yield_kind", default=None, choices=_KINDS,
                    help="one yield function only (default: the whole document)")
     p.add_argument("--formula", default=None, help="custom h(U) for --yield custom, e.g. 'Min(1, (Abs(U)/0.2)**3)'")
-    p.add_argument("--out", default=None, help="output .tex file (default: print to stdout)")
+    p.add_argument("--out", default=None, metavar="FILE.tex",
+                   help="output .tex file in an existing directory (default: print to stdout)")
     p.add_argument("--pdf", action="store_true", help="compile the document with pdflatex (needs --out)")
     p.add_argument("--timeout", default="10", help="seconds allowed to each sympy step of a custom derivation")
 
@@ -30,7 +31,13 @@ def run(args):
     from .. import derivation_doc as D
     from ..errors import InvalidParameter, check_positive
 
+    from ..outputs import check_output_file
+
     timeout = check_positive("timeout", args.timeout)
+    if args.pdf and args.out is None:
+        raise InvalidParameter("--pdf needs --out FILE.tex")
+    if args.out is not None:  # before the derivation: a bad path costs nothing
+        check_output_file(args.out, suffixes=("tex",), what="--out")
     if args.formula is not None and args.yield_kind != "custom":
         raise InvalidParameter("--formula goes with --yield custom")
     if args.yield_kind is None:
@@ -44,8 +51,6 @@ def run(args):
                                 title="Derivation for a custom yield function")
     else:
         text = D.latex_document([D._kind_section(args.yield_kind)()], title="Derivation for one yield function")
-    if args.pdf and args.out is None:
-        raise InvalidParameter("--pdf needs --out FILE.tex")
     if args.out is None:
         sys.stdout.write(text)
         return 0

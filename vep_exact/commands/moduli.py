@@ -14,6 +14,9 @@ from __future__ import annotations
 
 HELP = "storage and loss moduli G', G'' against the strain amplitude"
 
+#: units of the printed columns (the error estimate is absolute, of the worse of G' and G'')
+UNITS = {"gamma": "1", "storage_modulus": "Pa", "loss_modulus": "Pa", "error_estimate": "Pa", "U_m": "1"}
+
 
 def add_arguments(p):
     from ..cli import add_material_options, add_output_options
@@ -36,5 +39,6 @@ def run(args):
     gamma = parse_list_or_range("gamma", args.gamma, ctx)
     omega = _number("omega", args.omega)
     res = moduli(material, gamma, omega=omega, ctx=ctx, method=args.method)
-    emit(res.records(), args, ctx, columns=["gamma", "storage_modulus", "loss_modulus", "error_estimate", "U_m"])
+    emit(res.records(), args, ctx, columns=["gamma", "storage_modulus", "loss_modulus", "error_estimate", "U_m"],
+         units=UNITS)
     return 0

@@ -8,7 +8,12 @@ against t/lambda, abrupt and smooth yielding); fig3_cycles (periodic cycles,
 gamma/U_Y = 0.75, 1.1, 1.8); fig4_moduli (G' and G'' against the amplitude for
 the paper's three materials, asymptotes, strain-rate frequency superposition);
 fig5_phase_diagram (trajectories in the strain-rate/U plane, crossover lines).
-One progress line per figure goes to stderr. Example: vep paper --out paper_output
+One progress line per figure goes to stderr; every file is written atomically
+(an interruption leaves no truncated file).
+
+Example::
+
+    vep paper --out paper_output
 """
 
 from __future__ import annotations
@@ -17,7 +22,8 @@ HELP = "regenerate the paper's figures (PNG, PDF) and their CSV tables"
 
 
 def add_arguments(p):
-    p.add_argument("--out", default=None, help="output directory (default ./paper_output)")
+    p.add_argument("--out", default=None, metavar="DIR",
+                   help="output directory: existing, or new in an existing parent (default ./paper_output)")
     p.add_argument("--quick", action="store_true", help="fewer points per curve (fast; for tests)")
     p.add_argument("--format", dest="formats", default="png,pdf",
                    help="comma-separated figure formats among png, pdf, svg (default png,pdf)")
@@ -31,17 +37,16 @@ def run(args):
     import time
 
     from ..errors import InvalidParameter
+    from ..outputs import check_formats, check_output_dir
     from ..paper import DEFAULT_OUT, generate
 
     try:
         dpi = int(args.dpi)
     except ValueError:
         raise InvalidParameter(f"--dpi={args.dpi!r} must be an integer") from None
-    formats = [f.strip() for f in args.formats.split(",") if f.strip()]
-    if not formats:
-        raise InvalidParameter("--format is empty")
+    formats = check_formats([f for f in args.formats.split(",") if f.strip()], "--format")
     figures = None if args.figures is None else [f.strip() for f in args.figures.split(",") if f.strip()]
-    out = args.out if args.out is not None else DEFAULT_OUT
+    out = check_output_dir(args.out if args.out is not None else DEFAULT_OUT, "--out")
     t0 = time.perf_counter()
     written = generate(out, quick=args.quick, formats=formats, dpi=dpi, figures=figures, progress=sys.stderr)
     n = sum(len(v) for v in written.values())
