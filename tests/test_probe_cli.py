@@ -244,3 +244,89 @@ def test_an_enormous_range_is_refused_with_the_limit_named(capsys):
 def test_enormous_harmonics_are_refused_with_the_limit_named(capsys):
     code, _, err = run(capsys, "cycle", "--U_Y", "1", "--gamma", "2", "--harmonics", "1000000")
     one_line_error(code, err, "--harmonics=1000000 must be between 1 and 999")
+
+
+# ----------------------------------------------------------------------------- files read and written
+EXAMPLE = os.path.join(ROOT, "examples", "sweep.csv")
+
+
+def test_waveform_out_with_the_wrong_suffix_is_refused_before_work(tmp_path, capsys):
+    code, _, err = run(capsys, "waveform", "--U_Y", "1", "--gamma", "2", "--format", "laos",
+                       "--out", str(tmp_path / "w.csv"))
+    one_line_error(code, err, "the suffix must be .laos")
+    assert os.listdir(tmp_path) == []
+
+
+def test_waveform_out_is_written_whole(tmp_path, capsys):
+    f = tmp_path / "w.csv"
+    code, _, err = run(capsys, "waveform", "--U_Y", "1", "--gamma", "2", "--points-per-cycle", "8",
+                       "--no-analysis", "--out", str(f))
+    assert code == 0, err
+    assert os.listdir(tmp_path) == ["w.csv"] and f.read_text().rstrip().splitlines()[-1].count(",") == 2
+
+
+def test_fit_of_an_endless_file_is_refused_with_the_limit(capsys):
+    if not os.path.exists("/dev/zero"):
+        pytest.skip("needs /dev/zero")
+    code, _, err = run(capsys, "fit", "/dev/zero")
+    one_line_error(code, err, "larger than 64 MiB")
+
+
+def test_fit_refuses_a_binary_file(tmp_path, capsys):
+    f = tmp_path / "b.csv"
+    f.write_bytes(b"strain,G',G''\n0.1\x00,1,2\n")
+    code, _, err = run(capsys, "fit", str(f))
+    one_line_error(code, err, "NUL bytes")
+
+
+def test_the_shipped_example_sweep_is_fitted_back_to_its_parameters(capsys):
+    code, out, err = run(capsys, "fit", EXAMPLE, "--yield", "power", "--fix", "n=2", "--json")
+    assert code == 0, err
+    p = json.loads(out)["params"]
+    # written with 6 significant digits by vep moduli from mu=1700, eta=30, U_Y=0.045, n=2
+    assert p["mu"] == pytest.approx(1700, rel=1e-5) and p["eta"] == pytest.approx(30, rel=1e-4)
+    assert p["U_Y"] == pytest.approx(0.045, rel=1e-5)
+
+
+def test_moduli_csv_is_read_back_by_fit_without_columns(tmp_path, capsys):
+    code, out, err = run(capsys, "moduli", "--yield", "heaviside", "--U_Y", "0.05", "--mu", "100", "--eta", "2",
+                         "--gamma", "1e-3:1:12:log", "--csv")
+    assert code == 0, err
+    f = tmp_path / "m.csv"
+    f.write_text(out)
+    from vep_exact.sweepio import read_sweep
+
+    sw = read_sweep(str(f))
+    assert len(sw) == 12 and sw.gamma[0] == 1e-3 and sw.Gp[0] == 100.0
+    code, out, err = run(capsys, "fit", str(f), "--yield", "heaviside", "--json")
+    assert code == 0, err
+    assert json.loads(out)["params"]["U_Y"] == pytest.approx(0.05, rel=1e-6)
+
+
+def test_fit_all_plot_draws_every_candidate(tmp_path, capsys, monkeypatch):
+    pytest.importorskip("matplotlib")
+    import vep_exact.fitting.plot as FP
+
+    drawn = []
+    real = FP.plot_fits
+    monkeypatch.setattr(FP, "plot_fits", lambda fits, path: drawn.append([f.yield_kind for f in fits])
+                        or real(fits, path))
+    png = tmp_path / "fit.png"
+    code, _, err = run(capsys, "fit", EXAMPLE, "--yield", "all", "--plot", str(png))
+    assert code == 0, err
+    from vep_exact.families import builtin_kinds
+
+    assert len(drawn) == 1 and sorted(drawn[0]) == sorted(builtin_kinds()) and drawn[0][0] == "power"
+    assert os.listdir(tmp_path) == ["fit.png"] and png.stat().st_size > 0
+
+
+def test_fit_plot_path_is_checked_before_the_fit(tmp_path, capsys):
+    code, _, err = run(capsys, "fit", EXAMPLE, "--plot", str(tmp_path / "fit.bmp"))
+    one_line_error(code, err, "suffix must be")
+
+
+def test_fit_errors_speak_of_command_line_options():
+    from vep_exact.commands.fit import _command_line_hint
+
+    msg = _command_line_hint("no crossing; give a starting value start={'U_Y': ...} or fix U_Y")
+    assert msg == "no crossing; fix it on the command line, e.g. --fix U_Y=0.05" and "start=" not in msg

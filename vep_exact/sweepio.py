@@ -74,11 +74,15 @@ __all__ = ["Sweep", "read_sweep", "read_sweep_text", "write_sweep", "parse_colum
 
 ROLES = ("strain", "Gp", "Gpp", "omega")
 
+#: largest sweep file read (bytes); a sweep of a million rows is about 60 MB
+MAX_BYTES = 64 * 2**20
+
 _ALIASES = {
     "strain": {"strain", "gamma", "gamma0", "amplitude", "strainamplitude", "shearstrain", "osc.strain",
                "oscstrain", "strain amplitude"},
-    "Gp": {"g'", "gp", "g_prime", "gprime", "storage", "storagemodulus"},
-    "Gpp": {"g''", "gpp", 'g"', "g_double_prime", "gdoubleprime", "g_doubleprime", "loss", "lossmodulus"},
+    "Gp": {"g'", "gp", "g_prime", "gprime", "storage", "storagemodulus", "storage_modulus"},
+    "Gpp": {"g''", "gpp", 'g"', "g_double_prime", "gdoubleprime", "g_doubleprime", "loss", "lossmodulus",
+            "loss_modulus"},
     "omega": {"omega", "w", "angularfrequency", "frequency", "freq", "f"},
 }
 
@@ -254,8 +258,13 @@ def read_sweep(path, columns=None, strain_unit=None, frequency_unit=None, delimi
     """
     p = os.fspath(path)
     try:
-        with open(p, encoding=encoding) as fh:
-            text = fh.read()
+        with open(p, "rb") as fh:
+            raw = fh.read(MAX_BYTES + 1)   # never more: /dev/zero or a huge file is refused, not read
+        if len(raw) > MAX_BYTES:
+            raise InvalidParameter(f"{p}: larger than {MAX_BYTES // 2**20} MiB, the limit of a sweep file")
+        if b"\0" in raw:
+            raise InvalidParameter(f"{p}: not a text file (it holds NUL bytes)")
+        text = raw.decode(encoding)
     except FileNotFoundError:
         raise InvalidParameter(f"{p}: no such file") from None
     except IsADirectoryError:
@@ -420,5 +429,6 @@ def write_sweep(path_or_stream, sweep, strain_unit="abs", comment=None):
     if hasattr(path_or_stream, "write"):
         path_or_stream.write(text)
     else:
-        with open(os.fspath(path_or_stream), "w", encoding="utf-8") as fh:
-            fh.write(text)
+        from .outputs import check_output_file, write_text
+
+        write_text(check_output_file(path_or_stream, what="path"), text)

@@ -58,7 +58,9 @@ def add_arguments(p):
                    help="only the paper's graphical recipe, no least-squares fit")
     p.add_argument("--eta-from", dest="eta_from", default="low", choices=["low", "min"],
                    help="recipe: eta from the low-amplitude G'' (default) or its minimum")
-    p.add_argument("--plot", default=None, metavar="OUT", help="save a plot of data and fit (matplotlib)")
+    p.add_argument("--plot", default=None, metavar="FILE",
+                   help="save a plot of the data and the fit (every candidate with --yield all) to FILE.png, "
+                        ".pdf or .svg (matplotlib)")
     p.add_argument("--json", action="store_true", help="print JSON")
 
 
@@ -86,11 +88,6 @@ def run(args):
     import math
 
     from ..errors import InvalidParameter
-    from ..families import parameters
-    from ..fitting import compare_yield_functions, fit_sweep, recipe
-    from ..fitting.parameters import shape_keywords
-    from ..formatting import json_value, write_json
-    from ..sweepio import read_sweep
 
     try:
         omega = float(args.omega)
@@ -99,6 +96,32 @@ def run(args):
     if not (math.isfinite(omega) and omega > 0):
         raise InvalidParameter(f"--omega={args.omega!r} must be > 0")
     fix = _parse_fix(args.fix)
+    if args.plot is not None:  # before the fit: a bad path or a missing matplotlib costs nothing
+        from ..outputs import FIGURE_FORMATS, check_output_file
+        from ..plotting import require_matplotlib
+
+        check_output_file(args.plot, suffixes=FIGURE_FORMATS, what="--plot")
+        require_matplotlib()
+    try:
+        return _run(args, omega, fix)
+    except InvalidParameter as exc:
+        raise InvalidParameter(_command_line_hint(str(exc))) from None
+
+
+def _command_line_hint(message):
+    """A fitting message rephrased in the options of this command (the library speaks of keywords)."""
+    return message.replace("give a starting value start={'U_Y': ...} or fix U_Y",
+                           "fix it on the command line, e.g. --fix U_Y=0.05")
+
+
+def _run(args, omega, fix):
+    from ..errors import InvalidParameter
+    from ..families import parameters
+    from ..fitting import compare_yield_functions, fit_sweep, recipe
+    from ..fitting.parameters import shape_keywords
+    from ..formatting import json_value, write_json
+    from ..sweepio import read_sweep
+
     sweep = read_sweep(args.file, columns=args.columns, strain_unit=args.strain_unit,
                        frequency_unit=args.frequency_unit)
     kinds = _kinds() if args.yield_kind == "all" else [args.yield_kind]
@@ -139,13 +162,10 @@ def run(args):
                                         fix={k: fix_for(k) for k in kinds})
         fits = [r["fit"] for r in table]
     best = fits[0]
-    if args.plot:
-        try:
-            best.plot(args.plot)
-        except ImportError:
-            raise InvalidParameter("--plot needs matplotlib (pip install matplotlib)") from None
-        except (OSError, ValueError) as exc:
-            raise InvalidParameter(f"--plot {args.plot!r}: {exc}") from None
+    if args.plot is not None:  # every candidate with --yield all, best first
+        from ..fitting.plot import plot_fits
+
+        plot_fits(fits, args.plot)
 
     def fit_json(f):
         return {"yield": f.yield_kind, "params": f.params, "stderr": {k: json_value(v, None)

@@ -30,7 +30,7 @@ def add_arguments(p):
     p.add_argument("--no-analysis", dest="no_analysis", action="store_true",
                    help="samples only, without the exact moduli/harmonics (fast for --yield custom)")
     p.add_argument("--format", default="csv", choices=["csv", "laos"], help="output format (default csv)")
-    p.add_argument("--out", default=None, metavar="FILE", help="output file (default: standard output)")
+    p.add_argument("--out", default=None, metavar="FILE", help="output file, its suffix that of --format (.csv or .laos; default: standard output)")
     p.add_argument("--dps", type=_int_arg("dps"), default=None, help="decimal digits (mp context); default float64")
 
 
@@ -38,9 +38,12 @@ def run(args):
     import sys
 
     from ..cli import _number, context_from_args, material_from_args
-    from ..errors import InvalidParameter
     from ..waveform import waveform
 
+    from ..outputs import atomic_file, check_output_file
+
+    if args.out is not None:  # before the computation: a bad path costs nothing
+        check_output_file(args.out, suffixes=(args.format,), what="--out")
     material = material_from_args(args)
     ctx = context_from_args(args)
     gamma = _number("gamma", args.gamma)
@@ -50,8 +53,6 @@ def run(args):
     if args.out is None:
         w.write(sys.stdout, args.format)
     else:
-        try:
-            w.write(args.out, args.format)
-        except OSError as exc:
-            raise InvalidParameter(f"--out {args.out!r}: {exc.strerror}") from None
+        with atomic_file(args.out, "w") as fh:   # no truncated file on a full disk or Ctrl-C
+            w.write(fh, args.format)
     return 0

@@ -7,7 +7,7 @@ import numpy as np
 from ..errors import VepError
 from .model import model_moduli
 
-__all__ = ["plot_fit"]
+__all__ = ["plot_fit", "plot_fits"]
 
 
 def plot_fit(result, path=None, ax=None):
@@ -42,4 +42,43 @@ def plot_fit(result, path=None, ax=None):
     ax.legend()
     if path is not None:
         fig.savefig(path, dpi=120, bbox_inches="tight")
+    return fig
+
+
+def _model_curves(result, gg):
+    p = result.params
+    shape = {k: v for k, v in p.items() if k not in ("mu", "eta", "U_Y")}
+    try:
+        om = float(np.median(result.omega))
+        gp, gpp = model_moduli(result.yield_kind, p["mu"], p["eta"], p["U_Y"], gg, om, **shape)
+        return gg, gp, gpp
+    except (VepError, ArithmeticError):  # the model fails between the data: the curves at the data points
+        return result.gamma, result.Gp_fit, result.Gpp_fit
+
+
+def plot_fits(results, path=None):
+    """Log-log plot of the data of a sweep and the fitted G', G'' of every candidate in ``results``
+    (fits of one sweep, best first: :func:`vep_exact.fitting.compare_yield_functions`), one colour per
+    candidate, G' solid and G'' dashed; saved to ``path`` (atomically) if given.  Returns the figure."""
+    from ..plotting import COLOURS, new_figure, save_figure_file
+
+    results = list(results)
+    fig, axes = new_figure(figsize=(6.4, 4.8))
+    ax = axes[0, 0]
+    best = results[0]
+    g = best.gamma
+    ax.loglog(g, best.Gp, "o", mfc="none", color="0.2", label="G' data")
+    ax.loglog(g, best.Gpp, "^", mfc="none", color="0.5", label="G'' data")
+    gg = np.geomspace(g.min(), g.max(), 200)
+    for i, r in enumerate(results):
+        x, gp, gpp = _model_curves(r, gg)
+        c = COLOURS[i % len(COLOURS)]
+        ax.loglog(x, gp, "-", color=c, label=f"{r.yield_kind} (rss {r.rss:.3g})")
+        ax.loglog(x, gpp, "--", color=c)
+    ax.set_xlabel("strain amplitude gamma")
+    ax.set_ylabel("moduli (Pa)")
+    ax.set_title(f"{len(results)} candidate yield functions (G' solid, G'' dashed); best: {best.yield_kind}")
+    ax.legend(fontsize="small")
+    if path is not None:
+        save_figure_file(fig, path)
     return fig
