@@ -421,5 +421,5 @@ def test_cli_creep_eta_zero_is_valid(capsys):
                  "--stress", "20", "--time", "0:1:3", "--json"])
     out = json.loads(capsys.readouterr().out)
     assert code == 0
-    assert out["long_time_rate"] == "inf" and out["effective_viscosity"] == 0.0
-    assert out["records"][-1]["U"] == pytest.approx(0.1, rel=1e-15)
+    assert out[-1]["long_time_rate"] == "inf" and out[-1]["effective_viscosity"] == 0.0
+    assert out[-1]["U"] == pytest.approx(0.1, rel=1e-15)

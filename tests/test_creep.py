@@ -417,14 +417,17 @@ def test_cli_creep_json(capsys):
     rc = main(["creep", "--yield", "heaviside", "--U_Y", "0.05", "--mu", "100", "--eta", "10",
                "--stress", "7", "--time", "0:2:5", "--json"])
     assert rc == 0
-    out = json.loads(capsys.readouterr().out)
+    recs = json.loads(capsys.readouterr().out)   # an array of records, each with the whole creep's results
+    whole = {"yield_time", "onset_time", "long_time_rate", "effective_viscosity"}
+    assert [set(r) for r in recs] == [{"time", "U", "strain_rate", "strain"} | whole] * 5
+    assert all({k: r[k] for k in whole} == {k: recs[0][k] for k in whole} for r in recs)
+    out = recs[0]
     assert abs(out["yield_time"] - (-0.1 * math.log(1 - 5 / 7))) < 1e-15
     assert abs(out["effective_viscosity"] - 10 / (1 - 5 / 7)) < 1e-12
-    assert [set(r) for r in out["records"]] == [{"time", "U", "strain_rate", "strain"}] * 5
-    assert abs(out["records"][-1]["strain_rate"] - 0.2) < 1e-15
+    assert abs(recs[-1]["strain_rate"] - 0.2) < 1e-15
     rc = main(["creep", "--yield", "linear", "--U_Y", "1", "--U_y", "0.5", "--eta", "1", "--stress", "0.8",
                "--time", "1,10", "--json"])
-    out = json.loads(capsys.readouterr().out)
+    out = json.loads(capsys.readouterr().out)[0]
     assert out["yield_time"] is None and out["effective_viscosity"] == "inf" and out["long_time_rate"] == 0.0
 
 
@@ -434,7 +437,7 @@ def test_cli_creep_dps_and_errors(capsys):
     assert main(["creep", "--yield", "power", "--U_Y", "1", "--n", "2", "--eta", "1", "--stress", "1.5",
                  "--time", "1", "--dps", "30", "--csv"]) == 0
     text = capsys.readouterr().out
-    assert text.splitlines()[0] == "time,U,strain_rate,strain"
+    assert text.splitlines()[:2] == ["# units: time=s,U=1,strain_rate=1/s,strain=1", "time,U,strain_rate,strain"]
     assert "# effective_viscosity=3.0" in text
     for bad in (["--stress", "nan", "--time", "1"], ["--stress", "1", "--time", "2,1"],
                 ["--stress", "1", "--time", "-1"], ["--stress", "x", "--time", "1"]):

@@ -441,9 +441,10 @@ def test_cli_moduli_mp_csv(capsys):
                              "--dps", "30", "--csv"], capsys)
     assert rc == 0, err
     lines = out.strip().splitlines()
-    assert lines[0].startswith("gamma,storage_modulus,loss_modulus,error_estimate")
-    assert len(lines) == 4
-    assert len(lines[2].split(",")[1]) > 25  # all digits kept
+    assert lines[0].startswith("# units: gamma=1,storage_modulus=Pa")
+    assert lines[1].startswith("gamma,storage_modulus,loss_modulus,error_estimate")
+    assert len(lines) == 5
+    assert len(lines[3].split(",")[1]) > 25  # all digits kept
 
 
 def test_cli_cycle(capsys, tmp_path):
@@ -452,7 +453,7 @@ def test_cli_cycle(capsys, tmp_path):
     assert rc == 0, err
     assert "# U_m" in out and "harmonic 3" in out and "LAOS" in out
     rows = [l for l in out.splitlines() if l and not l.startswith("#")]
-    assert len(rows) == 9  # header + 8 samples
+    assert len(rows) == 10 and rows[1].split() == ["[s]", "[1]", "[1]", "[Pa]"]  # header, units, 8 samples
 
 
 @pytest.mark.parametrize("argv", [

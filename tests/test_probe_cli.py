@@ -238,7 +238,7 @@ def test_eta_without_rate_in_shear_is_said(capsys):
 # ----------------------------------------------------------------------------- sizes
 def test_an_enormous_range_is_refused_with_the_limit_named(capsys):
     code, _, err = run(capsys, "shear", "--U_Y", "1", "--strain", "0:1:10000000")
-    one_line_error(code, err, "count=10000000 must be between 1 and 1000000")
+    one_line_error(code, err, "count=10000000 must be between 1 and 200000")
 
 
 def test_enormous_harmonics_are_refused_with_the_limit_named(capsys):

@@ -31,8 +31,9 @@ from .formatting import check_digits, write_records
 
 __all__ = ["main", "build_parser"]
 
-#: largest count of a LIST_OR_RANGE (the values and their results are held in memory)
-MAX_COUNT = 1_000_000
+#: largest count of a LIST_OR_RANGE: the values and their results are held in memory (a shear of
+#: 200,000 strains takes about 4 s and 200 MB; 1e6 took 30 s and 800 MB)
+MAX_COUNT = 200_000
 
 #: sub-command modules under vep_exact.commands, in the order of ``vep --help``
 COMMAND_MODULES = ["shear", "moduli", "cycle", "creep", "waveform", "fit", "derive", "paper"]

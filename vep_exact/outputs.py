@@ -14,10 +14,11 @@ tables, the derivation document) goes through this module:
 
 This module imports the standard library only.
 
->>> check_output_file("", what="--out")
-Traceback (most recent call last):
-...
-vep_exact.errors.InvalidParameter: --out='' is empty: give a file name
+>>> try:
+...     check_output_file("", what="--out")
+... except InvalidParameter as exc:
+...     print(exc)
+--out='' is empty: give a file name
 """
 
 from __future__ import annotations
@@ -67,10 +68,11 @@ def check_output_file(path, *, suffixes=None, what="--out"):
     """Check that ``path`` can be written as a file of one of ``suffixes`` (e.g. ``("png", "pdf")``);
     return it as a string.  Raises :class:`InvalidParameter` with the rule broken.
 
-    >>> check_output_file("fig.bmp", suffixes=FIGURE_FORMATS, what="--plot")
-    Traceback (most recent call last):
-    ...
-    vep_exact.errors.InvalidParameter: --plot='fig.bmp': the suffix must be .png, .pdf or .svg
+    >>> try:
+    ...     check_output_file("fig.bmp", suffixes=FIGURE_FORMATS, what="--plot")
+    ... except InvalidParameter as exc:
+    ...     print(exc)
+    --plot='fig.bmp': the suffix must be .png, .pdf or .svg
     """
     path = os.fspath(path)
     if not path:

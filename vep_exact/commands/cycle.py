@@ -15,7 +15,7 @@ from __future__ import annotations
 HELP = "the exact periodic cycle (t, strain, U, stress) and its harmonics"
 
 #: largest --points (samples of one period held in memory)
-MAX_POINTS = 1_000_000
+MAX_POINTS = 200_000
 #: largest --harmonics (each odd harmonic is one quadrature over the period)
 MAX_HARMONIC = 999
 #: units of the printed columns
