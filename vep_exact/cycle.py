@@ -102,6 +102,58 @@ def _isnum(text):
 
 
 
+#: float64 range of gamma/U_Y of the cycle and its moduli: beyond it the cycle's strains and integrals
+#: leave the float64 exponent range (an mp context has none: use dps)
+RATIO_RANGE = (1e-300, 1e300)
+
+
+def _unit_scale(yf, gamma, ctx):
+    """(the yield function with U_Y in [1, 2), gamma / 2**k, k): the scale-free form of the cycle.
+
+    The model depends on the strains through U/U_Y only (eq. ``def_h``), so the cycle of amplitude gamma
+    is that of the scaled yield function at gamma/2**k, with U_m scaling back by 2**k; a power of two
+    keeps every division exact, so the result does not depend on the absolute scale.  A yield function
+    that cannot be scaled (a user formula) keeps its own.  float64: gamma/U_Y outside
+    :data:`RATIO_RANGE` is refused (its strains leave the float64 range).
+    """
+    from fractions import Fraction
+
+    try:
+        f = Fraction(yf.U_Y)
+        k = f.numerator.bit_length() - f.denominator.bit_length()
+    except (TypeError, ValueError, AttributeError):
+        k = 0
+    yu = yf.thresholds_scaled(k) if k else None
+    if yu is None:
+        yu, k = yf, 0
+    if not ctx.is_mp:
+        with np.errstate(over="ignore", under="ignore"):
+            gu = np.ldexp(np.asarray(gamma, dtype=float), -k)
+            ratio = np.asarray(gamma, dtype=float) / float(yf.U_Y_in(ctx)) if np.isfinite(float(yf.U_Y_in(ctx))) \
+                else gu / float(yu.U_Y_in(ctx))
+            ratio = np.where(np.isfinite(ratio) & (ratio > 0), ratio, gu / float(yu.U_Y_in(ctx)))
+        lo, hi = RATIO_RANGE
+        bad = ~((ratio >= lo) & (ratio <= hi))
+        if np.any(bad):
+            i = int(np.nonzero(bad)[0][0])
+            raise InvalidParameter(
+                f"gamma={float(gamma[i])!r} with U_Y={yf.U_Y!r}: gamma/U_Y={float(ratio[i]):.3g} must lie in "
+                f"[{lo:g}, {hi:g}] in float64 (the cycle's strains leave the float64 range beyond); use dps")
+        return yu, gu, k
+    if k:
+        gamma = ctx.array([ctx.mp.ldexp(v, -k) for v in gamma])
+    return yu, gamma, k
+
+
+def _scale_back(x, k, ctx):
+    """x * 2**k (a strain of the scaled cycle back at the absolute scale), exact."""
+    if not k:
+        return x
+    if not ctx.is_mp:
+        return np.ldexp(x, k)
+    return ctx.array([ctx.mp.ldexp(v, k) for v in np.atleast_1d(x)]).reshape(np.shape(x))
+
+
 def _solve_sm(sp, c, ctx):
     """Root s_m of the residual of eq. (C) in the variable s (c = 2(gamma - U_y) > 0), decreasing in s.
 
@@ -166,8 +218,8 @@ def cycle_amplitude(material, gamma, ctx=None, *, dps=None):
     yf = material.yield_function if hasattr(material, "yield_function") else material
     ctx = as_context(ctx, dps)
     g, shape = _gamma_array(gamma, ctx)
-    st = _cycle_state(yf, g, ctx)
-    out = st.Um
+    yu, gu, k = _unit_scale(yf, g, ctx)
+    out = _scale_back(_cycle_state(yu, gu, ctx).Um, k, ctx)
     return out[0] if shape == () else out.reshape(shape)
 
 
@@ -215,6 +267,10 @@ class PeriodicCycle:
         """(t, strain, U, stress) at times t (s): U(t + T/2) = -U(t), period T = 2 pi/omega."""
         ctx = self.ctx
         t = ctx.array(t)
+        tf = np.asarray(ctx.to_float(t), dtype=float)
+        if tf.size and not np.all(np.isfinite(tf)):
+            bad = float(tf[~np.isfinite(tf)].ravel()[0])
+            raise InvalidParameter(f"t={bad!r} must be finite (a time in s)")
         mu, eta = self.material.params(ctx)
         th = self.omega * t
         eps = self.gamma * ctx.sin(th)

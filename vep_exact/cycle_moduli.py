@@ -48,7 +48,7 @@ import numpy as np
 
 from .circular_segment import segment_angle, x_minus_sin
 from .context import as_context
-from .cycle import _cycle_state, _gamma_array, _material, _omega
+from .cycle import _cycle_state, _gamma_array, _material, _omega, _scale_back, _unit_scale
 from .errors import InvalidParameter
 from .quadrature import target_digits
 
@@ -89,17 +89,21 @@ def _gprime_plastic(st, ctx):
     if pr is None:
         return out, err
 
+    g = st.gamma[pr.idx]
+
     def f(s_nodes, rows):
         D, E, w = sp.DE(pr.sm[rows][:, None, None], pr.Lpm[rows][:, None, None], pr.Um[rows][:, None, None], s_nodes)
+        gr = g[rows][:, None, None]
         with np.errstate(all="ignore"):
-            return ctx.sqrt(ctx.where(D > 0, D, 0 * D) * E) * w
+            # sqrt(D E)/gamma as sqrt((D/gamma)(E/gamma)): D and E are ~ gamma, whose square under- or
+            # overflows float64 beyond 1e+-154 (an integral of size gamma^2 then reads 0 or inf)
+            return ctx.sqrt(ctx.where(D > 0, D, 0 * D) / gr * (E / gr)) * w
 
     q, e_rule = ctx.quad(f, pr.sm, pr.Sstar_f, sqrt_lower=True, graded_upper=sp.graded_top,
                          singular_points=sp.singular_points)
-    g = st.gamma[pr.idx]
-    # divide by gamma twice (gamma^2 overflows float64 above 1.3e154)
-    out[pr.idx] = 2 * (q / g) / (ctx.pi * g)
-    e_quad = e_rule / pr.gf * 2 / (math.pi * pr.gf)
+    # q = int sqrt(D E) w ds / gamma
+    out[pr.idx] = 2 * q / (ctx.pi * g)
+    e_quad = e_rule * 2 / (math.pi * pr.gf)
     # tail beyond S*: int sqrt(D E) w ds <= 2 gamma a e^{-S*}
     tail = 2 * 2 * float(sp.a) * np.exp(-pr.Sstar_f) / (math.pi * pr.gf)
     truncated = np.asarray(ctx.to_float(pr.sm), dtype=float) < -pr.Sstar_f
@@ -212,6 +216,23 @@ def _normalised_moduli(yf, g, ctx):
     gpf = np.asarray(ctx.to_float(gp), dtype=float)
     e2 = e2 / gpf * 2 / (math.pi * gpf)
     e2 = e2 + sp.loss_error(g2)
+    # the root s_m of eq. (C) carries an error ds = 4 eps |s_m|: G''_ep, whose integral ends at U_m, moves
+    # by (2/(pi gamma^2)) U_m h(U_m) |dLp/ds| ds (the integrand U h/(1-h) dU at its end; Sin2 deep in
+    # saturation: |s_m| ulp of the value); G' is that of the cycle of an amplitude off by
+    # d gamma = (|dU/ds| + |dLp/ds|) ds / 2, and |d log G'/d log gamma| <= 2 (-3/2 at large amplitude)
+    pl = ~el
+    if np.any(pl):
+        smf = np.asarray(ctx.to_float(st.sm), dtype=float)
+        with np.errstate(all="ignore"):
+            s_at = ctx.where(pl, st.sm, -1 + 0 * g)
+            slope = np.abs(np.asarray(ctx.to_float(sp.dLp_ds(s_at, ctx)), dtype=float))
+            wf = np.asarray(ctx.to_float(sp.a * ctx.exp(s_at)), dtype=float)
+            ds = 4 * float(ctx.eps) * np.abs(smf)  # findroot: relative tolerance 4 eps in s
+            Umf = np.asarray(ctx.to_float(st.Um), dtype=float)
+            hm = np.abs(np.asarray(ctx.to_float(ctx.array(sp.yf.h(st.Um, ctx))), dtype=float))
+            e2 = e2 + np.where(pl, 2 / math.pi * (Umf / gpf) * (np.minimum(hm, 1.0) * slope / gpf) * ds, 0.0)
+            g1f = np.abs(np.asarray(ctx.to_float(g1), dtype=float))
+            e1 = e1 + np.where(pl, 2 * g1f * (wf + slope) * ds / (2 * gpf), 0.0)
     if not sp.exact:
         # U(s) is held as U_y - a expm1(s): near saturation w = U_Y - U keeps only eps U_Y absolutely
         w = np.asarray(ctx.to_float(sp.a * ctx.exp(st.sm)), dtype=float)
@@ -241,6 +262,38 @@ def _chunked_moduli(yf, g, ctx):
     Um = np.concatenate([p[3] for p in parts])
     sm = None if parts[0][4] is None else np.concatenate([p[4] for p in parts])
     return g1, g2, (e1, e2), Um, sm
+
+
+#: float64: where G''_ep/mu ~ (gamma/U_Y)^p is a normal number but the loss integral int U h/(1-h) dU
+#: ~ (gamma/U_Y)^(p+2) leaves the float64 range (p the small-amplitude exponent: below 10^(-290/(p+2)),
+#: above 10^(-325/p), where it underflows), the amplitudes are computed at :data:`SMALL_RATIO_DPS` digits, whose numbers have
+#: no exponent limit, and rounded to float64
+SMALL_RATIO_DPS = 20
+
+
+def _small_ratio_rows(yu, gu, g1, g2, e1, e2, Um, ctx):
+    """The float64 results with the amplitudes of the band above (see :data:`SMALL_RATIO_DPS`) recomputed in mp."""
+    if ctx.is_mp or yu.abrupt:
+        return g1, g2, e1, e2, Um
+    p = float(yu.small_amplitude_exponent())
+    r = np.asarray(gu, dtype=float) / float(yu.U_Y_in(ctx))
+    rows = np.nonzero((r < 10.0 ** (-290 / (p + 2))) & (r > 10.0 ** (-325 / p)))[0]
+    if len(rows) == 0:
+        return g1, g2, e1, e2, Um
+    from .context import mp as _mp
+
+    m = _mp(SMALL_RATIO_DPS)
+    h1, h2, (f1, f2), hUm, _ = _normalised_moduli(yu, m.array(np.asarray(gu, dtype=float)[rows]), m)
+    g1, g2, Um = (np.array(v, dtype=float) for v in (g1, g2, Um))
+    e1 = np.array(np.broadcast_to(np.asarray(e1, dtype=float), g1.shape))
+    e2 = np.array(np.broadcast_to(np.asarray(e2, dtype=float), g1.shape))
+    g1[rows] = np.asarray(m.to_float(h1), dtype=float)
+    g2[rows] = np.asarray(m.to_float(h2), dtype=float)
+    Um[rows] = np.asarray(m.to_float(hUm), dtype=float)
+    # the mp estimates plus the rounding to float64 (the 32 ulp of each value are added by moduli)
+    e1[rows] = np.asarray(f1, dtype=float)
+    e2[rows] = np.asarray(f2, dtype=float)
+    return g1, g2, e1, e2, Um
 
 
 def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto") -> ModuliResult:
@@ -291,12 +344,16 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto") -> Modul
                                "other than Heaviside (Linear, PowerLaw, Sin2)")
     use_interp = method == "interpolated" or (
         method == "auto" and not ctx.is_mp and yf.interpolates_moduli and len(g) >= _ai.AUTO_MIN)
+    # the moduli depend on gamma/U_Y only: evaluated at U_Y ~ 1 (exact powers of two), U_m scaled back
+    yu, gu, k = _unit_scale(yf, g, ctx)
     if use_interp:
-        g1, g2, (e1, e2), Um, _ = _ai.interpolated_moduli(yf, g, lambda gg: _chunked_moduli(yf, gg, ctx))
+        g1, g2, (e1, e2), Um, _ = _ai.interpolated_moduli(yu, gu, lambda gg: _chunked_moduli(yu, gg, ctx))
         used = "interpolated"
     else:
-        g1, g2, (e1, e2), Um, _ = _chunked_moduli(yf, g, ctx)
+        g1, g2, (e1, e2), Um, _ = _chunked_moduli(yu, gu, ctx)
         used = "direct"
+    g1, g2, e1, e2, Um = _small_ratio_rows(yu, gu, g1, g2, e1, e2, Um, ctx)
+    Um = _scale_back(Um, k, ctx)
     storage = mu * g1
     loss = mu * g2 + eta * om
     scale = float(mu)

@@ -334,8 +334,40 @@ def _read_text_lines(path):
         raise InvalidParameter(f"{p}: not a UTF-8 text file") from None
 
 
+#: parameters of a ``.laos`` header line that are numbers: omega, gamma, mu, U_Y, n must be finite and
+#: > 0, eta and U_y finite and >= 0 (the values a waveform is written with)
+_LAOS_NUMERIC = {"omega": False, "gamma": False, "mu": False, "U_Y": False, "n": False, "eta": True, "U_y": True}
+
+
+def _laos_parameter(p, key, text):
+    """The value of a numeric parameter of the header line of a ``.laos`` file, checked (line 1)."""
+    from .errors import finite_float
+
+    x = finite_float(text.strip(), f"{p}: line 1: {key}={text.strip()!r}")
+    if x < 0 or (x == 0 and not _LAOS_NUMERIC[key]):
+        raise InvalidParameter(f"{p}: line 1: {key}={text.strip()} must be {'>= 0' if _LAOS_NUMERIC[key] else '> 0'}")
+    return x
+
+
+def _data_row(p, no, ln, fields, need, names):
+    """``need`` finite numbers of one data line, or InvalidParameter naming the file and the line."""
+    try:
+        vals = [float(x) for x in fields]
+    except ValueError:
+        raise InvalidParameter(f"{p}: line {no}: {ln!r} is not numeric") from None
+    if len(vals) < need:
+        raise InvalidParameter(f"{p}: line {no}: {len(vals)} fields, need {need} ({names})")
+    if not all(math.isfinite(v) for v in vals[:need]):
+        raise InvalidParameter(f"{p}: line {no}: {ln.strip()!r} must hold finite numbers")
+    return vals
+
+
 def read_laos(path):
-    """Read a ``.laos`` file (RepTate format): (parameters dict, time, strain, stress) float arrays."""
+    """Read a ``.laos`` file (RepTate format): (parameters dict, time, strain, stress) float arrays.
+
+    The numeric parameters of the header line (omega, gamma, mu, eta, U_Y, U_y, n) must be finite numbers
+    in their range, every data line three finite numbers, and the file must hold at least one data line.
+    """
     p, lines = _read_text_lines(path)
     if not lines:
         raise InvalidParameter(f"{p}: empty file")
@@ -343,10 +375,14 @@ def read_laos(path):
     for item in lines[0].split(";"):
         if "=" in item:
             k, v = item.split("=", 1)
+            k = k.strip()
+            if k in _LAOS_NUMERIC:
+                params[k] = _laos_parameter(p, k, v)
+                continue
             try:
-                params[k.strip()] = float(v)
+                params[k] = float(v)
             except ValueError:
-                params[k.strip()] = v.strip()
+                params[k] = v.strip()
     rows = []
     for no, ln in enumerate(lines[1:], start=2):
         f = ln.split()
@@ -354,13 +390,9 @@ def read_laos(path):
             continue
         if f[:3] == ["time", "gamma", "sigma"]:
             continue
-        try:
-            vals = [float(x) for x in f[:3]]
-        except ValueError:
-            raise InvalidParameter(f"{p}: line {no}: {ln!r} is not numeric") from None
-        if len(vals) < 3:
-            raise InvalidParameter(f"{p}: line {no}: {len(vals)} fields, need 3 (time, strain, stress)")
-        rows.append(vals)
+        rows.append(_data_row(p, no, ln, f[:3], 3, "time, strain, stress")[:3])
+    if not rows:
+        raise InvalidParameter(f"{p}: no data lines (time, strain, stress)")
     a = np.array(rows, dtype=float).reshape(-1, 3)
     return params, a[:, 0], a[:, 1], a[:, 2]
 
@@ -380,12 +412,10 @@ def read_waveform_csv(path):
             continue
         if ln.strip():
             f = ln.split(",")
-            try:
-                vals = [float(x) for x in f]
-            except ValueError:
-                raise InvalidParameter(f"{p}: line {no}: {ln!r} is not numeric") from None
-            if len(vals) != 3:
-                raise InvalidParameter(f"{p}: line {no}: {len(vals)} fields, need 3 (t, strain, stress)")
-            rows.append(vals)
+            if len(f) != 3:
+                raise InvalidParameter(f"{p}: line {no}: {len(f)} fields, need 3 (t, strain, stress)")
+            rows.append(_data_row(p, no, ln, f, 3, "t, strain, stress"))
+    if not rows:
+        raise InvalidParameter(f"{p}: no data lines (t, strain, stress)")
     a = np.array(rows, dtype=float).reshape(-1, 3)
     return meta, a[:, 0], a[:, 1], a[:, 2]

@@ -49,6 +49,10 @@ are dimensionless strains.
 
 from __future__ import annotations
 
+import dataclasses
+import math
+from fractions import Fraction
+
 import numpy as np
 
 from ..context import FLOAT64
@@ -237,6 +241,16 @@ class YieldFunction:
         return their own :class:`LoadingParametrisation`."""
         return GenericParametrisation(self, ctx)
 
+    def thresholds_scaled(self, k):
+        """The same yield function with its thresholds divided by 2**k exactly, or None.
+
+        The model depends on the strains only through U/U_Y (eq. ``def_h``), so the cycle at amplitude
+        gamma is the cycle of the scaled yield function at gamma/2**k, and U_m scales back by 2**k:
+        :mod:`vep_exact.cycle` evaluates at U_Y ~ 1 whatever the absolute scale.  A family whose h is a
+        function of U/U_Y (and U/U_y) returns ``_thresholds_divided(self, k)``; None (the default, a user
+        formula) keeps the absolute scale."""
+        return None
+
     def abrupt_cycle(self, gamma, ctx):  # pragma: no cover - only for abrupt families
         """(U_m, Lp_m) of the periodic cycle in closed form (eq. (C)) for an :attr:`abrupt` family."""
         raise NotImplementedError
@@ -263,6 +277,24 @@ class YieldFunction:
 
 
 # ---- oscillating shear: the loading branch in the variable s of the cycle and the moduli
+def _divided(value, k):
+    """value / 2**k exactly: a float stays a float where that is exact, anything else becomes a Fraction."""
+    if isinstance(value, float):
+        out = math.ldexp(value, -k)
+        if out != 0 and math.ldexp(out, k) == value:
+            return out
+    return Fraction(value) / Fraction(2) ** k
+
+
+def _thresholds_divided(yf, k):
+    """The dataclass yield function ``yf`` with its parameters U_Y and U_y (those it has) divided by 2**k."""
+    names = [n for n in ("U_Y", "U_y") if n in yf.parameters]
+    try:
+        return dataclasses.replace(yf, **{n: _divided(getattr(yf, n), k) for n in names})
+    except (TypeError, ValueError, ArithmeticError):
+        return None
+
+
 def _c(value, ctx):
     """A constant for array arithmetic: in mp a 0-d object array, so that constant * array stays a
     numpy operation (an mpf on the left would first try, slowly, to convert the array)."""

@@ -130,6 +130,13 @@ class Heaviside(YieldFunction):
         """A = 16/(3 pi) (the paper prints 4/pi, eq. ``Gsecondhigh``: docs/errata.md) and B = -4/pi."""
         return 16 / (3 * ctx.pi), -4 / ctx.pi
 
+    def thresholds_scaled(self, k):
+        """This yield function with U_Y divided by 2**k (h depends on U/U_Y only); see
+        :meth:`YieldFunction.thresholds_scaled`."""
+        from .base import _thresholds_divided
+
+        return _thresholds_divided(self, k)
+
 
 # ---- oscillating shear
 import numpy as np  # noqa: E402

@@ -129,6 +129,13 @@ class Linear(YieldFunction):
             return None
         return 1, 1 / self.U_Y_in(ctx)
 
+    def thresholds_scaled(self, k):
+        """This yield function with U_Y and U_y divided by 2**k (h depends on U/U_Y only); see
+        :meth:`YieldFunction.thresholds_scaled`."""
+        from .base import _thresholds_divided
+
+        return _thresholds_divided(self, k)
+
 
 # ---- oscillating shear: the loading branch in the variable s of the cycle and the moduli
 import numpy as np  # noqa: E402

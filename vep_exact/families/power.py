@@ -185,6 +185,13 @@ class PowerLaw(YieldFunction):
         """h = (|U|/U_Y)^n (eq. ``eq:G-low-amplitude``: c0 = U_Y^-n)."""
         return self._n(ctx), 1 / self.U_Y_in(ctx) ** self._n(ctx)
 
+    def thresholds_scaled(self, k):
+        """This yield function with U_Y divided by 2**k (h depends on U/U_Y only); see
+        :meth:`YieldFunction.thresholds_scaled`."""
+        from .base import _thresholds_divided
+
+        return _thresholds_divided(self, k)
+
 
 # ----------------------------------------------------------------------------
 # power law, general n, below saturation (x = U/U_Y < 1): eps/U_Y = phi(x) = int_0^x dt / (1 - t^n),
@@ -444,7 +451,10 @@ class _PowerNParametrisation(LoadingParametrisation):
 
     def dLp_ds(self, s, M):
         f, w, z, v = self.ps.evaluate(0, s)
-        return -(w / v) * _s(self.UY)
+        ctx = self.ctx
+        # w/v -> 1/n where both underflow (s below -745 in float64)
+        ratio = ctx.where(v > 0, w / ctx.where(v > 0, v, 1 + 0 * v), 1 / self.n + 0 * v)
+        return -ratio * _s(self.UY)
 
     def G2(self, sm, ctx):
         return self.ps.f1(sm) * (_s(self.UY) * _s(self.UY))

@@ -107,6 +107,13 @@ class Sin2(YieldFunction):
         """h ~ (k U)^2 near 0 (eq. ``eq:G-low-amplitude``: n = 2, c0 = (pi/(2 U_Y))^2)."""
         return 2, self._k(ctx) ** 2
 
+    def thresholds_scaled(self, k):
+        """This yield function with U_Y divided by 2**k (h depends on U/U_Y only); see
+        :meth:`YieldFunction.thresholds_scaled`."""
+        from .base import _thresholds_divided
+
+        return _thresholds_divided(self, k)
+
 
 # ---- oscillating shear: the loading branch in the variable s of the cycle and the moduli
 from fractions import Fraction  # noqa: E402
@@ -165,7 +172,7 @@ class _Sin2Parametrisation(LoadingParametrisation):
     def dLp_ds(self, s, M):
         w = self.UY * M.exp(s)
         sw = M.sin(self.k * w)
-        return -w / (sw * sw)
+        return -(w / sw) / sw  # not w/sw^2: sw^2 underflows float64 deep in saturation
 
     def DE(self, smm, Lpm, Umm, s):
         """The G' integrand's factors with one exp, two expm1, one tan and two sin per node."""
@@ -179,7 +186,9 @@ class _Sin2Parametrisation(LoadingParametrisation):
         skw = ctx.sin(k * w)
         swm = ctx.sin(k * (self.UY * ctx.exp(smm)))  # per amplitude
         dw = -w * ctx.expm1(smm - s)
-        D = ctx.sin(k * dw) / (k * swm * skw)
+        # (sin(k dw)/sin(k w))/(k sin(k w_m)): both sines are ~ w_m deep in saturation, whose product
+        # underflows float64 (U_Y/gamma < 1e-154)
+        D = ctx.sin(k * dw) / skw / (k * swm)
         return D, Umm + L, w
 
     def r(self, s, M):
