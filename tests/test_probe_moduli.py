@@ -129,3 +129,32 @@ def test_read_waveform_csv_refuses_non_finite_rows_and_empty_files(tmp_path):
     p.write_text("# omega=1\nt,strain,stress\n")
     with pytest.raises(InvalidParameter, match="no data lines"):
         read_waveform_csv(p)
+
+
+def test_general_power_law_above_its_table_precision_is_refused_with_the_limit():
+    with pytest.raises(InvalidParameter, match=r"dps=400 must be <= 300 for the power law with n=1.5"):
+        moduli(Material(1, 0, PowerLaw("0.2", "1.5")), "0.5", dps=400)
+
+
+def test_generic_cycle_floor_at_more_than_308_digits():
+    """log(64 eps) of the generic parametrisation's saturation check at 320 digits (eps < 1e-308)."""
+    from vep_exact.cycle import _cycle_state
+    from vep_exact.context import mp
+
+    class _Lin(Linear):
+        def moduli_parametrisation(self, ctx):  # the generic route of a family without closed forms
+            from vep_exact.families.base import GenericParametrisation
+
+            return GenericParametrisation(self, ctx)
+
+    ctx = mp(320)
+    st = _cycle_state(_Lin(1.0, 0.5), ctx.array(["0.8"]), ctx)
+    exact = cycle_amplitude(Material(1, 0, Linear(1.0, 0.5)), "0.8", dps=320)
+    assert abs(st.Um[0] - exact) < ctx.convert("1e-300")
+
+
+@pytest.mark.parametrize("gamma", [np.float64(0.0), np.array([0.5, 0.0]), [np.float64(-1.0)], np.float64(math.nan)])
+def test_messages_print_plain_numbers_not_numpy_reprs(gamma):
+    with pytest.raises(InvalidParameter) as info:
+        moduli(Material(1, 0, PowerLaw(1.0, 2)), gamma)
+    assert "np." not in str(info.value) and "gamma=" in str(info.value)

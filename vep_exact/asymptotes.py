@@ -39,7 +39,9 @@ def _plastic_integral(yf, ctx, integrand):
     if not sp.exact:
         # the generic route holds U itself, which reaches U_Y (Lp = inf) within 64 ulp of saturation: stop
         # there (the neglected tail is ~ 64 eps sqrt(Lp) of the integral, as for the cycle of such a family)
-        depth = min(depth, -math.log(64 * float(ctx.eps)))
+        # -log(64 eps) without float64 underflow of eps (above 308 digits)
+        depth = min(depth, -math.log(64) - (math.log(float(ctx.eps)) if float(ctx.eps) > 0
+                                            else float(ctx.mp.log(ctx.eps))))
 
     def f(s, rows):
         with np.errstate(all="ignore"):

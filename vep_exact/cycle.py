@@ -50,10 +50,10 @@ def _gamma_array(gamma, ctx):
         if arr is not None and arr.dtype.kind in "fiu" and arr.size:
             f = arr.astype(float).ravel()
             if not np.all(np.isfinite(f)):
-                bad = f[~np.isfinite(f)][0]
+                bad = float(f[~np.isfinite(f)][0])  # a plain number in the message, not a numpy repr
                 raise InvalidParameter(f"gamma={bad!r} must be finite")
             if np.any(f <= 0):
-                bad = f[f <= 0][0]
+                bad = float(f[f <= 0][0])
                 raise InvalidParameter(f"gamma={bad!r} must be > 0 (a strain amplitude)")
             return f, (() if arr.ndim == 0 else arr.shape)
     if isinstance(gamma, str):
@@ -72,6 +72,8 @@ def _gamma_array(gamma, ctx):
             f = float(v)
         except (TypeError, ValueError):
             raise InvalidParameter(f"gamma={v!r} must be a real number") from None
+        if isinstance(v, (np.floating, np.integer)):
+            v = v.item()  # a plain number in the messages, not a numpy repr
         if not math.isfinite(f):
             raise InvalidParameter(f"gamma={v!r} must be finite")
         if f <= 0:
@@ -194,7 +196,8 @@ def _cycle_state(yf, gamma, ctx):
     sm = _solve_sm(sp, c, ctx)
     sm = ctx.where(elastic, 0 * gamma, sm)
     if not sp.exact:
-        floor = math.log(64 * float(ctx.eps))
+        # log(64 eps) without float64 underflow of eps (below 1e-308 above 308 digits)
+        floor = math.log(64) + (math.log(float(ctx.eps)) if float(ctx.eps) > 0 else float(ctx.mp.log(ctx.eps)))
         deep = (~elastic) & np.asarray(np.asarray(ctx.to_float(sm), dtype=float) <= floor, dtype=bool)
         if np.any(deep):
             bad = float(np.asarray(ctx.to_float(gamma), dtype=float)[deep][0])

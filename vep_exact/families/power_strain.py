@@ -124,6 +124,10 @@ class _Constants:
         self.s_A_f = float(self.s_A)
 
 
+#: precision limit of the tables (their tolerances 10^-(dps+2) and coefficient magnitudes are float64)
+MAX_TABLE_DPS = 300
+
+
 class PowerStrain:
     """f0 = phi and f1 (see the module docstring) for one exponent n in one number context.
 
@@ -141,6 +145,10 @@ class PowerStrain:
         if ctx.is_mp:
             from ..context import mp as _mp
 
+            if ctx.dps > MAX_TABLE_DPS:
+                raise InvalidParameter(
+                    f"dps={ctx.dps} must be <= {MAX_TABLE_DPS} for the power law with n={n} (n other than 1 "
+                    "and 2: its Chebyshev tables compare magnitudes in float64, whose range ends at 1e-308)")
             self._bctx = _mp(ctx.dps + 10)
             self.tol = 10.0 ** -(ctx.dps + 2)
         else:
