@@ -11,7 +11,7 @@ One rule for numbers, used by every output of the package:
 In JSON a float64 number is a JSON number and an mp number a string (a JSON
 number would round it), infinities are the strings ``"inf"`` / ``"-inf"``.
 Tables are right-aligned text columns, CSV tables the ``csv`` module's
-dialect with ``\\n`` line ends; comment lines start with ``# ``.
+dialect with ``\\n`` line ends; comment lines start with ``#`` and a space.
 
 This module imports only the standard library (numpy where it is handed a
 numpy number); the command line (:mod:`vep_exact.cli`) and the library

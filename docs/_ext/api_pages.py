@@ -1,0 +1,101 @@
+"""The API reference pages (``docs/api/*.rst``), written from the package's own ``__all__`` lists.
+
+One page per group of the package (families, scenes, analysis, data,
+reference, command line), one section per module with its docstring, and an
+autosummary table of every public name of the module; each name gets its own
+page (``docs/api/generated``).  A name that ``vep_exact`` exports at the top
+level is documented there (``vep_exact.moduli``), every other one under its
+module (``vep_exact.families.register``).  Written at every build, so a name
+added to an ``__all__`` appears without editing the docs.
+"""
+
+from __future__ import annotations
+
+import importlib
+import os
+
+#: (page, title, introduction, modules) in the order of the API index
+GROUPS = [
+    ("families", "Materials and yield functions",
+     "The material (``mu``, ``eta``, a yield function), the yield-function families and their "
+     "registry, the number contexts (float64 and any-precision mpmath) and the errors.",
+     ["material", "families", "formula", "context", "errors"]),
+    ("scenes", "Scenes: imposed strain, oscillation, imposed stress",
+     "Each scene of the paper as a closed form or an exact segment-stitching: shear from rest and "
+     "strain histories, the periodic cycle and its moduli with their asymptotes, creep, recovery "
+     "and stress histories, and the phase diagram.",
+     ["shear", "segments", "stitch", "cycle", "cycle_moduli", "asymptotes", "amplitude_interpolant",
+      "creep", "stress_segments", "stress_history", "phase"]),
+    ("analysis", "Analysis: LAOS, fits, figures",
+     "Higher harmonics and LAOS measures of the exact cycle, fits of measured amplitude sweeps, "
+     "and the figures of the paper.",
+     ["laos", "fitting", "plotting", "paper"]),
+    ("data", "Data: sweeps, waveforms, number formatting",
+     "Reading and writing amplitude sweeps and LAOS waveforms, and the printing of numbers at "
+     "full precision.",
+     ["sweepio", "waveform", "formatting"]),
+    ("reference", "The independent numerical reference",
+     "An ODE integration of the model (scipy or mpmath), independent of the closed forms; the "
+     "tests hold every exact result against it.",
+     ["reference"]),
+]
+
+
+def _kind(obj):
+    if isinstance(obj, type):
+        return "class"
+    if callable(obj):
+        return "function"
+    return "data"
+
+
+def public_names(modname):
+    """[(documented full name, kind)] of a module's ``__all__``: the top-level name where ``vep_exact``
+    exports the same object, the module's otherwise."""
+    import vep_exact
+
+    mod = importlib.import_module(f"vep_exact.{modname}")
+    out = []
+    for name in getattr(mod, "__all__", []):
+        obj = getattr(mod, name)
+        top = name in vep_exact.__all__ and getattr(vep_exact, name) is obj
+        out.append((f"vep_exact.{name}" if top else f"vep_exact.{modname}.{name}", _kind(obj)))
+    return out
+
+
+def _section(modname):
+    names = public_names(modname)
+    title = f"``vep_exact.{modname}``"
+    lines = [title, "-" * len(title), "", f".. automodule:: vep_exact.{modname}", "",
+             ".. currentmodule:: vep_exact", ""]
+    for kind in ("class", "function", "data"):
+        chosen = [full for full, k in names if k == kind]
+        if not chosen:
+            continue
+        heading = {"class": "Classes", "function": "Functions", "data": "Constants"}[kind]
+        lines += [f".. rubric:: {heading}", "", ".. autosummary::", "   :toctree: generated",
+                  f"   :template: {kind}.rst", ""]
+        lines += [f"   ~{full[len('vep_exact.'):]}" for full in chosen]
+        lines.append("")
+    return lines
+
+
+def write_pages(docs_dir):
+    api = os.path.join(docs_dir, "api")
+    os.makedirs(api, exist_ok=True)
+    for page, title, intro, modules in GROUPS:
+        lines = [title, "=" * len(title), "", intro, "", ".. contents:: Modules", "   :local:",
+                 "   :depth: 1", ""]
+        for modname in modules:
+            lines += _section(modname)
+        _write(os.path.join(api, f"{page}.rst"), "\n".join(lines) + "\n")
+
+
+def _write(path, text):
+    """Write only on a change (an unchanged page keeps its time stamp and is not re-read)."""
+    if os.path.exists(path):
+        with open(path, encoding="utf-8") as fh:
+            if fh.read() == text:
+                return
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write(text)
