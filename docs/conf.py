@@ -36,6 +36,7 @@ extensions = [
     "sphinx.ext.autodoc",
     "sphinx.ext.autosummary",
     "sphinx.ext.mathjax",
+    "sphinx-mathjax-offline",      # MathJax 3 shipped with the site: the math renders offline too
     "sphinx.ext.viewcode",
     "numpydoc",
     "myst_parser",
@@ -79,6 +80,7 @@ sphinx_gallery_conf = {
     "image_scrapers": ("matplotlib",),
     "plot_gallery": "True",
     "show_memory": False,
+    "capture_repr": (),           # print() output only, not the repr of a last expression
     "write_computation_times": False,
 }
 

@@ -1,0 +1,108 @@
+"""The documentation site: it builds with warnings as errors, every public name has an API page,
+and no internal link of the built site is broken.
+
+The site is built once (with Sphinx's own ``build_main``, ``-W``, into a temporary
+directory) unless ``VEP_DOCS_HTML`` names a finished build of it.  The public names
+come from the package: ``vep_exact.__all__``, the ``__all__`` of the public
+subpackages (families, fitting, reference) and the functions named like their
+module (creep.creep, stress_history.stress_history, waveform.waveform); the pages
+from the build's own inventory (``objects.inv``).  Internal links are checked by
+Sphinx's ``linkcheck`` builder restricted to the site's own files.
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+import os
+from pathlib import Path
+
+import pytest
+
+sphinx = pytest.importorskip("sphinx")
+for _mod in ("numpydoc", "myst_parser", "sphinx_gallery", "furo", "matplotlib"):
+    pytest.importorskip(_mod)
+
+from sphinx.cmd.build import build_main  # noqa: E402
+from sphinx.util.inventory import InventoryFile  # noqa: E402
+
+import vep_exact  # noqa: E402
+
+DOCS = Path(__file__).resolve().parent.parent / "docs"
+SUBPACKAGES = ("families", "fitting", "reference")
+NAMED_LIKE_MODULE = ("creep.creep", "stress_history.stress_history", "waveform.waveform")
+
+
+@pytest.fixture(scope="module")
+def site(tmp_path_factory):
+    prebuilt = os.environ.get("VEP_DOCS_HTML")
+    if prebuilt:
+        return Path(prebuilt)
+    out = tmp_path_factory.mktemp("site")
+    html = out / "html"
+    status = build_main(["-W", "-q", "-b", "html", "-d", str(out / "doctrees"), str(DOCS), str(html)])
+    assert status == 0, "the documentation site does not build with warnings as errors (see the output above)"
+    return html
+
+
+def _inventory(html):
+    with open(html / "objects.inv", "rb") as fh:
+        inv = InventoryFile.load(fh, "", lambda base, uri: uri)
+    out = {}
+    for role, entries in inv.data.items() if hasattr(inv, "data") else inv.items():
+        if not role.startswith("py:"):
+            continue
+        for name, item in entries.items():
+            uri = getattr(item, "uri", None) or item[2]
+            out[name] = uri.split("#")[0]
+    return out
+
+
+def public_names():
+    """Every documented public name, as its full dotted name."""
+    names = [f"vep_exact.{n}" for n in vep_exact.__all__ if n != "__version__"]
+    for sub in SUBPACKAGES:
+        mod = importlib.import_module(f"vep_exact.{sub}")
+        for n in mod.__all__:
+            same = n in vep_exact.__all__ and getattr(vep_exact, n) is getattr(mod, n)
+            names.append(f"vep_exact.{n}" if same else f"vep_exact.{sub}.{n}")
+    names += [f"vep_exact.{n}" for n in NAMED_LIKE_MODULE]
+    return sorted(set(names))
+
+
+def test_every_public_name_has_an_api_page(site):
+    inv = _inventory(site)
+    missing = [n for n in public_names() if n not in inv]
+    assert not missing, f"public names without an API page: {missing}"
+    no_file = [n for n in public_names() if not (site / inv[n]).is_file()]
+    assert not no_file, f"API pages listed in objects.inv but not written: {no_file}"
+
+
+def test_gallery_has_one_page_per_script_with_its_figure(site):
+    scripts = sorted(p.stem for p in (DOCS / "gallery").glob("plot_*.py"))
+    assert len(scripts) >= 9
+    for stem in scripts:
+        assert (site / "auto_examples" / f"{stem}.html").is_file(), stem
+        assert list((site / "_images").glob(f"sphx_glr_{stem}_*.png")), f"{stem} drew no figure"
+
+
+def test_no_broken_internal_link(site, tmp_path):
+    """linkcheck on the site's own links: external ones (http, https, mailto) are not followed."""
+    out = tmp_path / "linkcheck"
+    status = build_main(["-q", "-b", "linkcheck", "-D", "linkcheck_ignore=^https?://,^mailto:",
+                         "-d", str(tmp_path / "doctrees"), str(DOCS), str(out)])
+    records = [json.loads(line) for line in (out / "output.json").read_text().splitlines() if line.strip()]
+    assert records, "linkcheck found no link at all"
+    broken = [r for r in records if r["status"] == "broken"]
+    assert not broken, f"broken internal links: {broken}"
+    # linkcheck leaves links to the site's own files unchecked: each must name a file of the build
+    missing = []
+    for r in records:
+        target = r["uri"].split("#")[0]
+        if not target or "://" in target or target.startswith("mailto:"):
+            continue
+        page = site / (r["filename"].rsplit(".", 1)[0] + ".html")
+        if not (page.parent / target).exists() and not (DOCS / Path(r["filename"]).parent / target).exists():
+            missing.append((r["filename"], r["uri"]))
+    assert not missing, f"links to files that are not in the site: {missing}"
+    assert status == 0
