@@ -17,16 +17,17 @@ import json
 import os
 from pathlib import Path
 
+# the docs stack is part of the test extra: a missing package fails here instead of skipping the site
+import furo  # noqa: F401
+import matplotlib  # noqa: F401
+import myst_parser  # noqa: F401
+import numpydoc  # noqa: F401
 import pytest
+import sphinx_gallery  # noqa: F401
+from sphinx.cmd.build import build_main
+from sphinx.util.inventory import InventoryFile
 
-sphinx = pytest.importorskip("sphinx")
-for _mod in ("numpydoc", "myst_parser", "sphinx_gallery", "furo", "matplotlib"):
-    pytest.importorskip(_mod)
-
-from sphinx.cmd.build import build_main  # noqa: E402
-from sphinx.util.inventory import InventoryFile  # noqa: E402
-
-import vep_exact  # noqa: E402
+import vep_exact
 
 DOCS = Path(__file__).resolve().parent.parent / "docs"
 SUBPACKAGES = ("families", "fitting", "reference")
