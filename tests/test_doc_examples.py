@@ -69,20 +69,20 @@ def _cli_examples():
     return out
 
 
-CLI = _cli_examples()
+# `vep paper` lines are left out: every figure is run by tests/test_paper.py (generate) and the guide's
+# Python block, and a full paper run here would only repeat them
+CLI = [ex for ex in _cli_examples() if shlex.split(ex[1])[1:2] != ["paper"]]
 
 
 def test_the_pages_hold_command_examples():
-    assert len(CLI) >= 15 and any(e for _, _, e in CLI)
+    assert len(CLI) >= 14 and any(e for _, _, e in CLI)   # the README and guide command lines, vep paper aside
 
 
 @pytest.mark.parametrize("page, cmd, expected", CLI, ids=[f"{p}: {c[:60]}" for p, c, _ in CLI])
 def test_command_examples_run_as_written(page, cmd, expected, tmp_path):
     argv = shlex.split(cmd)[1:]
-    if argv[0] == "paper":
-        pytest.skip("vep paper: every figure, run by tests/test_paper.py (generate) and the guide's Python block")
-    if "--pdf" in argv and shutil.which("pdflatex") is None:
-        pytest.skip("needs pdflatex")
+    if "--pdf" in argv and shutil.which("pdflatex") is None and not os.environ.get("CI"):
+        pytest.skip("needs pdflatex (outside CI; .ci/run installs texlive, so CI runs it)")
     p = subprocess.run([sys.executable, "-m", "vep_exact", *argv], cwd=_workdir(tmp_path), capture_output=True,
                        text=True, env=ENV, timeout=600)
     assert p.returncode == 0, p.stderr[-2000:]
