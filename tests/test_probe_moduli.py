@@ -158,3 +158,21 @@ def test_messages_print_plain_numbers_not_numpy_reprs(gamma):
     with pytest.raises(InvalidParameter) as info:
         moduli(Material(1, 0, PowerLaw(1.0, 2)), gamma)
     assert "np." not in str(info.value) and "gamma=" in str(info.value)
+
+
+@pytest.mark.parametrize("yf, gammas", [(PowerLaw(1.0, 100), [1e-3, 1.2e-3, 1.4e-3]),
+                                        (PowerLaw(0.3, 7.3), [3e-39, 3e-37, 3e-34]),
+                                        (Sin2(2.0), [2e-150, 2e-100, 2e-80])], ids=repr)
+def test_small_ratio_band_by_the_first_order_law_matches_30_digits(yf, gammas):
+    """Where G'' is a normal float64 but its loss integral underflows, the first-order law (exact there to
+    a relative (gamma/U_Y)^n) gives G', G'' and U_m within their estimates of the 30-digit values."""
+    from vep_exact import Material
+    from vep_exact.cycle_moduli import moduli
+
+    m = Material(1.0, 0.0, yf)
+    r = moduli(m, gammas)
+    r30 = moduli(m, [repr(float(g)) for g in gammas], dps=30)
+    for a, b, e in zip(r.loss, r30.loss, r.loss_error):
+        assert abs(float(a) - float(b)) <= e and e <= 64 * 2.2e-16 * float(b)
+    for a, b, e in zip(r.storage, r30.storage, r.storage_error):
+        assert abs(float(a) - float(b)) <= e

@@ -280,6 +280,11 @@ def _small_ratio_rows(yu, gu, g1, g2, e1, e2, Um, ctx):
     rows = np.nonzero((r < 10.0 ** (-290 / (p + 2))) & (r > 10.0 ** (-325 / p)))[0]
     if len(rows) == 0:
         return g1, g2, e1, e2, Um
+    law = yu.small_amplitude_law(ctx)
+    if law is not None:
+        # h ~ c0 |U|^n: in this band the first-order law (eq. ``eq:G-low-amplitude``) is exact to a relative
+        # (gamma/U_Y)^n < 1e-280, far below float64's rounding, and costs no quadrature
+        return _small_amplitude_law_rows(law, rows, gu, g1, g2, e1, e2, Um)
     from .context import mp as _mp
 
     m = _mp(SMALL_RATIO_DPS)
@@ -293,6 +298,28 @@ def _small_ratio_rows(yu, gu, g1, g2, e1, e2, Um, ctx):
     # the mp estimates plus the rounding to float64 (the 32 ulp of each value are added by moduli)
     e1[rows] = np.asarray(f1, dtype=float)
     e2[rows] = np.asarray(f2, dtype=float)
+    return g1, g2, e1, e2, Um
+
+
+def _small_amplitude_law_rows(law, rows, gu, g1, g2, e1, e2, Um):
+    """Rows of the small-ratio band from the first-order law h ~ c0 |U|^n, U_y = 0 (float64):
+    G'/mu = 1 - 2 c0 B_n gamma^n/(pi (n+1)), G''_ep/mu = 2 c0 gamma^n/(pi (n+2)), U_m = gamma - c0 gamma^(n+1)/(2(n+1)),
+    B_n = sqrt(pi) Gamma((n+3)/2)/(2 Gamma(n/2 + 2)) (see :func:`vep_exact.asymptotes.moduli_asymptotes`)."""
+    n, c0 = float(law[0]), float(law[1])
+    g = np.asarray(gu, dtype=float)[rows]
+    with np.errstate(under="ignore"):
+        cg = c0 * np.power(g, n)     # pow is correctly rounded to ~1 ulp (exp(n log g) would lose |n log g| ulp)
+    Bn = math.sqrt(math.pi) * math.exp(math.lgamma((n + 3) / 2) - math.lgamma(n / 2 + 2)) / 2
+    g1, g2, Um = (np.array(v, dtype=float) for v in (g1, g2, Um))
+    e1 = np.array(np.broadcast_to(np.asarray(e1, dtype=float), g1.shape))
+    e2 = np.array(np.broadcast_to(np.asarray(e2, dtype=float), g1.shape))
+    g1[rows] = 1 - 2 * Bn * cg / (math.pi * (n + 1))
+    g2[rows] = 2 * cg / (math.pi * (n + 2))
+    Um[rows] = g - g * cg / (2 * (n + 1))
+    # the neglected second order is ~ c0 gamma^n < 1e-280 relative; pow, the products and lgamma round to a few ulp
+    # (the 32 ulp of each value are added by moduli)
+    e1[rows] = 8 * np.finfo(float).eps * np.abs(g1[rows])
+    e2[rows] = 8 * np.finfo(float).eps * g2[rows]
     return g1, g2, e1, e2, Um
 
 
