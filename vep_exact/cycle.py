@@ -129,12 +129,16 @@ def _unit_scale(yf, gamma, ctx):
     if yu is None:
         yu, k = yf, 0
     if not ctx.is_mp:
+        g = np.asarray(gamma, dtype=float)
         with np.errstate(over="ignore", under="ignore"):
-            gu = np.ldexp(np.asarray(gamma, dtype=float), -k)
-            ratio = np.asarray(gamma, dtype=float) / float(yf.U_Y_in(ctx)) if np.isfinite(float(yf.U_Y_in(ctx))) \
-                else gu / float(yu.U_Y_in(ctx))
-            ratio = np.where(np.isfinite(ratio) & (ratio > 0), ratio, gu / float(yu.U_Y_in(ctx)))
+            gu = np.ldexp(g, -k) if k else g
         lo, hi = RATIO_RANGE
+        # the range of gamma/U_Y from the extreme amplitudes (an array division per amplitude only when refusing)
+        UYu = float(yu.U_Y_in(ctx))
+        if g.size and lo <= float(gu.min()) / UYu and float(gu.max()) / UYu <= hi:
+            return yu, gu, k
+        with np.errstate(over="ignore", under="ignore"):
+            ratio = gu / UYu
         bad = ~((ratio >= lo) & (ratio <= hi))
         if np.any(bad):
             i = int(np.nonzero(bad)[0][0])

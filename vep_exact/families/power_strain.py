@@ -204,30 +204,16 @@ class PowerStrain:
 
 
     # ------------------------------------------------------------------ construction
-    def _series_F(self, K, z, alpha):
-        """F(z) = sum_k z^k/(alpha + n k), 0 <= z <= 1/2 (positive terms), vectorised, in the context of K."""
+    def _series_F(self, K, z, alpha, first=0):
+        """sum_{k>=first} z^(k-first)/(alpha + n k), 0 <= z <= 1/2 (positive terms), vectorised, in the context of K:
+        F(z) for first = 0, H(z) = (F(z) - 1/alpha)/z for first = 1."""
         ctx = K.ctx
-        total = 0 * z + 1 / alpha
+        total = 0 * z + 1 / (alpha + K.n * first)
         zk = 0 * z + 1
         eps = float(self.tol) * 0.01
         # a loop of its own, not ctx.series_sum: it stops at the representation's target (tol / 100, at
         # mp far above the build context's eps), not at the context's eps
-        for k in range(1, 100000):
-            zk = zk * z
-            term = zk / (alpha + K.n * k)
-            total = total + term
-            if np.all(np.asarray(ctx.fabs(term) <= eps * ctx.fabs(total), dtype=bool)):
-                return total
-        raise NoConvergence("power-law series did not converge")  # pragma: no cover
-
-    def _series_H(self, K, z, alpha):
-        """H(z) = (F(z) - 1/alpha)/z = sum_{k>=1} z^(k-1)/(alpha + n k), 0 <= z <= 1/2 (positive terms)."""
-        ctx = K.ctx
-        total = 0 * z + 1 / (alpha + K.n)
-        zk = 0 * z + 1
-        eps = float(self.tol) * 0.01
-        # the stopping rule of _series_F (the representation's target, not the context's eps)
-        for k in range(2, 100000):
+        for k in range(first + 1, 100000):
             zk = zk * z
             term = zk / (alpha + K.n * k)
             total = total + term
@@ -244,7 +230,7 @@ class PowerStrain:
         tol = self.tol
         # A: F(z) = 1/alpha + z H(z), H on z = (t + 1)/4 (the leading term exact, so that f = x^alpha/alpha
         # to the rounding of x where z is small, as the series itself gives)
-        aA = _chebfit(lambda t: self._series_H(K, (t + 1) / 4, alpha), ctx, tol)
+        aA = _chebfit(lambda t: self._series_F(K, (t + 1) / 4, alpha, first=1), ctx, tol)
         CA, dA, sA = _trim(list(aA), tol * 0.1, ctx)
         # F >= F(0) = 1/alpha: the relative bound of region A
         bound = (sA * (tol + self.u_coef) + dA) * float(alpha)
