@@ -93,6 +93,8 @@ def _gprime_plastic(st, ctx):
 
     def f(s_nodes, rows):
         D, E, w = sp.DE(pr.sm[rows][:, None, None], pr.Lpm[rows][:, None, None], pr.Um[rows][:, None, None], s_nodes)
+        if ctx.is_mp:  # no exponent range in mp: sqrt(D E), divided by gamma once after the quadrature
+            return ctx.sqrt(ctx.where(D > 0, D, 0 * D) * E) * w
         gr = g[rows][:, None, None]
         with np.errstate(all="ignore"):
             # sqrt(D E)/gamma as sqrt((D/gamma)(E/gamma)): D and E are ~ gamma, whose square under- or
@@ -101,9 +103,13 @@ def _gprime_plastic(st, ctx):
 
     q, e_rule = ctx.quad(f, pr.sm, pr.Sstar_f, sqrt_lower=True, graded_upper=sp.graded_top,
                          singular_points=sp.singular_points)
-    # q = int sqrt(D E) w ds / gamma
-    out[pr.idx] = 2 * q / (ctx.pi * g)
-    e_quad = e_rule * 2 / (math.pi * pr.gf)
+    # q = int sqrt(D E) w ds / gamma (float64), int sqrt(D E) w ds (mp)
+    if ctx.is_mp:
+        out[pr.idx] = 2 * (q / g) / (ctx.pi * g)
+        e_quad = e_rule / pr.gf * 2 / (math.pi * pr.gf)
+    else:
+        out[pr.idx] = 2 * q / (ctx.pi * g)
+        e_quad = e_rule * 2 / (math.pi * pr.gf)
     # tail beyond S*: int sqrt(D E) w ds <= 2 gamma a e^{-S*}
     tail = 2 * 2 * float(sp.a) * np.exp(-pr.Sstar_f) / (math.pi * pr.gf)
     truncated = np.asarray(ctx.to_float(pr.sm), dtype=float) < -pr.Sstar_f
