@@ -112,7 +112,7 @@ def _branch_piece(expr, at):
             return pick[1]
         if isinstance(e, sp.Abs):
             return args[0] if float(args[0].subs(U, at)) >= 0 else -args[0]
-        if isinstance(e, sp.Heaviside):
+        if e.func is sp.Heaviside:  # sympy's step function in a user formula (not a yield-function class)
             v = float(args[0].subs(U, at))
             return sp.Integer(1) if v > 0 else sp.Integer(0) if v < 0 else e
         return e.func(*args)
