@@ -267,7 +267,9 @@ class PeriodicCycle:
         el = np.asarray(eps <= e1, dtype=bool) | bool(self.gamma <= Uy)
         Ue = eps + self.gamma - self.U_m
         delta = ctx.where(el, 0 * eps, eps - e1)
-        Up = ctx.array(yf.loading(Uy + 0 * eps, delta, ctx))
+        # the array on the left of every mp operation: mpf * ndarray first tries (and fails) to convert the
+        # array through its repr, which costs more than the arithmetic
+        Up = ctx.array(yf.loading(0 * eps + Uy, delta, ctx))
         return ctx.where(el, Ue, Up)
 
     def sample(self, t):
@@ -279,17 +281,18 @@ class PeriodicCycle:
             bad = float(tf[~np.isfinite(tf)].ravel()[0])
             raise InvalidParameter(f"t={bad!r} must be finite (a time in s)")
         mu, eta = self.material.params(ctx)
-        th = self.omega * t
-        eps = self.gamma * ctx.sin(th)
-        rate = self.gamma * self.omega * ctx.cos(th)
+        th = t * self.omega   # the array on the left (see U_up)
+        eps = ctx.sin(th) * self.gamma
+        rate = ctx.cos(th) * (self.gamma * self.omega)
         # phase reduced to [-pi/2, 3pi/2): up-leg on [-pi/2, pi/2]
         two_pi = 2 * ctx.pi
         ph = th + ctx.pi / 2
         k = np.floor(np.asarray(ctx.to_float(ph / two_pi), dtype=float))
         ph = ph - ctx.array(k) * two_pi if ctx.is_mp else ph - k * two_pi  # mp: k as mpf, not float
         up = np.asarray(ph <= ctx.pi, dtype=bool)
-        U = ctx.where(up, self.U_up(ctx.where(up, eps, -eps)), -self.U_up(ctx.where(up, eps, -eps)))
-        stress = mu * U + eta * rate
+        Uu = self.U_up(ctx.where(up, eps, -eps))   # once: the down-leg is the up-leg reflected
+        U = ctx.where(up, Uu, -Uu)
+        stress = U * mu + rate * eta
         return t, eps, U, stress
 
     def records(self, points=64):

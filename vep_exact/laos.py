@@ -37,7 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .context import as_context
-from .errors import InvalidParameter, check_positive
+from .errors import InvalidParameter, NoConvergence, check_positive
 from .cycle import periodic_cycle
 from .cycle_moduli import moduli
 
@@ -81,42 +81,160 @@ def _cycle(obj, gamma=None, omega=1, ctx=None, dps=None):
     return periodic_cycle(obj, gamma, omega=omega, ctx=ctx, dps=dps)
 
 
+def _up_leg_cuts(c):
+    """Phases of the switches of the up-leg in [-pi/2, pi/2] (numbers of the cycle's context), sorted."""
+    ctx = c.ctx
+    half = ctx.pi / 2
+    inner = sorted({c.omega * t for t in c.switch_times if -half < c.omega * t < half}, key=float)
+    return [-half] + inner + [half]
+
+
+def _mp_gauss(ctx, degree):
+    """Gauss-Legendre rule of 3 2^(degree-1) nodes on [0, 1] at the context's precision (cached)."""
+    from .quadrature import _mp_nodes
+
+    return _mp_nodes(ctx, degree)
+
+
+def _non_analytic_switches(c, cuts):
+    """The interior cuts of the up-leg next to which the stress may not be analytic: the start of the plastic
+    piece (eps = -gamma + U_m + U_y) when the family's loading branch is not analytic there (a non-integer
+    power, graded_top > 0, or a yield function without closed forms).  The elastic pieces are linear in eps,
+    an abrupt family's plastic piece constant: both analytic."""
+    yf = c.material.yield_function
+    if yf.abrupt or len(cuts) < 3:
+        return []
+    ctx = c.ctx
+    sp = yf.moduli_parametrisation(ctx)
+    if sp.exact and not sp.graded_top > 0:
+        return []
+    e1 = -c.gamma + c.U_m + yf.U_y_in(ctx)
+    out = []
+    for a, b in zip(cuts[1:-1], cuts[2:]):
+        if c.gamma * ctx.mp.sin((a + b) / 2) > e1:   # the piece after the cut a is plastic
+            out.append(a)
+            break
+    return out
+
+
+def _mp_harmonic_integrals(c, orders):
+    """int_{-pi/2}^{pi/2} sigma(theta) (sin k theta, cos k theta) d theta for every k of ``orders`` (mp).
+
+    Gauss-Legendre panels on the smooth pieces between the switch phases of the up-leg, bisected where a
+    rule of n nodes and one of n/2 differ by more than 10^-(dps+1) of the stress scale times the panel
+    width (towards a switch where the stress is not analytic, and where complex singularities come close
+    at large amplitude); every round samples the stress once at the nodes of all open panels, for all
+    orders at once.  n = 3 2^(d-1) >= 0.6 dps + 8 nodes.  Returns (sin integrals, cos integrals, error
+    bound), mp numbers."""
+    ctx = c.ctx
+    m = ctx.mp
+    degree = 2
+    while 3 * 2 ** (degree - 1) < 0.6 * ctx.dps + 8:
+        degree += 1
+    (xf, wf), (xc, wc) = _mp_gauss(ctx, degree), _mp_gauss(ctx, degree - 1)
+    mu, eta = c.material.params(ctx)
+    scale = abs(mu) * abs(c.U_m) + abs(eta) * c.gamma * c.omega
+    tol = scale * m.mpf(10) ** (-(ctx.dps + 1))
+    cuts = _up_leg_cuts(c)
+    switch_set = set(_non_analytic_switches(c, cuts))
+    width_floor = m.pi * m.mpf(10) ** (-(ctx.dps + 4))
+    ks = np.array([m.mpf(int(k)) for k in orders], dtype=object)
+    # a panel is (a, b, touches a switch): next to a switch the stress may not be analytic (h(U) of a
+    # non-integer power, a jump of h'), and the rules converge only algebraically there
+    open_panels = []
+    for a, b in zip(cuts[:-1], cuts[1:]):
+        mid = (a + b) / 2
+        open_panels += [(a, mid, a in switch_set), (mid, b, b in switch_set)]
+    S = [m.zero] * len(ks)
+    C = [m.zero] * len(ks)
+    err = m.zero
+    for _ in range(200):
+        if not open_panels:
+            break
+        nodes = []
+        for a, b, _ in open_panels:
+            h = b - a
+            nodes += [a + h * x for x in xf] + [a + h * x for x in xc]
+        sig = c.sample(ctx.array(nodes) / c.omega)[3]
+        th = np.array(nodes, dtype=object)
+        sk = {int(k): ctx.sin(th * k) for k in ks}
+        ck = {int(k): ctx.cos(th * k) for k in ks}
+        nf, nc = len(xf), len(xc)
+        stride = nf + nc
+        still = []
+        for i, (a, b, at_switch) in enumerate(open_panels):
+            h = b - a
+            lo = i * stride
+            f_idx = slice(lo, lo + nf)
+            c_idx = slice(lo + nf, lo + stride)
+            qs_f = [h * np.dot(wf, sig[f_idx] * sk[int(k)][f_idx]) for k in orders]
+            qc_f = [h * np.dot(wf, sig[f_idx] * ck[int(k)][f_idx]) for k in orders]
+            qs_c = [h * np.dot(wc, sig[c_idx] * sk[int(k)][c_idx]) for k in orders]
+            qc_c = [h * np.dot(wc, sig[c_idx] * ck[int(k)][c_idx]) for k in orders]
+            d = max(max(abs(x - y) for x, y in zip(qs_f, qs_c)), max(abs(x - y) for x, y in zip(qc_f, qc_c)))
+            # away from the switches the rules converge geometrically (error ~ rho^-2n): the fine rule's
+            # error is about the square of the coarse one's, d^2 / (scale h); next to one, d itself bounds it
+            accept = d <= tol * h if at_switch else d * d <= tol * h * scale * h
+            if accept or h < width_floor:
+                S = [u + v for u, v in zip(S, qs_f)]
+                C = [u + v for u, v in zip(C, qc_f)]
+                err += d
+            else:
+                # towards a switch geometrically (ratio 1/4: the new panel beside the small one still sees the
+                # switch at a third of its width, Bernstein parameter 3), elsewhere by halves
+                mid = a + h / 4 if (at_switch and a in switch_set) else (b - h / 4 if at_switch else (a + b) / 2)
+                still += [(a, mid, a in switch_set), (mid, b, b in switch_set)]
+        open_panels = still
+    else:  # pragma: no cover - the width floor ends the bisection long before
+        raise NoConvergence("the harmonics quadrature did not converge")
+    return S, C, err
+
+
+def _guarded_ratio(num, den, floor):
+    """(num/den) with round-off-level guards: 0 when |num| <= floor (the difference is noise) or
+    |den| <= floor (no measure to normalise by: 0 by convention, as for an elastic cycle)."""
+    if abs(den) <= floor or abs(num) <= floor:
+        return 0 * abs(den)
+    return num / den
+
+
 def harmonics(cycle_or_material, gamma=None, omega=1, nmax=15, ctx=None, dps=None, panels=8, nodes=48) -> Harmonics:
     """Odd Fourier harmonics G'_n, G''_n (n <= nmax) and Chebyshev coefficients of the exact cycle.
 
     Float64: Gauss-Legendre (``panels`` x ``nodes`` per smooth piece of the
     up-leg, split at every switch time), accurate to about 1e-12 relative for
-    moderate amplitudes.  The up-leg gives the whole coefficient by the
+    moderate amplitudes.  mp: Gauss-Legendre panels between the switch phases,
+    bisected to the working precision (:func:`_mp_harmonic_integrals`); the
+    results are mp numbers.  The up-leg gives the whole coefficient by the
     half-wave symmetry: G'_n = (2/(pi gamma)) int_{-pi/2}^{pi/2} sigma sin(n theta) d theta.
+
+    The truncated-series measures G'_M, G'_L, eta'_M, eta'_L (sums over n <= nmax, what a
+    MITlaos-type analysis with nmax harmonics computes) carry round-off-level guards: S (T) is 0
+    when G'_L - G'_M (eta'_L - eta'_M) or G'_L (eta'_L) is below the quadrature's noise
+    (an elastic cycle has T = 0, not the ratio of two rounding errors).
 
     >>> from vep_exact import Material, Heaviside
     >>> h = harmonics(Material(1.0, 0.0, Heaviside(1.0)), 0.5)   # elastic: one harmonic
-    >>> round(float(h.storage[0]), 12), round(float(abs(h.storage[1])), 12)
-    (1.0, 0.0)
+    >>> round(float(h.storage[0]), 12), round(float(abs(h.storage[1])), 12), float(h.T)
+    (1.0, 0.0, 0.0)
     """
     c = _cycle(cycle_or_material, gamma, omega, ctx, dps)
     if int(nmax) < 1:
         raise InvalidParameter(f"nmax={nmax!r} must be >= 1")
     ctx = c.ctx
     orders = np.arange(1, int(nmax) + 1, 2)
-    g = float(c.gamma)
-    om = float(c.omega)
-    # switch phases on the up-leg
-    cuts = sorted({-math.pi / 2, math.pi / 2} | {float(c.omega * t) for t in c.switch_times
-                                                  if -math.pi / 2 < float(c.omega * t) < math.pi / 2})
-    if ctx.is_mp:  # mp: mpmath quadrature split at the switches; float64: fixed Gauss rules below
+    if ctx.is_mp:
         m = ctx.mp
-
-        def sig(th):
-            out = c.sample(ctx.array(th / c.omega))[3]
-            return out[()] if isinstance(out, np.ndarray) else out
-        pts = [m.mpf(x) for x in cuts]
-        pts[0], pts[-1] = -m.pi / 2, m.pi / 2
-        Gs = [2 * m.quad(lambda th: sig(th) * m.sin(k * th), pts) / (m.pi * c.gamma) for k in orders]
-        Gl = [2 * m.quad(lambda th: sig(th) * m.cos(k * th), pts) / (m.pi * c.gamma) for k in orders]
-        Gs = np.array([float(x) for x in Gs])
-        Gl = np.array([float(x) for x in Gl])
+        Si, Ci, qerr = _mp_harmonic_integrals(c, orders)
+        f = 2 / (m.pi * c.gamma)
+        Gs = np.array([f * x for x in Si], dtype=object)
+        Gl = np.array([f * x for x in Ci], dtype=object)
+        om = c.omega
+        noise = f * qerr + 64 * ctx.eps * f * (abs(c.U_m) * abs(c.material.params(ctx)[0]))
     else:
+        g = float(c.gamma)
+        om = float(c.omega)
+        cuts = [float(x) for x in _up_leg_cuts(c)]
         x, w = ctx.gauss_legendre(int(nodes))
         ths, ws = [], []
         for a, b in zip(cuts[:-1], cuts[1:]):
@@ -129,23 +247,33 @@ def harmonics(cycle_or_material, gamma=None, omega=1, nmax=15, ctx=None, dps=Non
         _, _, _, s = c.sample(th / om)
         Gs = np.array([2 * np.sum(wt * s * np.sin(k * th)) / (math.pi * g) for k in orders])
         Gl = np.array([2 * np.sum(wt * s * np.cos(k * th)) / (math.pi * g) for k in orders])
-    sign = (-1.0) ** ((orders - 1) // 2)
+        noise = 0.0
+    sign = np.array([(-1) ** ((int(k) - 1) // 2) for k in orders])
     e = Gs * sign
     v = Gl / om
-    G_M = float(np.sum(orders * Gs))
-    G_L = float(np.sum(Gs * sign))
-    eta_M = float(np.sum(orders * Gl * sign)) / om
-    eta_L = float(np.sum(Gl)) / om
-    S = (G_L - G_M) / G_L if G_L != 0 else math.nan
-    T = (eta_L - eta_M) / eta_L if eta_L != 0 else math.nan
+    G_M = np.sum(orders * Gs)
+    G_L = np.sum(Gs * sign)
+    eta_M = np.sum(orders * Gl * sign) / om
+    eta_L = np.sum(Gl) / om
+    # the noise floor of the sums: the quadrature's error, or 1e-12 (float64) of the harmonics' total size
+    size = np.sum(orders * (np.abs(Gs) + np.abs(Gl)))
+    floor = max(noise, (1e-12 if not ctx.is_mp else 10 * ctx.eps) * size)
+    if not ctx.is_mp:
+        G_M, G_L, eta_M, eta_L = (float(x) for x in (G_M, G_L, eta_M, eta_L))
+    S = _guarded_ratio(G_L - G_M, G_L, floor)
+    T = _guarded_ratio(eta_L - eta_M, eta_L, floor / om)
     return Harmonics(orders, Gs, Gl, e, v, om, G_M, G_L, eta_M, eta_L, S, T)
 
 
 def laos_measures(cycle_or_material, gamma=None, omega=1, ctx=None, dps=None):
     """Exact G'_M, G'_L, eta'_M, eta'_L, S, T of the cycle (closed forms, see the module docstring).
 
-    Returns a dict of numbers of the cycle's context.  T and S are NaN-free:
-    eta'_L = 0 (eta = 0 and U_up(0) = 0) gives T = 0 by convention.
+    Returns a dict of numbers of the cycle's context.  G'_M is the slope of the elastic stress
+    sigma'(eps) = mu (U_up(eps) - U_up(-eps))/2 at eps = 0, mu (U_up'(0+) + U_up'(0-))/2: when the
+    elastic-plastic switch of the up-leg sits exactly at eps = 0 (Heaviside at gamma = 2 U_Y) it is the
+    mean of the elastic slope 1 and the plastic one 1 - h(U_y+) (0 for an abrupt h): mu/2 there, and
+    S = 0.  T and S are NaN-free: eta'_L = 0 (eta = 0 and U_up(0) = 0) gives T = 0 by convention, and a
+    difference at the rounding level of its terms (an elastic cycle) gives S = 0, T = 0.
     """
     c = _cycle(cycle_or_material, gamma, omega, ctx, dps)
     ctx = c.ctx
@@ -156,18 +284,26 @@ def laos_measures(cycle_or_material, gamma=None, omega=1, ctx=None, dps=None):
     U0 = U0[()] if isinstance(U0, np.ndarray) else U0
     Uy = yf.U_y_in(ctx)
     e1 = -c.gamma + c.U_m + Uy
-    plastic_at_zero = bool(e1 < 0) and not bool(c.gamma <= Uy)
-    if plastic_at_zero:
-        h0 = yf.h(U0, ctx)
-        h0 = h0[()] if isinstance(h0, np.ndarray) else h0
-        G_M = mu * (1 - h0)
-    else:
+    elastic_cycle = bool(c.gamma <= Uy)
+
+    def plastic_slope():
+        if yf.abrupt:
+            return 0 * c.gamma
+        h0 = yf.h(U0 if bool(e1 < 0) else Uy, ctx)
+        return 1 - (h0[()] if isinstance(h0, np.ndarray) else h0)
+
+    if elastic_cycle or bool(e1 > 0):
         G_M = mu + 0 * c.gamma
+    elif bool(e1 < 0):
+        G_M = mu * plastic_slope()
+    else:  # the switch at eps = 0: the mean of the slopes on either side
+        G_M = mu * (1 + plastic_slope()) / 2
     G_L = mu * c.U_m / c.gamma
     eta_L = mu * U0 / (c.gamma * c.omega) + eta
     eta_M = eta + 0 * c.gamma
-    S = (G_L - G_M) / G_L
-    T = (eta_L - eta_M) / eta_L if eta_L != 0 else 0 * c.gamma
+    tiny = 4 * ctx.eps
+    S = _guarded_ratio(G_L - G_M, G_L, tiny * (abs(G_L) + abs(G_M)))
+    T = _guarded_ratio(eta_L - eta_M, eta_L, tiny * (abs(eta_L) + abs(eta_M)))
     return {"G_M": G_M, "G_L": G_L, "eta_M": eta_M, "eta_L": eta_L, "S": S, "T": T}
 
 
