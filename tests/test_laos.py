@@ -81,3 +81,58 @@ def test_srfs_rescaling():
         srfs(mat, 0.5, [0.0])
     with pytest.raises(InvalidParameter):
         srfs(mat, -1.0, [1.0])
+
+
+def test_mp_harmonics_fast_and_mp_numbers_at_the_precision():
+    """PowerLaw(0.2, 3.5) at dps = 20 (was 24 s per harmonic): a few seconds for all orders; G'_1, G''_1
+    equal the moduli (s-variable quadrature, an independent route) to the working precision."""
+    import time
+
+    import mpmath
+
+    mat = Material(1, "0.5", PowerLaw("0.2", "3.5"))
+    t0 = time.process_time()
+    h = harmonics(mat, "0.5", nmax=9, dps=20)
+    elapsed = time.process_time() - t0
+    assert elapsed < 12, elapsed
+    assert all(isinstance(x, mpmath.ctx_mp_python._mpf) for x in list(h.storage) + list(h.loss) + [h.S, h.T])
+    r = moduli(mat, "0.5", dps=20)
+    assert abs(h.storage[0] - r.storage) < 1e-19 * r.storage
+    assert abs(h.loss[0] - r.loss) < 1e-19 * r.loss
+
+
+def test_mp_higher_harmonics_against_mpmath_quad_at_more_digits():
+    """G'_3, G''_3, G'_5 at dps = 25 against mpmath's tanh-sinh quadrature of the same cycle at 35 digits."""
+    from vep_exact.context import mp
+
+    mat = Material(2, "0.3", Linear("1", "0.25"))
+    h = harmonics(mat, "1.7", omega="1.3", nmax=5, dps=25)
+    ctx = mp(35)
+    c = periodic_cycle(mat, "1.7", omega="1.3", ctx=ctx)
+    M = ctx.mp
+    cuts = [-M.pi / 2] + sorted((c.omega * t for t in c.switch_times if -M.pi / 2 < c.omega * t < M.pi / 2),
+                                key=float) + [M.pi / 2]
+
+    def coef(k, trig):
+        f = lambda th: c.sample(ctx.array([th / c.omega]))[3][0] * trig(k * th)  # noqa: E731
+        return 2 * M.quad(f, cuts) / (M.pi * c.gamma)
+
+    for k, i in ((3, 1), (5, 2)):
+        assert abs(h.storage[i] - coef(k, M.sin)) < 1e-23
+        assert abs(h.loss[i] - coef(k, M.cos)) < 1e-23
+
+
+def test_cli_cycle_prints_mp_harmonics_with_all_digits(capsys):
+    """vep cycle --dps 50: the harmonic lines carry 50 digits, equal to the moduli at 50 digits."""
+    import mpmath
+
+    from vep_exact.cli import main
+
+    assert main(["cycle", "--yield", "heaviside", "--U_Y", "0.2", "--gamma", "0.5", "--dps", "50",
+                 "--points", "2", "--harmonics", "3"]) == 0
+    out = capsys.readouterr().out
+    line = [ln for ln in out.splitlines() if ln.startswith("# harmonic 1:")][0]
+    g1 = line.split("G'_n = ")[1].split()[0]
+    assert len(g1.replace("0.", "", 1).lstrip("0")) >= 48
+    r = moduli(Material(1, 0, Heaviside("0.2")), "0.5", dps=50)
+    assert abs(r.ctx.mp.mpf(g1) - r.storage) < mpmath.mpf("1e-48")

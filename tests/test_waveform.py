@@ -97,7 +97,7 @@ def test_harmonics_present_and_higher_harmonics_by_fft(name):
     assert np.max(np.abs(gpp - w.harmonics["Gpp_k"])) < 1e-5 * scale
     assert abs(w.harmonics["Gp_k"][1]) > 1e-2 * scale  # a genuinely non-linear signal
     text = w.csv_text()
-    assert "# harmonic 9:" in text and "LAOS measures (exact)" in text
+    assert "# harmonic 9:" in text and "LAOS measures, exact limits" in text and "T[n<=9]=" in text
 
 
 @pytest.mark.parametrize("name", ["linear", "sin2", "heaviside"])
@@ -273,8 +273,9 @@ def test_cli_waveform(tmp_path, capsys):
     assert gp[0] == pytest.approx(float(w.storage), rel=1e-3)
     assert main(["waveform", "--yield", "sin2", "--U_Y", "0.2", "--gamma", "0.3", "--points-per-cycle", "4"]) == 0
     text = capsys.readouterr().out
-    assert text.splitlines()[-5] == "t,strain,stress"
+    assert text.splitlines()[-9] == "t,strain,stress"     # the default: two periods of 4 samples
     for bad in (["--gamma", "-1"], ["--gamma", "x"], ["--gamma", "1", "--points-per-cycle", "3"],
+                ["--gamma", "1", "--points-per-cycle", "255"],
                 ["--gamma", "1", "--format", "xls"], ["--gamma", "1", "--cycles", "two"]):
         assert main(["waveform", "--yield", "sin2", "--U_Y", "0.2"] + bad) == 2
         err = capsys.readouterr().err

@@ -4,12 +4,22 @@ An oscillation scene ``eps = gamma sin(omega t)`` (paper, section "Oscillating
 shear") has, after transients, a periodic stress sigma(t) = mu U(t) + eta
 d(eps)/dt (eq. ``eq:stresselasticviscous``) whose cycle the library computes
 exactly (:func:`vep_exact.cycle.periodic_cycle`).  :func:`waveform`
-samples it at ``points_per_cycle`` equally spaced times per period over
-``cycles`` periods (t_j = j T / N, j = 0 .. N K - 1, T = 2 pi / omega, the
-periodic state from t = 0 on: no start-up transient) and attaches the exact
+samples it at ``points_per_cycle`` (N, even) equally spaced times per period over
+``cycles`` (K, default 2) periods on the half-step grid t_j = (j + 1/2) T / N,
+j = 0 .. N K - 1, T = 2 pi / omega (the periodic state from t = 0 on: no
+start-up transient).  No sample then falls on a zero crossing of the strain
+(t = m T/2), where the sign of a rounded gamma sin(omega t) is noise: cycle
+trimmers of MITlaos-type tools (Ewoldt et al.), which cut the signal at the
+sign changes of the strain, find exactly N samples per period and analyse
+K - 1 whole cycles; an even N keeps the count even for their FFT.  It attaches the exact
 first-harmonic moduli, higher harmonics and Chebyshev coefficients (from
 :mod:`vep_exact.laos`), so that a LAOS analysis tool (FFT, Chebyshev, SPP)
-run on the samples can be checked against exact numbers.
+run on the samples can be checked against exact numbers.  The LAOS measures
+G'_M, G'_L, eta'_M, eta'_L, S, T are given twice: their exact limits (closed
+forms of :func:`vep_exact.laos.laos_measures`, all harmonics) and the values of
+the truncated sums over the odd harmonics n <= ``n_harmonics`` (what an analysis
+with that many harmonics computes; for kinked stresses the two differ by up to
+100 % and can differ in sign).
 
 Output formats
 --------------
@@ -59,7 +69,7 @@ class Waveform:
         Exact first-harmonic moduli G', G'' (Pa).
     harmonics : dict
         Exact odd harmonics of the stress (:func:`vep_exact.laos.harmonics`, Gauss-Legendre
-        on the smooth pieces of the cycle; float64 numbers even in mp): ``k`` (orders),
+        on the smooth pieces of the cycle; numbers of ``ctx``): ``k`` (orders),
         ``Gp_k``, ``Gpp_k`` (sigma = gamma sum_k [G'_k sin(k omega t) + G''_k cos(k omega t)]),
         and ``intensity`` = |G*_k| / |G*_1|.  Empty with ``analysis=False``.
     chebyshev : dict
@@ -67,7 +77,10 @@ class Waveform:
         stresses (Ewoldt, Hosoi & McKinley 2008: sigma'(x) = gamma sum e_k T_k(x),
         x = strain/gamma; sigma''(y) = gamma omega sum v_k T_k(y), y = rate/(gamma omega)),
         and the exact LAOS measures ``G_M``, ``G_L``, ``eta_M``, ``eta_L``, ``S``, ``T``
-        (:func:`vep_exact.laos.laos_measures`).
+        (:func:`vep_exact.laos.laos_measures`), their limits over all harmonics.
+    truncated : dict
+        The same measures ``G_M``, ``G_L``, ``eta_M``, ``eta_L``, ``S``, ``T`` as the truncated sums over
+        the odd harmonics k <= ``n_max`` (also a key), what an nmax-harmonic LAOS analysis computes.
     ctx : context
     """
 
@@ -85,6 +98,7 @@ class Waveform:
     harmonics: dict = field(default_factory=dict)
     chebyshev: dict = field(default_factory=dict)
     ctx: object = None
+    truncated: dict = field(default_factory=dict)
 
     # ---------------------------------------------------------------- output
     def _fmt(self, x):
@@ -98,7 +112,7 @@ class Waveform:
              "U_Y": yf.U_Y}
         d.update({k: v for k, v in yf.parameter_values().items() if k != "U_Y"})
         d.update({"gamma": self.gamma, "omega": self.omega, "points_per_cycle": self.points_per_cycle,
-                  "cycles": self.cycles})
+                  "cycles": self.cycles, "sampling": SAMPLING})
         if self.storage is not None:
             d.update({"Gp_exact": self.storage, "Gpp_exact": self.loss})
         return d
@@ -112,8 +126,7 @@ class Waveform:
         lines = [f"# {k}={self._fmt(v)}" for k, v in self.metadata().items()]
         lines += self._harmonic_comments()
         lines.append("t,strain,stress")
-        for a, b, c in zip(self.t, self.strain, self.stress):
-            lines.append(f"{self._fmt(a)},{self._fmt(b)},{self._fmt(c)}")
+        lines += self._rows(",")
         return "\n".join(lines) + "\n"
 
     def laos_text(self):
@@ -128,14 +141,22 @@ class Waveform:
         lines.append(f"# exact periodic cycle of the {meta['model']} model, yield function {meta['yield']}")
         if "formula" in meta:
             lines.append(f"# custom yield function h(U) = {meta['formula']}")
+        lines.append(f"# sampling: {SAMPLING}, N = {self.points_per_cycle} samples per period, "
+                     f"{self.cycles} periods (no sample on a strain zero crossing)")
         if self.storage is not None:
             lines.append(f"# exact first harmonic: G'={self._fmt(self.storage)} Pa, G''={self._fmt(self.loss)} Pa")
         lines += self._harmonic_comments()
         lines.append("# units: time (s), strain (-), stress (Pa)")
         lines.append("time\tgamma\tsigma")
-        for a, b, c in zip(self.t, self.strain, self.stress):
-            lines.append(f"{self._fmt(a)}\t{self._fmt(b)}\t{self._fmt(c)}")
-        return "\n".join(lines) + "\n"
+        lines += self._rows("\t")
+        return "\n".join(lines) + "\n"""
+
+    def _rows(self, sep):
+        """The data lines time, strain, stress (float64: repr of each number, round-trip exact)."""
+        if self.ctx is None or not self.ctx.is_mp:
+            cols = [np.asarray(v, dtype=float).tolist() for v in (self.t, self.strain, self.stress)]
+            return [f"{a!r}{sep}{b!r}{sep}{c!r}" for a, b, c in zip(*cols)]
+        return [f"{self._fmt(a)}{sep}{self._fmt(b)}{sep}{self._fmt(c)}" for a, b, c in zip(self.t, self.strain, self.stress)]
 
     def _harmonic_comments(self):
         h = self.harmonics
@@ -153,7 +174,13 @@ class Waveform:
                  "eta_L": ("eta'_L", " Pa.s"), "S": ("S", ""), "T": ("T", "")}
         meas = [f"{label}={self._fmt(c[k])}{unit}" for k, (label, unit) in names.items() if c and k in c]
         if meas:
-            out.append("# LAOS measures (exact): " + " ".join(meas))
+            out.append("# LAOS measures, exact limits (all harmonics): " + " ".join(meas))
+        tr = self.truncated
+        if tr and "n_max" in tr:
+            n = int(tr["n_max"])
+            meas = [f"{label}[n<={n}]={self._fmt(tr[k])}{unit}" for k, (label, unit) in names.items() if k in tr]
+            out.append(f"# LAOS measures from the odd harmonics n = 1, 3, ..., {n} (truncated sums, as an analysis "
+                       f"with highest harmonic {n} computes them): " + " ".join(meas))
         return out
 
     def write(self, dest, format="csv"):
@@ -186,7 +213,11 @@ def _check_int(name, value, lo, hi):
     return value
 
 
-def waveform(material, gamma, omega=1, points_per_cycle=256, cycles=1, *, n_harmonics=15, analysis=True,
+#: the sampling grid of :func:`waveform`, as written in the file headers
+SAMPLING = "t_j = (j + 1/2) T/N, j = 0 .. N K - 1, T = 2 pi/omega"
+
+
+def waveform(material, gamma, omega=1, points_per_cycle=1024, cycles=2, *, n_harmonics=15, analysis=True,
              ctx=None, dps=None):
     """Sample the periodic LAOS signal of a material (paper, section "Oscillating shear").
 
@@ -197,10 +228,14 @@ def waveform(material, gamma, omega=1, points_per_cycle=256, cycles=1, *, n_harm
         Strain amplitude (dimensionless).
     omega : real > 0
         Pulsation (rad/s).
-    points_per_cycle : int, 4 .. 10**6
-        Samples per period T = 2 pi/omega (equally spaced, t_j = j T/N).
+    points_per_cycle : even int, 4 .. 10**6
+        Samples per period T = 2 pi/omega, N (default 1024), on the half-step grid t_j = (j + 1/2) T/N:
+        never on a zero crossing of the strain.  An N-point FFT of the samples differs from the exact
+        first harmonic by the aliased harmonics N - 1, N + 1, ...: about 1e-8 relative at N = 1024 for
+        the smooth families at moderate amplitudes, 1e-6 .. 1e-5 for Heaviside (stress kinks).
     cycles : int, 1 .. 10**4
-        Number of periods sampled (the periodic state throughout).
+        Number of periods sampled, K (default 2: a MITlaos-type trimmer, which cuts the signal at the
+        sign changes of the strain, then analyses K - 1 whole cycles).
     n_harmonics : int
         Highest odd harmonic order reported (exact, from :mod:`vep_exact.laos`).
     analysis : bool
@@ -222,6 +257,9 @@ def waveform(material, gamma, omega=1, points_per_cycle=256, cycles=1, *, n_harm
     check_positive("gamma", gamma)
     check_positive("omega", omega)
     N = _check_int("points_per_cycle", points_per_cycle, 4, 10**6)
+    if N % 2:
+        raise InvalidParameter(f"points_per_cycle={N} must be even (FFT-based LAOS tools drop a sample of an odd "
+                               "count, and an odd N puts the half-step grid on the zero crossing t = T/2)")
     K = _check_int("cycles", cycles, 1, 10**4)
     if N * K > 10**7:
         raise InvalidParameter(f"points_per_cycle * cycles = {N * K} must be <= 1e7")
@@ -230,15 +268,16 @@ def waveform(material, gamma, omega=1, points_per_cycle=256, cycles=1, *, n_harm
     g = ctx.convert(gamma)
     w = ctx.convert(omega)
     T = 2 * ctx.pi / w
+    # the half-step grid (2 j + 1) T/(2 N), formed at the context's precision
     j = ctx.array(list(range(N * K)))
-    t = j * T / N
+    t = (2 * j + 1) * T / (2 * N) if ctx.is_mp else (2 * np.arange(N * K) + 1) * (float(T) / (2 * N))
     out = cyc.sample(t)
     ts, strain, U, stress = out
     if analysis:
-        harm, cheb, storage, loss = _exact_analysis(material, gamma, omega, nh, ctx, cyc)
+        harm, cheb, storage, loss, trunc = _exact_analysis(material, gamma, omega, nh, ctx, cyc)
     else:
-        harm, cheb, storage, loss = {}, {}, None, None
-    return Waveform(material, g, w, N, K, ts, strain, U, stress, storage, loss, harm, cheb, ctx)
+        harm, cheb, storage, loss, trunc = {}, {}, None, None, {}
+    return Waveform(material, g, w, N, K, ts, strain, U, stress, storage, loss, harm, cheb, ctx, trunc)
 
 
 def _exact_analysis(material, gamma, omega, nh, ctx, cyc):
@@ -248,8 +287,8 @@ def _exact_analysis(material, gamma, omega, nh, ctx, cyc):
     res = moduli(material, gamma, omega, ctx=ctx)
     storage = _scalar(res.storage)
     loss = _scalar(res.loss)
-    harm, cheb = _laos_analysis(cyc, nh)
-    return harm, cheb, storage, loss
+    harm, cheb, trunc = _laos_analysis(cyc, nh)
+    return harm, cheb, storage, loss, trunc
 
 
 def _scalar(x):
@@ -260,19 +299,21 @@ def _scalar(x):
 
 
 def _laos_analysis(cyc, nh):
-    """Harmonics and Chebyshev coefficients from :func:`vep_exact.laos.harmonics` and
-    :func:`vep_exact.laos.laos_measures` (exact closed forms of G'_M, G'_L, eta'_M, eta'_L, S, T)."""
+    """Harmonics, Chebyshev coefficients and the LAOS measures from :func:`vep_exact.laos.harmonics` (the
+    truncated sums) and :func:`vep_exact.laos.laos_measures` (exact closed forms), numbers of the cycle's context."""
     from .laos import harmonics, laos_measures
 
+    ctx = cyc.ctx
     h = harmonics(cyc, nmax=nh)
-    Gs = np.asarray(h.storage, dtype=float)
-    Gl = np.asarray(h.loss, dtype=float)
-    mag = np.hypot(Gs, Gl)
+    Gs, Gl = h.storage, h.loss
+    mag = ctx.sqrt(Gs * Gs + Gl * Gl) if ctx.is_mp else np.hypot(Gs, Gl)
     harm = {"k": np.asarray(h.n), "Gp_k": Gs, "Gpp_k": Gl,
-            "intensity": mag / mag[0] if mag[0] > 0 else np.zeros_like(mag)}
-    cheb = {"k": np.asarray(h.n), "e_k": np.asarray(h.e, dtype=float), "v_k": np.asarray(h.v, dtype=float)}
+            "intensity": mag / mag[0] if mag[0] > 0 else 0 * mag}
+    cheb = {"k": np.asarray(h.n), "e_k": h.e, "v_k": h.v}
     cheb.update(laos_measures(cyc))
-    return harm, cheb
+    trunc = {"n_max": int(h.n[-1]), "G_M": h.G_M, "G_L": h.G_L, "eta_M": h.eta_M, "eta_L": h.eta_L,
+             "S": h.S, "T": h.T}
+    return harm, cheb, trunc
 
 
 # ---------------------------------------------------------------------------- checking tools

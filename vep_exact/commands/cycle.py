@@ -16,7 +16,7 @@ HELP = "the exact periodic cycle (t, strain, U, stress) and its harmonics"
 
 #: largest --points (samples of one period held in memory)
 MAX_POINTS = 200_000
-#: largest --harmonics (each odd harmonic is one quadrature over the period)
+#: largest --harmonics (the odd harmonics share one sampling of the stress)
 MAX_HARMONIC = 999
 #: units of the printed columns
 UNITS = {"t": "s", "strain": "1", "U": "1", "stress": "Pa"}
@@ -77,7 +77,7 @@ def run(args):
     f = lambda x: format_number(x, ctx)  # noqa: E731
     notes = [("U_m", f(c.U_m)), ("switch times", ", ".join(f(t) for t in c.switch_times)),
              ("G'", f"{f(r.storage)}  G'' = {f(r.loss)}  (error estimate {float(r.error_estimate):.2e})")]
-    h = harmonics(c, nmax=args.harmonics)  # float64 numbers: their own digits
+    h = harmonics(c, nmax=args.harmonics)  # numbers of the context: all digits at --dps
     notes += [(f"harmonic {int(k)}: G'_n", f"{format_value(a, ctx)}  G''_n = {format_value(b, ctx)}")
               for k, a, b in zip(h.n, h.storage, h.loss)]
     write_comments(notes, sys.stdout, sep=" = ")

@@ -3,12 +3,16 @@
 Writes CSV (``# key=value`` comments, then ``t,strain,stress``) or RepTate's
 ``.laos`` format (first line ``omega=..;gamma=..;``, comments, column line
 ``time gamma sigma``, tab-separated rows), with the exact first-harmonic
-moduli (and higher harmonics when available) in the comments.
+moduli, the harmonics, and the LAOS measures both as exact limits and as the
+truncated sums over ``--harmonics`` harmonics, in the comments.  Samples on the
+half-step grid t_j = (j + 1/2) T/N (none on a strain zero crossing), two
+periods by default, so that MITlaos-type tools (RepTate's LAOS application)
+trim and analyse the file correctly.
 
 Example::
 
     vep waveform --yield power --U_Y 0.045 --n 2 --mu 1700 --eta 30 --gamma 0.2 \\
-        --omega 1 --points-per-cycle 512 --cycles 2 --format laos --out emulsion.laos
+        --omega 1 --format laos --out emulsion.laos
 """
 
 from __future__ import annotations
@@ -22,9 +26,10 @@ def add_arguments(p):
     add_material_options(p)
     p.add_argument("--gamma", required=True, help="strain amplitude (dimensionless, > 0)")
     p.add_argument("--omega", default="1", help="pulsation in rad/s (default 1)")
-    p.add_argument("--points-per-cycle", dest="points_per_cycle", type=_int_arg("points-per-cycle"), default=256,
-                   help="samples per period (default 256)")
-    p.add_argument("--cycles", type=_int_arg("cycles"), default=1, help="number of periods (default 1)")
+    p.add_argument("--points-per-cycle", dest="points_per_cycle", type=_int_arg("points-per-cycle"), default=1024,
+                   help="samples per period, even (default 1024), at t_j = (j + 1/2) T/N: none on a strain zero crossing")
+    p.add_argument("--cycles", type=_int_arg("cycles"), default=2,
+                   help="number of periods (default 2: MITlaos-type tools analyse K - 1 of K cycles)")
     p.add_argument("--harmonics", type=_int_arg("harmonics"), default=15,
                    help="highest odd harmonic reported in the comments (default 15)")
     p.add_argument("--no-analysis", dest="no_analysis", action="store_true",
