@@ -28,7 +28,7 @@ import numpy as np
 from .context import as_context
 from .errors import InvalidParameter, NoConvergence, check_positive
 
-__all__ = ["periodic_cycle", "PeriodicCycle", "cycle_amplitude", "transient_cycles"]
+__all__ = ["periodic_cycle", "PeriodicCycle", "cycle_amplitude", "transient_cycles", "saturation"]
 
 
 # ----------------------------------------------------------------------------- inputs
@@ -214,6 +214,59 @@ def _cycle_state(yf, gamma, ctx):
     return _CycleState(gamma, Um, sm, Lpm, elastic, sp)
 
 
+def _saturation_rows(yf, gamma, st, ctx):
+    """(U_Y - U_m, its log, 1 - h(U_m), its log) of cycle states ``st`` of the (unit-scaled) yield function.
+
+    Plastic amplitudes from the root s_m of eq. (C) without cancellation: U_Y - U_m = a e^(s_m),
+    1 - h(U_m) = -w/(dLp/ds)(s_m) (the parametrisation's identity dLp/ds = -w/(1 - h)), and their logs
+    log a + s_m and log a + s_m - log(-dLp/ds), which stay finite where the values leave the float64
+    range.  Elastic amplitudes: U_Y - gamma and 1 - h = 1; an abrupt family's plastic ones: 0 and 0."""
+    UY = yf.U_Y_in(ctx)
+    gap = UY - st.Um
+    one = 1 + 0 * gamma
+    zero = 0 * gamma
+    if yf.abrupt:
+        pl = ~st.elastic
+        with np.errstate(divide="ignore"):
+            lg = ctx.log(ctx.where(pl, one, gap))
+        ninf = -ctx.inf + zero
+        return (ctx.where(pl, zero, gap), ctx.where(pl, ninf, lg), ctx.where(pl, zero, one), ctx.where(pl, ninf, zero))
+    sp = st.sp
+    el = st.elastic
+    s_at = ctx.where(el, -1 + zero, st.sm)
+    with np.errstate(all="ignore"):
+        d = -ctx.array(sp.dLp_ds(s_at, ctx))
+        log_gap = ctx.log(zero + sp.a) + s_at
+        w = ctx.exp(s_at) * sp.a
+        omh = w / d
+        log_omh = log_gap - ctx.log(d)
+        lg_el = ctx.log(ctx.where(el, gap, one))
+    return (ctx.where(el, gap, w), ctx.where(el, lg_el, log_gap), ctx.where(el, one, omh),
+            ctx.where(el, zero, log_omh))
+
+
+def saturation(material, gamma, ctx=None, *, dps=None):
+    """Distance of the cycle from saturation, without cancellation: a dict of ``gap`` = U_Y - U_m,
+    ``log_gap`` = log(U_Y - U_m), ``one_minus_h`` = 1 - h(U_m) and ``log_one_minus_h`` (numbers of ``ctx``,
+    arrays for an array of amplitudes).  -(1 - h(U_m)) is the contraction factor of the half-cycle map
+    (:func:`transient_cycles`).  The logs stay finite where the values underflow (deep saturation).
+
+    >>> from vep_exact import Material, Linear
+    >>> d = saturation(Material(1, 0, Linear(1.0, 0.5)), 10.0)
+    >>> float(d["log_gap"]) < -36, float(d["one_minus_h"]) == float(d["gap"]) / 0.5
+    (True, True)
+    """
+    yf = material.yield_function if hasattr(material, "yield_function") else material
+    ctx = as_context(ctx, dps)
+    g, shape = _gamma_array(gamma, ctx)
+    yu, gu, k = _unit_scale(yf, g, ctx)
+    gap, lgap, omh, lomh = _saturation_rows(yu, gu, _cycle_state(yu, gu, ctx), ctx)
+    gap = _scale_back(gap, k, ctx)
+    lgap = lgap + k * ctx.ln2
+    out = {"gap": gap, "log_gap": lgap, "one_minus_h": omh, "log_one_minus_h": lomh}
+    return {key: (v[0] if shape == () else v.reshape(shape)) for key, v in out.items()}
+
+
 def cycle_amplitude(material, gamma, ctx=None, *, dps=None):
     """U_m, the elastic-strain amplitude of the periodic cycle under eps = gamma sin(omega t) (eq. (C)).
 
@@ -252,6 +305,21 @@ class PeriodicCycle:
     switch_times: tuple
     switch_strains: tuple
     ctx: object
+
+    @property
+    def saturation(self):
+        """U_Y - U_m, its log, 1 - h(U_m) and its log, without cancellation (:func:`saturation`)."""
+        return saturation(self.material, self.gamma, self.ctx)
+
+    @property
+    def saturation_gap(self):
+        """U_Y - U_m (0 for an abrupt family above U_Y), from the root of eq. (C), not from the rounded U_m."""
+        return self.saturation["gap"]
+
+    @property
+    def log_saturation_gap(self):
+        """log(U_Y - U_m), finite where U_Y - U_m underflows."""
+        return self.saturation["log_gap"]
 
     @property
     def period(self):
@@ -339,9 +407,12 @@ def transient_cycles(material, gamma, n_half_cycles=20, ctx=None, *, dps=None):
     The first value is U at eps = +gamma after the first quarter period.  The
     half-cycle map u -> loading(0, 2 gamma - u) contracts at the fixed point
     with factor -(1 - h(U_m)): successive deviations u_k - U_m alternate in sign
-    and shrink geometrically with ratio 1 - h(U_m) (exactly 0 for Heaviside, so
-    the cycle is reached after the first reversal; never exactly for U_y = 0
-    yield functions with h(U_m) < 1).
+    and shrink geometrically with ratio 1 - h(U_m) (0 for Heaviside above U_Y, so
+    the cycle is reached after the first reversal; -1 below the threshold, where
+    the cycle from rest is elastic at once; never exactly for U_y = 0 yield
+    functions with h(U_m) < 1).  The factor is formed from U_Y - U_m without
+    cancellation (:func:`saturation`): accurate deep in saturation, where 1 - h
+    is far below the rounding of U_m.
 
     Returns (amplitudes, contraction factor -(1 - h(U_m))).
     """
@@ -357,7 +428,7 @@ def transient_cycles(material, gamma, n_half_cycles=20, ctx=None, *, dps=None):
     pts = [0 * g] + [g if k % 2 == 0 else -g for k in range(n)]
     path = strain_history(material.yield_function, pts, U0=0, ctx=ctx)
     amps = [abs(u) for u in turning_states(path)[1:]]
-    Um = cycle_amplitude(material, g, ctx)
-    h = material.yield_function.h(Um, ctx)
-    return amps, -(1 - ctx.array(h)[()])
+    # -(1 - h(U_m)) from the root s_m of eq. (C) (:func:`saturation`), not from the rounded U_m: near
+    # saturation 1 - h(U_m) cancels to rounding noise or 0
+    return amps, -saturation(material, g, ctx)["one_minus_h"]
 

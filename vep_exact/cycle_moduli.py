@@ -387,6 +387,8 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto") -> Modul
         used = "direct"
     g1, g2, e1, e2, Um = _small_ratio_rows(yu, gu, g1, g2, e1, e2, Um, ctx)
     Um = _scale_back(Um, k, ctx)
+    if not ctx.is_mp:  # G' <= mu, G'' >= eta omega: no rounding overshoot (G'/mu = 1 - O(gamma^n) at small gamma)
+        g1, g2 = np.minimum(g1, 1.0), np.maximum(g2, 0.0)
     storage = mu * g1
     loss = mu * g2 + eta * om
     scale = float(mu)
