@@ -90,11 +90,13 @@ def add_material_options(p):
     from . import families
 
     g = p.add_argument_group("material")
-    g.add_argument("--yield", dest="yield_kind", default="heaviside", choices=list(families.kinds()),
-                   help="yield function h(U) (default heaviside)")
+    g.add_argument("--yield", dest="yield_kind", default="heaviside", choices=list(families.kinds()) + [PAPER_SIN2],
+                   help="yield function h(U) (default heaviside; sin2-paper: the paper's sin^2(U/a), with --a)")
     for name, owners in _yield_options().items():
         g.add_argument(f"--{name}", default=None, metavar="FORMULA" if name == "formula" else "NUMBER",
                        help=_PARAMETER_HELP.get(name, f"parameter {name} of the {', '.join(owners)} yield function"))
+    g.add_argument("--a", default=None, metavar="NUMBER",
+                   help="a of the paper's h = sin^2(U/a) (--yield sin2-paper; its saturation is U_Y = pi a/2)")
     g.add_argument("--mu", default="1", metavar="NUMBER", help="shear modulus mu in Pa (default 1)")
     g.add_argument("--eta", default="0", metavar="NUMBER", help="viscosity eta in Pa s (default 0)")
 
@@ -133,6 +135,8 @@ def material_from_args(args):
     kind = args.yield_kind
     _number("mu", args.mu)
     _number("eta", args.eta)
+    if kind == PAPER_SIN2 or getattr(args, "a", None) is not None:
+        return _paper_sin2(args)
     takes = families.parameters(kind)
     options = _yield_options()
     numbers = kind in families.builtin_kinds()
@@ -150,6 +154,28 @@ def material_from_args(args):
             text = _default_text(defaults[name])
         params[name] = _number(name, text) if numbers else text
     return Material(args.mu, args.eta, families.make(kind, **params))
+
+
+#: the CLI name of the paper's parametrisation sin^2(U/a) of the sin^2 yield function (:meth:`Sin2.from_paper`)
+PAPER_SIN2 = "sin2-paper"
+
+
+def _paper_sin2(args):
+    """The Material of ``--yield sin2-paper --a A``: Sin2.from_paper(A), h = sin^2(U/a) clipped at U_Y = pi a/2."""
+    from .families import Sin2
+    from .material import Material
+
+    if args.yield_kind != PAPER_SIN2:
+        raise InvalidParameter(f"--a goes with --yield {PAPER_SIN2}, not {args.yield_kind}")
+    for name in _yield_options():
+        if getattr(args, name) is not None:
+            raise InvalidParameter(f"--{name} does not go with --yield {PAPER_SIN2} (it takes --a)")
+    if args.a is None:
+        raise InvalidParameter(f"--yield {PAPER_SIN2} needs --a")
+    a = _number("a", args.a)
+    if float(a) <= 0:
+        raise InvalidParameter(f"--a={a} must be > 0")
+    return Material(args.mu, args.eta, Sin2.from_paper(float(a)))
 
 
 def _default_text(value):

@@ -26,7 +26,8 @@ def _title(material, args):
     """The plot title: the yield function and its parameters, mu, eta, gamma and omega, as typed."""
     from ..families import parameters
 
-    given = [f"{k} = {getattr(args, k)}" for k in parameters(args.yield_kind) if getattr(args, k) is not None]
+    names = ("a",) if args.yield_kind == "sin2-paper" else parameters(args.yield_kind)
+    given = [f"{k} = {getattr(args, k)}" for k in names if getattr(args, k) is not None]
     yf = f"{args.yield_kind} ({', '.join(given)})" if given else args.yield_kind
     return f"{yf}, mu = {args.mu} Pa, eta = {args.eta} Pa s, gamma = {args.gamma}, omega = {args.omega} rad/s"
 
