@@ -305,6 +305,24 @@ class PeriodicCycle:
     switch_times: tuple
     switch_strains: tuple
     ctx: object
+    #: the mean elastic strain of the cycle (0 from rest and above the threshold; see :func:`periodic_cycle`)
+    U_mean: object = 0
+    #: how the cycle is reached from the prepared state: "exact", "geometric" (ratio :attr:`rate`) or "algebraic"
+    approach: str = "geometric"
+    #: the elastic strain the sample was prepared in (at t = 0, where eps = 0)
+    U0: object = 0
+
+    @property
+    def mean_stress(self):
+        """Mean stress of the cycle, mu U_mean (Pa): 0 from rest, mu (U_Y - gamma) from U0 = U_Y (abrupt)."""
+        return self.material.params(self.ctx)[0] * self.U_mean
+
+    @property
+    def rate(self):
+        """The contraction factor -(1 - h(U_m)) of the half-cycle map where the approach is geometric, else None."""
+        if self.approach != "geometric":
+            return None
+        return -saturation(self.material, self.gamma, self.ctx)["one_minus_h"]
 
     @property
     def saturation(self):
@@ -360,6 +378,8 @@ class PeriodicCycle:
         up = np.asarray(ph <= ctx.pi, dtype=bool)
         Uu = self.U_up(ctx.where(up, eps, -eps))   # once: the down-leg is the up-leg reflected
         U = ctx.where(up, Uu, -Uu)
+        if bool(self.U_mean != 0):   # an elastic cycle around a prepared mean strain
+            U = U + self.U_mean
         stress = U * mu + rate * eta
         return t, eps, U, stress
 
@@ -372,8 +392,42 @@ class PeriodicCycle:
         return [{"t": a, "strain": b, "U": c, "stress": d} for a, b, c, d in zip(t, e, U, s)]
 
 
-def periodic_cycle(material, gamma, omega=1, ctx=None, dps=None) -> PeriodicCycle:
+def _prepared_state(material, g, U0, ctx):
+    """(U_mean, approach, U0) of the periodic cycle reached from the elastic strain U0 at t = 0 (eps = 0).
+
+    Above the threshold (gamma > U_Y for an abrupt h, gamma > U_y otherwise) the cycle is unique: the one
+    from rest, reached after the first reversal (abrupt) or geometrically with ratio 1 - h(U_m).  At or
+    below it the cycle is elastic, U = U_mean + eps, and depends on the preparation: |U0| + gamma within
+    the threshold keeps U_mean = U0 (exactly); beyond, plastic excursions pull the turning point back to
+    the threshold: U_mean = sign(U0) (U_Y - gamma) after the first excursion (abrupt), or
+    sign(U0) (U_y - gamma) only algebraically (h vanishes at U_y: the excess above U_y decays like 1/k
+    with the cycle count k for a linear h)."""
+    yf = material.yield_function
+    UY, Uy = yf.U_Y_in(ctx), yf.U_y_in(ctx)
+    if U0 is None:
+        U0 = 0 * g
+    else:
+        if isinstance(U0, bool) or not math.isfinite(float(U0)):
+            raise InvalidParameter(f"U0={U0!r} must be a finite real number (an elastic strain)")
+        U0 = ctx.convert(U0)
+        if bool(abs(U0) > UY) or (not yf.abrupt and bool(abs(U0) >= UY)):
+            raise InvalidParameter(f"U0={float(U0)!r} must satisfy |U0| {'<=' if yf.abrupt else '<'} U_Y = "
+                                   f"{float(UY)!r} (an elastic strain the material can hold)")
+    thr = UY if yf.abrupt else Uy
+    if bool(g > thr):
+        return 0 * g, ("exact" if yf.abrupt else "geometric"), U0
+    if bool(abs(U0) + g <= thr):
+        return U0 + 0 * g, "exact", U0
+    sign = 1 if bool(U0 > 0) else -1
+    return sign * (thr - g), ("exact" if yf.abrupt else "algebraic"), U0
+
+
+def periodic_cycle(material, gamma, omega=1, ctx=None, dps=None, *, U0=None) -> PeriodicCycle:
     """The exact periodic cycle of eps = gamma sin(omega t) (fixed point of the half-cycle map, eq. (C)).
+
+    ``U0``: the elastic strain the sample starts from at t = 0 (default: rest).  Below the threshold the
+    cycle depends on it (an elastic cycle around ``U_mean``, mean stress ``mean_stress``); ``approach`` says
+    whether it is reached exactly, geometrically (ratio ``rate``) or only algebraically (:func:`_prepared_state`).
 
     >>> from vep_exact import Material, Heaviside
     >>> c = periodic_cycle(Material(1, 0, Heaviside(1.0)), 2.0)
@@ -398,11 +452,12 @@ def periodic_cycle(material, gamma, omega=1, ctx=None, dps=None) -> PeriodicCycl
         base = ctx.asin(ctx.where(e / g > 1, 1 + 0 * e, ctx.where(e / g < -1, -1 + 0 * e, e / g)))
         strains.append(e)
         times.append(base / om if seg.direction > 0 else (ctx.pi - base) / om)
-    return PeriodicCycle(material, g, om, Um, path, tuple(times), tuple(strains), ctx)
+    U_mean, approach, U0 = _prepared_state(material, g, U0, ctx)
+    return PeriodicCycle(material, g, om, Um, path, tuple(times), tuple(strains), ctx, U_mean, approach, U0)
 
 
-def transient_cycles(material, gamma, n_half_cycles=20, ctx=None, *, dps=None):
-    """|U| at successive turning points of eps = gamma sin(omega t) started from rest (eps = U = 0).
+def transient_cycles(material, gamma, n_half_cycles=20, ctx=None, *, dps=None, U0=0):
+    """|U| at successive turning points of eps = gamma sin(omega t) started from U = U0 at eps = 0 (default rest).
 
     The first value is U at eps = +gamma after the first quarter period.  The
     half-cycle map u -> loading(0, 2 gamma - u) contracts at the fixed point
@@ -426,7 +481,7 @@ def transient_cycles(material, gamma, n_half_cycles=20, ctx=None, *, dps=None):
     if n < 1:
         raise InvalidParameter(f"n_half_cycles={n_half_cycles!r} must be >= 1")
     pts = [0 * g] + [g if k % 2 == 0 else -g for k in range(n)]
-    path = strain_history(material.yield_function, pts, U0=0, ctx=ctx)
+    path = strain_history(material.yield_function, pts, U0=_prepared_state(material, g, U0, ctx)[2], ctx=ctx)
     amps = [abs(u) for u in turning_states(path)[1:]]
     # -(1 - h(U_m)) from the root s_m of eq. (C) (:func:`saturation`), not from the rounded U_m: near
     # saturation 1 - h(U_m) cancels to rounding noise or 0

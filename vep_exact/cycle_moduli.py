@@ -187,12 +187,20 @@ class ModuliResult:
     storage_error: np.ndarray = None
     loss_error: np.ndarray = None
     method: str = "direct"
+    #: with ``U0``: the mean stress mu U_mean of each cycle (Pa) and how it is reached from U0 ("exact",
+    #: "geometric", "algebraic"; :func:`vep_exact.cycle.periodic_cycle`); None from rest
+    mean_stress: object = None
+    approach: object = None
 
     def records(self):
-        return [{"gamma": g, "storage_modulus": s, "loss_modulus": l, "error_estimate": e, "U_m": u}
+        recs = [{"gamma": g, "storage_modulus": s, "loss_modulus": l, "error_estimate": e, "U_m": u}
                 for g, s, l, e, u in zip(np.atleast_1d(self.gamma), np.atleast_1d(self.storage),
                                          np.atleast_1d(self.loss), np.atleast_1d(self.error_estimate),
                                          np.atleast_1d(self.U_m))]
+        if self.mean_stress is not None:   # a prepared state: its mean stress and approach per cycle
+            for r, m, a in zip(recs, np.atleast_1d(self.mean_stress), np.atleast_1d(self.approach)):
+                r.update({"mean_stress": m, "approach": a})
+        return recs
 
 
 
@@ -329,7 +337,7 @@ def _small_amplitude_law_rows(law, rows, gu, g1, g2, e1, e2, Um):
     return g1, g2, e1, e2, Um
 
 
-def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto") -> ModuliResult:
+def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto", *, U0=None) -> ModuliResult:
     """Storage and loss moduli G'(gamma, omega), G''(gamma, omega) of the periodic cycle (eq. ``G''integral``).
 
     Parameters
@@ -340,6 +348,10 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto") -> Modul
     omega : real > 0
         Angular frequency (rad/s): enters only through the viscous term eta*omega of G''.
     ctx, dps : number context (default float64, vectorised) or decimal digits.
+    U0 : real, optional
+        The elastic strain the sample is prepared in (at t = 0, eps = 0).  The moduli do not depend on it
+        (below the threshold every limit cycle is elastic: G' = mu, G'' = eta omega), the mean stress and
+        the approach do: ``mean_stress``, ``approach`` of the result (:func:`vep_exact.cycle.periodic_cycle`).
     method : "auto", "direct" or "interpolated"
         "direct": every amplitude by the exact computation.  "interpolated" (float64 only):
         through the verified Chebyshev interpolant in log amplitude of
@@ -400,11 +412,24 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto") -> Modul
         e1 = np.maximum(e1, 4 * np.spacing(np.abs(np.asarray(storage, dtype=float))))
         e2 = np.maximum(e2, 4 * np.spacing(np.abs(np.asarray(loss, dtype=float))))
     err = np.maximum(e1, e2)
+    ms, ap = _prepared(material, g, U0, mu, ctx)
     if shape == ():
         return ModuliResult(g[0], om, storage[0], loss[0], err.reshape(()), Um[0], ctx,
-                            e1.reshape(()), e2.reshape(()), used)
+                            e1.reshape(()), e2.reshape(()), used, *(None if v is None else v[0] for v in (ms, ap)))
     return ModuliResult(g.reshape(shape), om, storage.reshape(shape), loss.reshape(shape),
-                        err.reshape(shape), Um.reshape(shape), ctx, e1.reshape(shape), e2.reshape(shape), used)
+                        err.reshape(shape), Um.reshape(shape), ctx, e1.reshape(shape), e2.reshape(shape), used,
+                        *(None if v is None else v.reshape(shape) for v in (ms, ap)))
+
+
+def _prepared(material, g, U0, mu, ctx):
+    """(mean stresses, approaches) of the cycles from the prepared state U0, or (None, None) from rest."""
+    if U0 is None:
+        return None, None
+    from .cycle import _prepared_state
+
+    states = [_prepared_state(material, gi, U0, ctx) for gi in g]
+    ms = ctx.array([st[0] * mu for st in states])
+    return ms, np.array([st[1] for st in states], dtype=object)
 
 
 def storage_modulus(material, gamma, omega=1, ctx=None, dps=None):

@@ -71,14 +71,14 @@ class Harmonics:
                 for k, a, b, c, d in zip(self.n, self.storage, self.loss, self.e, self.v)]
 
 
-def _cycle(obj, gamma=None, omega=1, ctx=None, dps=None):
+def _cycle(obj, gamma=None, omega=1, ctx=None, dps=None, U0=None):
     from .cycle import PeriodicCycle
 
     if isinstance(obj, PeriodicCycle):
         return obj
     if gamma is None:
         raise InvalidParameter("give a PeriodicCycle, or a Material and gamma")
-    return periodic_cycle(obj, gamma, omega=omega, ctx=ctx, dps=dps)
+    return periodic_cycle(obj, gamma, omega=omega, ctx=ctx, dps=dps, U0=U0)
 
 
 def _up_leg_cuts(c):
@@ -155,7 +155,7 @@ def _mp_harmonic_integrals(c, orders):
         for a, b, _ in open_panels:
             h = b - a
             nodes += [a + h * x for x in xf] + [a + h * x for x in xc]
-        sig = c.sample(ctx.array(nodes) / c.omega)[3]
+        sig = c.sample(ctx.array(nodes) / c.omega)[3] - c.mean_stress   # the harmonics of the oscillating part
         th = np.array(nodes, dtype=object)
         sk = {int(k): ctx.sin(th * k) for k in ks}
         ck = {int(k): ctx.cos(th * k) for k in ks}
@@ -198,7 +198,8 @@ def _guarded_ratio(num, den, floor):
     return num / den
 
 
-def harmonics(cycle_or_material, gamma=None, omega=1, nmax=15, ctx=None, dps=None, panels=8, nodes=48) -> Harmonics:
+def harmonics(cycle_or_material, gamma=None, omega=1, nmax=15, ctx=None, dps=None, panels=8, nodes=48, *,
+              U0=None) -> Harmonics:
     """Odd Fourier harmonics G'_n, G''_n (n <= nmax) and Chebyshev coefficients of the exact cycle.
 
     Float64: Gauss-Legendre (``panels`` x ``nodes`` per smooth piece of the
@@ -206,7 +207,9 @@ def harmonics(cycle_or_material, gamma=None, omega=1, nmax=15, ctx=None, dps=Non
     moderate amplitudes.  mp: Gauss-Legendre panels between the switch phases,
     bisected to the working precision (:func:`_mp_harmonic_integrals`); the
     results are mp numbers.  The up-leg gives the whole coefficient by the
-    half-wave symmetry: G'_n = (2/(pi gamma)) int_{-pi/2}^{pi/2} sigma sin(n theta) d theta.
+    half-wave symmetry: G'_n = (2/(pi gamma)) int_{-pi/2}^{pi/2} sigma sin(n theta) d theta, of the
+    oscillating stress (the mean stress of a cycle from a prepared state ``U0`` apart, see
+    :func:`vep_exact.cycle.periodic_cycle`).
 
     The truncated-series measures G'_M, G'_L, eta'_M, eta'_L (sums over n <= nmax, what a
     MITlaos-type analysis with nmax harmonics computes) carry round-off-level guards: S (T) is 0
@@ -218,7 +221,7 @@ def harmonics(cycle_or_material, gamma=None, omega=1, nmax=15, ctx=None, dps=Non
     >>> round(float(h.storage[0]), 12), round(float(abs(h.storage[1])), 12), float(h.T)
     (1.0, 0.0, 0.0)
     """
-    c = _cycle(cycle_or_material, gamma, omega, ctx, dps)
+    c = _cycle(cycle_or_material, gamma, omega, ctx, dps, U0)
     if int(nmax) < 1:
         raise InvalidParameter(f"nmax={nmax!r} must be >= 1")
     ctx = c.ctx
@@ -244,7 +247,7 @@ def harmonics(cycle_or_material, gamma=None, omega=1, nmax=15, ctx=None, dps=Non
                 ws.append((p1 - p0) * w)
         th = np.concatenate(ths)
         wt = np.concatenate(ws)
-        _, _, _, s = c.sample(th / om)
+        s = c.sample(th / om)[3] - float(c.mean_stress)   # the oscillating part (a prepared mean stress apart)
         Gs = np.array([2 * np.sum(wt * s * np.sin(k * th)) / (math.pi * g) for k in orders])
         Gl = np.array([2 * np.sum(wt * s * np.cos(k * th)) / (math.pi * g) for k in orders])
         noise = 0.0

@@ -99,6 +99,8 @@ class Waveform:
     chebyshev: dict = field(default_factory=dict)
     ctx: object = None
     truncated: dict = field(default_factory=dict)
+    #: with a prepared state: ``U0``, ``mean_stress`` (Pa) and ``approach`` of the cycle
+    prepared: dict = field(default_factory=dict)
 
     # ---------------------------------------------------------------- output
     def _fmt(self, x):
@@ -113,6 +115,7 @@ class Waveform:
         d.update({k: v for k, v in yf.parameter_values().items() if k != "U_Y"})
         d.update({"gamma": self.gamma, "omega": self.omega, "points_per_cycle": self.points_per_cycle,
                   "cycles": self.cycles, "sampling": SAMPLING})
+        d.update(self.prepared)
         if self.storage is not None:
             d.update({"Gp_exact": self.storage, "Gpp_exact": self.loss})
         return d
@@ -143,6 +146,10 @@ class Waveform:
             lines.append(f"# custom yield function h(U) = {meta['formula']}")
         lines.append(f"# sampling: {SAMPLING}, N = {self.points_per_cycle} samples per period, "
                      f"{self.cycles} periods (no sample on a strain zero crossing)")
+        if self.prepared:
+            p = self.prepared
+            lines.append(f"# prepared state: U0={self._fmt(p['U0'])} at t = 0, mean stress {self._fmt(p['mean_stress'])} Pa, "
+                         f"cycle reached {p['approach']}")
         if self.storage is not None:
             lines.append(f"# exact first harmonic: G'={self._fmt(self.storage)} Pa, G''={self._fmt(self.loss)} Pa")
         lines += self._harmonic_comments()
@@ -218,7 +225,7 @@ SAMPLING = "t_j = (j + 1/2) T/N, j = 0 .. N K - 1, T = 2 pi/omega"
 
 
 def waveform(material, gamma, omega=1, points_per_cycle=1024, cycles=2, *, n_harmonics=15, analysis=True,
-             ctx=None, dps=None):
+             ctx=None, dps=None, U0=None):
     """Sample the periodic LAOS signal of a material (paper, section "Oscillating shear").
 
     Parameters
@@ -244,6 +251,10 @@ def waveform(material, gamma, omega=1, points_per_cycle=1024, cycles=2, *, n_har
         whose moduli need quadratures.
     ctx, dps : context or digits
         Number context (default float64).
+    U0 : real, optional
+        The elastic strain the sample was prepared in (t = 0, eps = 0; default rest): below the threshold
+        the periodic signal is an elastic cycle around a mean stress that depends on it
+        (:func:`vep_exact.cycle.periodic_cycle`); the header states U0, the mean stress and the approach.
 
     Returns
     -------
@@ -264,7 +275,7 @@ def waveform(material, gamma, omega=1, points_per_cycle=1024, cycles=2, *, n_har
     if N * K > 10**7:
         raise InvalidParameter(f"points_per_cycle * cycles = {N * K} must be <= 1e7")
     nh = _check_int("n_harmonics", n_harmonics, 1, 999)
-    cyc = periodic_cycle(material, gamma, omega, ctx=ctx)
+    cyc = periodic_cycle(material, gamma, omega, ctx=ctx, U0=U0)
     g = ctx.convert(gamma)
     w = ctx.convert(omega)
     T = 2 * ctx.pi / w
@@ -277,7 +288,8 @@ def waveform(material, gamma, omega=1, points_per_cycle=1024, cycles=2, *, n_har
         harm, cheb, storage, loss, trunc = _exact_analysis(material, gamma, omega, nh, ctx, cyc)
     else:
         harm, cheb, storage, loss, trunc = {}, {}, None, None, {}
-    return Waveform(material, g, w, N, K, ts, strain, U, stress, storage, loss, harm, cheb, ctx, trunc)
+    prepared = {} if U0 is None else {"U0": cyc.U0, "mean_stress": cyc.mean_stress, "approach": cyc.approach}
+    return Waveform(material, g, w, N, K, ts, strain, U, stress, storage, loss, harm, cheb, ctx, trunc, prepared)
 
 
 def _exact_analysis(material, gamma, omega, nh, ctx, cyc):

@@ -40,6 +40,8 @@ def add_arguments(p):
     p.add_argument("--omega", default="1", help="pulsation in rad/s (> 0, default 1)")
     p.add_argument("--points", type=_int_arg("points"), default=32, help="samples per period (default 32)")
     p.add_argument("--harmonics", type=_int_arg("harmonics"), default=9, help="highest odd harmonic (default 9)")
+    p.add_argument("--U0", default=None, metavar="NUMBER",
+                   help="elastic strain the sample is prepared in, at t = 0 where eps = 0 (default: rest)")
     p.add_argument("--plot", default=None, metavar="FILE", help="write the Lissajous curves to FILE.png, .pdf or .svg (matplotlib)")
     add_output_options(p)
 
@@ -67,7 +69,8 @@ def run(args):
     if args.plot is not None:  # before any work: a bad path or a missing matplotlib costs nothing
         check_output_file(args.plot, suffixes=FIGURE_FORMATS, what="--plot")
         require_matplotlib()
-    c = periodic_cycle(material, gamma, omega=omega, ctx=ctx)
+    U0 = None if args.U0 is None else _number("U0", args.U0)
+    c = periodic_cycle(material, gamma, omega=omega, ctx=ctx, U0=U0)
     emit(c.records(args.points), args, ctx, columns=["t", "strain", "U", "stress"], units=UNITS)
     if args.plot is not None:
         e, rate, s = lissajous(c, points=max(args.points, 256))
@@ -76,7 +79,8 @@ def run(args):
         return 0
     r = moduli(material, gamma, omega=omega, ctx=ctx)
     f = lambda x: format_number(x, ctx)  # noqa: E731
-    notes = [("U_m", f(c.U_m)), ("switch times", ", ".join(f(t) for t in c.switch_times)),
+    notes = [("U_m", f(c.U_m)), ("mean stress", f"{f(c.mean_stress)} Pa (U0 = {f(c.U0)}; cycle reached {c.approach})"),
+             ("switch times", ", ".join(f(t) for t in c.switch_times)),
              ("G'", f"{f(r.storage)}  G'' = {f(r.loss)}  (error estimate {float(r.error_estimate):.2e})")]
     h = harmonics(c, nmax=args.harmonics)  # numbers of the context: all digits at --dps
     notes += [(f"harmonic {int(k)}: G'_n", f"{format_value(a, ctx)}  G''_n = {format_value(b, ctx)}")

@@ -24,6 +24,8 @@ def add_arguments(p):
     add_material_options(p)
     p.add_argument("--gamma", required=True, help="LIST_OR_RANGE of strain amplitudes (> 0)")
     p.add_argument("--omega", default="1", help="pulsation in rad/s (> 0, default 1)")
+    p.add_argument("--U0", default=None, metavar="NUMBER",
+                   help="elastic strain the sample is prepared in, at t = 0 where eps = 0 (default: rest)")
     p.add_argument("--method", default="auto", choices=["auto", "direct", "interpolated"],
                    help="auto (default): float64 sweeps of >= 2000 amplitudes through the verified interpolant "
                         "in log amplitude, else every amplitude exactly; direct: every amplitude exactly")
@@ -38,7 +40,10 @@ def run(args):
     ctx = context_from_args(args)
     gamma = parse_list_or_range("gamma", args.gamma, ctx)
     omega = _number("omega", args.omega)
-    res = moduli(material, gamma, omega=omega, ctx=ctx, method=args.method)
-    emit(res.records(), args, ctx, columns=["gamma", "storage_modulus", "loss_modulus", "error_estimate", "U_m"],
-         units=UNITS)
+    U0 = None if args.U0 is None else _number("U0", args.U0)
+    res = moduli(material, gamma, omega=omega, ctx=ctx, method=args.method, U0=U0)
+    columns = ["gamma", "storage_modulus", "loss_modulus", "error_estimate", "U_m"]
+    if U0 is not None:
+        columns += ["mean_stress", "approach"]
+    emit(res.records(), args, ctx, columns=columns, units={**UNITS, "mean_stress": "Pa", "approach": "-"})
     return 0

@@ -30,6 +30,8 @@ def add_arguments(p):
                    help="samples per period, even (default 1024), at t_j = (j + 1/2) T/N: none on a strain zero crossing")
     p.add_argument("--cycles", type=_int_arg("cycles"), default=2,
                    help="number of periods (default 2: MITlaos-type tools analyse K - 1 of K cycles)")
+    p.add_argument("--U0", default=None, metavar="NUMBER",
+                   help="elastic strain the sample is prepared in, at t = 0 where eps = 0 (default: rest)")
     p.add_argument("--harmonics", type=_int_arg("harmonics"), default=15,
                    help="highest odd harmonic reported in the comments (default 15)")
     p.add_argument("--no-analysis", dest="no_analysis", action="store_true",
@@ -53,8 +55,9 @@ def run(args):
     ctx = context_from_args(args)
     gamma = _number("gamma", args.gamma)
     omega = _number("omega", args.omega)
+    U0 = None if args.U0 is None else _number("U0", args.U0)
     w = waveform(material, gamma, omega, args.points_per_cycle, args.cycles, n_harmonics=args.harmonics,
-                 analysis=not args.no_analysis, ctx=ctx)
+                 analysis=not args.no_analysis, ctx=ctx, U0=U0)
     if args.out is None:
         w.write(sys.stdout, args.format)
     else:
