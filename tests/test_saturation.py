@@ -95,3 +95,22 @@ def test_storage_never_above_mu_nor_loss_below_eta_omega_in_float64():
     r = moduli(Material(1.0, 0.3, PowerLaw(1.0, 5)), g, omega=2.0, method="direct")
     assert np.all(r.storage <= 1.0) and np.all(r.loss >= 0.3 * 2.0)
     assert float(moduli(Material(1.0, 0.0, PowerLaw(1.0, 5)), 1e-3).storage) <= 1.0
+
+
+def test_moduli_carry_the_saturation_gap_and_its_log():
+    """moduli(...).saturation_gap / log_saturation_gap against the Wright-omega closed form (float64 and
+    dps = 30 deep in saturation, gap ~ 7e-1737)."""
+    mat = Material(1, 0, Linear(1.0, 0.5))
+    r = moduli(mat, [0.3, 2.0, 10.0], method="direct")
+    assert float(r.saturation_gap[0]) == 0.7
+    for i, g in ((1, 2.0), (2, 10.0)):
+        w, _ = linear_exact(g, 1, 0.5, 40)
+        assert abs(r.saturation_gap[i] - float(w)) < 1e-12 * float(w)
+        assert abs(r.log_saturation_gap[i] - float(mpmath.log(w))) < 1e-13 * abs(float(mpmath.log(w)))
+    r = moduli(Material(1, 0, Linear(1, "0.5")), "1000", dps=30)
+    with mpmath.workdps(60):
+        w, _ = linear_exact("1000", 1, "0.5", 60)
+        assert abs(r.saturation_gap - w) < mpmath.mpf(10) ** -27 * w
+        assert abs(r.log_saturation_gap - mpmath.log(w)) < mpmath.mpf(10) ** -27 * abs(mpmath.log(w))
+    h = moduli(Material(1, 0, Heaviside(0.3)), [0.1, 2.0])
+    assert list(h.saturation_gap) == [0.19999999999999998, 0.0] and h.log_saturation_gap[1] == -math.inf

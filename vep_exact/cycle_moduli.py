@@ -191,6 +191,10 @@ class ModuliResult:
     #: "geometric", "algebraic"; :func:`vep_exact.cycle.periodic_cycle`); None from rest
     mean_stress: object = None
     approach: object = None
+    #: U_Y - U_m and its log per amplitude, from the root of eq. (C) without cancellation (the log stays
+    #: finite where the gap underflows); None on the interpolated path
+    saturation_gap: object = None
+    log_saturation_gap: object = None
 
     def records(self):
         recs = [{"gamma": g, "storage_modulus": s, "loss_modulus": l, "error_estimate": e, "U_m": u}
@@ -392,10 +396,11 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto", *, U0=No
     # the moduli depend on gamma/U_Y only: evaluated at U_Y ~ 1 (exact powers of two), U_m scaled back
     yu, gu, k = _unit_scale(yf, g, ctx)
     if use_interp:
-        g1, g2, (e1, e2), Um, _ = _ai.interpolated_moduli(yu, gu, lambda gg: _chunked_moduli(yu, gg, ctx))
+        g1, g2, (e1, e2), Um, sm = _ai.interpolated_moduli(yu, gu, lambda gg: _chunked_moduli(yu, gg, ctx))
+        sm = False   # the interpolant carries no root s_m: no saturation gap
         used = "interpolated"
     else:
-        g1, g2, (e1, e2), Um, _ = _chunked_moduli(yu, gu, ctx)
+        g1, g2, (e1, e2), Um, sm = _chunked_moduli(yu, gu, ctx)
         used = "direct"
     g1, g2, e1, e2, Um = _small_ratio_rows(yu, gu, g1, g2, e1, e2, Um, ctx)
     Um = _scale_back(Um, k, ctx)
@@ -413,12 +418,35 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto", *, U0=No
         e2 = np.maximum(e2, 4 * np.spacing(np.abs(np.asarray(loss, dtype=float))))
     err = np.maximum(e1, e2)
     ms, ap = _prepared(material, g, U0, mu, ctx)
+    gap, lgap = _gap(yu, gu, sm, k, ctx)
+    extra = (ms, ap, gap, lgap)
     if shape == ():
         return ModuliResult(g[0], om, storage[0], loss[0], err.reshape(()), Um[0], ctx,
-                            e1.reshape(()), e2.reshape(()), used, *(None if v is None else v[0] for v in (ms, ap)))
+                            e1.reshape(()), e2.reshape(()), used, *(None if v is None else v[0] for v in extra))
     return ModuliResult(g.reshape(shape), om, storage.reshape(shape), loss.reshape(shape),
                         err.reshape(shape), Um.reshape(shape), ctx, e1.reshape(shape), e2.reshape(shape), used,
-                        *(None if v is None else v.reshape(shape) for v in (ms, ap)))
+                        *(None if v is None else v.reshape(shape) for v in extra))
+
+
+def _gap(yu, gu, sm, k, ctx):
+    """(U_Y - U_m, its log) from the root s_m of eq. (C) (a e^(s_m), log a + s_m: no cancellation), scaled
+    back by 2^k; the abrupt family: U_Y - gamma below U_Y, 0 (log -inf) above; None without a root."""
+    if sm is False or (sm is None and not yu.abrupt):
+        return None, None
+    UY, Uy = yu.U_Y_in(ctx), yu.U_y_in(ctx)
+    el = np.asarray(gu <= (UY if yu.abrupt else Uy), dtype=bool)
+    one = 1 + 0 * gu
+    with np.errstate(all="ignore"):
+        d_el = UY - ctx.where(el, gu, 0 * gu)
+        if yu.abrupt:
+            gap = ctx.where(el, d_el, 0 * gu)
+            lgap = ctx.where(el, ctx.log(ctx.where(el, d_el, one)), -ctx.inf + 0 * gu)
+        else:
+            a = UY - Uy
+            s_at = ctx.where(el, -1 + 0 * gu, sm)
+            gap = ctx.where(el, d_el, ctx.exp(s_at) * a)
+            lgap = ctx.where(el, ctx.log(ctx.where(el, d_el, one)), s_at + ctx.log(a + 0 * gu))
+    return _scale_back(gap, k, ctx), lgap + k * ctx.ln2
 
 
 def _prepared(material, g, U0, mu, ctx):
