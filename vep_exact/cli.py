@@ -4,7 +4,8 @@ Conventions shared by every sub-command:
 
 * material options ``--yield {heaviside,linear,power,sin2,custom} --U_Y .. [--U_y ..]
   [--n ..] [--formula '..'] [--mu ..] [--eta ..]``: the kinds and their parameter
-  options are those of the registry :mod:`vep_exact.families`;
+  options are those of the registry :mod:`vep_exact.families`, plus ``--yield sin2-paper --a A``
+  (the paper's sin^2(U/a), :meth:`Sin2.from_paper`);
 * a LIST_OR_RANGE is comma-separated values (``0.1,0.5,2``) or
   ``start:stop:count`` with an optional ``:log`` suffix for log spacing;
 * a LIST_OR_RANGE holds at most :data:`MAX_COUNT` values; a linear range is exact in decimal
