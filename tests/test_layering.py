@@ -26,7 +26,7 @@ LAYERS = [
     ("chebyshev", "circular_segment", "stress_segments", "symbolic_compile", "formula"),
     ("families",),
     ("material",),
-    ("segments", "stitch", "shear", "cycle", "cycle_moduli", "asymptotes", "amplitude_interpolant",
+    ("segments", "stitch", "shear", "cycle", "moduli_scalar", "cycle_moduli", "asymptotes", "amplitude_interpolant",
      "creep", "stress_history", "phase", "reference"),
     ("derivation_sections", "symbolic", "symbolic_custom", "moduli_symbolic", "derivation_doc"),
     ("formatting", "plotting", "laos", "waveform", "sweepio", "fitting", "paper"),

@@ -50,6 +50,7 @@ from .circular_segment import segment_angle, x_minus_sin
 from .context import as_context
 from .cycle import _cycle_state, _gamma_array, _material, _omega, _scale_back, _unit_scale
 from .errors import InvalidParameter
+from . import moduli_scalar as _scalar
 from .quadrature import target_digits
 
 __all__ = ["storage_modulus", "loss_modulus", "moduli", "ModuliResult"]
@@ -362,6 +363,9 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto") -> Modul
     >>> round(float(r.loss[1]), 12) == round(1 / 3.141592653589793, 12)
     True
     """
+    fast = _scalar.scalar_moduli(material, gamma, omega, ctx, dps, method)  # one float64 amplitude
+    if fast is not None:
+        return ModuliResult(*fast)
     material = _material(material)
     ctx = as_context(ctx, dps)
     g, shape = _gamma_array(gamma, ctx)

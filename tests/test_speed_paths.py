@@ -1,0 +1,110 @@
+"""The one-amplitude float64 path (vep_exact.moduli_scalar) against the array path and against mpmath.
+
+Independent routes: the array path of cycle_moduli (vectorised root finder, ``ctx.quad``) on the same
+amplitude, and the mp path at 30 digits; the fast path must agree with both within its error estimate.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+from vep_exact import Heaviside, Linear, Material, PowerLaw, Sin2
+from vep_exact.cycle_moduli import moduli
+from vep_exact.moduli_scalar import scalar_moduli
+
+FAMILIES = [
+    Heaviside(1.0), Heaviside("0.3"), Linear(1.0, 0.5), Linear(2.5, 0.0), PowerLaw(1.0, 1), PowerLaw(0.7, 2),
+    Sin2(1.0), Sin2(3.0), PowerLaw(1.0, 2.5), PowerLaw(1.0, 0.5), PowerLaw(1.0, 7), PowerLaw(0.2, 13.3),
+]
+
+# ratios gamma/U_Y: elastic, just plastic, the knee, large amplitude, deep saturation, the float64 extremes
+RATIOS = [1e-3, 0.3, 0.5000001, 0.7, 1.0, 1.3, 1.8, 4.0, 50.0, 1e5, 1e12, 1e40, 1e250]
+# the small-ratio band of cycle_moduli (the first-order law, G'' a normal number, its integral not)
+SMALL = {1.0: [1e-150, 1e-250], 2.0: [1e-100, 1e-140], 0.5: [1e-200, 1e-300], 7.0: [1e-33, 1e-40]}
+
+
+def _material(yf):
+    return Material(2.0, 0.3, yf)
+
+
+def _fast(m, g, omega=1.0):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")   # no silent overflow or invalid operation on the fast path
+        out = scalar_moduli(m, g, omega)
+    assert out is not None, "the fast path must take this call"
+    return out
+
+
+def _grid():
+    for yf in FAMILIES:
+        UY = float(yf.U_Y)
+        for r in RATIOS:
+            yield yf, r * UY
+        n = float(getattr(yf, "n", 2.0 if isinstance(yf, Sin2) else 1.0))
+        if getattr(yf, "U_y", 0.0) in (0, 0.0, "0"):
+            for r in SMALL.get(n, []):
+                yield yf, r * UY
+
+
+@pytest.mark.parametrize("yf, g", list(_grid()), ids=lambda v: repr(v))
+def test_fast_path_equals_array_path(yf, g):
+    m = _material(yf)
+    f = _fast(m, g, 1.5)
+    a = moduli(m, [g], omega=1.5)
+    storage, loss, err, Um, e1, e2 = f[2], f[3], float(f[4]), f[5], float(f[7]), float(f[8])
+    assert abs(storage - a.storage[0]) <= e1 + a.storage_error[0]
+    assert abs(loss - a.loss[0]) <= e2 + a.loss_error[0]
+    assert err == max(e1, e2)
+    assert abs(Um - a.U_m[0]) <= 1e-12 * abs(a.U_m[0]) + 1e-300
+    # the estimates are of the same size (neither path claims much more than the other)
+    assert e1 <= 8 * a.storage_error[0] + 1e-300 and a.storage_error[0] <= 8 * e1 + 1e-300
+
+
+MP_CASES = [(yf, r * float(yf.U_Y)) for yf in FAMILIES for r in (0.7, 1.8, 50.0, 1e12)]
+MP_CASES += [(PowerLaw(1.0, 2), 1e-100), (Sin2(1.0), 1e-120), (Linear(1.0, 0.0), 1e-200), (PowerLaw(1.0, 2.5), 1e200)]
+
+
+@pytest.mark.parametrize("yf, g", MP_CASES, ids=lambda v: repr(v))
+def test_fast_path_against_mpmath(yf, g):
+    m = _material(yf)
+    f = _fast(m, g)
+    ref = moduli(m, repr(g), dps=30)
+    for val, err, exact in ((f[2], float(f[7]), ref.storage), (f[3], float(f[8]), ref.loss)):
+        assert abs(val - float(exact)) <= err, (val, float(exact), err)
+        # the estimate is honest but not vacuous: at most ~1000 ulp of the value
+        assert err <= 1e-12 * abs(float(exact)) + 1e-300
+
+
+def test_moduli_dispatches_scalars_to_the_fast_path():
+    m = _material(Linear(1.0, 0.5))
+    r = moduli(m, 1.8)
+    f = _fast(m, 1.8)
+    assert r.storage == f[2] and r.loss == f[3] and float(r.error_estimate) == float(f[4])
+    assert isinstance(r.storage, np.float64) and np.ndim(r.error_estimate) == 0
+    assert r.method == "direct"
+
+
+@pytest.mark.parametrize("args", [
+    dict(gamma="1.8"), dict(gamma=[1.8]), dict(gamma=1.8, dps=20), dict(gamma=1.8, method="interpolated"),
+    dict(gamma=True), dict(gamma=-1.0), dict(gamma=math.nan), dict(gamma=1.8, omega=-1.0),
+])
+def test_other_calls_take_the_array_path(args):
+    m = _material(PowerLaw(1.0, 2))
+    gamma = args.pop("gamma")
+    omega = args.pop("omega", 1)
+    assert scalar_moduli(m, gamma, omega, **args) is None
+
+
+def test_bad_scalar_inputs_still_raise():
+    from vep_exact import InvalidParameter
+
+    m = _material(PowerLaw(1.0, 2))
+    for bad in (-1.0, 0.0, math.inf, math.nan):
+        with pytest.raises(InvalidParameter):
+            moduli(m, bad)
+    with pytest.raises(InvalidParameter):
+        moduli(m, 1e-310)   # gamma/U_Y outside the float64 range of the cycle

@@ -1,0 +1,671 @@
+"""One amplitude in float64: the moduli G', G'' of the periodic cycle on Python floats.
+
+The same equations as :mod:`vep_exact.cycle_moduli` (paper, section "Oscillating shear",
+eq. (C) of the cycle amplitude and eq. ``G''integral``), for a scalar strain amplitude and a
+built-in yield function, without the array machinery that a sweep needs:
+
+* Heaviside (eq. ``eq:hHeaviside``): G'/mu = (x - sin x)/(2 pi), x = 4 asin(sqrt(U_Y/gamma)),
+  G''_ep/mu = (4/pi)(U_Y/gamma)(1 - U_Y/gamma);
+* Linear (eq. ``h_interpolate``), PowerLaw n = 1 and n = 2 (eq. ``eq:hpowerlaw``), Sin2: the root
+  s_m of eq. (C) by safeguarded Newton on floats (math module), the closed form of the loss
+  integral G2(s_m), and the plastic part of G' by the fixed rule of :mod:`vep_exact.quadrature`
+  (panels graded towards both ends, 24- and 16-node Gauss-Legendre on each, the t^2 substitution
+  at the square-root end s_m), all nodes of one amplitude in one small numpy array;
+* PowerLaw, any other n: the root on floats through the Chebyshev tables of
+  :mod:`vep_exact.families.power_strain` evaluated point by point (Clenshaw on floats), the
+  quadrature by ``ctx.quad`` (graded panels towards the non-analytic end, split around the complex
+  singularities) on one row.
+
+The error estimate is built term by term as in :func:`vep_exact.cycle_moduli.moduli` (rule
+difference, truncated tail, the root's tolerance, 32 ulp of the values), and the tests hold the
+results to the array path and to mpmath at 30 digits within it (tests/test_speed_paths.py).
+Anything else (mp contexts, strings, arrays, user formulas, the small-ratio band of a yield
+function without a small-amplitude law, ratios outside the float64 range) returns None: the
+caller then takes the array path.
+"""
+
+from __future__ import annotations
+
+import bisect
+import math
+from fractions import Fraction
+
+import numpy as np
+
+from .chebyshev import clenshaw_scalar
+from .context import FLOAT64
+from .quadrature import _edges
+
+__all__ = ["scalar_moduli"]
+
+EPS = float(np.finfo(float).eps)
+_PI = math.pi
+_LN10 = math.log(10)
+_SSTAR0 = 17.0 * _LN10  # target digits of the float64 quadrature (quadrature.target_digits)
+
+# the two Gauss-Legendre rules of a float64 panel on [0, 1], fine first, as one row of nodes
+_XF, _WF = FLOAT64.gauss_legendre(24)
+_XC, _WC = FLOAT64.gauss_legendre(16)
+_NF = len(_XF)
+_X_REG = np.concatenate([_XF, _XC])
+_W_REG = np.concatenate([_WF, _WC])
+_X_SING = _X_REG * _X_REG            # s = lo + W tau^2 on the panel at the square-root end
+_W_SING = 2 * _X_REG * _W_REG
+_W_REG2 = np.zeros((len(_X_REG), 2))   # column 0: the fine rule's weights, column 1: the coarse rule's
+_W_REG2[:_NF, 0] = _W_REG[:_NF]
+_W_REG2[_NF:, 1] = _W_REG[_NF:]
+_W_SING2 = np.zeros((len(_X_REG), 2))
+_W_SING2[:_NF, 0] = _W_SING[:_NF]
+_W_SING2[_NF:, 1] = _W_SING[_NF:]
+_RULE_FACTOR = 3.0 ** (-2 * (len(_XF) - len(_XC)))  # quadrature._rule_error
+
+
+def _xms(x):
+    """x - sin x without cancellation (the Horner polynomial of circular_segment.x_minus_sin below 1)."""
+    if x >= 1:
+        return x - math.sin(x)
+    y = x * x
+    acc = 0.0
+    for k in range(11, 0, -1):
+        acc = acc * y + _XMS_COEF[k]
+    return acc * x * y
+
+
+_XMS_COEF = [0.0] + [((-1.0) ** (k + 1)) / math.factorial(2 * k + 1) for k in range(1, 12)]
+
+
+def _unit_scale(value):
+    """k with value / 2**k in [1, 2) (as cycle._unit_scale), from the exact Fraction of the parameter."""
+    f = Fraction(value)
+    return f.numerator.bit_length() - f.denominator.bit_length()
+
+
+def _scaled(value, k):
+    """float(value / 2**k), the scaled threshold as the array path rounds it."""
+    if isinstance(value, float):
+        out = math.ldexp(value, -k)
+        if out != 0 and math.ldexp(out, k) == value:
+            return out
+    return float(Fraction(value) / Fraction(2) ** k)
+
+
+# ----------------------------------------------------------------------------- the families on floats
+class _Linear:
+    """h = (U - U_y)/a (also PowerLaw n = 1, U_y = 0): Lp = -a s (eq. ``finite_Um``, corrected)."""
+
+    exponent_law = None
+
+    def __init__(self, UY, Uy):
+        self.UY, self.Uy, self.a = UY, Uy, UY - Uy
+        self.p = 1.0 if Uy == 0 else 2.0
+        self.law = (1.0, 1.0 / UY) if Uy == 0 else None
+
+    def U(self, s):
+        return self.Uy - self.a * math.expm1(s)
+
+    def Lp(self, s):
+        return -self.a * s
+
+    def dLp_ds(self, s):
+        return -self.a
+
+    def h(self, U):
+        return (U - self.Uy) / self.a
+
+    def guess(self, c):
+        a = self.a
+        return math.log1p(-min(c, a) / (2 * a)) + (0.0 if c < a else -c / a)
+
+    def DE(self, sm, Lpm, Um, s):
+        return self.a * (s - sm), Um + self.Uy - self.a * s, self.a * np.exp(s)
+
+    def G2(self, sm):
+        # U_y a f1 + a^2 f2, f1 = expm1(s) - s, f2 = f1 - expm1(s)^2/2 (series for |s| < 1)
+        if abs(sm) < 1:
+            t = sm * sm / 2
+            f1, f2, pw, k = t, 0.0, 2, 2
+            for _ in range(400):
+                k += 1
+                t = t * sm / k
+                pw *= 2
+                f1 += t
+                f2 += (2 - pw) * t
+                if abs(t) * pw <= EPS * 0.0625 * (abs(f2) + (f2 == 0)) and k > 4:
+                    break
+        else:
+            em = math.expm1(sm)
+            f1 = em - sm
+            f2 = f1 - em * em / 2
+        return self.Uy * self.a * f1 + self.a * self.a * f2
+
+    def loss_error(self, g2):
+        return 0.0
+
+
+class _Power2(_Linear):
+    """h = (U/U_Y)^2: Lp = U_Y atanh(x) = (U_Y/2)(log1p(x) - s), x = -expm1(s)."""
+
+    def __init__(self, UY):
+        self.UY, self.Uy, self.a = UY, 0.0, UY
+        self.p = 2.0
+        self.law = (2.0, 1.0 / UY ** 2)
+
+    def Lp(self, s):
+        return self.UY / 2 * (math.log1p(-math.expm1(s)) - s)
+
+    def dLp_ds(self, s):
+        return -self.UY / (2 - math.exp(s))
+
+    def h(self, U):
+        x = U / self.UY
+        return x * x
+
+    def guess(self, c):
+        Y = self.UY
+        return math.log(2) + 2 * (Y - c) / Y if c > Y else math.log1p(-c / (2 * Y))
+
+    def DE(self, sm, Lpm, Um, s):
+        x = -np.expm1(s)
+        w = np.exp(s)
+        num = -w * np.expm1(sm - s)
+        Y = self.UY
+        D = Y / 2 * ((s - sm) + np.log1p(num / (1 + x)))
+        E = Um + Y / 2 * (np.log1p(x) - s)
+        return D, E, Y * w
+
+    def G2(self, sm):
+        # (U_Y^2/2) [-log(1 - z) - z], z = x_m^2
+        x = -math.expm1(sm)
+        z = x * x
+        if z < 0.5:
+            term = z * z / 2
+            total = term
+            j = 0
+            while abs(term) > EPS * 0.0625 * abs(total):
+                term = term * z * (j + 2) / (j + 3)
+                total += term
+                j += 1
+            ser = total
+        else:
+            ser = -sm - math.log1p(x) - z
+        return self.UY * self.UY / 2 * ser
+
+
+class _Sin2(_Linear):
+    """h = sin^2(k U), k = pi/(2 U_Y): Lp = tan(k U)/k = cot(k w)/k, w = U_Y e^s."""
+
+    def __init__(self, UY, coeffs):
+        self.UY, self.Uy, self.a = UY, 0.0, UY
+        self.k = _PI / (2 * UY)
+        self.p = 2.0
+        self.law = (2.0, self.k ** 2)
+        self.coeffs = coeffs
+
+    def Lp(self, s):
+        w = self.UY * math.exp(s)
+        U = -self.UY * math.expm1(s)
+        if U <= w:
+            return math.tan(self.k * U) / self.k
+        t = math.tan(self.k * w)
+        return (1 / t if t else math.inf) / self.k
+
+    def dLp_ds(self, s):
+        w = self.UY * math.exp(s)
+        sw = math.sin(self.k * w)
+        return -(w / sw) / sw if sw else -math.inf
+
+    def h(self, U):
+        if U >= self.UY:
+            return 1.0
+        s = math.sin(self.k * U)
+        return s * s
+
+    def guess(self, c):
+        Y, k = self.UY, self.k
+        return -math.log((c - Y) * k * k * Y) if c > 2 * Y else math.log1p(-c / (2 * Y) * 0.999)
+
+    def DE(self, sm, Lpm, Um, s):
+        k, Y = self.k, self.UY
+        w = Y * np.exp(s)
+        U = -Y * np.expm1(s)
+        near = U <= w
+        tq = np.tan(np.where(near, k * U, k * w))
+        L = np.where(near, tq, 1 / tq) / k
+        skw = np.sin(k * w)
+        swm = math.sin(k * (Y * math.exp(sm)))
+        dw = -w * np.expm1(sm - s)
+        D = np.sin(k * dw) / skw / (k * swm)
+        return D, Um + L, w
+
+    def G2(self, sm):
+        k = self.k
+        Um = self.U(sm)
+        y = k * Um
+        if y < 0.5:
+            y2 = y * y
+            p = y2 * y2
+            total = 0.0
+            for c in self.coeffs:
+                term = c * p
+                total += term
+                p *= y2
+                if abs(term) <= EPS * 0.0625 * abs(total) + (total == 0):
+                    break
+            return total / (k * k)
+        wm = self.UY * math.exp(sm)
+        big = y * self.Lp(sm) * k + math.log(math.sin(k * wm)) - y * y / 2
+        return big / (k * k)
+
+
+class _PowerN(_Linear):
+    """h = (U/U_Y)^n, any other n: Lp = U_Y f0(s) from the Chebyshev tables of power_strain."""
+
+    def __init__(self, UY, yf):
+        from .families.power_strain import power_strain
+
+        self.UY, self.Uy, self.a = UY, 0.0, UY
+        self.yf_n = yf.n
+        self.ps = power_strain(yf.n, FLOAT64)
+        self.n = float(yf.n)
+        self.p = self.n
+        self.law = (self.n, 1.0 / UY ** self.n)
+        self.parts = (self.ps._part(0), self.ps._part(1))
+
+    def _eval(self, kind, s):
+        """(f, w, v) of power_strain's table ``kind`` at one s (PowerStrain._evaluate_wx on floats)."""
+        ps, part, n = self.ps, self.parts[kind], self.n
+        w = math.exp(s)
+        x = -math.expm1(s)
+        near = s > -math.log(2)
+        if s >= ps.s_A_f:
+            z = x ** n if near else math.exp(math.log1p(-w) * n)
+            F = 1 / part["alpha"] + z * clenshaw_scalar(part["A_rows"], 4 * z - 1)
+            return (x * F if kind == 0 else x * x * z * F), w, 1 - z
+        logx = math.log(x) if near else math.log1p(-w)
+        vB = -math.expm1(logx * n)
+        y = -s - math.log(n) if s < -700.0 else -math.log(vB)
+        if y >= part["Y1_f"]:
+            return y * ps.b + clenshaw_scalar(part["B2_rows"], 2 * vB / part["v1"] - 1), w, vB
+        e = part["y_edges"]
+        i = min(max(bisect.bisect_right(e, y) - 1, 0), len(e) - 2)
+        lo, hi = float(e[i]), float(e[i + 1])
+        return clenshaw_scalar(part["B1_rows"][i], (2 * y - (lo + hi)) / (hi - lo)), w, vB
+
+    def U(self, s):
+        return -self.UY * math.expm1(s)
+
+    def Lp(self, s):
+        return self._eval(0, s)[0] * self.UY
+
+    def dLp_ds(self, s):
+        f, w, v = self._eval(0, s)
+        return -(w / v if v > 0 else 1 / self.n) * self.UY
+
+    def h(self, U):
+        return (U / self.UY) ** self.n
+
+    def guess(self, c):
+        Y = self.UY
+        return -self.n * c / Y if c > Y else math.log1p(-c / (2 * Y))
+
+    def G2(self, sm):
+        return self._eval(1, sm)[0] * self.UY * self.UY
+
+    def loss_error(self, g2):
+        return (4 * (self.n + 2) * EPS + self.ps.rel_error) * abs(g2)
+
+
+# ----------------------------------------------------------------------------- eq. (C) and the G' integral
+def _solve_sm(fam, c):
+    """Root s_m < 0 of R(s) = -a expm1(s) + Lp(s) - c (decreasing in s, R(0) = -c): safeguarded Newton."""
+    a = fam.a
+
+    def R(s):
+        return -a * math.expm1(s) + fam.Lp(s) - c
+
+    s = fam.guess(c)
+    if not s < 0:
+        s = -c / (4 * a)
+    hi = 0.0
+    lo = s
+    for _ in range(2100):
+        if R(lo) > 0:
+            break
+        lo = 2 * lo - 1
+    x = s if lo < s < hi else (lo + hi) / 2
+    for _ in range(200):
+        f = R(x)
+        if f == 0:
+            return x
+        if f > 0:
+            lo = x
+        else:
+            hi = x
+        d = -a * math.exp(x) + fam.dLp_ds(x)
+        xn = x - f / d if -math.inf < d < 0 else (lo + hi) / 2   # R decreases: a finite d < 0, else bisect
+        if not lo < xn < hi:
+            xn = (lo + hi) / 2
+        if abs(xn - x) <= 2 * EPS * abs(xn) or hi - lo <= 2 * EPS * abs(lo):
+            return xn
+        x = xn
+    return x
+
+
+_EDGES = list(_edges(1e6, FLOAT64))  # the panel edges from an end (quadrature._edges), a prefix of these
+
+
+def _nodes(sm, Sstar):
+    """The nodes (panels x 40: 24 fine, then 16 coarse) and widths of the panels of quadrature.panels for
+    one amplitude (graded towards both ends, no grading towards s = 0), and the row of the t^2 panel at
+    s_m (-1 if s_m lies below -S*)."""
+    has_sing = sm > -Sstar
+    half = -sm / 2 if has_sing else Sstar
+    m = bisect.bisect_left(_EDGES, half) + 1          # quadrature._edges(half): up to the first edge >= half
+    ed = [min(half, t) for t in _EDGES[:m]]
+    lo = [-e for e in ed[1:]]
+    wd = [ed[i + 1] - ed[i] for i in range(m - 1)]
+    j = -1
+    if has_sing:
+        j = len(lo)
+        lo += [sm + e for e in ed[:-1]]
+        wd += wd[:m - 1]
+    wd_a = np.array(wd)
+    S = np.multiply.outer(wd_a, _X_REG)
+    S += np.array(lo)[:, None]
+    if j >= 0:
+        S[j] = sm + wd[j] * _X_SING
+    return S, wd_a, j
+
+
+def _gprime_quad(fam, g, sm, Lpm, Um, Sstar):
+    """(q, error of q) of q = int sqrt(D E)/gamma w ds over [max(s_m, -S*), 0] (cycle_moduli._gprime_plastic)."""
+    S, wd, j = _nodes(sm, Sstar)
+    D, E, w = fam.DE(sm, Lpm, Um, S)
+    ig = 1 / g
+    # sqrt((D/gamma)(E/gamma)): D and E are ~ gamma, whose square leaves float64 beyond 1e+-154
+    f = np.sqrt(np.maximum(D, 0.0) * ig * (E * ig)) * w
+    r = f @ _W_REG2                                  # per panel: (fine, coarse) sums
+    if j >= 0:
+        r[j] = f[j] @ _W_SING2
+    q, q2 = (wd @ r).tolist()
+    return q, max(abs(q - q2) * _RULE_FACTOR, 4 * EPS * abs(q))
+
+
+def _general_panels(sm, Sstar, n, pts):
+    """[(lo, width, singular, level, graded)] of quadrature.panels for one amplitude of the general power law:
+    the fixed panels, the geometric ones towards s = 0 (non-integer n, quadrature._graded_ratios), every
+    panel split in equal parts until the complex singularities ``pts`` lie outside its Bernstein ellipse
+    (quadrature._split_for_singularities)."""
+    from .quadrature import _graded_ratios, _required_rho
+
+    has_sing = sm > -Sstar
+    half = -sm / 2 if has_sing else Sstar
+    m = bisect.bisect_left(_EDGES, half) + 1
+    ed = [min(half, t) for t in _EDGES[:m]]
+    out = []
+    graded = n != round(n)
+    if graded:
+        h0 = min(half, 0.25)
+        grading = _graded_ratios(n, FLOAT64)
+        fracs = [1.0]
+        for r, _ in grading:
+            fracs.append(fracs[-1] / r)
+        out.append((-h0 * fracs[-1], h0 * fracs[-1], False, grading[-1][1] if grading else 0, 1))
+        for k in range(len(grading) - 1, -1, -1):
+            out.append((-h0 * fracs[k], h0 * (fracs[k] - fracs[k + 1]), False, grading[k][1], 1))
+        start = 1
+    else:
+        start = 0
+    for i in range(start, m - 1):
+        t0, t1 = max(ed[i], 0.25) if graded else ed[i], ed[i + 1]
+        if t1 > t0:
+            out.append((-t1, t1 - t0, False, 0, 0))
+    if has_sing:
+        for i in range(m - 1):
+            if ed[i + 1] > ed[i]:
+                out.append((sm + ed[i], ed[i + 1] - ed[i], i == 0, 0, 0))
+    if not len(pts):
+        return out
+    rho = _required_rho(FLOAT64)
+    A = (rho + 1 / rho) / 2
+    B = (rho - 1 / rho) / 2
+    wmax = max(p[1] for p in out) * A
+    lo_all = min(p[0] for p in out)
+    cand = pts[(pts.real > lo_all - wmax) & (pts.real < wmax)]
+    cand = list(zip(cand.real.tolist(), cand.imag.tolist()))
+    split = []
+    for lo, w, sg, lev, gr in out:
+        parts = 1
+        reach = w * A
+        near = [(x, y) for x, y in cand if lo - reach < x < lo + w + reach]
+        while near and parts < 4096:
+            hw = w / parts / 2
+            ax, by = hw * A, hw * B
+            inside = False
+            for i in range(parts):
+                c = lo + hw * (2 * i + 1)
+                for x, y in near:
+                    if ((x - c) / ax) ** 2 + (y / by) ** 2 < 1:
+                        inside = True
+                        break
+                if inside:
+                    break
+            if not inside:
+                break
+            parts *= 2
+        for i in range(parts):
+            split.append((lo + w * i / parts, w * (i + 1) / parts - w * i / parts, sg and i == 0, lev, gr))
+    return split
+
+
+def _gprime_quad_general(fam, g, sm, Lpm, Um, Sstar):
+    """The same integral for the general power law (quadrature.quad's panels and rules, one amplitude)."""
+    from .families.power import _power_law_singularities
+    from .quadrature import _rules
+
+    n = fam.n
+    pans = _general_panels(sm, Sstar, n, _power_law_singularities(n))
+    groups = {}
+    for lo, w, sg, lev, gr in pans:
+        groups.setdefault((lev, gr), []).append((lo, w, sg))
+    nodes, weights, labels, meta = [], [], [], []
+    for (lev, gr), members in groups.items():
+        (xf, wf), (xc, wc) = _rules(FLOAT64, lev)
+        rules = [(xf, wf)] if gr else [(xf, wf), (xc, wc)]
+        for r, (x, wt) in enumerate(rules):
+            lab = len(meta)
+            meta.append((lev, gr, r))
+            for lo, w, sg in members:
+                if sg:
+                    nodes.append(lo + w * (x * x))
+                    weights.append(w * 2 * x * wt)
+                else:
+                    nodes.append(lo + w * x)
+                    weights.append(w * wt)
+                labels.append(np.full(len(x), lab))
+    S = np.concatenate(nodes)
+    with np.errstate(all="ignore"):
+        fv, w, z, v = fam.ps.evaluate(0, S)
+        L = fv * fam.UY
+        D, E = Lpm - L, Um + L
+        f = np.sqrt(np.maximum(D, 0.0) / g * (E / g)) * (w * fam.UY)
+    sums = np.bincount(np.concatenate(labels), weights=f * np.concatenate(weights), minlength=len(meta)).tolist()
+    total, err, n_graded = 0.0, 0.0, 0
+    tol = 10.0 ** -(17 + 1)          # quadrature.level_sums, target_digits = 17
+    for (lev, gr), members in groups.items():
+        i = meta.index((lev, gr, 0))
+        q = sums[i]
+        total += q
+        if gr:
+            err += tol * len(members) * abs(q)
+            n_graded += len(members)
+        else:
+            (xf, _), (xc, _) = _rules(FLOAT64, lev)
+            err += max(abs(q - sums[i + 1]) * 3.0 ** (-2 * (len(xf) - len(xc))), 4 * EPS * abs(q))
+    return total, err + tol * n_graded * abs(total)
+
+
+def _plastic(fam, g):
+    """(G'/mu, G''_ep/mu, e1, e2, U_m) of a plastic amplitude g > U_y (cycle_moduli._normalised_moduli)."""
+    Uy, a, UY = fam.Uy, fam.a, fam.UY
+    sm = _solve_sm(fam, 2 * (g - Uy))
+    Um = fam.U(sm)
+    Lpm = fam.Lp(sm)
+    p = (Um + Uy) / (2 * g)
+    qv = Lpm / (2 * g)
+    x = 4 * math.atan2(math.sqrt(p), math.sqrt(qv))
+    g1_el = _xms(x) / (2 * _PI)
+    Sstar = _SSTAR0 + 4.0 + 0.5 * math.log(max(g / UY, 1.0))
+    quad = _gprime_quad_general if isinstance(fam, _PowerN) else _gprime_quad
+    q, e_rule = quad(fam, g, sm, Lpm, Um, Sstar)
+    g1 = g1_el + 2 * q / (_PI * g)
+    e1 = e_rule * 2 / (_PI * g) + (4 * a * math.exp(-Sstar) / (_PI * g) if sm < -Sstar else 0.0)
+    g2 = 2 * (fam.G2(sm) / g) / (_PI * g)
+    e2 = fam.loss_error(g2)
+    # the root's tolerance ds = 4 eps |s_m| (cycle_moduli._normalised_moduli)
+    slope = abs(fam.dLp_ds(sm))
+    wf = a * math.exp(sm)
+    ds = 4 * EPS * abs(sm)
+    hm = abs(fam.h(Um))
+    e2 += 2 / _PI * (Um / g) * (min(hm, 1.0) * slope / g) * ds
+    e1 += 2 * abs(g1) * (wf + slope) * ds / (2 * g)
+    return g1, g2, e1, e2, Um
+
+
+def _law(fam, g):
+    """The first-order law of the small-ratio band (cycle_moduli._small_amplitude_law_rows) at one amplitude."""
+    n, c0 = fam.law
+    cg = c0 * g ** n if g ** n > 0 else 0.0
+    Bn = math.sqrt(_PI) * math.exp(math.lgamma((n + 3) / 2) - math.lgamma(n / 2 + 2)) / 2
+    g1 = 1 - 2 * Bn * cg / (_PI * (n + 1))
+    g2 = 2 * cg / (_PI * (n + 2))
+    return g1, g2, 8 * EPS * abs(g1), 8 * EPS * g2, g - g * cg / (2 * (n + 1))
+
+
+# ----------------------------------------------------------------------------- dispatch
+_FAMILIES = {}
+
+
+def _family(yf, k):
+    """The float form of a built-in yield function with thresholds divided by 2**k, or None."""
+    from .families import Heaviside, Linear, PowerLaw, Sin2
+
+    t = type(yf)
+    if t is Heaviside:
+        return "abrupt"
+    if t is Linear:
+        return _Linear(_scaled(yf.U_Y, k), _scaled(yf.U_y, k))
+    if t is Sin2:
+        from .families.sin2 import _tan_series_coeffs
+
+        return _Sin2(_scaled(yf.U_Y, k), [c.numerator / c.denominator for c in _tan_series_coeffs(30)])
+    if t is PowerLaw:
+        n = float(yf.n)
+        if n == 1.0:
+            return _Linear(_scaled(yf.U_Y, k), 0.0)
+        if n == 2.0:
+            return _Power2(_scaled(yf.U_Y, k))
+        return _PowerN(_scaled(yf.U_Y, k), yf)
+    return None
+
+
+def _cached_family(yf):
+    """(k, the float form of yf at U_Y/2**k): memoised per yield function (a bounded store of 64)."""
+    try:
+        return _FAMILIES[yf]
+    except KeyError:
+        pass
+    except TypeError:  # an unhashable parameter
+        k = _unit_scale(yf.U_Y)
+        return k, _family(yf, k)
+    k = _unit_scale(yf.U_Y)
+    out = (k, _family(yf, k))
+    if len(_FAMILIES) >= 64:
+        _FAMILIES.pop(next(iter(_FAMILIES)))
+    _FAMILIES[yf] = out
+    return out
+
+
+def _material_class():
+    global _MATERIAL
+    if _MATERIAL is None:
+        from .material import Material
+
+        _MATERIAL = Material
+    return _MATERIAL
+
+
+_MATERIAL = None
+
+
+def _real(value):
+    """value as a float when it is a plain real number (not bool, not str), else None."""
+    t = type(value)
+    if t is not float and (t is bool or not isinstance(value, (int, float, np.floating, np.integer))):
+        return None
+    f = float(value)
+    return f if math.isfinite(f) and f > 0 else None
+
+
+def scalar_moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto"):
+    """The fields of :class:`~vep_exact.cycle_moduli.ModuliResult` for one float64 amplitude, or None.
+
+    None whenever the call is not a plain float64 scalar call of a built-in yield function: the
+    caller (:func:`vep_exact.cycle_moduli.moduli`) then takes its array path, which also gives the
+    error messages.
+    """
+    if (ctx is not None and ctx is not FLOAT64) or dps is not None or method not in ("auto", "direct"):
+        return None
+    if type(material) is not _material_class():
+        return None
+    g0, om = _real(gamma), _real(omega)
+    if g0 is None or om is None:
+        return None
+    yf = material.yield_function
+    try:
+        k, fam = _cached_family(yf)
+    except (TypeError, ValueError, AttributeError, ZeroDivisionError):
+        return None
+    if fam is None:
+        return None
+    g = math.ldexp(g0, -k)
+    try:
+        mu, eta = float(material.mu), float(material.eta)
+    except (TypeError, ValueError):
+        return None
+    if fam == "abrupt":
+        UY = _scaled(yf.U_Y, k)
+        r_ = g / UY
+        if not 1e-300 <= r_ <= 1e300:
+            return None
+        if g <= UY:
+            g1, g2, e1, e2, Um = 1.0, 0.0, 0.0, 0.0, g
+        else:
+            r, q = UY / g, (g - UY) / g
+            x = 4 * math.atan2(math.sqrt(r), math.sqrt(q))
+            g1, g2, e1, e2, Um = _xms(x) / (2 * _PI), 4 * r * q / _PI, 0.0, 0.0, UY
+    else:
+        r_ = g / fam.UY
+        if not 1e-300 <= r_ <= 1e300:
+            return None
+        p = fam.p
+        if 10.0 ** (-325 / p) < r_ < 10.0 ** (-290 / (p + 2)):
+            if fam.law is None:
+                return None
+            g1, g2, e1, e2, Um = _law(fam, g)
+        elif g <= fam.Uy:
+            g1, g2, e1, e2, Um = 1.0, 0.0, 0.0, 0.0, g
+        else:
+            try:
+                g1, g2, e1, e2, Um = _plastic(fam, g)
+            except (ArithmeticError, ValueError):  # a float operation outside its domain: the array path
+                return None
+    storage = mu * g1
+    loss = mu * g2 + eta * om
+    e1 = e1 * mu + 32 * EPS * abs(storage)
+    e2 = e2 * mu + 32 * EPS * abs(loss)
+    e1 = max(e1, 4 * math.ulp(storage))   # a subnormal value keeps fewer than 53 bits
+    e2 = max(e2, 4 * math.ulp(loss))
+    f64 = np.float64
+    return (f64(g0), om, f64(storage), f64(loss), np.array(max(e1, e2)), f64(math.ldexp(Um, k)), FLOAT64,
+            np.array(e1), np.array(e2), "direct")
