@@ -274,8 +274,8 @@ def test_list_input_and_scalar():
     assert r.storage.shape == (2100,)
     rs = moduli(mat, 1.7, method="interpolated")
     assert np.shape(rs.storage) == () and np.shape(rs.storage_error) == ()
-    rd = moduli(mat, 1.7, method="direct")
-    assert float(rs.storage) == float(rd.storage) and float(rs.loss) == float(rd.loss)
+    rd = moduli(mat, [1.7], method="direct")   # the array path (a scalar call takes moduli_scalar: equal to
+    assert float(rs.storage) == float(rd.storage[0]) and float(rs.loss) == float(rd.loss[0])  # its estimate)
 
 
 @pytest.mark.parametrize("yf, amp", [(Linear(1.0, 0.5), 3.7), (PowerLaw(1.0, 1.5), 0.02),
@@ -286,10 +286,10 @@ def test_single_repeated_amplitude(yf, amp):
     ai.LAST_STATS.clear()
     r = moduli(mat, g, method="interpolated")
     rd = moduli(mat, g, method="direct")
-    r1 = moduli(mat, amp, method="direct")
+    r1 = moduli(mat, [amp], method="direct")  # one amplitude through the array path
     for f in ("storage", "loss", "U_m", "storage_error", "loss_error"):
         assert np.array_equal(getattr(r, f), getattr(rd, f)), f
-        assert np.all(getattr(r, f) == getattr(r1, f)), f
+        assert np.all(getattr(r, f) == getattr(r1, f)[0]), f
     if amp > float(getattr(yf, "U_y", 0.0)):
         assert ai.LAST_STATS["pieces"] == 0 and ai.LAST_STATS["direct_amplitudes"] == 2500
 

@@ -22,6 +22,7 @@ PKG = pathlib.Path(vep_exact.__file__).parent
 LAYERS = [
     ("errors",),
     ("outputs",),
+    ("cache",),
     ("algorithms", "quadrature", "context"),
     ("chebyshev", "circular_segment", "stress_segments", "symbolic_compile", "formula"),
     ("families",),

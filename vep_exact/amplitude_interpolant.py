@@ -41,9 +41,12 @@ never does).
 
 from __future__ import annotations
 
+import hashlib
 import math
 
 import numpy as np
+
+from .cache import BoundedStore
 
 from .chebyshev import chebyshev_points, clenshaw
 from .context import FLOAT64
@@ -60,6 +63,10 @@ TOL_Q3 = 1e-14
 CHECK_T = np.array([-0.8137, -0.3091, 0.2718, 0.7071])
 #: counts of the last call (pieces, fallback pieces, exact evaluations, directly computed amplitudes)
 LAST_STATS = {}
+
+#: fitted pieces per (yield function, amplitudes), kept across calls (:mod:`vep_exact.cache`): the same sweep of
+#: the same material is fitted once
+_FITS = BoundedStore("amplitude_interpolant.fits", 16)
 
 _CHEB_T, _table = chebyshev_points(NODES, FLOAT64)
 _DCT = _table * (2.0 / NODES)
@@ -112,30 +119,9 @@ def _quantities(exact, gam, U_Y, U_y, p):
     return q, np.maximum(r1, r2), g2 == 0
 
 
-def interpolated_moduli(yf, g, exact):
-    """(G'/mu, G''_ep/mu, (abs. errors), U_m, s_m) for float64 amplitudes ``g`` (1-d), as :func:`exact` would.
-
-    ``exact(g)`` is the exact float64 computation with the same return values
-    (``cycle_moduli._chunked_moduli`` bound to the yield function).
-    """
-    g = np.asarray(g, dtype=float)
-    U_Y = float(yf.U_Y)
-    U_y = float(getattr(yf, "U_y", 0.0))
-    a = U_Y - U_y
-    p = yf.small_amplitude_exponent()
-    N = len(g)
-    g1 = np.ones(N)
-    g2 = np.zeros(N)
-    e1 = np.zeros(N)
-    e2 = np.zeros(N)
-    Um = g.copy()
-    sm = np.zeros(N)
-    plastic = g > U_y
-    if not np.any(plastic):
-        return g1, g2, (e1, e2), Um, sm
-    gp = g[plastic]
-    with np.errstate(divide="ignore"):
-        u = np.log((gp - U_y) / U_Y)
+def _fit(u, N, exact, U_Y, U_y, p):
+    """The accepted pieces [(left, right, coefficients (3, NODES), relative error, G''-zero)] over the
+    log amplitudes ``u`` of a sweep of N amplitudes, and the counts of the fit."""
     lo, hi = float(u.min()), float(u.max())
     n0 = max(1, int(math.ceil((hi - lo) / MAX_WIDTH)))
     bounds = lo + (hi - lo) * np.arange(n0 + 1) / n0
@@ -198,13 +184,51 @@ def interpolated_moduli(yf, g, exact):
                 split_or_fallback(l, r, nxt)
         todo = [pc for pc in nxt if count(*pc) > 0]
     stats = {"pieces": len(accepted), "fallback_pieces": len(fallback), "exact_points": n_exact}
+    accepted.sort(key=lambda pc: pc[0])
+    return accepted, stats
+
+
+def interpolated_moduli(yf, g, exact):
+    """(G'/mu, G''_ep/mu, (abs. errors), U_m, s_m) for float64 amplitudes ``g`` (1-d), as :func:`exact` would.
+
+    ``exact(g)`` is the exact float64 computation with the same return values
+    (``cycle_moduli._chunked_moduli`` bound to the yield function).
+    """
+    g = np.asarray(g, dtype=float)
+    U_Y = float(yf.U_Y)
+    U_y = float(getattr(yf, "U_y", 0.0))
+    a = U_Y - U_y
+    p = yf.small_amplitude_exponent()
+    N = len(g)
+    g1 = np.ones(N)
+    g2 = np.zeros(N)
+    e1 = np.zeros(N)
+    e2 = np.zeros(N)
+    Um = g.copy()
+    sm = np.zeros(N)
+    plastic = g > U_y
+    if not np.any(plastic):
+        return g1, g2, (e1, e2), Um, sm
+    gp = g[plastic]
+    with np.errstate(divide="ignore"):
+        u = np.log((gp - U_y) / U_Y)
+    # everything the fit depends on: the yield function, the amplitudes, and the rules of this module
+    settings = (NODES, MAX_WIDTH, MIN_WIDTH, TOL_LOG, TOL_Q3, _quantities)
+    key = (yf, hashlib.blake2b(np.ascontiguousarray(gp).tobytes(), digest_size=16).hexdigest(), N, settings)
+    fitted = []
+
+    def fit():
+        fitted.append(True)
+        return _fit(u, N, exact, U_Y, U_y, p)
+
+    accepted, stats = _FITS.get(key, fit)
+    stats = dict(stats, cached=not fitted)   # cached: the pieces of an earlier call, no exact evaluation now
     # evaluate: amplitudes in accepted pieces by their series, the rest exactly
     out = np.zeros((3, len(gp)))
     relerr = np.zeros(len(gp))
     done = np.zeros(len(gp), dtype=bool)
     zero_piece = np.zeros(len(gp), dtype=bool)
     if accepted:
-        accepted.sort(key=lambda pc: pc[0])
         lefts = np.array([pc[0] for pc in accepted])
         rights = np.array([pc[1] for pc in accepted])
         idx = np.clip(np.searchsorted(lefts, u, side="right") - 1, 0, len(accepted) - 1)

@@ -32,6 +32,7 @@ from fractions import Fraction
 
 import numpy as np
 
+from .cache import BoundedStore
 from .chebyshev import clenshaw_scalar
 from .context import FLOAT64
 from .quadrature import _edges
@@ -543,9 +544,6 @@ def _law(fam, g):
 
 
 # ----------------------------------------------------------------------------- dispatch
-_FAMILIES = {}
-
-
 def _family(yf, k):
     """The float form of a built-in yield function with thresholds divided by 2**k, or None."""
     from .families import Heaviside, Linear, PowerLaw, Sin2
@@ -569,21 +567,17 @@ def _family(yf, k):
     return None
 
 
+_FAMILIES = BoundedStore("moduli_scalar.families", 64)
+
+
 def _cached_family(yf):
-    """(k, the float form of yf at U_Y/2**k): memoised per yield function (a bounded store of 64)."""
-    try:
-        return _FAMILIES[yf]
-    except KeyError:
-        pass
-    except TypeError:  # an unhashable parameter
+    """(k, the float form of yf at U_Y/2**k), stored per yield function (:mod:`vep_exact.cache`)."""
+
+    def build():
         k = _unit_scale(yf.U_Y)
         return k, _family(yf, k)
-    k = _unit_scale(yf.U_Y)
-    out = (k, _family(yf, k))
-    if len(_FAMILIES) >= 64:
-        _FAMILIES.pop(next(iter(_FAMILIES)))
-    _FAMILIES[yf] = out
-    return out
+
+    return _FAMILIES.get(yf, build)
 
 
 def _material_class():

@@ -37,10 +37,10 @@ from __future__ import annotations
 
 import math
 from fractions import Fraction
-from functools import lru_cache
 
 import numpy as np
 
+from ..cache import memo
 from ..chebyshev import chebyshev_points as _cheb_points, clenshaw, clenshaw_scalar, dct_coefficients as _coefficients
 from ..errors import InvalidParameter, NoConvergence
 
@@ -491,7 +491,7 @@ class PowerStrain:
         return self.evaluate(1, s)[0]
 
 
-@lru_cache(maxsize=32)
+@memo("power_strain", 32)
 def _cached(n_key, ctx):
     return PowerStrain(n_key, ctx)
 

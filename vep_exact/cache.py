@@ -1,0 +1,119 @@
+"""Bounded stores kept across calls: per-material tables and sweep interpolants.
+
+Several computations depend on the material only and cost far more than one evaluation:
+
+=====================================  ==========================================  =========
+store                                  key                                         size
+=====================================  ==========================================  =========
+power-law strain tables                (n, number context)                         32
+(:mod:`vep_exact.families.power_strain`)
+float forms of the yield functions     the yield function (family and parameters)  64
+of the one-amplitude path
+(:mod:`vep_exact.moduli_scalar`)
+fitted pieces of the float64 sweep     (yield function scaled to U_Y ~ 1, digest   16
+interpolant                            of the amplitudes, their number)
+(:mod:`vep_exact.amplitude_interpolant`)
+=====================================  ==========================================  =========
+
+The keys hold everything the stored value depends on (family, parameters as given, precision,
+the amplitudes themselves for an interpolant), so a stored value is exactly what a new
+computation would give: results do not depend on the cache.  Each store is bounded and drops its
+least recently used entry when full.  :func:`clear_cache` empties every store (to free memory, or
+to time a first call); :func:`cache_info` reports their sizes and hits.
+"""
+
+from __future__ import annotations
+
+import functools
+import threading
+from collections import OrderedDict
+
+__all__ = ["BoundedStore", "memo", "clear_cache", "cache_info"]
+
+_STORES = {}
+
+
+class BoundedStore:
+    """A least-recently-used mapping of at most ``maxsize`` entries (thread-safe), registered by name."""
+
+    def __init__(self, name, maxsize):
+        self.name = name
+        self.maxsize = int(maxsize)
+        self._data = OrderedDict()
+        self._lock = threading.Lock()
+        self.hits = 0
+        self.misses = 0
+        _STORES[name] = self
+
+    def get(self, key, build):
+        """The value stored under ``key``, or ``build()`` stored there (an unhashable key is not stored)."""
+        try:
+            with self._lock:
+                value = self._data[key]
+                self._data.move_to_end(key)
+                self.hits += 1
+                return value
+        except KeyError:
+            pass
+        except TypeError:
+            return build()
+        value = build()
+        with self._lock:
+            self.misses += 1
+            self._data[key] = value
+            self._data.move_to_end(key)
+            while len(self._data) > self.maxsize:
+                self._data.popitem(last=False)
+        return value
+
+    def clear(self):
+        with self._lock:
+            self._data.clear()
+            self.hits = self.misses = 0
+
+    def info(self):
+        return {"size": len(self._data), "maxsize": self.maxsize, "hits": self.hits, "misses": self.misses}
+
+
+class _LruStore:
+    """A functools.lru_cache registered as a store."""
+
+    def __init__(self, name, fn):
+        self.name = name
+        self.fn = fn
+        _STORES[name] = self
+
+    def clear(self):
+        self.fn.cache_clear()
+
+    def info(self):
+        i = self.fn.cache_info()
+        return {"size": i.currsize, "maxsize": i.maxsize, "hits": i.hits, "misses": i.misses}
+
+
+def memo(name, maxsize):
+    """``functools.lru_cache(maxsize)`` registered under ``name``, so that :func:`clear_cache` empties it."""
+
+    def deco(fn):
+        cached = functools.lru_cache(maxsize=maxsize)(fn)
+        _LruStore(name, cached)
+        return cached
+
+    return deco
+
+
+def clear_cache():
+    """Empty every store of this module (tables and interpolants are rebuilt on their next use).
+
+    >>> from vep_exact.cache import clear_cache, cache_info
+    >>> clear_cache()
+    >>> all(v["size"] == 0 for v in cache_info().values())
+    True
+    """
+    for store in list(_STORES.values()):
+        store.clear()
+
+
+def cache_info():
+    """{store name: {"size", "maxsize", "hits", "misses"}} of the stores created so far."""
+    return {name: store.info() for name, store in sorted(_STORES.items())}
