@@ -108,3 +108,51 @@ def test_bad_scalar_inputs_still_raise():
             moduli(m, bad)
     with pytest.raises(InvalidParameter):
         moduli(m, 1e-310)   # gamma/U_Y outside the float64 range of the cycle
+
+
+# ------------------------------------------------------------------ the Heaviside sweep
+HV_G = np.concatenate([np.logspace(-3, 299, 4000), [1.0, 1 + 2.0 ** -52, 1 - 2.0 ** -53, 1 + 1e-9, 2.0, 2 - 1e-12,
+                                                      16.0, 16.5, 17.0]])
+
+
+@pytest.mark.parametrize("yf", [Heaviside(1.0), Heaviside("0.3"), Heaviside(1e-200)], ids=repr)
+@pytest.mark.parametrize("mu, eta", [(1.0, 0.0), (2.0, 0.3)])
+def test_heaviside_sweep_equals_array_path(yf, mu, eta):
+    from vep_exact.moduli_scalar import fast_moduli
+
+    m = Material(mu, eta, yf)
+    g = HV_G * float(yf.U_Y)
+    g = g[g / float(yf.U_Y) <= 1e300]
+    assert fast_moduli(m, g, 1.5) is not None
+    r = moduli(m, g, omega=1.5)
+    a = moduli(m, list(g), omega=1.5)   # a list: the array path of cycle_moduli
+    assert np.all(np.abs(r.storage - a.storage) <= r.storage_error + a.storage_error)
+    assert np.all(np.abs(r.loss - a.loss) <= r.loss_error + a.loss_error)
+    assert np.array_equal(r.U_m, a.U_m)
+    assert np.array_equal(r.error_estimate, np.maximum(r.storage_error, r.loss_error))
+    assert r.storage.shape == g.shape and r.method == "direct"
+
+
+def test_heaviside_sweep_against_mpmath():
+    m = Material(2.0, 0.3, Heaviside(1.0))
+    g = np.concatenate([[1 + 2.0 ** -52, 1 + 1e-9, 1.2, 2 - 1e-12, 2.0, 16.3, 16.4, 1e3, 1e8, 1e200],
+                        np.logspace(-1, 30, 60)])
+    r = moduli(m, g)
+    ref = moduli(m, [repr(float(v)) for v in g], dps=30)
+    for k in range(len(g)):
+        assert abs(r.storage[k] - float(ref.storage[k])) <= r.storage_error[k], g[k]
+        assert abs(r.loss[k] - float(ref.loss[k])) <= r.loss_error[k], g[k]
+
+
+def test_heaviside_sweep_shapes_and_refusals():
+    from vep_exact import InvalidParameter
+
+    m = Material(1.0, 0.0, Heaviside(1.0))
+    g = np.logspace(-1, 2, 200).reshape(10, 20)
+    r = moduli(m, g)
+    assert r.storage.shape == (10, 20) and r.error_estimate.shape == (10, 20)
+    for bad in (np.nan, -1.0, np.inf):
+        gb = np.logspace(-1, 2, 200)
+        gb[7] = bad
+        with pytest.raises(InvalidParameter):
+            moduli(m, gb)

@@ -363,7 +363,7 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto") -> Modul
     >>> round(float(r.loss[1]), 12) == round(1 / 3.141592653589793, 12)
     True
     """
-    fast = _scalar.scalar_moduli(material, gamma, omega, ctx, dps, method)  # one float64 amplitude
+    fast = _scalar.fast_moduli(material, gamma, omega, ctx, dps, method)  # one float64 amplitude, Heaviside sweeps
     if fast is not None:
         return ModuliResult(*fast)
     material = _material(material)

@@ -35,31 +35,14 @@ import numpy as np
 from .cache import BoundedStore
 from .chebyshev import clenshaw_scalar
 from .context import FLOAT64
-from .quadrature import _edges
+from .quadrature_scalar import _RULE_FACTOR, _W_REG2, _W_SING2, general_panels, nodes
 
-__all__ = ["scalar_moduli"]
+__all__ = ["scalar_moduli", "fast_moduli"]
 
 EPS = float(np.finfo(float).eps)
 _PI = math.pi
 _LN10 = math.log(10)
 _SSTAR0 = 17.0 * _LN10  # target digits of the float64 quadrature (quadrature.target_digits)
-
-# the two Gauss-Legendre rules of a float64 panel on [0, 1], fine first, as one row of nodes
-_XF, _WF = FLOAT64.gauss_legendre(24)
-_XC, _WC = FLOAT64.gauss_legendre(16)
-_NF = len(_XF)
-_X_REG = np.concatenate([_XF, _XC])
-_W_REG = np.concatenate([_WF, _WC])
-_X_SING = _X_REG * _X_REG            # s = lo + W tau^2 on the panel at the square-root end
-_W_SING = 2 * _X_REG * _W_REG
-_W_REG2 = np.zeros((len(_X_REG), 2))   # column 0: the fine rule's weights, column 1: the coarse rule's
-_W_REG2[:_NF, 0] = _W_REG[:_NF]
-_W_REG2[_NF:, 1] = _W_REG[_NF:]
-_W_SING2 = np.zeros((len(_X_REG), 2))
-_W_SING2[:_NF, 0] = _W_SING[:_NF]
-_W_SING2[_NF:, 1] = _W_SING[_NF:]
-_RULE_FACTOR = 3.0 ** (-2 * (len(_XF) - len(_XC)))  # quadrature._rule_error
-
 
 def _xms(x):
     """x - sin x without cancellation (the Horner polynomial of circular_segment.x_minus_sin below 1)."""
@@ -352,35 +335,9 @@ def _solve_sm(fam, c):
     return x
 
 
-_EDGES = list(_edges(1e6, FLOAT64))  # the panel edges from an end (quadrature._edges), a prefix of these
-
-
-def _nodes(sm, Sstar):
-    """The nodes (panels x 40: 24 fine, then 16 coarse) and widths of the panels of quadrature.panels for
-    one amplitude (graded towards both ends, no grading towards s = 0), and the row of the t^2 panel at
-    s_m (-1 if s_m lies below -S*)."""
-    has_sing = sm > -Sstar
-    half = -sm / 2 if has_sing else Sstar
-    m = bisect.bisect_left(_EDGES, half) + 1          # quadrature._edges(half): up to the first edge >= half
-    ed = [min(half, t) for t in _EDGES[:m]]
-    lo = [-e for e in ed[1:]]
-    wd = [ed[i + 1] - ed[i] for i in range(m - 1)]
-    j = -1
-    if has_sing:
-        j = len(lo)
-        lo += [sm + e for e in ed[:-1]]
-        wd += wd[:m - 1]
-    wd_a = np.array(wd)
-    S = np.multiply.outer(wd_a, _X_REG)
-    S += np.array(lo)[:, None]
-    if j >= 0:
-        S[j] = sm + wd[j] * _X_SING
-    return S, wd_a, j
-
-
 def _gprime_quad(fam, g, sm, Lpm, Um, Sstar):
     """(q, error of q) of q = int sqrt(D E)/gamma w ds over [max(s_m, -S*), 0] (cycle_moduli._gprime_plastic)."""
-    S, wd, j = _nodes(sm, Sstar)
+    S, wd, j = nodes(sm, Sstar)
     D, E, w = fam.DE(sm, Lpm, Um, S)
     ig = 1 / g
     # sqrt((D/gamma)(E/gamma)): D and E are ~ gamma, whose square leaves float64 beyond 1e+-154
@@ -392,80 +349,13 @@ def _gprime_quad(fam, g, sm, Lpm, Um, Sstar):
     return q, max(abs(q - q2) * _RULE_FACTOR, 4 * EPS * abs(q))
 
 
-def _general_panels(sm, Sstar, n, pts):
-    """[(lo, width, singular, level, graded)] of quadrature.panels for one amplitude of the general power law:
-    the fixed panels, the geometric ones towards s = 0 (non-integer n, quadrature._graded_ratios), every
-    panel split in equal parts until the complex singularities ``pts`` lie outside its Bernstein ellipse
-    (quadrature._split_for_singularities)."""
-    from .quadrature import _graded_ratios, _required_rho
-
-    has_sing = sm > -Sstar
-    half = -sm / 2 if has_sing else Sstar
-    m = bisect.bisect_left(_EDGES, half) + 1
-    ed = [min(half, t) for t in _EDGES[:m]]
-    out = []
-    graded = n != round(n)
-    if graded:
-        h0 = min(half, 0.25)
-        grading = _graded_ratios(n, FLOAT64)
-        fracs = [1.0]
-        for r, _ in grading:
-            fracs.append(fracs[-1] / r)
-        out.append((-h0 * fracs[-1], h0 * fracs[-1], False, grading[-1][1] if grading else 0, 1))
-        for k in range(len(grading) - 1, -1, -1):
-            out.append((-h0 * fracs[k], h0 * (fracs[k] - fracs[k + 1]), False, grading[k][1], 1))
-        start = 1
-    else:
-        start = 0
-    for i in range(start, m - 1):
-        t0, t1 = max(ed[i], 0.25) if graded else ed[i], ed[i + 1]
-        if t1 > t0:
-            out.append((-t1, t1 - t0, False, 0, 0))
-    if has_sing:
-        for i in range(m - 1):
-            if ed[i + 1] > ed[i]:
-                out.append((sm + ed[i], ed[i + 1] - ed[i], i == 0, 0, 0))
-    if not len(pts):
-        return out
-    rho = _required_rho(FLOAT64)
-    A = (rho + 1 / rho) / 2
-    B = (rho - 1 / rho) / 2
-    wmax = max(p[1] for p in out) * A
-    lo_all = min(p[0] for p in out)
-    cand = pts[(pts.real > lo_all - wmax) & (pts.real < wmax)]
-    cand = list(zip(cand.real.tolist(), cand.imag.tolist()))
-    split = []
-    for lo, w, sg, lev, gr in out:
-        parts = 1
-        reach = w * A
-        near = [(x, y) for x, y in cand if lo - reach < x < lo + w + reach]
-        while near and parts < 4096:
-            hw = w / parts / 2
-            ax, by = hw * A, hw * B
-            inside = False
-            for i in range(parts):
-                c = lo + hw * (2 * i + 1)
-                for x, y in near:
-                    if ((x - c) / ax) ** 2 + (y / by) ** 2 < 1:
-                        inside = True
-                        break
-                if inside:
-                    break
-            if not inside:
-                break
-            parts *= 2
-        for i in range(parts):
-            split.append((lo + w * i / parts, w * (i + 1) / parts - w * i / parts, sg and i == 0, lev, gr))
-    return split
-
-
 def _gprime_quad_general(fam, g, sm, Lpm, Um, Sstar):
     """The same integral for the general power law (quadrature.quad's panels and rules, one amplitude)."""
     from .families.power import _power_law_singularities
     from .quadrature import _rules
 
     n = fam.n
-    pans = _general_panels(sm, Sstar, n, _power_law_singularities(n))
+    pans = general_panels(sm, Sstar, n, _power_law_singularities(n))
     groups = {}
     for lo, w, sg, lev, gr in pans:
         groups.setdefault((lev, gr), []).append((lo, w, sg))
@@ -519,7 +409,7 @@ def _plastic(fam, g):
     Sstar = _SSTAR0 + 4.0 + 0.5 * math.log(max(g / UY, 1.0))
     quad = _gprime_quad_general if isinstance(fam, _PowerN) else _gprime_quad
     q, e_rule = quad(fam, g, sm, Lpm, Um, Sstar)
-    g1 = g1_el + 2 * q / (_PI * g)
+    g1 = min(g1_el + 2 * q / (_PI * g), 1.0)   # G' <= mu: the two parts' roundings may add up past it
     e1 = e_rule * 2 / (_PI * g) + (4 * a * math.exp(-Sstar) / (_PI * g) if sm < -Sstar else 0.0)
     g2 = 2 * (fam.G2(sm) / g) / (_PI * g)
     e2 = fam.loss_error(g2)
@@ -622,7 +512,10 @@ def scalar_moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto"):
         return None
     if fam is None:
         return None
-    g = math.ldexp(g0, -k)
+    try:
+        g = math.ldexp(g0, -k)
+    except OverflowError:  # gamma/U_Y beyond the float64 range: the array path refuses it
+        return None
     try:
         mu, eta = float(material.mu), float(material.eta)
     except (TypeError, ValueError):
@@ -663,3 +556,41 @@ def scalar_moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto"):
     f64 = np.float64
     return (f64(g0), om, f64(storage), f64(loss), np.array(max(e1, e2)), f64(math.ldexp(Um, k)), FLOAT64,
             np.array(e1), np.array(e2), "direct")
+
+
+#: float64 Heaviside sweeps from this many amplitudes on go through :mod:`vep_exact.heaviside_sweep`
+SWEEP_MIN = 64
+
+
+def fast_moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto"):
+    """The fields of a :class:`~vep_exact.cycle_moduli.ModuliResult` by a fast float64 route, or None.
+
+    One amplitude of a built-in yield function: :func:`scalar_moduli`.  A float64 array of at least
+    :data:`SWEEP_MIN` amplitudes of the abrupt yield function: :func:`vep_exact.heaviside_sweep.heaviside_sweep`.
+    Anything else: None (the array path of :func:`vep_exact.cycle_moduli.moduli`).
+    """
+    if not isinstance(gamma, np.ndarray) or gamma.ndim == 0:
+        return scalar_moduli(material, gamma, omega, ctx, dps, method)
+    if ((ctx is not None and ctx is not FLOAT64) or dps is not None or method not in ("auto", "direct")
+            or gamma.dtype != np.float64 or gamma.size < SWEEP_MIN or type(material) is not _material_class()):
+        return None
+    from .families import Heaviside
+
+    yf = material.yield_function
+    om = _real(omega)
+    if type(yf) is not Heaviside or om is None:
+        return None
+    try:
+        UY, mu, eta = float(yf.U_Y), float(material.mu), float(material.eta)
+    except (TypeError, ValueError):
+        return None
+    lo, hi = float(gamma.min()), float(gamma.max())
+    if not (lo > 0 and hi < math.inf and 1e-300 <= lo / UY and hi / UY <= 1e300):
+        return None  # NaN, inf, <= 0 or outside the float64 range: the array path (and its messages)
+    from .heaviside_sweep import heaviside_sweep
+
+    shape = gamma.shape
+    g = np.array(gamma, dtype=float).ravel()
+    storage, loss, err, Um, e1, e2 = heaviside_sweep(UY, mu, eta, om, g)
+    return (g.reshape(shape), om, storage.reshape(shape), loss.reshape(shape), err.reshape(shape),
+            Um.reshape(shape), FLOAT64, e1.reshape(shape), e2.reshape(shape), "direct")
