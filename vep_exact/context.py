@@ -178,6 +178,10 @@ class Float64Context(_Algorithms):
     def __repr__(self):
         return "FLOAT64"
 
+    def __reduce__(self):
+        # pickled by name: the one float64 context of the package (sweeps travel to other processes)
+        return "FLOAT64"
+
 
 @lru_cache(maxsize=16)
 def _gl_cache(n):
@@ -297,6 +301,10 @@ class MPContext(_Algorithms):
 
     def __repr__(self):
         return f"mp(dps={self.dps})"
+
+    def __reduce__(self):
+        # pickled by its precision: the receiving process builds (or reuses) its own context
+        return (mp, (self.dps,))
 
 
 FLOAT64 = Float64Context()

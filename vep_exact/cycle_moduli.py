@@ -330,7 +330,8 @@ def _small_amplitude_law_rows(law, rows, gu, g1, g2, e1, e2, Um):
     return g1, g2, e1, e2, Um
 
 
-def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto") -> ModuliResult:
+def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto", *, executor=None, progress=None,
+           chunk=None) -> ModuliResult:
     """Storage and loss moduli G'(gamma, omega), G''(gamma, omega) of the periodic cycle (eq. ``G''integral``).
 
     Parameters
@@ -363,6 +364,10 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto") -> Modul
     >>> round(float(r.loss[1]), 12) == round(1 / 3.141592653589793, 12)
     True
     """
+    if executor is not None or progress or chunk is not None:
+        from . import parallel
+
+        return parallel.moduli_sweep(moduli, material, gamma, omega, ctx, dps, method, executor, progress, chunk)
     fast = _scalar.fast_moduli(material, gamma, omega, ctx, dps, method)  # one float64 amplitude, Heaviside sweeps
     if fast is not None:
         return ModuliResult(*fast)

@@ -8,6 +8,7 @@ through the viscous term eta*omega of G''.
 Example::
 
     vep moduli --yield power --U_Y 0.045 --n 2 --mu 1700 --eta 30 --gamma 1e-4:1:9:log --json
+    vep moduli --yield power --U_Y 1 --n 2.5 --gamma 0.1:100:200:log --dps 30 --jobs 2 --csv
 """
 
 from __future__ import annotations
@@ -28,6 +29,9 @@ def add_arguments(p):
                    help="auto (default): float64 sweeps of >= 2000 amplitudes through the verified interpolant "
                         "in log amplitude, else every amplitude exactly; direct: every amplitude exactly")
     add_output_options(p)
+    from ..cli_parallel import add_parallel_options
+
+    add_parallel_options(p)
 
 
 def run(args):
@@ -38,7 +42,10 @@ def run(args):
     ctx = context_from_args(args)
     gamma = parse_list_or_range("gamma", args.gamma, ctx)
     omega = _number("omega", args.omega)
-    res = moduli(material, gamma, omega=omega, ctx=ctx, method=args.method)
+    from ..cli_parallel import executor_from_args
+
+    with executor_from_args(args) as ex:   # the same chunks whatever the executor: the same output
+        res = moduli(material, gamma, omega=omega, ctx=ctx, method=args.method, executor=ex, progress=args.progress)
     emit(res.records(), args, ctx, columns=["gamma", "storage_modulus", "loss_modulus", "error_estimate", "U_m"],
          units=UNITS)
     return 0

@@ -1,0 +1,190 @@
+"""Sweeps across processes and clusters: any ``concurrent.futures.Executor``, output identical to the serial run.
+
+Every sweep-shaped call (the moduli of many amplitudes, periodic cycles over many amplitudes, creep
+under many stresses, waveforms, fits of many files) is split into chunks by a fixed rule that
+depends on the inputs only (never on the executor or the number of workers); each chunk is one
+ordinary call of the library, run wherever the executor puts it, and the results are put back in
+input order.  So the output is the same, digit for digit, with ``executor=None`` (the chunks one
+after the other in this process), a ``concurrent.futures.ProcessPoolExecutor``, a
+``ThreadPoolExecutor``, ``dask.distributed``'s ``client.get_executor()`` or a Ray pool: no
+scheduler of our own.  The chunks travel pickled: materials, yield functions and number contexts
+pickle (a context by its precision).
+
+Chunk sizes (:data:`CHUNK_MP`, :data:`CHUNK_FLOAT64`): at high precision each amplitude costs tens of
+milliseconds or more, so chunks are small and the workers stay busy; in float64 a chunk is large
+enough for the sweep interpolant of :mod:`vep_exact.amplitude_interpolant`.  A chunked sweep may
+differ from one unchunked call of the same amplitudes within the error estimates (a general power
+law's quadrature panels are split for the whole batch at once; the interpolant is fitted per
+chunk): the chunked result is the reference the parallel runs reproduce exactly.
+
+Progress (:mod:`vep_exact.progress`) advances by chunk.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+
+import numpy as np
+
+from .errors import InvalidParameter
+from .progress import progress_bar
+
+__all__ = ["SerialExecutor", "chunks", "map_chunks", "sweep", "moduli_sweep", "CHUNK_MP", "CHUNK_FLOAT64"]
+
+#: amplitudes per chunk at high precision
+CHUNK_MP = 4
+#: amplitudes per chunk in float64 (a multiple of cycle_moduli.CHUNK; >= amplitude_interpolant.AUTO_MIN)
+CHUNK_FLOAT64 = 16384
+
+
+class SerialExecutor(cf.Executor):
+    """An executor that runs each task at once in the calling thread (the serial reference run)."""
+
+    def submit(self, fn, /, *args, **kwargs):
+        f = cf.Future()
+        try:
+            f.set_result(fn(*args, **kwargs))
+        except BaseException as exc:  # noqa: BLE001 - handed to the caller through the future
+            f.set_exception(exc)
+        return f
+
+
+def chunks(n, size):
+    """[(start, stop)] covering range(n) in blocks of ``size`` (the last one shorter)."""
+    if isinstance(size, bool) or not isinstance(size, (int, np.integer)) or size < 1:
+        raise InvalidParameter(f"chunk={size!r} must be a positive integer (amplitudes per chunk)")
+    size = int(size)
+    return [(i, min(i + size, n)) for i in range(0, n, size)]
+
+
+def map_chunks(fn, tasks, executor=None, progress=None, desc="vep", weights=None):
+    """[fn(*task) for task in tasks], in order, each task submitted to ``executor`` (None: serially here).
+
+    At most twice as many tasks as workers are in flight at once (a long sweep does not pickle every
+    chunk up front); ``progress`` as in :mod:`vep_exact.progress`, advancing by ``weights[i]`` per task.
+    """
+    if executor is not None and not isinstance(executor, cf.Executor):
+        raise InvalidParameter(f"executor={executor!r} must be a concurrent.futures.Executor (or None)")
+    ex = executor if executor is not None else SerialExecutor()
+    tasks = list(tasks)
+    weights = [1] * len(tasks) if weights is None else list(weights)
+    window = max(2, 2 * int(getattr(ex, "_max_workers", 0) or 4))
+    out = [None] * len(tasks)
+    with progress_bar(sum(weights), desc, progress) as bar:
+        pending = {}
+        nxt = 0
+        while nxt < len(tasks) or pending:
+            while nxt < len(tasks) and len(pending) < window:
+                pending[ex.submit(fn, *tasks[nxt])] = nxt
+                nxt += 1
+            done, _ = cf.wait(list(pending), return_when=cf.FIRST_COMPLETED)
+            for f in done:
+                i = pending.pop(f)
+                out[i] = f.result()   # a chunk's error is raised here, as the serial run would raise it
+                bar.update(weights[i])
+    return out
+
+
+def sweep(fn, values, *args, executor=None, progress=None, desc="vep", **kwargs):
+    """[fn(v, *args, **kwargs) for v in values], in order, one task per value on ``executor``.
+
+    The generic sweep: periodic cycles over many amplitudes (``sweep(periodic_cycle, gammas, material)``
+    after binding the material first, see the example), creep under many stresses, waveforms, fits of
+    many files.  ``fn`` must be picklable (a module-level function) for a process or cluster executor.
+
+    >>> from functools import partial
+    >>> from vep_exact import Material, Linear
+    >>> from vep_exact.cycle import cycle_amplitude
+    >>> m = Material(1.0, 0.0, Linear(1.0, 0.5))
+    >>> [round(float(u), 12) for u in sweep(partial(cycle_amplitude, m), [0.3, 2.0])]
+    [0.3, 0.963466690555]
+    """
+    values = list(values)
+    return map_chunks(_call, [(fn, v, args, kwargs) for v in values], executor, progress, desc)
+
+
+def _call(fn, v, args, kwargs):
+    return fn(v, *args, **kwargs)
+
+
+# ---------------------------------------------------------------- the moduli
+class _Mpf(tuple):
+    """An mpf as its exact (sign, mantissa, exponent, bits) tuple: the mpf classes of a private mpmath
+    context do not pickle, their tuples do."""
+
+
+def _pack(x):
+    if hasattr(x, "_mpf_"):
+        return _Mpf(x._mpf_)
+    if isinstance(x, np.ndarray) and x.dtype == object:
+        out = np.empty(x.shape, dtype=object)
+        out.ravel()[:] = [_pack(v) for v in x.ravel()]
+        return out
+    if isinstance(x, list):
+        return [_pack(v) for v in x]
+    return x
+
+
+def _unpack(x, ctx):
+    if isinstance(x, _Mpf):
+        return ctx.mp.make_mpf(tuple(x))
+    if isinstance(x, np.ndarray) and x.dtype == object:
+        out = np.empty(x.shape, dtype=object)
+        out.ravel()[:] = [_unpack(v, ctx) for v in x.ravel()]
+        return out
+    if isinstance(x, list):
+        return [_unpack(v, ctx) for v in x]
+    return x
+
+
+_MP_FIELDS = ("gamma", "omega", "storage", "loss", "U_m")
+
+
+def _moduli_chunk(fn, material, gamma, omega, ctx, method):
+    import dataclasses
+
+    if not ctx.is_mp:
+        return fn(material, gamma, omega=omega, ctx=ctx, method=method)
+    r = fn(material, _unpack(gamma, ctx), omega=_unpack(omega, ctx), ctx=ctx, method=method)
+    return dataclasses.replace(r, **{f: _pack(getattr(r, f)) for f in _MP_FIELDS})
+
+
+def moduli_sweep(fn, material, gamma, omega=1, ctx=None, dps=None, method="auto", executor=None, progress=None,
+                 chunk=None):
+    """``fn`` = :func:`vep_exact.cycle_moduli.moduli` in chunks on ``executor`` (see the module docstring).
+
+    ``chunk``: amplitudes per chunk (default :data:`CHUNK_MP` at high precision, :data:`CHUNK_FLOAT64`
+    in float64).  Returns a result of ``fn``'s type and of the input's shape.
+    """
+    from .context import as_context
+    from .cycle import _gamma_array, _material
+
+    material = _material(material)
+    ctx = as_context(ctx, dps)
+    if isinstance(gamma, str) or np.ndim(gamma) == 0:
+        gamma = [gamma]
+        scalar = True
+    else:
+        scalar = False
+    g, shape = _gamma_array(gamma, ctx)   # validated here: a bad amplitude fails before any chunk runs
+    flat = np.asarray(gamma, dtype=object).ravel() if ctx.is_mp else g
+    size = chunk if chunk is not None else (CHUNK_MP if ctx.is_mp else CHUNK_FLOAT64)
+    parts = chunks(len(g), size)
+    om = _pack(omega) if ctx.is_mp else omega
+    tasks = [(fn, material, (_pack(list(flat[a:b])) if ctx.is_mp else flat[a:b]), om, ctx, method) for a, b in parts]
+    res = map_chunks(_moduli_chunk, tasks, executor, progress, desc="moduli", weights=[b - a for a, b in parts])
+    if ctx.is_mp:
+        import dataclasses
+
+        res = [dataclasses.replace(r, **{f: _unpack(getattr(r, f), ctx) for f in _MP_FIELDS}) for r in res]
+    if scalar:
+        return res[0]
+
+    def cat(field, dtype=None):
+        return np.concatenate([np.atleast_1d(np.asarray(getattr(r, field), dtype=dtype)) for r in res]).reshape(shape)
+
+    obj = object if ctx.is_mp else float
+    methods = {r.method for r in res}
+    return type(res[0])(cat("gamma", obj), res[0].omega, cat("storage", obj), cat("loss", obj),
+                        cat("error_estimate", float), cat("U_m", obj), ctx, cat("storage_error", float),
+                        cat("loss_error", float), "interpolated" if "interpolated" in methods else "direct")
