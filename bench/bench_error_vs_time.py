@@ -2,7 +2,7 @@
 
 Usage (from the repository root)::
 
-    python bench/bench_error_vs_time.py              # docs/performance.md + docs/figures/error_vs_time.png
+    python bench/bench_error_vs_time.py              # docs/performance.md + docs/figures/work_precision.png
     python bench/bench_error_vs_time.py --accuracy   # docs/accuracy.md (extreme-case table)
     python bench/bench_error_vs_time.py --quick      # fewer scenes/settings, print only (smoke run)
 
@@ -17,7 +17,10 @@ TRUTH_DPS digits, quoted to 50 digits) and its run time:
   wall-clock limit (``time_limit``) so that a stalled integrator is reported
   as "stalled" instead of hanging the run.
 
-Plus the peak memory and run time of a 10^6-amplitude float64 moduli sweep
+Drawn as work-precision diagrams (one panel per scene, one line per method
+across its settings).  Plus the speed measurements of bench/bench_speed.py
+(one amplitude against DOP853, the Heaviside sweep against the raw closed
+form, ``--jobs 2`` against ``--jobs 1``, the cache), the peak memory and run time of a 10^6-amplitude float64 moduli sweep
 (in a subprocess: tracemalloc peak and the process's maximum resident set)
 and the import time of ``import vep_exact``.
 
@@ -42,6 +45,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 
 import numpy as np  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from vep_exact import FLOAT64, Heaviside, Linear, Material, PowerLaw, Sin2, mp  # noqa: E402
 
@@ -252,36 +257,60 @@ def _fmt_t(t):
 
 
 def plot(rows, path):
+    """Work-precision diagrams: one panel per scene, error against run time, one line per method (the exact
+    float64 path a point, the exact mp path across its precisions, each scipy integrator across its rtol)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(8.5, 6))
+    names = list(dict.fromkeys(r["scene"] for r in rows))
+    ncol = 3 if len(names) > 4 else 2
+    nrow = math.ceil(len(names) / ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4.6 * ncol, 3.7 * nrow), squeeze=False)
     styles = {"exact float64": ("o", "C0"), "exact mp": ("s", "C1"), "reference RK45": ("^", "C2"),
               "reference DOP853": ("v", "C3"), "reference Radau": ("D", "C4"), "reference LSODA": ("P", "C5")}
     floor = 1e-110
-    for meth, (mk, col) in styles.items():
-        pts = [r for r in rows if r["method"] == meth]
-        ok = [r for r in pts if r["status"] == "ok"]
-        ax.scatter([r["time"] for r in ok], [max(r["error"], floor) for r in ok], marker=mk, color=col,
-                   label=meth, alpha=0.8, s=36)
-        bad = [r for r in pts if r["status"] != "ok"]
-        if bad:
-            ax.scatter([r["time"] for r in bad], [1.0] * len(bad), marker="x", color=col, s=60,
-                       label=f"{meth} (stalled / failed, drawn at 1)")
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("run time per scene (s)")
-    ax.set_ylabel(f"max relative error against mp at {TRUTH_DPS} digits")
-    ax.set_title("vep_exact: error against run time (one point per scene, method and setting)")
-    ax.grid(True, which="major", alpha=0.3)
-    ax.legend(fontsize=8, loc="lower left")
-    fig.tight_layout()
+    for ax, name in zip(axes.ravel(), names):
+        for meth, (mk, col) in styles.items():
+            pts = [r for r in rows if r["scene"] == name and r["method"] == meth]
+            ok = [r for r in pts if r["status"] == "ok"]   # in the order of their settings
+            if ok:
+                ax.plot([r["time"] for r in ok], [max(r["error"], floor) for r in ok], marker=mk, color=col,
+                        label=meth, lw=1.2, ms=5)
+                if meth == "exact mp":
+                    for r in ok:
+                        ax.annotate(r["setting"].split()[0], (r["time"], max(r["error"], floor)), fontsize=6,
+                                    xytext=(3, 3), textcoords="offset points", color=col)
+            bad = [r for r in pts if r["status"] != "ok"]
+            if bad:
+                ax.scatter([r["time"] for r in bad], [1.0] * len(bad), marker="x", color=col, s=40)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_title(name, fontsize=9)
+        ax.grid(True, which="major", alpha=0.3)
+        ax.tick_params(labelsize=7)
+    spare = list(axes.ravel()[len(names):])
+    for ax in spare:
+        ax.axis("off")
+    for ax in axes[:, 0]:
+        ax.set_ylabel(f"max rel. error vs mp {TRUTH_DPS}", fontsize=8)
+    for ax in axes[-1, :]:
+        ax.set_xlabel("run time (s)", fontsize=8)
+    handles, labels = {}, {}
+    for ax in axes.ravel()[:len(names)]:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            handles.setdefault(lab, h)
+    where = spare[0] if spare else axes.ravel()[0]
+    where.legend(list(handles.values()), list(handles), loc="center" if spare else "lower left", fontsize=8,
+                 title="x at error 1: stalled / failed", title_fontsize=7)
+    fig.suptitle("Work-precision: one line per method (mp labelled by digits; integrators across rtol "
+                 + ", ".join(f"{t:g}" for t in RTOLS) + ")", fontsize=10)
+    fig.tight_layout(rect=(0, 0, 1, 0.96))
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
 
-def write_performance(rows, mem, imp, path, cmd, elapsed):
+def write_performance(rows, mem, imp, path, cmd, elapsed, speed=None):
     sc_desc = {sc.name: sc.describe() for sc in scenes()}
     lines = [
         "# Performance: error against run time",
@@ -308,7 +337,15 @@ def write_performance(rows, mem, imp, path, cmd, elapsed):
     ]
     for name in dict.fromkeys(r["scene"] for r in rows):
         lines.append(f"* **{name}**: {sc_desc.get(name, '')}")
-    lines += ["", "![error against run time](figures/error_vs_time.png)", "", "## Table", ""]
+    lines += ["", "Work-precision diagrams: one panel per scene, one line per method across its settings (the exact "
+              "float64 path is a single point; the mp path is labelled by its digits; each scipy integrator runs "
+              "across its rtol).  Lower left is better.", "",
+              "![work-precision diagrams](figures/work_precision.png)", ""]
+    if speed:
+        from bench_speed import section
+
+        lines += section(speed)
+    lines += ["## Table", ""]
     lines.append("| scene | method | setting | max rel. error | time | status |")
     lines.append("|---|---|---|---|---|---|")
     for r in rows:
@@ -508,16 +545,67 @@ ACCURACY_NOTES = [
 ]
 
 
+def rows_from_page(path):
+    """The measurement rows of the table of an existing docs/performance.md (times back in seconds)."""
+    units = {"µs": 1e-6, "ms": 1e-3, "s": 1.0}
+    rows = []
+    with open(path, encoding="utf-8") as f:
+        for line in f:
+            cells = [c.strip() for c in line.strip().strip("|").split("|")]
+            if len(cells) != 6 or cells[0] in ("scene", "---") or not line.startswith("| "):
+                continue
+            err = math.nan if cells[3] == "—" else float(cells[3])
+            val, unit = cells[4].split()
+            rows.append(dict(scene=cells[0], method=cells[1], setting=cells[2], error=err,
+                             time=float(val) * units[unit], status=cells[5]))
+    return rows
+
+
+def redraw_page(path, fig_path, speed):
+    """Draw the work-precision diagrams from the table of the page at ``path`` (no new run of the scenes) and
+    rewrite the page with them and with the speed section of this run."""
+    rows = rows_from_page(path)
+    plot(rows, fig_path)
+    from bench_speed import section
+
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
+    head, _, rest = text.partition("## Table")
+    head = head.split("![error against run time]")[0].split("Work-precision diagrams:")[0]
+    head = head.split("## Speed:")[0].rstrip() + "\n\n"
+    new = (head + "Work-precision diagrams: one panel per scene, one line per method across its settings (the exact "
+           "float64 path is a single point; the mp path is labelled by its digits; each scipy integrator runs across "
+           "its rtol); lower left is better.  Drawn from the table below by "
+           "`python bench/bench_error_vs_time.py --redraw-from-page` (the table's run; the speed section below is "
+           "measured by the same command, at the sizes it states).\n\n"
+           "![work-precision diagrams](figures/work_precision.png)\n\n" + "\n".join(section(speed)) + "\n## Table" + rest)
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(new)
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--accuracy", action="store_true", help="write docs/accuracy.md instead")
     p.add_argument("--quick", action="store_true", help="a smoke run: fewer scenes and settings, no pages")
     p.add_argument("--no-memory", action="store_true", help="skip the 10^6-amplitude memory measurement")
+    p.add_argument("--quick-speed", dest="quick_speed", action="store_true",
+                   help="the speed section (bench_speed.py) at its small sizes")
+    p.add_argument("--plot", default=None, metavar="PNG", help="with --quick: draw the diagrams to this file")
     p.add_argument("--save", default=None, metavar="JSON", help="also save the measurements to this JSON file")
     p.add_argument("--from-json", dest="from_json", default=None, metavar="JSON",
                    help="rewrite the page and the plot from measurements saved with --save (no new run)")
+    p.add_argument("--redraw-from-page", dest="redraw", action="store_true",
+                   help="draw the work-precision diagrams from the table of docs/performance.md, add the speed "
+                        "section (bench_speed.py; small sizes with --quick-speed) and rewrite the page: no new run "
+                        "of the scenes")
     args = p.parse_args(argv)
     docs = os.path.join(ROOT, "docs")
+    if args.redraw:
+        from bench_speed import measure
+
+        redraw_page(os.path.join(docs, "performance.md"), os.path.join(docs, "figures", "work_precision.png"),
+                    measure(quick=args.quick_speed))
+        return 0
     if args.accuracy:
         write_accuracy(os.path.join(docs, "accuracy.md"), "python bench/bench_error_vs_time.py --accuracy")
         return 0
@@ -526,10 +614,16 @@ def main(argv=None):
         with open(args.from_json) as f:
             saved = json.load(f)
         rows, mem, elapsed = saved["rows"], saved["memory"], saved["elapsed"]
+        speed = saved.get("speed")
         imp = import_time()    # cheap: measured afresh
     else:
         rows = run_performance(args.quick)
+        from bench_speed import measure
+
+        speed = measure(quick=args.quick or args.quick_speed)
         if args.quick:
+            if args.plot:
+                plot(rows, args.plot)
             return 0
         mem = {"error": "skipped (--no-memory)"} if args.no_memory else memory_sweep()
         if "error" not in mem:
@@ -540,12 +634,12 @@ def main(argv=None):
         elapsed = time.perf_counter() - t0
         if args.save:
             with open(args.save, "w") as f:
-                json.dump({"rows": rows, "memory": mem, "import": imp, "elapsed": elapsed,
+                json.dump({"rows": rows, "memory": mem, "import": imp, "elapsed": elapsed, "speed": speed,
                            "loadavg": os.getloadavg()[0]}, f, indent=1)
     os.makedirs(os.path.join(docs, "figures"), exist_ok=True)
-    plot(rows, os.path.join(docs, "figures", "error_vs_time.png"))
+    plot(rows, os.path.join(docs, "figures", "work_precision.png"))
     write_performance(rows, mem, imp, os.path.join(docs, "performance.md"), "python bench/bench_error_vs_time.py",
-                      elapsed)
+                      elapsed, speed)
     return 0
 
 
