@@ -114,3 +114,35 @@ def test_cli_jobs_output_identical():
     assert one == two == default and one.startswith("[")
     bad = subprocess.run(cmd + ["--jobs", "0"], capture_output=True, text=True)
     assert bad.returncode == 2 and bad.stderr.startswith("vep: error:") and bad.stdout == ""
+
+
+def test_cycles_creeps_waveforms_on_processes_equal_the_serial_run():
+    from vep_exact import parallel as P
+    from vep_exact.waveform import waveform
+
+    m = Material(1.0, 0.5, Linear(1.0, 0.3))
+    with ProcessPoolExecutor(2) as ex:
+        a = P.creeps(m, ["1.5", "2.0"], ["0.5", "2"], dps=20, executor=ex)
+        c = P.periodic_cycles(m, [0.5, "2.0"], dps=20, executor=ex)
+        w = P.sweep(partial(waveform, m), [0.5, "2.0"], executor=ex, points_per_cycle=64, dps=20)
+    b = P.creeps(m, ["1.5", "2.0"], ["0.5", "2"], dps=20)
+    for x, y in zip(a, b):
+        assert list(x.U) == list(y.U) and list(x.strain) == list(y.strain)
+    d = P.periodic_cycles(m, [0.5, "2.0"], dps=20)
+    assert [x.U_m for x in c] == [y.U_m for y in d]
+    w2 = [waveform(m, g, points_per_cycle=64, dps=20) for g in (0.5, "2.0")]
+    for x, y in zip(w, w2):
+        assert list(x.stress) == list(y.stress) and type(x.stress[1]) is type(y.stress[1])
+
+
+def test_fits_side_by_side_equal_the_serial_fits():
+    from vep_exact import read_sweep
+    from vep_exact.fitting import compare_yield_functions
+
+    sw = read_sweep(str(__import__("pathlib").Path(__file__).resolve().parent.parent / "examples" / "sweep.csv"))
+    serial = compare_yield_functions(sw, kinds=["heaviside", "linear"])
+    with ProcessPoolExecutor(2) as ex:
+        par = compare_yield_functions(sw, kinds=["heaviside", "linear"], executor=ex)
+    assert [r["kind"] for r in serial] == [r["kind"] for r in par]
+    assert [r["aic"] for r in serial] == [r["aic"] for r in par]
+    assert [r["fit"].params for r in serial] == [r["fit"].params for r in par]

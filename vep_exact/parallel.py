@@ -29,7 +29,8 @@ import numpy as np
 from .errors import InvalidParameter
 from .progress import progress_bar
 
-__all__ = ["SerialExecutor", "chunks", "map_chunks", "sweep", "moduli_sweep", "CHUNK_MP", "CHUNK_FLOAT64"]
+__all__ = ["SerialExecutor", "chunks", "map_chunks", "sweep", "moduli_sweep", "periodic_cycles", "creeps",
+           "CHUNK_MP", "CHUNK_FLOAT64"]
 
 #: amplitudes per chunk at high precision
 CHUNK_MP = 4
@@ -57,7 +58,7 @@ def chunks(n, size):
     return [(i, min(i + size, n)) for i in range(0, n, size)]
 
 
-def map_chunks(fn, tasks, executor=None, progress=None, desc="vep", weights=None):
+def map_chunks(fn, tasks, executor=None, progress=None, desc="vep", weights=None, unit="amplitude"):
     """[fn(*task) for task in tasks], in order, each task submitted to ``executor`` (None: serially here).
 
     At most twice as many tasks as workers are in flight at once (a long sweep does not pickle every
@@ -70,7 +71,7 @@ def map_chunks(fn, tasks, executor=None, progress=None, desc="vep", weights=None
     weights = [1] * len(tasks) if weights is None else list(weights)
     window = max(2, 2 * int(getattr(ex, "_max_workers", 0) or 4))
     out = [None] * len(tasks)
-    with progress_bar(sum(weights), desc, progress) as bar:
+    with progress_bar(sum(weights), desc, progress, unit=unit) as bar:
         pending = {}
         nxt = 0
         while nxt < len(tasks) or pending:
@@ -85,37 +86,102 @@ def map_chunks(fn, tasks, executor=None, progress=None, desc="vep", weights=None
     return out
 
 
-def sweep(fn, values, *args, executor=None, progress=None, desc="vep", **kwargs):
+def sweep(fn, values, *args, executor=None, progress=None, desc="vep", unit="value", **kwargs):
     """[fn(v, *args, **kwargs) for v in values], in order, one task per value on ``executor``.
 
-    The generic sweep: periodic cycles over many amplitudes (``sweep(periodic_cycle, gammas, material)``
-    after binding the material first, see the example), creep under many stresses, waveforms, fits of
-    many files.  ``fn`` must be picklable (a module-level function) for a process or cluster executor.
+    The generic sweep: waveforms over many amplitudes (``sweep(partial(waveform, material), gammas)``), fits
+    of many files (``sweep(fit_file, paths)``), anything of one value; :func:`periodic_cycles` and
+    :func:`creeps` are two of them.  ``fn`` must be picklable (a module-level function or a partial of one)
+    for a process or cluster executor; high-precision numbers in the arguments and results travel as
+    exact tuples.
 
     >>> from functools import partial
     >>> from vep_exact import Material, Linear
     >>> from vep_exact.cycle import cycle_amplitude
     >>> m = Material(1.0, 0.0, Linear(1.0, 0.5))
-    >>> [round(float(u), 12) for u in sweep(partial(cycle_amplitude, m), [0.3, 2.0])]
-    [0.3, 0.963466690555]
+    >>> out = sweep(partial(cycle_amplitude, m), [0.3, 2.0])
+    >>> out == [cycle_amplitude(m, 0.3), cycle_amplitude(m, 2.0)]
+    True
     """
     values = list(values)
-    return map_chunks(_call, [(fn, v, args, kwargs) for v in values], executor, progress, desc)
+    out = map_chunks(_call, [(fn, _pack(v), _pack_object(args), _pack_object(kwargs)) for v in values], executor,
+                     progress, desc, unit=unit)
+    return [_unpack_object(r) for r in out]
 
 
 def _call(fn, v, args, kwargs):
-    return fn(v, *args, **kwargs)
+    return _pack_object(fn(_unpack(v), *_unpack_object(args), **_unpack_object(kwargs)))
+
+
+def _pack_object(obj):
+    """A result with its mp numbers (fields of dataclasses, arrays, lists, tuples, dicts) as exact tuples."""
+    import dataclasses
+
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        return _Packed(type(obj), {f.name: _pack_object(getattr(obj, f.name)) for f in dataclasses.fields(obj)})
+    if type(obj) is tuple:
+        return tuple(_pack_object(v) for v in obj)
+    if type(obj) is dict:
+        return {k: _pack_object(v) for k, v in obj.items()}
+    return _pack(obj)
+
+
+def _unpack_object(obj):
+    if isinstance(obj, _Packed):
+        out = object.__new__(obj.cls)
+        for k, v in obj.fields.items():
+            object.__setattr__(out, k, _unpack_object(v))
+        return out
+    if type(obj) is tuple:
+        return tuple(_unpack_object(v) for v in obj)
+    if type(obj) is dict:
+        return {k: _unpack_object(v) for k, v in obj.items()}
+    return _unpack(obj)
+
+
+class _Packed:
+    """A dataclass instance taken apart for pickling (its class and its packed fields)."""
+
+    def __init__(self, cls, fields):
+        self.cls, self.fields = cls, fields
+
+
+def _cycle_one(gamma, material, omega, ctx, dps):
+    from .cycle import periodic_cycle
+
+    return periodic_cycle(material, gamma, omega, ctx=ctx, dps=dps)
+
+
+def _creep_one(sigma, material, times, U0, ctx, dps):
+    from .creep import creep
+
+    return creep(material, sigma, times, U0=U0, ctx=ctx, dps=dps)
+
+
+def periodic_cycles(material, gammas, omega=1, ctx=None, dps=None, *, executor=None, progress=None):
+    """[:func:`vep_exact.cycle.periodic_cycle` (material, gamma, omega) for gamma in gammas], in order, on
+    ``executor`` (one task per amplitude)."""
+    return sweep(_cycle_one, gammas, material, omega, ctx, dps, executor=executor, progress=progress,
+                 desc="cycles", unit="cycle")
+
+
+def creeps(material, stresses, times, U0=0, ctx=None, dps=None, *, executor=None, progress=None):
+    """[:func:`vep_exact.creep.creep` (material, sigma, times, U0) for sigma in stresses], in order, on
+    ``executor`` (one task per stress)."""
+    return sweep(_creep_one, stresses, material, times, U0, ctx, dps, executor=executor, progress=progress,
+                 desc="creep", unit="stress")
 
 
 # ---------------------------------------------------------------- the moduli
 class _Mpf(tuple):
-    """An mpf as its exact (sign, mantissa, exponent, bits) tuple: the mpf classes of a private mpmath
-    context do not pickle, their tuples do."""
+    """An mpf as (digits of its context, its exact (sign, mantissa, exponent, bits) tuple): the mpf classes
+    of a private mpmath context do not pickle, their tuples do; the receiver rebuilds the number in the
+    package's context of those digits (:func:`vep_exact.context.mp`, one per precision and process)."""
 
 
 def _pack(x):
     if hasattr(x, "_mpf_"):
-        return _Mpf(x._mpf_)
+        return _Mpf((x.context.dps, x._mpf_))
     if isinstance(x, np.ndarray) and x.dtype == object:
         out = np.empty(x.shape, dtype=object)
         out.ravel()[:] = [_pack(v) for v in x.ravel()]
@@ -125,15 +191,18 @@ def _pack(x):
     return x
 
 
-def _unpack(x, ctx):
+def _unpack(x, ctx=None):
     if isinstance(x, _Mpf):
-        return ctx.mp.make_mpf(tuple(x))
+        from .context import mp
+
+        dps, t = x
+        return mp(dps).mp.make_mpf(t)
     if isinstance(x, np.ndarray) and x.dtype == object:
         out = np.empty(x.shape, dtype=object)
-        out.ravel()[:] = [_unpack(v, ctx) for v in x.ravel()]
+        out.ravel()[:] = [_unpack(v) for v in x.ravel()]
         return out
     if isinstance(x, list):
-        return [_unpack(v, ctx) for v in x]
+        return [_unpack(v) for v in x]
     return x
 
 

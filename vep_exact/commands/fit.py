@@ -62,6 +62,9 @@ def add_arguments(p):
                    help="save a plot of the data and the fit (every candidate with --yield all) to FILE.png, "
                         ".pdf or .svg (matplotlib)")
     p.add_argument("--json", action="store_true", help="print JSON")
+    from ..cli_parallel import add_parallel_options
+
+    add_parallel_options(p)
 
 
 def _parse_fix(items):
@@ -158,8 +161,11 @@ def _run(args, omega, fix):
                           residuals=args.residuals, **shape_kw(kinds[0]))]
         table = None
     else:
-        table = compare_yield_functions(sweep, kinds=kinds, omega=omega, residuals=args.residuals,
-                                        fix={k: fix_for(k) for k in kinds})
+        from ..cli_parallel import executor_from_args
+
+        with executor_from_args(args) as ex:   # the fits side by side; the same table whatever the executor
+            table = compare_yield_functions(sweep, kinds=kinds, omega=omega, residuals=args.residuals,
+                                            fix={k: fix_for(k) for k in kinds}, executor=ex, progress=args.progress)
         fits = [r["fit"] for r in table]
     best = fits[0]
     if args.plot is not None:  # every candidate with --yield all, best first

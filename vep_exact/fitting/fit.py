@@ -275,8 +275,13 @@ def _start(sw, w_om, kind, omega, fix, start, keywords):
                             (f"recipe not applicable ({exc}); started from the given U_Y",))
 
 
+def _fit_one(sweep, Gp, Gpp, omega, kind, residuals, weights, model, fix):
+    return fit_sweep(sweep, Gp, Gpp, omega=omega, yield_function=kind, residuals=residuals, weights=weights,
+                     model=model, fix=fix)
+
+
 def compare_yield_functions(sweep, Gp=None, Gpp=None, *, kinds=None, omega=1.0, residuals="log", weights=None,
-                            model=None, fix=None):
+                            model=None, fix=None, executor=None, progress=None):
     """Fit each yield function and rank them by AIC (residual norm and BIC reported as well).
 
     ``kinds`` defaults to every kind of number parameters of the registry
@@ -284,13 +289,17 @@ def compare_yield_functions(sweep, Gp=None, Gpp=None, *, kinds=None, omega=1.0, 
     ``fix`` may map a kind to its fixed parameters, e.g. ``{"linear": {"U_y": 0}}``.
     Returns a list of records sorted by AIC, each with kind, rss, aic, bic,
     delta_aic, akaike_weight, the parameters and the :class:`FitResult` (key ``fit``).
+    ``executor`` (a ``concurrent.futures.Executor``) runs the fits side by side, ``progress`` shows a bar
+    (:mod:`vep_exact.parallel`, :mod:`vep_exact.progress`); the results do not depend on either.
     """
+    from ..parallel import map_chunks
+
     fix = fix or {}
-    fits = []
-    for kind in fit_kinds() if kinds is None else kinds:
+    kinds = list(fit_kinds() if kinds is None else kinds)
+    for kind in kinds:
         check_kind(kind)
-        fits.append(fit_sweep(sweep, Gp, Gpp, omega=omega, yield_function=kind, residuals=residuals,
-                              weights=weights, model=model, fix=fix.get(kind)))
+    fits = map_chunks(_fit_one, [(sweep, Gp, Gpp, omega, kind, residuals, weights, model, fix.get(kind))
+                                 for kind in kinds], executor, progress, desc="fits", unit="fit")
     best = min(f.aic for f in fits)
     rel = np.array([math.exp(-0.5 * (f.aic - best)) for f in fits])
     wts = rel / rel.sum()
