@@ -53,6 +53,8 @@ _EXPORTS = {
     "Waveform": "waveform", "fft_harmonics": "waveform", "read_laos": "waveform",
     # custom yield functions
     "parse_formula": "formula",
+    # the stores kept across calls
+    "clear_cache": "cache", "cache_info": "cache",
 }
 
 # Functions named like their module (creep.creep, stress_history.stress_history, waveform.waveform)
