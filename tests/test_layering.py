@@ -22,15 +22,16 @@ PKG = pathlib.Path(vep_exact.__file__).parent
 LAYERS = [
     ("errors",),
     ("outputs",),
-    ("algorithms", "quadrature", "context"),
+    ("cache",),
+    ("algorithms", "quadrature", "context", "quadrature_scalar"),
     ("chebyshev", "circular_segment", "stress_segments", "symbolic_compile", "formula"),
     ("families",),
     ("material",),
-    ("segments", "stitch", "shear", "cycle", "cycle_moduli", "asymptotes", "amplitude_interpolant",
+    ("progress", "parallel", "segments", "stitch", "shear", "cycle", "heaviside_sweep", "moduli_scalar", "cycle_moduli", "asymptotes", "amplitude_interpolant",
      "creep", "stress_history", "phase", "reference"),
     ("derivation_sections", "symbolic", "symbolic_custom", "moduli_symbolic", "derivation_doc"),
     ("formatting", "plotting", "laos", "waveform", "sweepio", "fitting", "paper"),
-    ("cli", "commands", "__main__"),
+    ("cli", "cli_parallel", "commands", "__main__"),
 ]
 
 #: modules allowed to import sympy: the symbolic side (derivations, compilation, the parser of user formulas)

@@ -50,6 +50,7 @@ from .circular_segment import segment_angle, x_minus_sin
 from .context import as_context
 from .cycle import _cycle_state, _gamma_array, _material, _omega, _scale_back, _unit_scale
 from .errors import InvalidParameter
+from . import moduli_scalar as _scalar
 from .quadrature import target_digits
 
 __all__ = ["storage_modulus", "loss_modulus", "moduli", "ModuliResult"]
@@ -341,7 +342,8 @@ def _small_amplitude_law_rows(law, rows, gu, g1, g2, e1, e2, Um):
     return g1, g2, e1, e2, Um
 
 
-def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto", *, U0=None) -> ModuliResult:
+def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto", *, U0=None, executor=None, progress=None,
+           chunk=None) -> ModuliResult:
     """Storage and loss moduli G'(gamma, omega), G''(gamma, omega) of the periodic cycle (eq. ``G''integral``).
 
     Parameters
@@ -378,6 +380,16 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto", *, U0=No
     >>> round(float(r.loss[1]), 12) == round(1 / 3.141592653589793, 12)
     True
     """
+    if executor is not None or progress or chunk is not None:
+        from functools import partial
+
+        from . import parallel
+
+        fn = moduli if U0 is None else partial(moduli, U0=U0)
+        return parallel.moduli_sweep(fn, material, gamma, omega, ctx, dps, method, executor, progress, chunk)
+    fast = None if U0 is not None else _scalar.fast_moduli(material, gamma, omega, ctx, dps, method)
+    if fast is not None:   # one float64 amplitude, long float64 Heaviside sweeps
+        return ModuliResult(*fast)
     material = _material(material)
     ctx = as_context(ctx, dps)
     g, shape = _gamma_array(gamma, ctx)
