@@ -420,7 +420,7 @@ def _plastic(fam, g):
     hm = abs(fam.h(Um))
     e2 += 2 / _PI * (Um / g) * (min(hm, 1.0) * slope / g) * ds
     e1 += 2 * abs(g1) * (wf + slope) * ds / (2 * g)
-    return g1, g2, e1, e2, Um
+    return g1, g2, e1, e2, Um, sm
 
 
 def _law(fam, g):
@@ -491,6 +491,9 @@ def _real(value):
     return f if math.isfinite(f) and f > 0 else None
 
 
+_LN2 = math.log(2.0)
+
+
 def scalar_moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto"):
     """The fields of :class:`~vep_exact.cycle_moduli.ModuliResult` for one float64 amplitude, or None.
 
@@ -527,10 +530,12 @@ def scalar_moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto"):
             return None
         if g <= UY:
             g1, g2, e1, e2, Um = 1.0, 0.0, 0.0, 0.0, g
+            gap = UY - g
         else:
             r, q = UY / g, (g - UY) / g
             x = 4 * math.atan2(math.sqrt(r), math.sqrt(q))
             g1, g2, e1, e2, Um = _xms(x) / (2 * _PI), 4 * r * q / _PI, 0.0, 0.0, UY
+            gap = 0.0
     else:
         r_ = g / fam.UY
         if not 1e-300 <= r_ <= 1e300:
@@ -540,13 +545,18 @@ def scalar_moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto"):
             if fam.law is None:
                 return None
             g1, g2, e1, e2, Um = _law(fam, g)
+            gap = fam.UY - Um        # U_m << U_Y in this band: no cancellation
         elif g <= fam.Uy:
             g1, g2, e1, e2, Um = 1.0, 0.0, 0.0, 0.0, g
+            gap = fam.UY - g
         else:
             try:
-                g1, g2, e1, e2, Um = _plastic(fam, g)
+                g1, g2, e1, e2, Um, sm = _plastic(fam, g)
             except (ArithmeticError, ValueError):  # a float operation outside its domain: the array path
                 return None
+            gap = None   # a e^(s_m), its log s_m + log a (cycle_moduli._gap: no cancellation)
+            lgap = sm + math.log(fam.a)
+            gap_k = math.ldexp(fam.a * math.exp(sm), k) if lgap + k * _LN2 > -745.2 else 0.0
     storage = mu * g1
     loss = mu * g2 + eta * om
     e1 = e1 * mu + 32 * EPS * abs(storage)
@@ -554,8 +564,13 @@ def scalar_moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto"):
     e1 = max(e1, 4 * math.ulp(storage))   # a subnormal value keeps fewer than 53 bits
     e2 = max(e2, 4 * math.ulp(loss))
     f64 = np.float64
+    if gap is not None:   # U_Y - U_m and its log, scaled back by 2**k
+        lgap = math.log(gap) + k * _LN2 if gap > 0 else -math.inf
+        gap_k = math.ldexp(gap, k)
+    else:
+        lgap += k * _LN2
     return (f64(g0), om, f64(storage), f64(loss), np.array(max(e1, e2)), f64(math.ldexp(Um, k)), FLOAT64,
-            np.array(e1), np.array(e2), "direct")
+            np.array(e1), np.array(e2), "direct", None, None, f64(gap_k), f64(lgap))
 
 
 #: float64 Heaviside sweeps from this many amplitudes on go through :mod:`vep_exact.heaviside_sweep`
