@@ -28,13 +28,13 @@ LAYERS = [
     ("material",),
     ("segments", "stitch", "shear", "cycle", "cycle_moduli", "asymptotes", "amplitude_interpolant",
      "creep", "stress_history", "phase", "reference"),
-    ("derivation_sections", "symbolic", "symbolic_custom", "moduli_symbolic", "derivation_doc"),
+    ("derivation_sections", "symbolic", "symbolic_custom", "moduli_symbolic", "derivation_latex", "derivation_doc"),
     ("formatting", "plotting", "laos", "waveform", "sweepio", "fitting", "paper"),
     ("cli", "commands", "__main__"),
 ]
 
 #: modules allowed to import sympy: the symbolic side (derivations, compilation, the parser of user formulas)
-SYMPY_OK = {"symbolic_compile", "symbolic", "symbolic_custom", "moduli_symbolic", "derivation_doc",
+SYMPY_OK = {"symbolic_compile", "symbolic", "symbolic_custom", "moduli_symbolic", "derivation_latex", "derivation_doc",
             "formula"}
 
 

@@ -1,4 +1,4 @@
-"""The sections of the derivation document: their registry and the LaTeX escaping of plain text.
+"""The sections of the derivation document: their registry, their items and the LaTeX escaping of plain text.
 
 A module that contributes a section to the derivation document
 (:mod:`vep_exact.derivation_doc`, ``vep derive``) decorates a function
@@ -6,11 +6,25 @@ A module that contributes a section to the derivation document
 module imports every contributor explicitly and reads the registry with
 :func:`sorted_sections`.  This module sits below both, so that neither imports
 the other in a circle.
+
+An item is one of
+
+* :class:`Equation`: a sentence, then a numbered equation (a sympy expression
+  or ``Eq``) with an optional ``\\label`` for ``\\eqref`` cross-references;
+* :class:`Erratum`: a boxed note beside the equation it corrects, numbered as
+  in docs/errata.md, with the formula as printed in the paper when there is one;
+* :class:`Subsection`: a subsection heading;
+* a string: a paragraph of LaTeX;
+* ``(text, expression or None)``: a sentence and an unnumbered equation.
+
+Texts are LaTeX; wrap plain text in :func:`plain`.
 """
 
 from __future__ import annotations
 
-__all__ = ["register_section", "sorted_sections", "plain"]
+from dataclasses import dataclass
+
+__all__ = ["register_section", "sorted_sections", "plain", "Equation", "Erratum", "Subsection"]
 
 _REGISTRY: dict = {}
 
@@ -26,6 +40,37 @@ def register_section(key, order=100):
 def sorted_sections():
     """[(key, func)] of the sections registered so far, sorted by order, then key."""
     return [(k, f) for k, (o, f) in sorted(_REGISTRY.items(), key=lambda kv: (kv[1][0], kv[0]))]
+
+
+@dataclass(frozen=True)
+class Equation:
+    """A sentence (LaTeX) and a numbered equation; ``label`` (e.g. ``"eq:linear:loading"``) makes it
+    citable as ``\\eqref{label}``; ``after`` is a sentence set after the equation (e.g. "where ...")."""
+
+    text: str
+    expr: object
+    label: str | None = None
+    after: str | None = None
+
+
+@dataclass(frozen=True)
+class Erratum:
+    """Erratum ``number`` of docs/errata.md, set beside the equation it corrects: a sentence (LaTeX),
+    the formula as the paper prints it (sympy, or None), the sentence that follows it, and the correct
+    formula where the section does not already show it (sympy, or None)."""
+
+    number: int
+    text: str
+    printed: object = None
+    after: str | None = None
+    correct: object = None
+
+
+@dataclass(frozen=True)
+class Subsection:
+    """A subsection heading (LaTeX) inside a section."""
+
+    title: str
 
 
 _ESC = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#", "_": r"\_",

@@ -23,7 +23,7 @@ from functools import lru_cache
 
 import sympy as sp
 
-from .derivation_sections import plain, register_section
+from .derivation_sections import Equation, Erratum, Subsection, register_section
 
 __all__ = ["heaviside_moduli", "heaviside_series", "loop_area", "LOOP_AREA_KINDS", "storage_integral",
            "small_amplitude_coefficients"]
@@ -126,25 +126,80 @@ def small_amplitude_coefficients():
 
 @register_section("moduli", order=60)
 def _moduli_section():
+    """The moduli in the derivation document: definitions, the abrupt cycle in closed form with the forms
+    the library evaluates, the series and the paper's errata beside them, the loop areas."""
     hm = heaviside_moduli()
     gp_ser, gpp_ser = heaviside_series(5)
+    Gp, Gpp, x, k = sp.Symbol("G'"), sp.Symbol("G''"), sp.Symbol("x", positive=True), sp.Symbol("k", integer=True)
+    h = sp.Function("h")
+    A = gp_ser.coeff(r ** sp.Rational(3, 2))
+    names = {"linear": "piecewise-linear", "power1": "power-law ($n = 1$)", "power2": "power-law ($n = 2$)",
+             "sin2": "$\\sin^2$"}
     items = [
-        (plain("First harmonic of the periodic cycle of eps = gamma sin(omega t) (eq. G''integral). "
-               "Integrating by parts along the up-leg, which starts at (eps, U) = (-gamma, -U_m):"), storage_integral()),
-        (plain("and the loss modulus is the loop area (plastic work per cycle over pi gamma^2):"),
-         sp.Eq(sp.Symbol("G''"), eta * omega + 2 * mu / (sp.pi * gamma ** 2)
-               * sp.Integral(U * sp.Function("h")(U) / (1 - sp.Function("h")(U)), (U, sp.Symbol("U_y"), Um)))),
-        (plain("Abrupt (Heaviside) cycle, gamma > U_Y: G' from the first-harmonic integral,"), sp.Eq(sp.Symbol("G'"), hm.storage)),
-        (plain("which equals, with x = 4 asin(sqrt(U_Y/gamma)),"), sp.Eq(sp.Symbol("G'"), hm.storage_compact)),
-        (plain("and G'':"), sp.Eq(sp.Symbol("G''"), hm.loss)),
-        (plain("that is"), sp.Eq(sp.Symbol("G''"), hm.loss_compact)),
-        (plain("For gamma <= U_Y the cycle is elastic: G' = mu, G'' = eta omega. Large-amplitude series "
-               "(r = U_Y/gamma; the paper prints 4/pi for the first coefficient of G'):"),
-         sp.Eq(sp.Symbol("G'") / mu, gp_ser)),
-        (plain("and"), sp.Eq((sp.Symbol("G''") - eta * omega) / mu, gpp_ser)),
+        Equation("Under the strain oscillation $\\varepsilon = \\gamma\\sin\\omega t$ the storage and loss moduli "
+                 "are the first harmonic of the periodic stress (the paper's definitions of $G'$ and $G''$ as "
+                 "integrals over a cycle, section ``Storage and loss moduli: predictions''). Integrated by parts "
+                 "along the up-leg, which starts at $(\\varepsilon, U) = (-\\gamma, -U_m)$ and follows "
+                 "$\\varepsilon_{\\mathrm{up}}(U)$, the storage modulus is", storage_integral(),
+                 label="eq:moduli:storage"),
+        Equation("and the loss modulus is the viscous part plus the loop area, the plastic work per cycle over "
+                 "$\\pi\\gamma^2$:",
+                 sp.Eq(Gpp, eta * omega + 2 * mu / (sp.pi * gamma ** 2)
+                       * sp.Integral(U * h(U) / (1 - h(U)), (U, Uy, Um))), label="eq:moduli:loss",
+                 after="For $\\gamma \\le U_y$ the cycle is elastic: $G' = \\mu$ and $G'' = \\eta\\omega$."),
+        Erratum(1, "The paper's small-amplitude moduli print", printed=sp.Eq(Gpp, eta),
+                after="It is $G'' = \\eta\\omega$ (a modulus, in Pa): the low-amplitude moduli $G' = \\mu$, "
+                      "$G'' = \\eta\\omega$ are not frequency independent when $\\eta \\ne 0$."),
+        Subsection("The abrupt (Heaviside) cycle"),
+        Equation("For $\\gamma > U_Y$ the up-leg of the abrupt cycle is elastic from $U = -U_Y$ to $U_Y$, then "
+                 "plastic at $U = U_Y$; the first-harmonic integrals give", sp.Eq(Gp, hm.storage),
+                 label="eq:moduli:heaviside-storage"),
+        Equation("that is, with $x = 4 \\arcsin\\sqrt{U_Y/\\gamma}$ (the area of a circular segment),",
+                 sp.Eq(Gp, hm.storage_compact), label="eq:moduli:heaviside-storage-compact"),
+        Equation("The library evaluates $x - \\sin x$ by its series below $x = 1$, where the difference cancels:",
+                 sp.Eq(x - sp.sin(x), sp.Sum((-1) ** (k + 1) * x ** (2 * k + 1) / sp.factorial(2 * k + 1), (k, 1, sp.oo))),
+                 label="eq:moduli:x-minus-sin"),
+        Equation("The loss modulus of the abrupt cycle is", sp.Eq(Gpp, hm.loss), label="eq:moduli:heaviside-loss"),
+        Equation("that is, with $r = U_Y/\\gamma$ (evaluated as $4\\mu r q/\\pi + \\eta\\omega$ with "
+                 "$q = (\\gamma - U_Y)/\\gamma$, which keeps its digits as $\\gamma \\to U_Y$),",
+                 sp.Eq(Gpp, hm.loss_compact), label="eq:moduli:heaviside-loss-compact"),
+        Equation("At large amplitude, in powers of $r = U_Y/\\gamma$:", sp.Eq(Gp / mu, gp_ser),
+                 label="eq:moduli:storage-series"),
+        Erratum(2, "The paper's large-amplitude storage modulus prints",
+                printed=sp.Eq(Gp, mu * 4 / sp.pi * r ** sp.Rational(3, 2)),
+                after=f"The coefficient is $16/(3\\pi) = {sp.N(A, 6)}$, \\eqref{{eq:moduli:storage-series}}; for all "
+                      "$\\gamma > U_Y$ the exact form is \\eqref{eq:moduli:heaviside-storage-compact}."),
+        Equation("and", sp.Eq((Gpp - eta * omega) / mu, gpp_ser), label="eq:moduli:loss-series"),
+        Erratum(3, "The paper's large-amplitude loss modulus prints",
+                printed=sp.Eq(Gpp, mu * 4 * UY / (sp.pi * gamma) + eta),
+                after="Its leading term agrees with \\eqref{eq:moduli:loss-series}, but $+\\eta$ must read "
+                      "$+\\eta\\omega$; \\eqref{eq:moduli:heaviside-loss-compact} is exact for $\\gamma > U_Y$."),
+        Erratum(11, "The paper calls the large-amplitude laws robust with respect to the model. The exponents "
+                    "$-3/2$ and $-1$ are, and so is the leading coefficient $4/\\pi$ of $G''$ (for a finite "
+                    "$h'(U_Y)$), but the coefficient of $G'$ depends on $h$: $16/(3\\pi)$ holds for the abrupt "
+                    "$h$ only (docs/errata.md lists it for the power laws and the piecewise-linear $h$)."),
+        Erratum(12, "The paper reads $U_Y$ where the $G'$ plateau $\\mu$ meets the $-3/2$ power law. With the "
+                    "coefficient of \\eqref{eq:moduli:storage-series} the two meet at",
+                correct=sp.Eq(sp.Symbol("gamma_c") / UY, sp.UnevaluatedExpr(A) ** sp.Rational(2, 3)),
+                after=f"$= {sp.N(A ** sp.Rational(2, 3), 5)}$ for the abrupt $h$: the printed recipe overestimates $U_Y$."),
+        Subsection("Loop areas of the smooth yield functions"),
+        "The integral of \\eqref{eq:moduli:loss} in closed form, valid for $U_y \\le U_m < U_Y$; $U_m$ is the "
+        "solution of the family's cycle equation.",
     ]
-    names = {"linear": "piecewise linear", "power1": "power law n = 1", "power2": "power law n = 2",
-             "sin2": "sin^2 (as implemented)"}
     for kind in LOOP_AREA_KINDS:
-        items.append((plain(f"Loop area, {names[kind]}: int U h/(1-h) dU from U_y to U_m ="), loop_area(kind)))
+        lower = Uy if kind == "linear" else 0
+        hk = _h_of(kind)
+        items.append(Equation(f"The {names[kind]} yield function, \\eqref{{eq:{kind}:h}}:",
+                              sp.Eq(sp.Integral(sp.factor(sp.cancel(U * hk / (1 - hk))) if kind != "sin2"
+                                                else U * hk / (1 - hk), (U, lower, Um)), loop_area(kind)),
+                              label=f"eq:moduli:loop-{kind}"))
+    small = small_amplitude_coefficients()
+    n_, c0_ = small["n"], small["c0"]
+    gam = sp.Symbol("gamma", positive=True)
+    items.append(Equation("At small amplitude, for $h(U) \\approx c_0 U^n$ near $U = 0$ ($U_y = 0$), the moduli "
+                          "depart from $\\mu$ and $\\eta\\omega$ at first order in $\\gamma^n$:",
+                          sp.Eq(Gp / mu, 1 - small["storage"] * gam ** n_), label="eq:moduli:small-storage"))
+    items.append(Equation("and", sp.Eq((Gpp - eta * omega) / mu, small["loss"] * gam ** n_), label="eq:moduli:small-loss",
+                          after="(the library evaluates the Beta-function factor of $G'$ by Gamma functions)."))
+    del c0_
     return "Storage and loss moduli of the periodic cycle", items

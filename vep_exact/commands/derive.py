@@ -1,11 +1,12 @@
 """Write the LaTeX derivation document (generated from the library's sympy expressions).
 
-Without --yield: every registered section (all built-in yield functions,
-Table I checked, and the sections other modules contribute) -- the document
-kept in derivations/vep_derivations.tex.  With --yield KIND: that yield
-function only; --yield custom --formula '...' derives a user h(U) as far as
-sympy carries it within --timeout seconds per step.  The document goes to
---out FILE (default: stdout); --pdf compiles it with pdflatex next to FILE.
+Without --yield: every registered section (the model's equations, one section
+per built-in family, Table I checked, the moduli) -- the document kept in
+derivations/vep_derivations.tex.  With --yield KIND: the model's equations and
+that yield function only; --yield custom --formula '...' derives a user h(U) as
+far as sympy carries it within --timeout seconds per step.  The document goes to
+--out FILE (default: stdout); --pdf compiles it with pdflatex next to FILE and
+warns of overfull lines and undefined cross-references.
 """
 
 from __future__ import annotations
@@ -47,10 +48,11 @@ def run(args):
             raise InvalidParameter("--yield custom needs --formula")
         from ..families import CustomYield
 
-        text = D.latex_document([D.custom_section(CustomYield(args.formula), timeout=timeout)],
+        text = D.latex_document([D.general_section(), D.custom_section(CustomYield(args.formula), timeout=timeout)],
                                 title="Derivation for a custom yield function")
     else:
-        text = D.latex_document([D._kind_section(args.yield_kind)()], title="Derivation for one yield function")
+        text = D.latex_document([D.general_section(), D._kind_section(args.yield_kind)()],
+                                title="Derivation for one yield function")
     if args.out is None:
         sys.stdout.write(text)
         return 0
@@ -61,6 +63,8 @@ def run(args):
         print(pdf)
         for pt, line in boxes:
             print(f"warning: {line}", file=sys.stderr)
+        for name in D.undefined_references(log):
+            print(f"warning: undefined reference {name}", file=sys.stderr)
     else:
         print(args.out)
     return 0
