@@ -159,7 +159,7 @@ def test_heaviside_mp_against_naive_2d_digits():
     ctx = mp(50)
     for g in ["1e-8", "0.999999999", "1.000000001", "1.5", "1e12"]:
         r = moduli(Material(1, 0, Heaviside("1")), g, ctx=ctx)
-        ws, wl = _heaviside_naive(r.gamma, "1", m)  # at the binary value of gamma (conditioning near U_Y)
+        ws, wl = _heaviside_naive(g, "1", m)  # at the decimal gamma itself: read exactly, guard digits near U_Y
         assert abs(m.mpf(r.storage) - ws) <= m.mpf("1e-47") * ws
         assert abs(m.mpf(r.loss) - wl) <= m.mpf("1e-47") * max(wl, m.mpf("1e-300"))
 

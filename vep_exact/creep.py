@@ -89,7 +89,7 @@ def _instant_segments(ctx, yf, mu, sigma, U0, t0):
     sp = d * ctx.convert(sigma) / mu
     u0 = d * U0
     Y = yf.U_Y_in(ctx)
-    EY = stress_difference(ctx, sigma, mu_raw, d * Y) * d
+    EY = stress_difference(ctx, sigma, mu_raw, _signed(d, yf, "U_Y", ctx)) * d
     jump = 0 * sp
     start = u0
     if u0 < 0:
@@ -138,6 +138,21 @@ def _instant_segments(ctx, yf, mu, sigma, U0, t0):
     return [Segment("instant", t0, ctx.inf, U0, evaluate, rate_inf=rate_after)], info
 
 
+def _signed(d, yf, name, ctx):
+    """d times the threshold ``name`` (U_Y or U_y) as given, an exact Fraction where it has one, so that
+    sigma - mu U_Y is formed from the decimal strings themselves (:func:`~vep_exact.stress_segments.stress_difference`);
+    the number of ``ctx`` for a family that computes its thresholds (a user formula)."""
+    from .families import YieldFunction
+    from .precision import exact
+
+    method = "U_Y_in" if name == "U_Y" else "U_y_in"
+    if getattr(type(yf), method) is getattr(YieldFunction, method):
+        q = exact(getattr(yf, name))
+        if q is not None:
+            return d * q
+    return d * getattr(yf, method)(ctx)
+
+
 def creep_segments(material: Material, sigma, U0, ctx, t0=0):
     """Segments of the response to the constant stress ``sigma`` applied from state U0 at time t0.
 
@@ -149,11 +164,11 @@ def creep_segments(material: Material, sigma, U0, ctx, t0=0):
     mu_raw = material.mu
     mu, eta = material.params(ctx)
     t0 = ctx.convert(t0)
-    U0 = ctx.convert(U0)
+    U0_raw, U0 = U0, ctx.convert(U0)
     if eta == 0:
         return _instant_segments(ctx, yf, mu_raw, sigma, U0, t0)
     info = _CreepInfo()
-    D = stress_difference(ctx, sigma, mu_raw, U0)     # sigma - mu U0
+    D = stress_difference(ctx, sigma, mu_raw, U0_raw)  # sigma - mu U0, from U0 as given
     if D == 0:
         return [stationary_segment(ctx, t0, U0)], info
     d = 1 if D > 0 else -1
@@ -176,21 +191,24 @@ def creep_segments(material: Material, sigma, U0, ctx, t0=0):
             return segs, info
     Uy, Y = yf.U_y_in(ctx), yf.U_Y_in(ctx)
     v0 = u0
+    v0_raw = None                                      # the name of the threshold v0 sits at, if any
     if u0 < Uy:                                        # elastic loading below U_y
-        Ey = d * stress_difference(ctx, sigma, mu_raw, d * Uy) / mu      # s - U_y
+        Ey = d * stress_difference(ctx, sigma, mu_raw, _signed(d, yf, "U_y", ctx)) / mu      # s - U_y
         if Ey > 0:
             dur = lam * ctx.log1p((Uy - u0) / Ey)
             segs.append(elastic_segment(ctx, "elastic", t, u0, P, d, mu, eta, dur, Uy, sp))
             t = t + dur
             v0 = Uy
+            v0_raw = "U_y"
         else:
             segs.append(elastic_segment(ctx, "elastic", t, u0, P, d, mu, eta, ctx.inf, None, sp))
             return segs, info
     info.onset_time = t
-    EY = d * stress_difference(ctx, sigma, mu_raw, d * Y) / mu           # s - U_Y
+    EY = d * stress_difference(ctx, sigma, mu_raw, _signed(d, yf, "U_Y", ctx)) / mu           # s - U_Y
     if v0 >= Y and (yf.clipped or v0 == Y):
         info.yield_time = t
-        ex = d * stress_difference(ctx, sigma, mu_raw, d * v0)           # |sigma - mu v0|
+        at = _signed(d, yf, v0_raw, ctx) if v0_raw else d * v0
+        ex = d * stress_difference(ctx, sigma, mu_raw, at)               # |sigma - mu v0|
         seg = flow_segment(ctx, t, v0, ex, d, eta)
         info.long_time_rate = seg.rate_inf
         segs.append(seg)
@@ -209,7 +227,8 @@ def creep_segments(material: Material, sigma, U0, ctx, t0=0):
         w0 = Y - v0
     else:
         # s - v0: from the initial state (P) or from U_y (computed with one rounding)
-        w0 = P if v0 == u0 else d * stress_difference(ctx, sigma, mu_raw, d * v0) / mu
+        at = _signed(d, yf, v0_raw, ctx) if v0_raw else d * v0
+        w0 = P if v0 == u0 else d * stress_difference(ctx, sigma, mu_raw, at) / mu
     seg = yf.creep_plastic_segment(LoadingFrame(ctx, d, t, mu, eta, sp, Y, EY, v0, w0), ctx)
     info.long_time_rate = seg.rate_inf
     segs.append(seg)

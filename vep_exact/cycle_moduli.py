@@ -46,6 +46,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import precision as _precision
 from .circular_segment import segment_angle, x_minus_sin
 from .context import as_context
 from .cycle import _cycle_state, _gamma_array, _material, _omega, _scale_back, _unit_scale
@@ -363,7 +364,9 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto") -> Modul
     True
     """
     material = _material(material)
-    ctx = as_context(ctx, dps)
+    # mp: computed with guard digits from the conditioning, then rounded once (vep_exact.precision)
+    out = as_context(ctx, dps)
+    ctx = _precision.working_context(out, material.yield_function, gamma)
     g, shape = _gamma_array(gamma, ctx)
     om = _omega(omega, ctx)
     mu, eta = material.params(ctx)
@@ -399,10 +402,16 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto") -> Modul
         e2 = np.maximum(e2, 4 * np.spacing(np.abs(np.asarray(loss, dtype=float))))
     err = np.maximum(e1, e2)
     if shape == ():
-        return ModuliResult(g[0], om, storage[0], loss[0], err.reshape(()), Um[0], ctx,
-                            e1.reshape(()), e2.reshape(()), used)
-    return ModuliResult(g.reshape(shape), om, storage.reshape(shape), loss.reshape(shape),
-                        err.reshape(shape), Um.reshape(shape), ctx, e1.reshape(shape), e2.reshape(shape), used)
+        result = ModuliResult(g[0], om, storage[0], loss[0], err.reshape(()), Um[0], ctx,
+                              e1.reshape(()), e2.reshape(()), used)
+    else:
+        result = ModuliResult(g.reshape(shape), om, storage.reshape(shape), loss.reshape(shape),
+                              err.reshape(shape), Um.reshape(shape), ctx, e1.reshape(shape), e2.reshape(shape), used)
+    return _precision.rounded_result(result, out, ("gamma", "omega", "storage", "loss", "U_m"), _ROUNDING)
+
+
+#: the error fields of a ModuliResult and the values whose final rounding each carries
+_ROUNDING = {"error_estimate": ("storage", "loss"), "storage_error": ("storage",), "loss_error": ("loss",)}
 
 
 def storage_modulus(material, gamma, omega=1, ctx=None, dps=None):

@@ -97,15 +97,15 @@ def _two_prod_err(a: float, b: float, p: float) -> float:
 def stress_difference(ctx, sigma, mu, X):
     """sigma - mu * X with a single rounding at the context's precision.
 
-    float64: error-free product (Dekker); mp: the parameters are read and
-    combined at extra precision.  This is the quantity that cancels at the yield
+    float64: error-free product (Dekker); mp: the parameters are read as exact
+    rationals (a decimal string exactly) and combined exactly
+    (:func:`vep_exact.precision.exact_difference`).  This is the quantity that cancels at the yield
     threshold (sigma close to mu U_Y).
     """
-    if ctx.is_mp:  # mp can simply carry more bits; float64 needs the error-free product instead
-        m = ctx.mp
-        with m.extraprec(2 * m.prec + 64):
-            v = ctx.mpf(sigma) - ctx.mpf(mu) * ctx.mpf(X)
-        return +v
+    if ctx.is_mp:  # mp: the exact rationals of the operands (decimal strings too), rounded once
+        from .precision import exact_difference
+
+        return exact_difference(ctx, sigma, mu, X)
     s, a, b = float(sigma), float(mu), float(X)
     p = a * b
     if not math.isfinite(p):

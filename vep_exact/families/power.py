@@ -185,6 +185,13 @@ class PowerLaw(YieldFunction):
         """h = (|U|/U_Y)^n (eq. ``eq:G-low-amplitude``: c0 = U_Y^-n)."""
         return self._n(ctx), 1 / self.U_Y_in(ctx) ** self._n(ctx)
 
+    def dps_limit(self):
+        """The most digits the family computes at: n other than 1 and 2 holds its strain in Chebyshev tables
+        built to at most :data:`~vep_exact.families.power_strain.MAX_TABLE_DPS` digits; None (no limit) else."""
+        from .power_strain import MAX_TABLE_DPS
+
+        return None if float(self.n) in (1.0, 2.0) else MAX_TABLE_DPS
+
     def thresholds_scaled(self, k):
         """This yield function with U_Y divided by 2**k (h depends on U/U_Y only); see
         :meth:`YieldFunction.thresholds_scaled`."""

@@ -1,0 +1,210 @@
+"""The precision contract of the mp contexts: inputs read exactly, guard digits from the conditioning.
+
+At ``dps = d`` a result is meant to be right to a few units of its d-th digit.  Two things stand in the way
+besides the algorithms' own rounding, and this module owns both:
+
+* a decimal input (``"0.05"``) is not a binary number: read at d digits it is rounded, and a difference
+  that cancels (sigma - mu U_Y at sigma = mu U_Y (1 + 1e-12), gamma - U_Y at gamma = U_Y (1 + 1e-12)) keeps
+  only the digits the rounding left.  :func:`exact` reads str, int, float, Fraction, Decimal and mpf
+  values as exact rationals and :func:`exact_difference` forms sigma - mu X from them with a single
+  rounding;
+* the algorithms (root of eq. (C), quadrature of the moduli) lose a few digits to accumulated rounding,
+  and as many as log10 of the condition number to an amplitude near a threshold.  :func:`working_context`
+  adds guard digits for both: :data:`GUARD_DIGITS` plus the conditioning digits of the amplitude with
+  respect to the thresholds U_y, U_Y (:func:`conditioning_digits`); the result is then rounded once to d
+  digits (:func:`rounded`).
+
+:class:`PiMultiple` is a parameter pi * q with q rational (the paper's sin^2(U/a) saturates at
+U_Y = pi a/2): each context reads it at its own precision, never through a float.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from decimal import Decimal
+from fractions import Fraction
+
+import numpy as np
+
+__all__ = ["exact", "exact_difference", "conditioning_digits", "working_context", "rounded", "PiMultiple",
+           "GUARD_DIGITS"]
+
+#: guard digits of every mp moduli computation beyond the conditioning's (measured: 3 leave the worst row
+#: of the extreme table of tests/test_digits.py at 2e-31 relative at 30 digits, 6 at 1e-35)
+GUARD_DIGITS = 6
+
+
+class PiMultiple:
+    """The number pi * q, q rational, read by each context at its own precision.
+
+    >>> from vep_exact.context import mp
+    >>> U = PiMultiple("1/2")
+    >>> float(U) == 3.141592653589793 / 2, str(mp(40).convert(U))
+    (True, '1.570796326794896619231321691639751442099')
+    """
+
+    __slots__ = ("q",)
+
+    def __init__(self, q):
+        self.q = Fraction(q)
+
+    def __float__(self):
+        return math.pi * float(self.q)
+
+    def _mpmath_(self, prec, rounding):
+        import mpmath
+
+        ctx = mpmath.MPContext()
+        ctx.prec = prec + 10
+        v = ctx.pi * self.q.numerator / self.q.denominator
+        return mpmath.mpf(mpmath.libmp.mpf_pos(v._mpf_, prec, rounding[0] if rounding else "n"))
+
+    def __repr__(self):
+        return f"PiMultiple({str(self.q)!r})"
+
+    def __eq__(self, other):
+        return isinstance(other, PiMultiple) and other.q == self.q
+
+    def __hash__(self):
+        return hash(("pi", self.q))
+
+
+def exact(value):
+    """``value`` as an exact Fraction (str, int, float, Fraction, Decimal, numpy scalar, mpf), or None
+    where it has none (a :class:`PiMultiple`, NaN, inf, anything else)."""
+    if isinstance(value, bool):
+        return None
+    if isinstance(value, Fraction):
+        return value
+    if isinstance(value, (int, np.integer)):
+        return Fraction(int(value))
+    if isinstance(value, (float, np.floating)):
+        return Fraction(float(value)) if math.isfinite(value) else None
+    if isinstance(value, (str, Decimal)):
+        try:
+            return Fraction(value.strip() if isinstance(value, str) else value)
+        except (ValueError, ZeroDivisionError, OverflowError):
+            return None
+    mpf_ = getattr(value, "_mpf_", None)
+    if mpf_ is not None:
+        sign, man, exp, _ = mpf_
+        if not man:
+            return Fraction(0) if mpf_[:3] == (0, 0, 0) else None
+        man = -man if sign else man
+        return Fraction(man * 2 ** exp) if exp >= 0 else Fraction(man, 2 ** -exp)
+    if isinstance(value, np.ndarray) and value.shape == ():
+        return exact(value.item())
+    return None
+
+
+def exact_difference(ctx, a, b, X):
+    """a - b * X rounded once to the precision of the mp context ``ctx`` (an mpf).
+
+    Every operand with an exact rational (:func:`exact`) enters exactly, so the difference keeps every
+    digit however much it cancels; an operand without one (a :class:`PiMultiple`) is read at three times
+    the working precision plus 64 bits.
+    """
+    fa, fb, fx = exact(a), exact(b), exact(X)
+    m = ctx.mp
+    if fa is not None and fb is not None and fx is not None:
+        d = fa - fb * fx
+        return m.mpf(d.numerator) / d.denominator
+    with m.extraprec(2 * m.prec + 64):
+        v = ctx.mpf(a) - ctx.mpf(b) * ctx.mpf(X)
+    return +v
+
+
+def _digits_of(value, threshold) -> int:
+    """Decimal digits of |threshold| / |value - threshold| (0 below 1, or where either is 0 or not a
+    number): the digits a rounding of the inputs loses in the difference value - threshold."""
+    fv, ft = exact(value), exact(threshold)
+    if fv is None or ft is None:
+        try:
+            v, t = float(value), float(threshold)
+        except (TypeError, ValueError, OverflowError):
+            return 0
+        if not (math.isfinite(v) and math.isfinite(t)) or t == 0:
+            return 0
+        if v == t:
+            return 17             # equal in float64 but not known exactly: as far as float64 can tell
+        return max(0, math.ceil(math.log10(abs(t) / abs(v - t))))
+    if ft == 0 or fv == ft:
+        return 0
+    r = abs(ft) / abs(fv - ft)
+    if r <= 1:
+        return 0
+    return max(0, math.ceil(math.log10(r.numerator) - math.log10(r.denominator)))
+
+
+def conditioning_digits(values, thresholds) -> int:
+    """The most digits any of ``values`` loses against any non-zero threshold (see :func:`_digits_of`),
+    plus those lost between the thresholds themselves (U_Y - U_y)."""
+    ts = [t for t in thresholds if t is not None]
+    out = 0
+    for i, t in enumerate(ts):
+        for v in values:
+            out = max(out, _digits_of(v, t))
+        for u in ts[i + 1:]:
+            out = max(out, _digits_of(u, t))
+    return out
+
+
+def _values(gamma):
+    if isinstance(gamma, (str, bytes)) or np.ndim(gamma) == 0:
+        return [gamma]
+    return list(np.asarray(gamma, dtype=object).ravel())
+
+
+def working_context(ctx, yield_function, gamma=()):
+    """The context to compute in for results at ``ctx``: ``ctx`` itself in float64; in mp, ctx.dps plus
+    :data:`GUARD_DIGITS` plus the conditioning digits of the amplitudes ``gamma`` with respect to the
+    thresholds of ``yield_function`` (at most the library's working limit)."""
+    if not ctx.is_mp:
+        return ctx
+    from .context import MAX_WORK_DPS, mp
+
+    try:
+        thresholds = (getattr(yield_function, "U_Y", None), getattr(yield_function, "U_y", None))
+        cond = conditioning_digits(_values(gamma), thresholds)
+    except (TypeError, ValueError, ArithmeticError):
+        cond = 0
+    work = min(ctx.dps + GUARD_DIGITS + cond, MAX_WORK_DPS)
+    limit = getattr(yield_function, "dps_limit", lambda: None)()
+    if limit is not None:
+        # a family with a precision limit (the general power law's tables) refuses the user's digits above it,
+        # and computes at most at it
+        work = ctx.dps if ctx.dps > limit else min(work, limit)
+    return mp(work)
+
+
+def rounded(ctx, x):
+    """``x`` (an mpf, or an array of them) rounded once to the precision of ``ctx``; anything else as is."""
+    if not ctx.is_mp:
+        return x
+    if isinstance(x, np.ndarray):
+        if x.dtype != object:
+            return x
+        out = np.empty(x.shape, dtype=object)
+        for idx, v in np.ndenumerate(x):
+            out[idx] = ctx.mpf(v) if hasattr(v, "_mpf_") else v
+        return out
+    return ctx.mpf(x) if hasattr(x, "_mpf_") else x
+
+
+def rounded_result(result, ctx, numbers, errors=None):
+    """The dataclass ``result`` computed at a working context with its ``numbers`` fields rounded to ``ctx``
+    (and ``ctx`` in its field ``ctx``); ``errors`` maps an error field to the number fields whose rounding
+    (an ulp of ``ctx`` of the largest) it gains."""
+    if not ctx.is_mp:
+        return result
+    changes = {name: rounded(ctx, getattr(result, name)) for name in numbers}
+    for name, of in (errors or {}).items():
+        e = getattr(result, name)
+        if e is None:
+            continue
+        mags = [np.abs(np.asarray(ctx.to_float(np.asarray(changes[n], dtype=object)), dtype=float)) for n in of]
+        changes[name] = np.asarray(e, dtype=float) + float(ctx.eps) * np.maximum.reduce(mags)
+    if any(f.name == "ctx" for f in dataclasses.fields(result)):
+        changes["ctx"] = ctx
+    return dataclasses.replace(result, **changes)
