@@ -23,7 +23,7 @@ LAYERS = [
     ("errors",),
     ("outputs",),
     ("algorithms", "quadrature", "context"),
-    ("chebyshev", "circular_segment", "stress_segments", "symbolic_compile", "formula"),
+    ("chebyshev", "circular_segment", "precision", "stress_segments", "symbolic_compile", "formula"),
     ("families",),
     ("material",),
     ("segments", "stitch", "shear", "cycle", "cycle_moduli", "asymptotes", "amplitude_interpolant",

@@ -18,6 +18,7 @@ import numpy as np
 
 from .context import FLOAT64, as_context
 from .errors import InvalidParameter
+from .precision import rounded, working_context
 from .quadrature import target_digits
 
 __all__ = ["moduli_asymptotes", "asymptotic_coefficient", "coefficient_of", "HEAVISIDE_COEFFICIENT",
@@ -119,19 +120,21 @@ def moduli_asymptotes(yield_function, dps=30):
     Returns
     -------
     dict with ``small`` (None or dict(n, storage, loss): G'/mu ~ 1 - storage gamma^n,
-    G''/mu ~ loss gamma^n) and ``large`` (dict(A, B)).  The same small-amplitude
+    G''/mu ~ loss gamma^n) and ``large`` (dict(A, B)); every coefficient an mpf at ``dps`` digits
+    (computed with the guard digits of :func:`vep_exact.precision.working_context`), n a float.  The same small-amplitude
     coefficients as sympy expressions in n and c0 (B_n by sympy's integration, an
     independent route to the Gamma-function form used here) are
     :func:`vep_exact.moduli_symbolic.small_amplitude_coefficients`.
     """
     yf = _yield_function(yield_function)
-    ctx = as_context(dps=int(dps))
+    out = as_context(dps=int(dps))
+    ctx = working_context(out, yf)       # guard digits, the results rounded once to dps
     small = _small_amplitude(yf, ctx)
     if small is not None:
-        small = {"n": small[0], "storage": float(small[1]), "loss": float(small[2])}
+        small = {"n": small[0], "storage": rounded(out, small[1]), "loss": rounded(out, small[2])}
     A = _storage_coefficient(yf, ctx)
     B = _loss_coefficient(yf, ctx)
-    return {"small": small, "large": {"A": float(A), "B": None if B is None else float(B)}}
+    return {"small": small, "large": {"A": rounded(out, A), "B": None if B is None else rounded(out, B)}}
 
 
 #: large-amplitude coefficient of G' for the Heaviside yield function, 16/(3 pi) (eq. ``Gsecondhigh``, corrected)
@@ -152,7 +155,7 @@ def coefficient_of(kind, unit):
     return _coefficient_of_unit(kind, tuple(sorted(unit.items())))
 
 
-def asymptotic_coefficient(yield_function="heaviside", *, U_y_ratio=None, n=None, **shape):
+def asymptotic_coefficient(yield_function="heaviside", *, U_y_ratio=None, n=None, dps=None, **shape):
     """Coefficient C of the large-amplitude storage modulus G' ~ C mu (U_Y/gamma)^(3/2) (eq. ``Gsecondhigh``, corrected).
 
     C is the A of :func:`moduli_asymptotes`:
@@ -161,7 +164,8 @@ def asymptotic_coefficient(yield_function="heaviside", *, U_y_ratio=None, n=None
           = U_Y^(-3/2) [ (16/(3 pi)) ((U_Y + U_y)/2)^(3/2) + (2 sqrt 2/pi) int_{U_y}^{U_Y} sqrt(U_Y + U_y + Lp(U)) dU ],
 
     F the loading strain from 0 to x U_Y in units of U_Y (eq. ``gamma_(U)``), Lp its plastic part from
-    U_y; Heaviside: C = 16/(3 pi) (the paper prints 4/pi).  Computed in float64.
+    U_y; Heaviside: C = 16/(3 pi) (the paper prints 4/pi).  Computed in float64, or with ``dps`` as an mpf
+    at dps digits (guard digits, then rounded once; the parameters as given, a str read exactly).
 
     Parameters
     ----------
@@ -173,7 +177,7 @@ def asymptotic_coefficient(yield_function="heaviside", *, U_y_ratio=None, n=None
 
     Returns
     -------
-    float
+    float, or an mpf with ``dps``
 
     Examples
     --------
@@ -184,6 +188,8 @@ def asymptotic_coefficient(yield_function="heaviside", *, U_y_ratio=None, n=None
     """
     from . import families
 
+    if dps is not None:
+        return _coefficient_at(yield_function, dps, U_y_ratio, n, shape)
     if isinstance(yield_function, families.YieldFunction):
         return float(_storage_coefficient(yield_function, FLOAT64))
     kind = str(yield_function)
@@ -200,3 +206,21 @@ def asymptotic_coefficient(yield_function="heaviside", *, U_y_ratio=None, n=None
         unit["n"] = float(n)
     unit.update({k: float(v) for k, v in shape.items() if k in names})
     return coefficient_of(kind, unit)
+
+
+def _coefficient_at(yield_function, dps, U_y_ratio, n, shape):
+    """:func:`asymptotic_coefficient` as an mpf at ``dps`` digits (the shape parameters as given)."""
+    from . import families
+
+    out = as_context(dps=dps)
+    yf = _yield_function(yield_function)
+    if not isinstance(yf, families.YieldFunction):
+        kind = str(yield_function)
+        if kind not in families.builtin_kinds():
+            raise InvalidParameter(f"yield function {kind!r} must be one of {', '.join(families.builtin_kinds())}")
+        names = [p for p in families.parameters(kind) if p != "U_Y"]
+        given = {"U_y": U_y_ratio, "n": n, **shape}
+        if U_y_ratio is not None and "U_y" in names and not 0 <= float(U_y_ratio) < 1:
+            raise InvalidParameter(f"U_y_ratio={U_y_ratio!r} must satisfy 0 <= U_y/U_Y < 1")
+        yf = families.make(kind, U_Y=1, **{k: v for k, v in given.items() if k in names and v is not None})
+    return rounded(out, _storage_coefficient(yf, working_context(out, yf)))

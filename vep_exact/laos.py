@@ -221,13 +221,23 @@ def srfs(material, rate_amplitude, omegas, ctx=None, dps=None):
     if om.size == 0 or not np.all(np.isfinite(om)) or np.any(om <= 0):
         raise InvalidParameter("omegas must be finite and > 0")
     ctx = as_context(ctx, dps)
-    gam = float(rate_amplitude) / om
+    if ctx.is_mp:
+        # mp: gamma = gamma0_dot/omega as an exact rational of the inputs (decimal strings read exactly),
+        # the moduli at it, omega, gamma and U_Y/gamma rounded once
+        from .precision import srfs_amplitudes
+
+        om, gam, rescaled = srfs_amplitudes(material, rate_amplitude, omegas, ctx)
+    else:
+        gam = float(rate_amplitude) / om
+        rescaled = om / (float(rate_amplitude) / material.U_Y)
     G1, G2 = [], []
     for o, gg in zip(om, gam):
-        r = moduli(material, float(gg), omega=float(o), ctx=ctx)
+        r = moduli(material, gg, omega=o, ctx=ctx)
         G1.append(r.storage)
         G2.append(r.loss)
+    if ctx.is_mp:
+        om, gam = ctx.array(list(om)), ctx.array(list(gam))
     # object arrays keep mp numbers as they are; float64 results become a float array
     return {"omega": om, "gamma": gam, "storage": np.array(G1, dtype=object if ctx.is_mp else float),
             "loss": np.array(G2, dtype=object if ctx.is_mp else float),
-            "rescaled_omega": om / (float(rate_amplitude) / material.U_Y)}
+            "rescaled_omega": rescaled}

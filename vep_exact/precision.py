@@ -27,7 +27,7 @@ from fractions import Fraction
 
 import numpy as np
 
-__all__ = ["exact", "exact_difference", "conditioning_digits", "working_context", "rounded", "PiMultiple",
+__all__ = ["exact", "exact_difference", "srfs_amplitudes", "conditioning_digits", "working_context", "rounded", "PiMultiple",
            "GUARD_DIGITS"]
 
 #: guard digits of every mp moduli computation beyond the conditioning's (measured: 3 leave the worst row
@@ -58,7 +58,7 @@ class PiMultiple:
         ctx = mpmath.MPContext()
         ctx.prec = prec + 10
         v = ctx.pi * self.q.numerator / self.q.denominator
-        return mpmath.mpf(mpmath.libmp.mpf_pos(v._mpf_, prec, rounding[0] if rounding else "n"))
+        return ctx.make_mpf(mpmath.libmp.mpf_pos(v._mpf_, prec, rounding or "n"))
 
     def __repr__(self):
         return f"PiMultiple({str(self.q)!r})"
@@ -208,3 +208,24 @@ def rounded_result(result, ctx, numbers, errors=None):
     if any(f.name == "ctx" for f in dataclasses.fields(result)):
         changes["ctx"] = ctx
     return dataclasses.replace(result, **changes)
+
+
+def srfs_amplitudes(material, rate_amplitude, omegas, ctx):
+    """(omegas, amplitudes gamma = gamma0_dot/omega, U_Y/gamma) of a strain-rate frequency superposition in
+    the mp context ``ctx``: omega and gamma exact rationals where the inputs have them (the moduli read them
+    exactly), else numbers of ctx; U_Y/gamma rounded once."""
+    raw = list(np.atleast_1d(np.asarray(omegas, dtype=object)).ravel())
+    rate = exact(rate_amplitude)
+    om, gam = [], []
+    for o in raw:
+        q = exact(o)
+        if rate is not None and q is not None:
+            om.append(q)
+            gam.append(rate / q)
+        else:
+            om.append(ctx.convert(o))
+            gam.append(ctx.convert(rate_amplitude) / om[-1])
+    work = working_context(ctx, material.yield_function)
+    UY = material.yield_function.U_Y_in(work)
+    rescaled = ctx.array([rounded(ctx, UY / work.convert(g)) for g in gam])
+    return om, gam, rescaled

@@ -59,11 +59,21 @@ class Sin2(YieldFunction):
 
     @classmethod
     def from_paper(cls, a):
-        """The paper's h = sin^2(U/a) (Table I), clipped at its saturation U_Y = pi a / 2."""
+        """The paper's h = sin^2(U/a) (Table I), clipped at its saturation U_Y = pi a / 2.
+
+        A float or int ``a`` gives the float U_Y; a str, Fraction or Decimal gives U_Y = pi a/2 held
+        exactly (:class:`~vep_exact.precision.PiMultiple`), which an mp context reads at its own digits.
+
+        >>> from vep_exact.context import mp
+        >>> str(Sin2.from_paper("1").U_Y_in(mp(30)))
+        '1.57079632679489661923132169164'
+        """
         check_positive("a", a)
         if isinstance(a, (int, float)):
             return cls(math.pi * float(a) / 2)
-        return cls(f"{math.pi * float(a) / 2!r}")
+        from ..precision import PiMultiple, exact
+
+        return cls(PiMultiple(exact(a) / 2))
 
     def _k(self, ctx):
         return ctx.pi / (2 * self.U_Y_in(ctx))
