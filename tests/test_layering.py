@@ -26,7 +26,7 @@ LAYERS = [
     ("chebyshev", "circular_segment", "precision", "stress_segments", "symbolic_compile", "formula"),
     ("families",),
     ("material",),
-    ("segments", "stitch", "shear", "cycle", "cycle_moduli", "asymptotes", "amplitude_interpolant",
+    ("segments", "stitch", "shear", "cycle", "cycle_moduli", "certify", "asymptotes", "amplitude_interpolant",
      "creep", "stress_history", "phase", "reference"),
     ("derivation_sections", "symbolic", "symbolic_custom", "moduli_symbolic", "derivation_doc"),
     ("formatting", "plotting", "laos", "waveform", "sweepio", "fitting", "paper"),
@@ -155,9 +155,15 @@ def test_sympy_only_on_the_symbolic_side():
             assert name in SYMPY_OK, f"{name} imports sympy"
 
 
+def test_flint_only_in_the_certified_enclosures():
+    for name, exts in EXTERNAL.items():
+        if "flint" in exts:
+            assert name == "certify", f"{name} imports flint"
+
+
 def test_package_import_loads_numpy_only():
     code = ("import sys, vep_exact; vep_exact.Heaviside; vep_exact.Material; "
-            "print(sorted({m.split('.')[0] for m in sys.modules} & {'sympy', 'mpmath', 'scipy', 'matplotlib'}))")
+            "print(sorted({m.split('.')[0] for m in sys.modules} & {'sympy', 'mpmath', 'scipy', 'matplotlib', 'flint'}))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
 

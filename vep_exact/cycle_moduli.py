@@ -330,7 +330,7 @@ def _small_amplitude_law_rows(law, rows, gu, g1, g2, e1, e2, Um):
     return g1, g2, e1, e2, Um
 
 
-def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto") -> ModuliResult:
+def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto", certify=False) -> ModuliResult:
     """Storage and loss moduli G'(gamma, omega), G''(gamma, omega) of the periodic cycle (eq. ``G''integral``).
 
     Parameters
@@ -349,6 +349,10 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto") -> Modul
         interpolation error).  "auto": interpolated for float64 sweeps of at least
         ``amplitude_interpolant.AUTO_MIN`` amplitudes of a non-Heaviside yield function, else direct.
 
+    certify : bool
+        True: certified enclosures with Arb balls (python-flint, the ``certify`` extra) at ``dps`` digits,
+        a :class:`vep_exact.certify.CertifiedModuliResult` (Heaviside and Linear; others refused in one line).
+
     Returns
     -------
     ModuliResult
@@ -363,6 +367,10 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto") -> Modul
     >>> round(float(r.loss[1]), 12) == round(1 / 3.141592653589793, 12)
     True
     """
+    if certify:
+        from .certify import certified_moduli
+
+        return certified_moduli(material, gamma, omega, _certify_dps(ctx, dps))
     material = _material(material)
     # mp: computed with guard digits from the conditioning, then rounded once (vep_exact.precision)
     out = as_context(ctx, dps)
@@ -408,6 +416,13 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto") -> Modul
         result = ModuliResult(g.reshape(shape), om, storage.reshape(shape), loss.reshape(shape),
                               err.reshape(shape), Um.reshape(shape), ctx, e1.reshape(shape), e2.reshape(shape), used)
     return _precision.rounded_result(result, out, ("gamma", "omega", "storage", "loss", "U_m"), _ROUNDING)
+
+
+def _certify_dps(ctx, dps):
+    c = as_context(ctx, dps)
+    if not c.is_mp:
+        raise InvalidParameter("certify=True needs dps (or an mp context): the enclosures are of dps digits")
+    return c.dps
 
 
 #: the error fields of a ModuliResult and the values whose final rounding each carries

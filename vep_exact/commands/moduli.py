@@ -27,18 +27,65 @@ def add_arguments(p):
     p.add_argument("--method", default="auto", choices=["auto", "direct", "interpolated"],
                    help="auto (default): float64 sweeps of >= 2000 amplitudes through the verified interpolant "
                         "in log amplitude, else every amplitude exactly; direct: every amplitude exactly")
+    p.add_argument("--certify", action="store_true",
+                   help="certified enclosures with Arb balls (needs --dps and python-flint; Heaviside and linear): "
+                        "--json adds <name>_enclosure = [lower, upper] for storage_modulus, loss_modulus and U_m")
     add_output_options(p)
 
 
 def run(args):
-    from ..cli import _number, context_from_args, emit, material_from_args, parse_list_or_range
+    from ..cli import _number, context_from_args, emit, material_from_args
     from ..cycle_moduli import moduli
 
     material = material_from_args(args)
     ctx = context_from_args(args)
-    gamma = parse_list_or_range("gamma", args.gamma, ctx)
+    gamma = _amplitudes(args.gamma, ctx)
     omega = _number("omega", args.omega)
+    columns = ["gamma", "storage_modulus", "loss_modulus", "error_estimate", "U_m"]
+    if args.certify:
+        return _certified(material, args, ctx, omega, columns)
     res = moduli(material, gamma, omega=omega, ctx=ctx, method=args.method)
-    emit(res.records(), args, ctx, columns=["gamma", "storage_modulus", "loss_modulus", "error_estimate", "U_m"],
-         units=UNITS)
+    emit(res.records(), args, ctx, columns=columns, units=UNITS)
+    return 0
+
+
+def _amplitudes(text, ctx):
+    """The --gamma values: in mp a list keeps its decimal strings (read exactly by moduli, so that
+    gamma - U_Y keeps every digit), a range and float64 are numbers of ctx."""
+    import numpy as np
+
+    from ..cli import _number, parse_list_or_range
+
+    values = parse_list_or_range("gamma", text, ctx)
+    if ctx.is_mp and ":" not in text:
+        return np.array([_number("gamma", t.strip()) for t in text.split(",")], dtype=object)
+    return values
+
+
+#: the certified numbers and the keys of their enclosures
+ENCLOSED = ("storage_modulus", "loss_modulus", "U_m")
+
+
+def _certified(material, args, ctx, omega, columns):
+    """--certify: the midpoints in the plain keys, [lower, upper] (decimal strings, rounded outwards) in
+    <name>_enclosure; the table and CSV print each enclosure as one "lower..upper" column."""
+    from ..cli import digits_from_args, emit, output_format
+    from ..errors import InvalidParameter
+    from ..formatting import json_value, write_json
+    from ..cycle_moduli import moduli
+
+    if not ctx.is_mp:
+        raise InvalidParameter("--certify needs --dps N (the enclosures are of N digits)")
+    res = moduli(material, _amplitudes(args.gamma, ctx), omega=args.omega, dps=ctx.dps, certify=True)
+    recs = res.records()
+    digits = digits_from_args(args)
+    if output_format(args) == "json":
+        write_json([{k: (v if k.endswith("_enclosure") else json_value(v, ctx, digits)) for k, v in r.items()}
+                    for r in recs])
+        return 0
+    for r in recs:
+        for k in ENCLOSED:
+            r[f"{k}_enclosure"] = "..".join(r[f"{k}_enclosure"])
+    emit(recs, args, ctx, columns=columns + [f"{k}_enclosure" for k in ENCLOSED],
+         units={**UNITS, **{f"{k}_enclosure": UNITS[k] for k in ENCLOSED}})
     return 0

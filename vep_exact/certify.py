@@ -1,0 +1,263 @@
+"""Certified enclosures of the moduli G', G'' and of U_m with Arb ball arithmetic (python-flint, optional).
+
+``moduli(..., dps=d, certify=True)`` returns for every number an interval that provably contains the exact
+value of the model, of relative width at most 10^-(d-1): every operation is done on Arb balls, whose
+radius bounds every rounding and truncation error, at a working precision raised until the widths reach
+the target (cancellation costs precision, never correctness).  The inputs enter as exact rationals
+(:func:`vep_exact.precision.exact`: a decimal string exactly).  Certified here:
+
+* Heaviside (eq. ``hHeaviside``), closed forms (eq. ``G''integral``): U_m = min(gamma, U_Y),
+  G'/mu = (x - sin x)/(2 pi), x = 4 acos(sqrt(q)), q = (gamma - U_Y)/gamma (= 4 asin(sqrt(U_Y/gamma)),
+  written without its cancellation at gamma -> U_Y), G''/mu = (4/pi)(U_Y/gamma) q + eta omega/mu;
+* Linear between U_y and U_Y (eq. ``h_interpolate``), in s = log((U_Y - U)/(U_Y - U_y)), a = U_Y - U_y:
+  Lp = -a s, so eq. (C) reads f(s) = U_Y + U_y - 2 gamma - a (e^s + s) = 0, whose root s_m is enclosed by
+  interval Newton (N(X) = m - f(m)/f'(X) inside X proves a unique root in X); U_m = U_Y - a e^{s_m};
+  G'/mu = (2/(pi gamma^2)) [segment + a int_0^{sqrt(-s_m)} 2 t^2 sqrt(a (2 gamma - a t^2)) e^{s_m + t^2} dt]
+  (s = s_m + t^2 removes the square root at U_m; the integral by Arb's rigorous ``acb.integral``), the
+  elastic segment g^2/2 [pi - 2 asin(sqrt(p/2)) ... ] in closed form with p = -a s_m/gamma, and
+  G''_ep/mu = (2 a/(pi gamma^2)) [U_Y (-s_m) - (U_Y + a) E + a E (2 - E)/2], E = -expm1(s_m).
+
+Anything else (the power law, Sin2, a user formula, a parameter without an exact value) is refused in one
+line (:class:`~vep_exact.errors.InvalidParameter`), never answered with an unproven interval.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+
+import numpy as np
+
+from .errors import InvalidParameter, NoConvergence
+from .precision import exact
+
+__all__ = ["certified_moduli", "CertifiedModuliResult", "enclosure_strings"]
+
+
+def _flint():
+    try:
+        import flint
+    except ImportError:
+        raise InvalidParameter("certify=True needs python-flint (pip install 'vep_exact[certify]')") from None
+    return flint
+
+
+@dataclass(frozen=True)
+class CertifiedModuliResult:
+    """The fields of a :class:`~vep_exact.cycle_moduli.ModuliResult` (its values the midpoints of certified
+    enclosures, its errors their radii) and ``storage_enclosure``, ``loss_enclosure``, ``U_m_enclosure``:
+    (lower, upper) pairs of decimal strings (rounded outwards) per amplitude, each proven to contain the
+    exact value of the model."""
+
+    gamma: object
+    omega: object
+    storage: object
+    loss: object
+    error_estimate: np.ndarray
+    U_m: object
+    ctx: object
+    storage_error: np.ndarray = None
+    loss_error: np.ndarray = None
+    method: str = "certified"
+    storage_enclosure: object = None
+    loss_enclosure: object = None
+    U_m_enclosure: object = None
+
+    def records(self):
+        out = [{"gamma": g, "storage_modulus": s, "loss_modulus": l, "error_estimate": e, "U_m": u}
+               for g, s, l, e, u in zip(np.atleast_1d(self.gamma), np.atleast_1d(self.storage),
+                                        np.atleast_1d(self.loss), np.atleast_1d(self.error_estimate),
+                                        np.atleast_1d(self.U_m))]
+        encl = (np.atleast_1d(np.asarray(self.storage_enclosure, dtype=object).reshape(-1, 2)),
+                np.atleast_1d(np.asarray(self.loss_enclosure, dtype=object).reshape(-1, 2)),
+                np.atleast_1d(np.asarray(self.U_m_enclosure, dtype=object).reshape(-1, 2)))
+        for rec, s, l, u in zip(out, *encl):
+            rec["storage_modulus_enclosure"] = [str(s[0]), str(s[1])]
+            rec["loss_modulus_enclosure"] = [str(l[0]), str(l[1])]
+            rec["U_m_enclosure"] = [str(u[0]), str(u[1])]
+        return out
+
+
+# ----------------------------------------------------------------------------- exact inputs and outputs
+def _rational(name, value):
+    q = exact(value)
+    if q is None:
+        raise InvalidParameter(f"certify: {name}={value!r} has no exact rational value (give a decimal string, "
+                               "an int, a float or a Fraction)")
+    return q
+
+
+def _ball(flint, q):
+    return flint.arb(flint.fmpq(q.numerator, q.denominator))
+
+
+def _endpoint(flint, x):
+    """The exact dyadic endpoint ``x`` (an arb of radius 0) as a Fraction."""
+    man, e = x.man_exp()
+    man, e = int(man), int(e)
+    return Fraction(man * 2 ** e) if e >= 0 else Fraction(man, 2 ** -e)
+
+
+def _decimal(q: Fraction, digits: int, up: bool) -> str:
+    """q rounded to ``digits`` significant decimal digits towards +inf (up) or -inf, as a string."""
+    if q == 0:
+        return "0"
+    a = abs(q)
+    e = len(str(a.numerator)) - len(str(a.denominator))
+    if Fraction(10) ** e > a:
+        e -= 1
+    if Fraction(10) ** (e + 1) <= a:
+        e += 1
+    scale = Fraction(10) ** (digits - 1 - e)
+    v = q * scale
+    n = -((-v.numerator) // v.denominator) if up else v.numerator // v.denominator
+    sign, t = ("-", str(-n)) if n < 0 else ("", str(n))
+    if len(t) > digits:                          # rounded up to the next power of ten
+        t, e = t[:digits], e + 1
+    return f"{sign}{t[0]}.{t[1:]}e{e:+d}" if digits > 1 else f"{sign}{t}e{e:+d}"
+
+
+def enclosure_strings(flint, x, digits):
+    """(lower, upper) of the ball ``x`` as decimal strings of ``digits`` digits, rounded outwards."""
+    return (_decimal(_endpoint(flint, x.lower()), digits, False), _decimal(_endpoint(flint, x.upper()), digits, True))
+
+
+def _rel_width(x):
+    mid = abs(float(x.mid())) if x.is_finite() else 0.0
+    if not x.is_finite():
+        return float("inf")
+    r = float(x.rad())
+    if mid == 0:
+        return 0.0 if r == 0 else float("inf")
+    return r / mid
+
+
+# ----------------------------------------------------------------------------- the families
+def _heaviside(flint, g, Y):
+    """(U_m, G'/mu, G''_ep/mu) balls of the abrupt h at the exact rationals g, Y."""
+    arb = flint.arb
+    if g <= Y:
+        return _ball(flint, g), arb(1), arb(0)
+    q = _ball(flint, (g - Y) / g)
+    r = _ball(flint, Y / g)
+    x = 4 * q.sqrt().acos()
+    return _ball(flint, Y), (x - x.sin()) / (2 * arb.pi()), 4 * r * q / arb.pi()
+
+
+def _linear_root(flint, c, a):
+    """Ball of the root s_m < 0 of f(s) = c - a (e^s + s) (c = U_Y + U_y - 2 gamma < -a), proven by
+    interval Newton."""
+    arb = flint.arb
+    cb, ab = _ball(flint, c), _ball(flint, a)
+    f = lambda s: cb - ab * (s.exp() + s)            # noqa: E731
+    df = lambda s: -ab * (s.exp() + 1)               # noqa: E731
+    # a start from Newton on midpoints: s + e^s = c/a, s ~ c/a for large |c/a|
+    m = arb(float(c / a))
+    for _ in range(200):
+        mm = arb(m.mid())
+        step = f(mm) / df(mm)
+        m = arb((mm - step).mid())
+        if abs(float(step.mid())) <= 2.0 ** (-flint.ctx.prec + 4) * max(1.0, abs(float(m.mid()))):
+            break
+    r = arb(2) ** (-flint.ctx.prec + 8) * max(1.0, abs(float(m.mid())))
+    for _ in range(20):
+        X = arb(m.mid(), r)                                 # [m - r, m + r]
+        N = m - f(m) / df(X)
+        if X.contains(N):
+            return N
+        r = r * 16
+    raise NoConvergence("certify: the interval Newton step for U_m did not contract")
+
+
+def _linear(flint, g, Y, Uy):
+    """(U_m, G'/mu, G''_ep/mu) balls of the linear h between Uy and Y at the exact rational amplitude g."""
+    arb, acb = flint.arb, flint.acb
+    if g <= Uy:
+        return _ball(flint, g), arb(1), arb(0)
+    a = Y - Uy
+    sm = _linear_root(flint, Y + Uy - 2 * g, a)
+    ab, gb, Yb = _ball(flint, a), _ball(flint, g), _ball(flint, Y)
+    Um = Yb - ab * sm.exp()
+    # elastic segment: int_{-g}^{c} sqrt(g^2 - v^2) dv, c = g (1 - p), p = Lp_m/gamma = -a s_m/gamma
+    p = -ab * sm / gb
+    seg = gb * gb / 2 * (arb.pi() - 2 * (p / 2).sqrt().asin() + (1 - p) * (p * (2 - p)).sqrt())
+    two_g = 2 * gb
+    smc = acb(sm)
+
+    def integrand(t, analytic):
+        u = ab * (two_g - ab * t * t)
+        root = u.sqrt(analytic=analytic)
+        return 2 * t * t * root * (smc + t * t).exp()
+
+    top = (-sm).sqrt()
+    I = acb.integral(integrand, 0, top, rel_tol=arb(2) ** (-flint.ctx.prec))
+    g1 = 2 * (seg + ab * I.real) / (arb.pi() * gb * gb)
+    E = -sm.expm1()
+    loss = ab * (Yb * (-sm) - (Yb + ab) * E + ab * E * (2 - E) / 2)
+    g2 = 2 * loss / (arb.pi() * gb * gb)
+    return Um, g1, g2
+
+
+def _family(yf):
+    from .families import Heaviside, Linear
+
+    if type(yf) is Heaviside:
+        return "heaviside"
+    if type(yf) is Linear:
+        return "linear"
+    raise InvalidParameter(f"certify: the {yf.kind} yield function cannot be certified (certified: heaviside, "
+                           "linear); drop certify=True for its mp value with guard digits")
+
+
+def certified_moduli(material, gamma, omega=1, dps=30) -> CertifiedModuliResult:
+    """Certified G', G'', U_m of the periodic cycle at ``dps`` digits (see the module docstring)."""
+    from .context import as_context
+    from .cycle import _gamma_array, _material
+
+    flint = _flint()
+    material = _material(material)
+    out = as_context(dps=dps)
+    yf = material.yield_function
+    kind = _family(yf)
+    mu, eta, om = (_rational(n, v) for n, v in (("mu", material.mu), ("eta", material.eta), ("omega", omega)))
+    if om <= 0:
+        raise InvalidParameter(f"omega={omega!r} must be > 0")
+    Y = _rational("U_Y", yf.U_Y)
+    Uy = _rational("U_y", yf.U_y) if kind == "linear" else Y
+    _, shape = _gamma_array(gamma, out)               # validated as moduli validates it
+    vals = [gamma] if isinstance(gamma, str) or np.ndim(gamma) == 0 else list(np.asarray(gamma, dtype=object).ravel())
+    target = 10.0 ** -(dps - 1)
+    rows = []
+    for v in vals:
+        g = _rational("gamma", v)
+        prec = int(dps * 3.33) + 32
+        for _ in range(8):
+            with flint.ctx.workprec(prec):
+                Um, g1, g2 = _heaviside(flint, g, Y) if kind == "heaviside" else _linear(flint, g, Y, Uy)
+                G1 = _ball(flint, mu) * g1
+                G2 = _ball(flint, mu) * g2 + _ball(flint, eta) * _ball(flint, om)
+                widths = [_rel_width(x) for x in (Um, G1, G2)]
+                if all(w <= target / 4 for w in widths):
+                    rows.append(tuple((x, enclosure_strings(flint, x, dps + 2)) for x in (Um, G1, G2)))
+                    break
+            prec *= 2
+        else:
+            raise NoConvergence(f"certify: no enclosure of relative width 1e-{dps - 1} at gamma={v!r} "
+                                f"within {prec // 2} bits")
+    m = out.mp
+
+    def mids(i):
+        return out.array([m.mpf(_endpoint(flint, r[i][0].mid()).numerator) / _endpoint(flint, r[i][0].mid()).denominator
+                          for r in rows])
+
+    Um, G1, G2 = mids(0), mids(1), mids(2)
+    encl = [np.array([r[i][1] for r in rows], dtype=object) for i in range(3)]
+    half = lambda i: np.array([float(r[i][0].rad()) for r in rows])  # noqa: E731
+    err1, err2 = half(1), half(2)
+    g = out.array(vals)
+    sh = shape if shape != () else ()
+    pick = (lambda x: x[0]) if shape == () else (lambda x: x.reshape(shape))
+    pick_e = (lambda x: x.reshape(-1, 2)[0]) if shape == () else (lambda x: x.reshape(shape + (2,)))
+    return CertifiedModuliResult(pick(g), out.convert(om), pick(G1), pick(G2), pick(np.maximum(err1, err2)).reshape(sh),
+                                 pick(Um), out, pick(err1).reshape(sh), pick(err2).reshape(sh), "certified",
+                                 pick_e(encl[1]), pick_e(encl[2]), pick_e(encl[0]))
