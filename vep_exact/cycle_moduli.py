@@ -46,6 +46,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import precision as _precision
 from .circular_segment import segment_angle, x_minus_sin
 from .context import as_context
 from .cycle import _cycle_state, _gamma_array, _material, _omega, _scale_back, _unit_scale
@@ -342,8 +343,8 @@ def _small_amplitude_law_rows(law, rows, gu, g1, g2, e1, e2, Um):
     return g1, g2, e1, e2, Um
 
 
-def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto", *, U0=None, executor=None, progress=None,
-           chunk=None) -> ModuliResult:
+def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto", *, U0=None, certify=False, executor=None,
+           progress=None, chunk=None) -> ModuliResult:
     """Storage and loss moduli G'(gamma, omega), G''(gamma, omega) of the periodic cycle (eq. ``G''integral``).
 
     Parameters
@@ -366,6 +367,10 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto", *, U0=No
         interpolation error).  "auto": interpolated for float64 sweeps of at least
         ``amplitude_interpolant.AUTO_MIN`` amplitudes of a non-Heaviside yield function, else direct.
 
+    certify : bool
+        True: certified enclosures with Arb balls (python-flint, the ``certify`` extra) at ``dps`` digits,
+        a :class:`vep_exact.certify.CertifiedModuliResult` (Heaviside and Linear; others refused in one line).
+
     Returns
     -------
     ModuliResult
@@ -380,6 +385,12 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto", *, U0=No
     >>> round(float(r.loss[1]), 12) == round(1 / 3.141592653589793, 12)
     True
     """
+    if certify:
+        if U0 is not None or executor is not None:
+            raise InvalidParameter("certify=True takes neither U0 nor executor")
+        from .certify import certified_moduli
+
+        return certified_moduli(material, gamma, omega, _certify_dps(ctx, dps))
     if executor is not None or progress or chunk is not None:
         from functools import partial
 
@@ -391,7 +402,9 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto", *, U0=No
     if fast is not None:   # one float64 amplitude, long float64 Heaviside sweeps
         return ModuliResult(*fast)
     material = _material(material)
-    ctx = as_context(ctx, dps)
+    # mp: computed with guard digits from the conditioning, then rounded once (vep_exact.precision)
+    out = as_context(ctx, dps)
+    ctx = _precision.working_context(out, material.yield_function, gamma)
     g, shape = _gamma_array(gamma, ctx)
     om = _omega(omega, ctx)
     mu, eta = material.params(ctx)
@@ -433,11 +446,15 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto", *, U0=No
     gap, lgap = _gap(yu, gu, sm, k, ctx)
     extra = (ms, ap, gap, lgap)
     if shape == ():
-        return ModuliResult(g[0], om, storage[0], loss[0], err.reshape(()), Um[0], ctx,
-                            e1.reshape(()), e2.reshape(()), used, *(None if v is None else v[0] for v in extra))
-    return ModuliResult(g.reshape(shape), om, storage.reshape(shape), loss.reshape(shape),
-                        err.reshape(shape), Um.reshape(shape), ctx, e1.reshape(shape), e2.reshape(shape), used,
-                        *(None if v is None else v.reshape(shape) for v in extra))
+        result = ModuliResult(g[0], om, storage[0], loss[0], err.reshape(()), Um[0], ctx,
+                              e1.reshape(()), e2.reshape(()), used, *(None if v is None else v[0] for v in extra))
+    else:
+        result = ModuliResult(g.reshape(shape), om, storage.reshape(shape), loss.reshape(shape),
+                              err.reshape(shape), Um.reshape(shape), ctx, e1.reshape(shape), e2.reshape(shape), used,
+                              *(None if v is None else v.reshape(shape) for v in extra))
+    numbers = ("gamma", "omega", "storage", "loss", "U_m") + tuple(
+        f for f in ("mean_stress", "saturation_gap", "log_saturation_gap") if getattr(result, f) is not None)
+    return _precision.rounded_result(result, out, numbers, _ROUNDING)
 
 
 def _gap(yu, gu, sm, k, ctx):
@@ -470,6 +487,17 @@ def _prepared(material, g, U0, mu, ctx):
     states = [_prepared_state(material, gi, U0, ctx) for gi in g]
     ms = ctx.array([st[0] * mu for st in states])
     return ms, np.array([st[1] for st in states], dtype=object)
+
+
+def _certify_dps(ctx, dps):
+    c = as_context(ctx, dps)
+    if not c.is_mp:
+        raise InvalidParameter("certify=True needs dps (or an mp context): the enclosures are of dps digits")
+    return c.dps
+
+
+#: the error fields of a ModuliResult and the values whose final rounding each carries
+_ROUNDING = {"error_estimate": ("storage", "loss"), "storage_error": ("storage",), "loss_error": ("loss",)}
 
 
 def storage_modulus(material, gamma, omega=1, ctx=None, dps=None):
