@@ -441,7 +441,7 @@ _PREAMBLE = r"""\documentclass[11pt]{article}
 \usepackage[a4paper,margin=2.2cm]{geometry}
 \usepackage{amsmath,amssymb}
 \usepackage{framed}
-\usepackage[colorlinks=true,linkcolor={[rgb]{0.1,0.1,0.55}},urlcolor={[rgb]{0.1,0.1,0.55}}]{hyperref}
+\usepackage[pdfencoding=pdfdoc,colorlinks=true,linkcolor={[rgb]{0.1,0.1,0.55}},urlcolor={[rgb]{0.1,0.1,0.55}}]{hyperref}
 \usepackage{breqn}
 \setlength{\parindent}{0pt}
 \setlength{\parskip}{5pt}
@@ -495,7 +495,7 @@ def latex_document(sections, title="Derivations of vep\\_exact"):
             body += [_item_tex(item), ""]
     body.append("\\end{document}")
     text = "\n".join(body) + "\n"
-    meta = (f"\\hypersetup{{pdftitle={{{title.replace(chr(92) + '_', '_')}}},"
+    meta = (f"\\hypersetup{{pdftitle={{{title}}},"
             f"pdfsubject={{vep-source-sha256:{source_digest(text)}}}}}\n")
     return _PREAMBLE + meta + "\\title{" + title + "}\n\\date{}\n" + text
 

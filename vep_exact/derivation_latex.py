@@ -231,7 +231,7 @@ def display_form(expr):
     def orient_log(c, arg):
         arg = sp.factor(sp.cancel(arg))
         v = printer._value(arg)
-        if v is not None and 0 < v < 1:
+        if v is not None and 0 < v < 1 and sp.fraction(arg)[1] != 1:   # ln(a/b) < 0 is written -ln(b/a)
             return -c, sp.factor(sp.cancel(1 / arg))
         return c, arg
 
