@@ -194,12 +194,10 @@ def _moduli_section():
                                                 else U * hk / (1 - hk), (U, lower, Um)), loop_area(kind)),
                               label=f"eq:moduli:loop-{kind}"))
     small = small_amplitude_coefficients()
-    n_, c0_ = small["n"], small["c0"]
-    gam = sp.Symbol("gamma", positive=True)
+    n_ = small["n"]
     items.append(Equation("At small amplitude, for $h(U) \\approx c_0 U^n$ near $U = 0$ ($U_y = 0$), the moduli "
                           "depart from $\\mu$ and $\\eta\\omega$ at first order in $\\gamma^n$:",
-                          sp.Eq(Gp / mu, 1 - small["storage"] * gam ** n_), label="eq:moduli:small-storage"))
-    items.append(Equation("and", sp.Eq((Gpp - eta * omega) / mu, small["loss"] * gam ** n_), label="eq:moduli:small-loss",
+                          sp.Eq(Gp / mu, 1 - small["storage"] * gamma ** n_), label="eq:moduli:small-storage"))
+    items.append(Equation("and", sp.Eq((Gpp - eta * omega) / mu, small["loss"] * gamma ** n_), label="eq:moduli:small-loss",
                           after="(the library evaluates the Beta-function factor of $G'$ by Gamma functions)."))
-    del c0_
     return "Storage and loss moduli of the periodic cycle", items
