@@ -77,7 +77,8 @@ sphinx_gallery_conf = {
     "remove_config_comments": True,
     "reset_modules": ("matplotlib",),
     "matplotlib_animations": False,
-    "image_scrapers": ("matplotlib",),
+    # the library's pyplot-free figures and the PNG files an example saved, then pyplot's figures
+    "image_scrapers": ("_ext.png_scraper.png_scraper", "matplotlib"),
     "plot_gallery": "True",
     "show_memory": False,
     "capture_repr": (),           # print() output only, not the repr of a last expression

@@ -12,9 +12,11 @@ Sphinx's ``linkcheck`` builder restricted to the site's own files.
 
 from __future__ import annotations
 
+import html
 import importlib
 import json
 import os
+import re
 from pathlib import Path
 
 # the docs stack is part of the test extra: a missing package fails here instead of skipping the site
@@ -107,3 +109,26 @@ def test_no_broken_internal_link(site, tmp_path):
             missing.append((r["filename"], r["uri"]))
     assert not missing, f"links to files that are not in the site: {missing}"
     assert status == 0
+
+
+def test_tutorial_goes_from_a_sweep_to_creep_and_a_laos_file(site):
+    """The worked tutorial: its page, its four figures (sweep, fit, creep, waveform), the fitted
+    parameters of examples/sweep.csv (written for mu = 1700 Pa, eta = 30 Pa s, U_Y = 0.045, n = 2)
+    and the exported .laos file, read back, giving the exact first harmonic."""
+    stem = "plot_10_tutorial_sweep_to_laos"
+    page = site / "auto_examples" / f"{stem}.html"
+    assert page.is_file()
+    assert len(list((site / "_images").glob(f"sphx_glr_{stem}_0*.png"))) >= 4
+    text = html.unescape(page.read_text(encoding="utf-8"))
+    for needle in ("mu = 1700 +/-", "eta = 30 +/-", "U_Y = 0.045 +/-", "n = 2 +/-", "omega=1.0;gamma=0.2;"):
+        assert needle in text, needle
+    pairs = re.findall(r"G'+ +exact ([0-9.]+) Pa, FFT of the file ([0-9.]+) Pa", text)
+    assert len(pairs) == 2 and all(a == b for a, b in pairs), pairs
+
+
+def test_paper_figures_drawn_at_build_time(site):
+    from vep_exact.paper import FIGURES
+
+    stem = "plot_11_paper_figures"
+    assert (site / "auto_examples" / f"{stem}.html").is_file()
+    assert len(list((site / "_images").glob(f"sphx_glr_{stem}_0*.png"))) == len(FIGURES)
