@@ -115,7 +115,14 @@ class _Algorithms:
 
 
 class Float64Context(_Algorithms):
-    """numpy float64 context, vectorised.  Results carry about 16 significant digits."""
+    """numpy float64 context, vectorised.  Results carry about 16 significant digits.
+
+    Examples
+    --------
+    >>> ctx = Float64Context()
+    >>> ctx.name, ctx.is_mp, float(ctx.expm1(1e-20))
+    ('float64', False, 1e-20)
+    """
 
     name = "float64"
     dps = 15
@@ -188,6 +195,14 @@ class MPContext(_Algorithms):
     """Arbitrary-precision context on a private :class:`mpmath.MPContext` at ``dps`` digits.
 
     Arrays are numpy object arrays of ``mpf``; scalar results are ``mpf``.
+
+    Examples
+    --------
+    >>> ctx = MPContext(30)
+    >>> ctx.dps, ctx.is_mp
+    (30, True)
+    >>> str(ctx.pi)
+    '3.14159265358979323846264338328'
     """
 
     is_mp = True
@@ -330,12 +345,26 @@ def mp(dps: int) -> MPContext:
     A user asks at most :data:`MAX_DPS` digits: every public function checks its ``dps`` or ``ctx``
     against that limit (:func:`as_context`).  The library's own working contexts carry guard digits
     above a user's precision, so this constructor accepts up to :data:`MAX_WORK_DPS`.
+
+    Examples
+    --------
+    >>> ctx = mp(25)
+    >>> ctx.dps, ctx is mp(25)                       # cached per dps
+    (25, True)
     """
     return _mp_cached(_check_dps(dps, MAX_WORK_DPS))
 
 
 def as_context(ctx=None, dps=None):
-    """Resolve the ``ctx`` / ``dps`` arguments of a public function to a context (at most MAX_DPS digits)."""
+    """Resolve the ``ctx`` / ``dps`` arguments of a public function to a context (at most MAX_DPS digits).
+
+    Examples
+    --------
+    >>> as_context().name
+    'float64'
+    >>> as_context(dps=40).dps
+    40
+    """
     if ctx is not None and dps is not None:
         raise InvalidParameter("give either ctx or dps, not both")
     if dps is not None:

@@ -29,15 +29,42 @@ __all__ = ["VepError", "InvalidParameter", "NoConvergence", "MAX_POINTS", "shown
 
 
 class VepError(Exception):
-    """Base class of every error raised by vep_exact."""
+    """Base class of every error raised by vep_exact.
+
+    Examples
+    --------
+    >>> from vep_exact import Heaviside
+    >>> try:
+    ...     Heaviside(U_Y=-1.0)
+    ... except VepError as e:
+    ...     print(type(e).__name__)
+    InvalidParameter
+    """
 
 
 class InvalidParameter(VepError, ValueError):
-    """A parameter breaks a rule; the message names the parameter and the rule."""
+    """A parameter breaks a rule; the message names the parameter and the rule.
+
+    Examples
+    --------
+    >>> from vep_exact import Heaviside
+    >>> Heaviside(U_Y=-1.0)
+    Traceback (most recent call last):
+    ...
+    vep_exact.errors.InvalidParameter: U_Y=-1.0 must be > 0
+    >>> issubclass(InvalidParameter, ValueError)
+    True
+    """
 
 
 class NoConvergence(VepError, ArithmeticError):
-    """An iteration (root finding, series, quadrature) did not reach its tolerance."""
+    """An iteration (root finding, series, quadrature) did not reach its tolerance.
+
+    Examples
+    --------
+    >>> issubclass(NoConvergence, VepError), issubclass(NoConvergence, ArithmeticError)
+    (True, True)
+    """
 
 
 #: the most values (strains, times, stresses, amplitudes) one call evaluates: a larger request is refused
@@ -47,7 +74,13 @@ MAX_POINTS = 1_000_000
 
 def shown(value) -> str:
     """``value`` as the user wrote it, for a message: a string as typed (``'1e-400'``), a numpy scalar as
-    the Python number it holds (``0.0``, not ``np.float64(0.0)``), an mpf in its shortest decimal form."""
+    the Python number it holds (``0.0``, not ``np.float64(0.0)``), an mpf in its shortest decimal form.
+
+    Examples
+    --------
+    >>> shown("1e-400"), shown(0.1)
+    ("'1e-400'", '0.1')
+    """
     if isinstance(value, str):
         return repr(value)
     if isinstance(value, np.generic):
@@ -96,6 +129,15 @@ def check_real(name: str, value) -> float:
 
     Strings, Fractions and Decimals are checked exactly ("1e-400" is a finite non-zero number even
     though it rounds to the float 0.0); the float returned is their rounding.
+
+    Examples
+    --------
+    >>> check_real("mu", 2)
+    2.0
+    >>> check_real("mu", float("nan"))
+    Traceback (most recent call last):
+    ...
+    vep_exact.errors.InvalidParameter: mu=nan must be finite
     """
     x = _exact(name, value)
     if x is None:
@@ -108,6 +150,15 @@ def check_positive(name: str, value, *, allow_zero: bool = False) -> float:
 
     The sign of a string is read exactly (``check_positive("U_Y", "1e-400")`` passes and returns 0.0:
     a high-precision context reads the string itself).
+
+    Examples
+    --------
+    >>> check_positive("eta", 0, allow_zero=True)
+    0.0
+    >>> check_positive("eta", -1)
+    Traceback (most recent call last):
+    ...
+    vep_exact.errors.InvalidParameter: eta=-1 must be > 0
     """
     x = _exact(name, value)
     if x is None:
@@ -140,7 +191,17 @@ def check_range(name: str, value, lo=None, hi=None, *, lo_open=False, hi_open=Fa
 
 
 def check_int(name: str, value, lo=None, hi=None) -> int:
-    """Return ``int(value)``, or raise unless it is an integer (not a bool, not a float) in [lo, hi]."""
+    """Return ``int(value)``, or raise unless it is an integer (not a bool, not a float) in [lo, hi].
+
+    Examples
+    --------
+    >>> check_int("n", 3, 1, 10)
+    3
+    >>> check_int("n", 2.0, 1, 10)
+    Traceback (most recent call last):
+    ...
+    vep_exact.errors.InvalidParameter: n=2.0 must be an integer
+    """
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
         raise InvalidParameter(f"{name}={shown(value)} must be an integer")
     v = int(value)
@@ -152,7 +213,17 @@ def check_int(name: str, value, lo=None, hi=None) -> int:
 
 
 def check_count(name: str, n, limit: int = MAX_POINTS) -> int:
-    """Return ``n``, or raise when a request of ``n`` values exceeds ``limit`` (named in the message)."""
+    """Return ``n``, or raise when a request of ``n`` values exceeds ``limit`` (named in the message).
+
+    Examples
+    --------
+    >>> check_count("points", 5)
+    5
+    >>> check_count("points", 10**7)
+    Traceback (most recent call last):
+    ...
+    vep_exact.errors.InvalidParameter: points: 10000000 values requested, at most 1000000 per call (split the request into chunks)
+    """
     n = int(n)
     if n > limit:
         raise InvalidParameter(f"{name}: {n} values requested, at most {limit} per call "
@@ -162,7 +233,17 @@ def check_count(name: str, n, limit: int = MAX_POINTS) -> int:
 
 def check_size(name: str, values, limit: int = MAX_POINTS):
     """Return ``values`` unchanged, or raise when it holds more than ``limit`` numbers; checked before
-    any conversion, so an enormous request costs nothing."""
+    any conversion, so an enormous request costs nothing.
+
+    Examples
+    --------
+    >>> check_size("gamma", [1.0, 2.0])
+    [1.0, 2.0]
+    >>> check_size("gamma", [0.1] * 5, limit=3)
+    Traceback (most recent call last):
+    ...
+    vep_exact.errors.InvalidParameter: gamma: 5 values requested, at most 3 per call (split the request into chunks)
+    """
     if isinstance(values, (str, bytes)) or np.ndim(values) == 0:
         return values
     n = int(np.size(values)) if isinstance(values, np.ndarray) else _len(values)
@@ -182,6 +263,15 @@ def finite_float(text, label: str) -> float:
 
     ``label`` names the value where it was read (``"gamma='abc'"``, ``"sweep.csv: line 3, column 2: 'x'"``);
     the messages are ``"<label> is not a number"`` and ``"<label> must be finite"``.
+
+    Examples
+    --------
+    >>> finite_float("1e3", "--mu")
+    1000.0
+    >>> finite_float("abc", "--mu")
+    Traceback (most recent call last):
+    ...
+    vep_exact.errors.InvalidParameter: --mu is not a number
     """
     try:
         x = float(text)

@@ -214,7 +214,14 @@ def parse_formula(text, symbol=None):
 
 @dataclass(frozen=True)
 class CompiledFormula:
-    """A user's h: its text, the sympy expression in a real symbol U, and its compiled forms."""
+    """A user's h: its text, the sympy expression in a real symbol U, and its compiled forms.
+
+    Examples
+    --------
+    >>> c = compile_formula("U**2")
+    >>> isinstance(c, CompiledFormula), float(c.numpy_h(0.5))
+    (True, 0.25)
+    """
 
     text: str
     expr: object        # the sympy expression
@@ -224,7 +231,17 @@ class CompiledFormula:
 
 
 def compile_formula(formula) -> CompiledFormula:
-    """Parse (text) or check (a sympy expression in one symbol) a yield-function formula and compile it."""
+    """Parse (text) or check (a sympy expression in one symbol) a yield-function formula and compile it.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> c = compile_formula("Min(U**2, 1)")
+    >>> c.text, str(c.expr)
+    ('Min(U**2, 1)', 'Min(1, U**2)')
+    >>> c.numpy_h(np.array([0.5, 2.0])).tolist()
+    [0.25, 1.0]
+    """
     import sympy as sp
 
     from .symbolic_compile import mp_function, numpy_function

@@ -44,17 +44,37 @@ _FAMILIES = {
 
 
 def kinds() -> tuple:
-    """Every registered kind, in registry order."""
+    """Every registered kind, in registry order.
+
+    Examples
+    --------
+    >>> kinds()[:4]
+    ('heaviside', 'linear', 'power', 'sin2')
+    >>> "custom" in kinds()
+    True
+    """
     return tuple(_FAMILIES)
 
 
 def builtin_kinds() -> tuple:
-    """The kinds whose parameters are numbers (every kind but ``custom``, which takes a formula)."""
+    """The kinds whose parameters are numbers (every kind but ``custom``, which takes a formula).
+
+    Examples
+    --------
+    >>> builtin_kinds()
+    ('heaviside', 'linear', 'power', 'sin2')
+    """
     return tuple(k for k, (cls, _) in _FAMILIES.items() if "U_Y" in cls.parameters)
 
 
 def family(kind: str) -> type:
-    """The class of a registered kind."""
+    """The class of a registered kind.
+
+    Examples
+    --------
+    >>> family("power").__name__
+    'PowerLaw'
+    """
     try:
         return _FAMILIES[kind][0]
     except KeyError:
@@ -62,12 +82,24 @@ def family(kind: str) -> type:
 
 
 def parameters(kind: str) -> tuple:
-    """The constructor parameters of a kind, in order."""
+    """The constructor parameters of a kind, in order.
+
+    Examples
+    --------
+    >>> parameters("linear"), parameters("power")
+    (('U_Y', 'U_y'), ('U_Y', 'n'))
+    """
     return family(kind).parameters
 
 
 def defaults(kind: str) -> dict:
-    """Defaults of the parameters of a kind other than U_Y (e.g. ``{"n": 2.0}`` for ``power``)."""
+    """Defaults of the parameters of a kind other than U_Y (e.g. ``{"n": 2.0}`` for ``power``).
+
+    Examples
+    --------
+    >>> defaults("power")
+    {'n': 2.0}
+    """
     family(kind)
     return dict(_FAMILIES[kind][1])
 
@@ -96,6 +128,23 @@ def register(kind: str, cls: type, defaults: dict | None = None) -> None:
 
     ``cls`` is a subclass of :class:`YieldFunction` whose ``parameters`` name its constructor keywords;
     a kind already registered is refused.
+
+    Examples
+    --------
+    A new family: a subclass of a registered one with its own ``kind`` (removed
+    again at the end, so that the registry is left as it was):
+
+    >>> from vep_exact.families.power import PowerLaw
+    >>> class Cubic(PowerLaw):
+    ...     kind = "cubic"
+    >>> register("cubic", Cubic, {"n": 3.0})
+    >>> make("cubic", U_Y=1.0).n
+    3.0
+    >>> register("cubic", Cubic)
+    Traceback (most recent call last):
+    ...
+    vep_exact.errors.InvalidParameter: yield function kind='cubic' is already registered
+    >>> del _FAMILIES["cubic"]
     """
     if not (isinstance(cls, type) and issubclass(cls, YieldFunction)):
         raise InvalidParameter(f"cls={cls!r} must be a subclass of YieldFunction")

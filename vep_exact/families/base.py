@@ -62,7 +62,22 @@ __all__ = ["YieldFunction", "LoadingParametrisation", "GenericParametrisation"]
 
 
 class YieldFunction:
-    """Base class of every yield-function family: see the module docstring for the protocol."""
+    """Base class of every yield-function family: see the module docstring for the protocol.
+
+    Examples
+    --------
+    Every family answers the same questions; here the loading branch of
+    h = (U/U_Y)^2 from rest against its closed form U = U_Y tanh(eps/U_Y)
+    (paper, Table I):
+
+    >>> import math
+    >>> from vep_exact import PowerLaw
+    >>> yf = PowerLaw(U_Y=1.0, n=2)
+    >>> isinstance(yf, YieldFunction), yf.kind
+    (True, 'power')
+    >>> round(float(yf.loading(0.0, 3.0)), 12) == round(math.tanh(3.0), 12)
+    True
+    """
 
     #: short name used by the CLI, the fits and the registry
     kind = "abstract"

@@ -63,6 +63,18 @@ class Linear(YieldFunction):
     past U_Y as printed, so a state prepared above U_Y relaxes back to U_Y.
     Loading branch (eq. ``finite_Um``, corrected, see docs/errata.md):
     U = U_Y - (U_Y - v0) exp(-delta/(U_Y - U_y)) from v0 >= U_y.
+
+    Examples
+    --------
+    >>> yf = Linear(U_Y=1.0, U_y=0.5)
+    >>> [float(yf.h(u)) for u in (0.25, 0.75, 1.0)]       # 0 below U_y, then linear: 1 at U_Y
+    [0.0, 0.5, 1.0]
+
+    With U_y = 0, dU/deps = 1 - U/U_Y from rest: U = U_Y (1 - exp(-eps/U_Y)) while U < U_Y.
+
+    >>> import math
+    >>> abs(float(Linear(1.0, 0.0).loading(0.0, 2.0)) - (1 - math.exp(-2.0))) < 1e-15
+    True
     """
 
     U_Y: object = 1.0

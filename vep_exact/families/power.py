@@ -66,6 +66,18 @@ class PowerLaw(YieldFunction):
     moduli integrate too); inverted by safeguarded Newton (``ctx.findroot``)
     in s = log(1 - U/U_Y), in which it is well conditioned.
     h > 1 above U_Y, so a state prepared above U_Y relaxes back to U_Y.
+
+    Examples
+    --------
+    >>> yf = PowerLaw(U_Y=2.0, n=3)
+    >>> float(yf.h(1.0))                                  # (1/2)^3
+    0.125
+
+    For n = 2, dU/deps = 1 - (U/U_Y)^2: U = U_Y tanh(eps/U_Y) from rest (Table I).
+
+    >>> import math
+    >>> abs(float(PowerLaw(1.0, 2).loading(0.0, 3.0)) - math.tanh(3.0)) < 1e-15
+    True
     """
 
     U_Y: object = 1.0

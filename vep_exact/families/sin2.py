@@ -22,6 +22,18 @@ class Sin2(YieldFunction):
     parametrisation (see docs/errata.md).  Loading branch from v0:
     tan(k U) = tan(k v0) + k delta with k = pi/(2 U_Y), written as
     U = v0 + atan(k delta / (1 + T0 (T0 + k delta)))/k.
+
+    Examples
+    --------
+    >>> yf = Sin2(U_Y=1.0)
+    >>> round(float(yf.h(0.5)), 15), float(yf.h(2.0))       # sin^2(pi/4), saturated
+    (0.5, 1.0)
+
+    From rest dU/deps = cos^2(pi U/(2 U_Y)), so tan(pi U/(2 U_Y)) = pi eps/(2 U_Y):
+
+    >>> import math
+    >>> abs(float(yf.loading(0.0, 1.0)) - 2 / math.pi * math.atan(math.pi / 2)) < 1e-14
+    True
     """
 
     U_Y: object = 1.0
