@@ -117,6 +117,16 @@ def interpolated_moduli(yf, g, exact):
 
     ``exact(g)`` is the exact float64 computation with the same return values
     (``cycle_moduli._chunked_moduli`` bound to the yield function).
+
+    Examples
+    --------
+    Amplitudes below U_y stay elastic: G' = mu, no plastic loss, U_m = gamma,
+    without a call of ``exact``:
+
+    >>> from vep_exact import Linear
+    >>> g1, g2, errors, U_m, s_m = interpolated_moduli(Linear(1.0, 0.5), [0.1, 0.4], exact=None)
+    >>> g1.tolist(), g2.tolist(), U_m.tolist()
+    ([1.0, 1.0], [0.0, 0.0], [0.1, 0.4])
     """
     g = np.asarray(g, dtype=float)
     U_Y = float(yf.U_Y)

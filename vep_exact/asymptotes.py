@@ -123,6 +123,18 @@ def moduli_asymptotes(yield_function, dps=30):
     coefficients as sympy expressions in n and c0 (B_n by sympy's integration, an
     independent route to the Gamma-function form used here) are
     :func:`vep_exact.moduli_symbolic.small_amplitude_coefficients`.
+
+    Examples
+    --------
+    Abrupt yielding at large amplitude: G'/mu ~ (16/(3 pi)) (U_Y/gamma)^(3/2)
+    (the corrected coefficient, see docs/errata.md) and
+    G''/mu ~ (4/pi) (U_Y/gamma) - (4/pi) (U_Y/gamma)^2:
+
+    >>> import math
+    >>> from vep_exact import Heaviside
+    >>> a = moduli_asymptotes(Heaviside(1.0))["large"]
+    >>> abs(a["A"] - 16 / (3 * math.pi)) < 1e-15, abs(a["B"] + 4 / math.pi) < 1e-15
+    (True, True)
     """
     yf = _yield_function(yield_function)
     ctx = as_context(dps=int(dps))
@@ -148,7 +160,14 @@ def _coefficient_of_unit(kind, unit_items):
 
 
 def coefficient_of(kind, unit):
-    """C of a registered kind with the shape parameters ``unit`` (a dict) at U_Y = 1 (cached)."""
+    """C of a registered kind with the shape parameters ``unit`` (a dict) at U_Y = 1 (cached).
+
+    Examples
+    --------
+    >>> import math
+    >>> abs(coefficient_of("heaviside", {}) - 16 / (3 * math.pi)) < 1e-15
+    True
+    """
     return _coefficient_of_unit(kind, tuple(sorted(unit.items())))
 
 

@@ -274,6 +274,19 @@ class CreepResult:
         lim d(eps)/dt: (sigma - mu U_Y)/eta above yield, 0 where the flow stops.
     effective_viscosity : number
         sigma / long_time_rate (inf where the flow stops), paper's eta_eff.
+
+    Examples
+    --------
+    Abrupt yielding (mu = eta = U_Y = 1) at sigma = 1.3: U = 1.3 (1 - exp(-t))
+    reaches U_Y at t = -log(1 - 1/1.3), then the flow rate is 0.3:
+
+    >>> import math
+    >>> from vep_exact import Heaviside, Material
+    >>> r = creep(Material(1.0, 1.0, Heaviside(1.0)), 1.3, [0.5, 5.0])
+    >>> isinstance(r, CreepResult), abs(float(r.yield_time) + math.log(1 - 1 / 1.3)) < 1e-14
+    (True, True)
+    >>> round(float(r.strain_rate[1]), 14), round(float(r.long_time_rate), 14)
+    (0.3, 0.3)
     """
 
     times: np.ndarray
@@ -364,7 +377,15 @@ def yield_time(material: Material, sigma_app, U0=0, ctx=None, dps=None):
 
 
 def long_time_rate(material: Material, sigma_app, U0=0, ctx=None, dps=None):
-    """lim_{t->inf} d(eps)/dt under constant stress: (sigma - mu U_Y)/eta above yield, 0 below."""
+    """lim_{t->inf} d(eps)/dt under constant stress: (sigma - mu U_Y)/eta above yield, 0 below.
+
+    Examples
+    --------
+    >>> from vep_exact import Heaviside, Material
+    >>> m = Material(2.0, 4.0, Heaviside(0.5))          # yield stress mu U_Y = 1
+    >>> float(long_time_rate(m, 3.0)), float(long_time_rate(m, 0.8))   # (3 - 1)/4, stops below
+    (0.5, 0.0)
+    """
     _check_material(material)
     ctx = as_context(ctx, dps)
     _, info = creep_segments(material, _check_stress("sigma_app", sigma_app), check_real("U0", U0), ctx)

@@ -242,6 +242,14 @@ class PeriodicCycle:
     U_m : elastic-strain amplitude (eq. (C))
     path : Path of the up-leg then the down-leg, from t = -T/4 (eps = -gamma, U = -U_m)
     switch_times : times in [-T/4, 3T/4) of every joint (U = 0, U = +-U_y, reversals)
+
+    Examples
+    --------
+    >>> import math
+    >>> from vep_exact import Heaviside, Material
+    >>> cyc = periodic_cycle(Material(1.0, 0.1, Heaviside(1.0)), 2.0)
+    >>> float(cyc.U_m), round(float(cyc.period), 12) == round(2 * math.pi, 12)
+    (1.0, True)
     """
 
     material: object
@@ -341,6 +349,15 @@ def transient_cycles(material, gamma, n_half_cycles=20, ctx=None, *, dps=None):
     yield functions with h(U_m) < 1).
 
     Returns (amplitudes, contraction factor -(1 - h(U_m))).
+
+    Examples
+    --------
+    Abrupt yielding reaches its periodic state at the first turning point:
+
+    >>> from vep_exact import Heaviside, Material
+    >>> amps, factor = transient_cycles(Material(1.0, 0.0, Heaviside(1.0)), 2.0, 4)
+    >>> [float(a) for a in amps], abs(float(factor))
+    ([1.0, 1.0, 1.0, 1.0], 0.0)
     """
     from .stitch import strain_history, turning_states
 

@@ -175,6 +175,16 @@ class ModuliResult:
     ctx : the number context.
     method : "direct" (every amplitude computed exactly) or "interpolated" (the float64 sweep path of
         :mod:`vep_exact.amplitude_interpolant`; the errors then include the measured interpolation error).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from vep_exact import Heaviside, Material
+    >>> r = moduli(Material(1.0, 0.0, Heaviside(1.0)), [0.5, 2.0])
+    >>> r.storage.tolist(), r.U_m.tolist()            # elastic below U_Y; G' = mu/2 at 2 U_Y
+    ([1.0, 0.5], [0.5, 1.0])
+    >>> bool(np.all(r.error_estimate < 1e-13))
+    True
     """
 
     gamma: object
@@ -406,11 +416,33 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto") -> Modul
 
 
 def storage_modulus(material, gamma, omega=1, ctx=None, dps=None):
-    """G'(gamma): first-harmonic in-phase modulus (eq. ``G''integral``); see :func:`moduli`."""
+    """G'(gamma): first-harmonic in-phase modulus (eq. ``G''integral``); see :func:`moduli`.
+
+    Examples
+    --------
+    Abrupt yielding at gamma = 2 U_Y: G' = mu (x - sin x)/(2 pi) with
+    x = 4 asin(sqrt(U_Y/gamma)) = pi, so G' = mu/2:
+
+    >>> from vep_exact import Heaviside, Material
+    >>> round(float(storage_modulus(Material(1.0, 0.0, Heaviside(1.0)), 2.0)), 14)
+    0.5
+    """
     return moduli(material, gamma, omega, ctx, dps).storage
 
 
 def loss_modulus(material, gamma, omega=1, ctx=None, dps=None):
-    """G''(gamma, omega): first-harmonic out-of-phase modulus, eta*omega included (eq. ``G''integral``)."""
+    """G''(gamma, omega): first-harmonic out-of-phase modulus, eta*omega included (eq. ``G''integral``).
+
+    Examples
+    --------
+    Abrupt yielding: the parallelogram cycle dissipates 4 mu U_Y (gamma - U_Y)
+    per cycle, G'' = 4 mu U_Y (gamma - U_Y)/(pi gamma^2) + eta omega:
+
+    >>> import math
+    >>> from vep_exact import Heaviside, Material
+    >>> G2 = float(loss_modulus(Material(1.0, 0.5, Heaviside(1.0)), 2.0, omega=2.0))
+    >>> abs(G2 - (1 / math.pi + 0.5 * 2.0)) < 1e-14
+    True
+    """
     return moduli(material, gamma, omega, ctx, dps).loss
 

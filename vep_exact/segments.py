@@ -38,7 +38,13 @@ __all__ = ["Kind", "ELASTIC", "PLASTIC", "Segment", "Path"]
 
 
 class Kind(str, enum.Enum):
-    """The two kinds of piece of a strain leg."""
+    """The two kinds of piece of a strain leg.
+
+    Examples
+    --------
+    >>> [k.value for k in Kind]
+    ['elastic', 'plastic']
+    """
 
     ELASTIC = "elastic"
     PLASTIC = "plastic"
@@ -119,6 +125,13 @@ class Path:
         strictly increasing.
 
     Tie rule: :meth:`U_at_arc` at a breakpoint uses the later segment.
+
+    Examples
+    --------
+    >>> from vep_exact import Heaviside, strain_history
+    >>> path = strain_history(Heaviside(1.0), [0.0, 2.0, 0.5])
+    >>> isinstance(path, Path), [s.kind.value for s in path.segments]
+    (True, ['elastic', 'plastic', 'elastic', 'elastic'])
     """
 
     segments: tuple

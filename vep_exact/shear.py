@@ -100,6 +100,13 @@ class ShearResult:
 
     Attributes: ``strain``, ``U`` (elastic strain), ``stress`` (Pa) = mu U + eta*rate*sign(strain),
     ``ctx`` (the context the numbers belong to).
+
+    Examples
+    --------
+    >>> from vep_exact import Heaviside, Material
+    >>> r = imposed_shear(Material(1.0, 0.0, Heaviside(1.0)), [0.5, 2.0])
+    >>> r.U.tolist(), r.stress.tolist()                   # elastic, then held at U_Y
+    ([0.5, 1.0], [0.5, 1.0])
     """
 
     strain: np.ndarray
@@ -127,6 +134,19 @@ def imposed_shear(material: Material, strain, U0=0.0, rate=0.0, ctx=None, *, dps
     ``rate`` >= 0 is the magnitude of the strain rate along the leg (1/s); the
     viscous stress eta*rate takes the sign of the leg.  rate = 0 is the
     quasi-static limit (stress = mu U).
+
+    Examples
+    --------
+    h = (U/U_Y)^2 from rest: U = U_Y tanh(eps/U_Y) (Table I), stress mu U at zero rate.
+
+    >>> import numpy as np
+    >>> import math
+    >>> from vep_exact import Material, PowerLaw
+    >>> r = imposed_shear(Material(2.0, 0.5, PowerLaw(1.0, 2)), [0.5, 3.0])
+    >>> bool(np.allclose(r.U, np.tanh([0.5, 3.0]), rtol=1e-15, atol=0))
+    True
+    >>> bool(np.allclose(r.stress, 2.0 * np.tanh([0.5, 3.0]), rtol=1e-15, atol=0))
+    True
     """
     if not isinstance(material, Material):
         raise InvalidParameter(f"material={material!r} must be a Material")
@@ -145,6 +165,16 @@ def startup(material: Material, rate, times, U0=0.0, ctx=None, *, dps=None):
     """Start-up at constant strain rate: sigma(t) = mu U(rate t) + eta rate, from U(0) = U0.
 
     Returns (U, stress) arrays over ``times`` (s, >= 0).
+
+    Examples
+    --------
+    At the rate 2/s, sigma(t) = mu tanh(2 t/U_Y) U_Y + 2 eta for h = (U/U_Y)^2:
+
+    >>> import numpy as np
+    >>> from vep_exact import Material, PowerLaw
+    >>> U, stress = startup(Material(1.0, 0.5, PowerLaw(1.0, 2)), 2.0, [0.0, 1.5])
+    >>> bool(np.allclose(stress, [1.0, np.tanh(3.0) + 1.0], rtol=1e-15, atol=0))
+    True
     """
     ctx = as_context(ctx, dps)
     check_real("rate", rate)
@@ -165,6 +195,12 @@ def flow_curve(material: Material, rates, ctx=None, *, dps=None):
     (eq. ``eq-evol-u-smooth``); the stress of the plastic regime is bounded by
     mu U_Y while the viscous part grows linearly (crossover at Wi_M = U_Y).
     rate = 0 gives 0 (the flow curve is discontinuous there).
+
+    Examples
+    --------
+    >>> from vep_exact import Heaviside, Material
+    >>> flow_curve(Material(1.0, 0.5, Heaviside(1.0)), [-1.0, 2.0]).tolist()   # -1 - 0.5, 1 + 1
+    [-1.5, 2.0]
     """
     ctx = as_context(ctx, dps)
     g = _finite_array("rates", np.atleast_1d(rates) if not ctx.is_mp else rates, ctx)  # as in startup

@@ -61,6 +61,14 @@ def leg_segments(yield_function, eps_a, U_a, eps_b, ctx):
     piece's ``loading`` goes elastically up to U_y first), so no piece has
     zero length and U is continuous at every joint (equal end and start
     values).
+
+    Examples
+    --------
+    >>> from vep_exact import Heaviside
+    >>> from vep_exact.context import FLOAT64
+    >>> segs = leg_segments(Heaviside(1.0), 0.0, 0.0, 2.0, FLOAT64)
+    >>> [(s.kind.value, float(s.eps1), float(s.U1)) for s in segs]
+    [('elastic', 1.0, 1.0), ('plastic', 2.0, 1.0)]
     """
     yf = yield_function
     d = 1 if eps_b > eps_a else -1
@@ -115,6 +123,16 @@ def strain_history(yield_function, turning_points, U0=0, ctx=None, *, dps=None) 
     InvalidParameter
         No leg (fewer than two points), a zero-length leg, two successive legs
         in the same direction, a non-finite value.
+
+    Examples
+    --------
+    Abrupt yielding at U_Y = 1: elastic to eps = 1, plastic to 2, then an
+    elastic unloading of 1.5 ends at U = 1 - 1.5:
+
+    >>> from vep_exact import Heaviside
+    >>> path = strain_history(Heaviside(1.0), [0.0, 2.0, 0.5])
+    >>> [float(u) for u in turning_states(path)]
+    [0.0, 1.0, -0.5]
     """
     yf = _yf(yield_function)
     ctx = as_context(ctx, dps)
@@ -148,7 +166,14 @@ def strain_history(yield_function, turning_points, U0=0, ctx=None, *, dps=None) 
 
 
 def turning_states(path):
-    """U at each turning point of a Path built by :func:`strain_history` (start included)."""
+    """U at each turning point of a Path built by :func:`strain_history` (start included).
+
+    Examples
+    --------
+    >>> from vep_exact import Heaviside
+    >>> [float(u) for u in turning_states(strain_history(Heaviside(1.0), [0.0, 3.0, 1.0]))]
+    [0.0, 1.0, -1.0]
+    """
     out = [path.segments[0].U0]
     for a, b in zip(path.segments[:-1], path.segments[1:]):
         if a.direction != b.direction:
@@ -162,6 +187,13 @@ def evaluate(path, eps, leg=0):
 
     ``eps`` must lie between the leg's end points.  Tie rule at a switch: the
     later segment (U is continuous there).
+
+    Examples
+    --------
+    >>> from vep_exact import Heaviside
+    >>> path = strain_history(Heaviside(1.0), [0.0, 2.0, 0.5])
+    >>> float(evaluate(path, 1.5, leg=1))                 # U = 1 - (2 - 1.5) on the way back
+    0.5
     """
     tp = getattr(path, "turning_points", None)
     if tp is None:
@@ -184,6 +216,16 @@ def half_cycle_map(yield_function, gamma, U_start, ctx):
     """U at eps = +gamma after the up-leg from (eps = -gamma, U_start): the map whose fixed point is -U_m.
 
     (An equation of the cycle: the periodic state solves half_cycle_map(-U_m) = U_m.)
+
+    Examples
+    --------
+    Abrupt yielding, gamma = 2: from U = -1 at eps = -2 the up-leg unloads
+    elastically to U = 1 at eps = 0, then flows at U_Y: -U_m = -1 is the fixed point.
+
+    >>> from vep_exact import Heaviside
+    >>> from vep_exact.context import FLOAT64
+    >>> float(half_cycle_map(Heaviside(1.0), 2.0, -1.0, FLOAT64))
+    1.0
     """
     ctx = as_context(ctx)
     g = ctx.convert(gamma)
