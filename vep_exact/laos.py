@@ -51,6 +51,26 @@ class Harmonics:
     Attributes: ``n`` (odd orders), ``storage`` (G'_n), ``loss`` (G''_n),
     ``e`` and ``v`` (Chebyshev coefficients, v in Pa s), and the truncated-series
     LAOS measures ``G_M``, ``G_L``, ``eta_M``, ``eta_L``, ``S``, ``T``.
+
+    Examples
+    --------
+    Abrupt elasto-plastic cycle at gamma = 2 U_Y: G'_1 = mu/2, G''_1 = 4 mu U_Y (gamma - U_Y)/(pi gamma^2);
+    the harmonics against a plain FFT of the sampled exact cycle:
+
+    >>> import math
+    >>> import numpy as np
+    >>> from vep_exact import Heaviside, Material
+    >>> from vep_exact.waveform import fft_harmonics, waveform
+    >>> m = Material(1.0, 0.0, Heaviside(1.0))
+    >>> h = harmonics(m, 2.0, nmax=5)
+    >>> isinstance(h, Harmonics), h.n.tolist()
+    (True, [1, 3, 5])
+    >>> round(float(h.storage[0]), 12), bool(abs(h.loss[0] - 1 / math.pi) < 1e-14)
+    (0.5, True)
+    >>> w = waveform(m, 2.0, points_per_cycle=4096, analysis=False)
+    >>> k, Gp, Gpp = fft_harmonics(w.t, w.stress, 1.0, 2.0, n_max=5)
+    >>> bool(np.allclose(Gpp, h.loss, atol=1e-5)), bool(np.allclose(Gp, h.storage, atol=1e-5))
+    (True, True)
     """
 
     n: np.ndarray
@@ -146,6 +166,17 @@ def laos_measures(cycle_or_material, gamma=None, omega=1, ctx=None, dps=None):
 
     Returns a dict of numbers of the cycle's context.  T and S are NaN-free:
     eta'_L = 0 (eta = 0 and U_up(0) = 0) gives T = 0 by convention.
+
+    Examples
+    --------
+    Abrupt yielding at gamma = 2 U_Y: the cycle is elastic (slope mu) through
+    eps = 0 and held at mu U_Y at eps = gamma, so G'_M = mu, G'_L = mu U_Y/gamma,
+    S = (G'_L - G'_M)/G'_L = -1:
+
+    >>> from vep_exact import Heaviside, Material
+    >>> r = laos_measures(Material(1.0, 0.0, Heaviside(1.0)), 2.0)
+    >>> {k: round(float(v), 12) for k, v in r.items()}
+    {'G_M': 1.0, 'G_L': 0.5, 'eta_M': 0.0, 'eta_L': 0.5, 'S': -1.0, 'T': 1.0}
     """
     c = _cycle(cycle_or_material, gamma, omega, ctx, dps)
     ctx = c.ctx
@@ -172,7 +203,16 @@ def laos_measures(cycle_or_material, gamma=None, omega=1, ctx=None, dps=None):
 
 
 def lissajous(cycle_or_material, gamma=None, omega=1, points=256, ctx=None, dps=None):
-    """Lissajous-Bowditch curves over one period: arrays (strain, rate, stress) at ``points`` times."""
+    """Lissajous-Bowditch curves over one period: arrays (strain, rate, stress) at ``points`` times.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from vep_exact import Heaviside, Material
+    >>> strain, rate, stress = lissajous(Material(1.0, 0.0, Heaviside(1.0)), 2.0, points=4)
+    >>> np.round(strain, 12).tolist(), np.round(stress, 12).tolist()  # t = 0, T/4, T/2, 3T/4
+    ([0.0, 2.0, 0.0, -2.0], [1.0, 1.0, -1.0, -1.0])
+    """
     c = _cycle(cycle_or_material, gamma, omega, ctx, dps)
     n = int(points)
     if n < 2:
@@ -192,6 +232,15 @@ def plot_lissajous(cycle_or_material, filename, gamma=None, omega=1, points=512)
     matplotlib (optional dependency ``plot``) is imported here; the plot is drawn on a
     :class:`matplotlib.figure.Figure` of its own (:func:`vep_exact.plotting.new_figure`): no pyplot,
     no change of the global backend.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from vep_exact import Material, PowerLaw
+    >>> path = os.path.join(tempfile.mkdtemp(), "lissajous.png")
+    >>> fig = plot_lissajous(Material(1.0, 0.1, PowerLaw(1.0, 2)), path, gamma=1.5, points=64)
+    >>> os.path.getsize(path) > 0
+    True
     """
     from .plotting import new_figure
 
@@ -215,6 +264,17 @@ def srfs(material, rate_amplitude, omegas, ctx=None, dps=None):
     For each omega, gamma = gamma0_dot/omega; returns a dict of arrays
     ``omega``, ``gamma``, ``storage``, ``loss``, ``rescaled_omega`` =
     omega/(gamma0_dot/U_Y) = U_Y/gamma (the paper's rescaling, Fig. Rouyer inset).
+
+    Examples
+    --------
+    At the fixed rate amplitude 2: omega = 1 is gamma = 2 (G' = mu/2 for abrupt
+    yielding), omega = 4 is gamma = 0.5 (elastic):
+
+    >>> import numpy as np
+    >>> from vep_exact import Heaviside, Material
+    >>> r = srfs(Material(1.0, 0.0, Heaviside(1.0)), 2.0, [1.0, 4.0])
+    >>> r["gamma"].tolist(), np.round(r["storage"], 12).tolist(), r["rescaled_omega"].tolist()
+    ([2.0, 0.5], [0.5, 1.0], [0.5, 2.0])
     """
     check_positive("rate_amplitude", rate_amplitude)
     om = np.atleast_1d(np.asarray(omegas, dtype=float))

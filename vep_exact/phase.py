@@ -27,7 +27,17 @@ __all__ = ["PhaseTrajectory", "phase_trajectory", "weissenberg", "crossover_line
 
 @dataclass(frozen=True)
 class PhaseTrajectory:
-    """Points (strain_rate, U) of a scene, with Wi_M = eta rate / mu at each point."""
+    """Points (strain_rate, U) of a scene, with Wi_M = eta rate / mu at each point.
+
+    Examples
+    --------
+    >>> from vep_exact import Heaviside, Material
+    >>> from vep_exact.creep import creep
+    >>> m = Material(1.0, 1.0, Heaviside(1.0))
+    >>> tr = phase_trajectory(m, creep(m, 1.5, [0.0, 3.0]))
+    >>> isinstance(tr, PhaseTrajectory), tr.U.tolist(), tr.Wi.tolist()   # rate (1.5 - 1)/1 once yielded
+    (True, [0.0, 1.0], [1.5, 0.5])
+    """
 
     strain_rate: np.ndarray
     U: np.ndarray
@@ -85,6 +95,13 @@ def crossover_lines(material: Material, rates=None, num=200):
     ``U_elastic_fluid``: U = eta rate / mu (Wi_M = U);
     ``rate_plastic_fluid``: the rate mu U_Y / eta where Wi_M = U_Y (inf if eta = 0);
     ``U_Y``, ``U_y``: the elastic/plastic thresholds.
+
+    Examples
+    --------
+    >>> from vep_exact import Heaviside, Material
+    >>> lines = crossover_lines(Material(1.0, 2.0, Heaviside(0.5)), rates=[1.0])
+    >>> lines["U_elastic_fluid"].tolist(), lines["rate_plastic_fluid"]     # eta rate/mu, mu U_Y/eta
+    ([2.0], 0.25)
     """
     if not isinstance(material, Material):
         raise InvalidParameter(f"material={material!r} must be a Material")
@@ -102,7 +119,20 @@ def crossover_lines(material: Material, rates=None, num=200):
 
 
 def plot_phase(material: Material, *results, ax=None, labels=None):
-    """Plot trajectories and the crossover lines with matplotlib (imported here); returns the axes."""
+    """Plot trajectories and the crossover lines with matplotlib (imported here); returns the axes.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from vep_exact import Heaviside, Material
+    >>> from vep_exact.creep import creep
+    >>> from vep_exact.plotting import new_figure
+    >>> m = Material(1.0, 1.0, Heaviside(1.0))
+    >>> fig, axes = new_figure()
+    >>> ax = plot_phase(m, creep(m, 1.5, np.linspace(0, 3, 50)), ax=axes[0, 0], labels=["creep"])
+    >>> ax is axes[0, 0]
+    True
+    """
     try:
         import matplotlib.pyplot as plt
     except ImportError as exc:  # pragma: no cover - depends on the installation

@@ -38,6 +38,13 @@ class StepInfo:
 
     ``yield_time`` / ``onset_time``: absolute times at which |U| reaches U_Y /
     plastic flow starts during the step (None if not within the step).
+
+    Examples
+    --------
+    >>> from vep_exact import Heaviside, Material
+    >>> step = recovery(Material(1.0, 1.0, Heaviside(1.0)), 0.5, 1.0, [2.0]).steps[0]
+    >>> isinstance(step, StepInfo), float(step.t_start), float(step.t_end), float(step.sigma)
+    (True, 0.0, 1.0, 0.5)
     """
 
     t_start: object
@@ -57,6 +64,13 @@ class StressHistoryResult:
     at t = 0) are arrays; ``steps`` lists :class:`StepInfo` (including the
     zero-stress intervals before the first step and in gaps); ``yield_time`` is
     the first time |U| reaches U_Y (None if never).
+
+    Examples
+    --------
+    >>> from vep_exact import Heaviside, Material
+    >>> r = recovery(Material(1.0, 1.0, Heaviside(1.0)), 0.5, 1.0, [0.5, 2.0])
+    >>> isinstance(r, StressHistoryResult), r.stress.tolist(), len(r.steps)
+    (True, [0.5, 0.0], 2)
     """
 
     times: np.ndarray
@@ -202,6 +216,19 @@ def recovery(material, sigma_app, t_load, times, U0=0, ctx=None, dps=None) -> St
     >>> r = recovery(Material(1.0, 1.0, Heaviside(1.0)), 2.0, 5.0, [100.0])
     >>> float(r.U[0]) < 1e-40                        # U relaxes to 0 ...
     True
+
+    Examples
+    --------
+    Below yield (mu = eta = U_Y = 1, sigma = 0.5 for 1 s): U = 0.5 (1 - exp(-t)),
+    then the elastic strain relaxes as exp(-(t - 1)):
+
+    >>> import math
+    >>> import numpy as np
+    >>> from vep_exact import Heaviside, Material
+    >>> r = recovery(Material(1.0, 1.0, Heaviside(1.0)), 0.5, 1.0, [0.5, 2.0])
+    >>> U_load = 0.5 * (1 - math.exp(-1.0))
+    >>> bool(np.allclose(r.U, [0.5 * (1 - math.exp(-0.5)), U_load * math.exp(-1.0)], rtol=1e-14, atol=0))
+    True
     """
     t_load_f = check_real("t_load", t_load)
     if t_load_f <= 0:
@@ -223,6 +250,16 @@ class StressOscillationResult:
         sigma0 (J' sin(omega t) - J'' cos(omega t)) + higher harmonics (1/Pa).
     G1, G2 : the moduli G' + i G'' = 1/(J' - i J'').
     strain_offset : mean strain of the cycle.
+
+    Examples
+    --------
+    Below yield the material is a Kelvin-Voigt solid: G' + i G'' = mu + i eta omega,
+    J' - i J'' = 1/(G' + i G''):
+
+    >>> from vep_exact import Heaviside, Material
+    >>> r = stress_oscillation(Material(1.0, 1.0, Heaviside(1.0)), 0.5, 1.0)
+    >>> [round(float(x), 12) for x in (r.G1, r.G2, r.J1, r.J2)]
+    [1.0, 1.0, 0.5, 0.5]
     """
 
     sigma0: object

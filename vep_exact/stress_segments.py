@@ -52,6 +52,13 @@ class Segment:
     they are known (None otherwise); ``rate_inf`` is the strain rate as
     t -> inf (meaningful on the last segment of a constant stress).
     ``kind`` is one of :data:`KINDS`.
+
+    Examples
+    --------
+    >>> from vep_exact.context import FLOAT64
+    >>> seg = stationary_segment(FLOAT64, 0.0, 0.3)
+    >>> isinstance(seg, Segment), seg.kind, is_inf(seg.t1)
+    (True, 'stationary', True)
     """
 
     kind: str
@@ -70,7 +77,14 @@ class Segment:
 
 # ----------------------------------------------------------------------------- small helpers
 def is_inf(x):
-    """Whether x (a float, an mpf or a 0-d array) is infinite."""
+    """Whether x (a float, an mpf or a 0-d array) is infinite.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> is_inf(float("inf")), is_inf(np.array(1.0))
+    (True, False)
+    """
     try:
         return math.isinf(float(x))
     except (TypeError, ValueError, OverflowError):
@@ -78,7 +92,15 @@ def is_inf(x):
 
 
 def scalar(x):
-    """A 0-d array as a scalar."""
+    """A 0-d array as a scalar.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> x = scalar(np.array(2.5))
+    >>> np.ndim(x), float(x)
+    (0, 2.5)
+    """
     return x[()] if isinstance(x, np.ndarray) and x.ndim == 0 else x
 
 
@@ -100,6 +122,12 @@ def stress_difference(ctx, sigma, mu, X):
     float64: error-free product (Dekker); mp: the parameters are read and
     combined at extra precision.  This is the quantity that cancels at the yield
     threshold (sigma close to mu U_Y).
+
+    Examples
+    --------
+    >>> from vep_exact.context import FLOAT64
+    >>> float(stress_difference(FLOAT64, 1.0, 2.0, 0.25))
+    0.5
     """
     if ctx.is_mp:  # mp can simply carry more bits; float64 needs the error-free product instead
         m = ctx.mp
@@ -120,6 +148,19 @@ def elastic_segment(ctx, kind, t0, u_s, P, d, mu, eta, dur, u_end, sp):
     The first form is used near the start (tau/lambda < log 2), the second
     further on, so that U keeps its relative accuracy both near U_s and near
     the asymptote s (e.g. recovery towards s = 0).
+
+    Examples
+    --------
+    Creep below yield from U = 0 towards s = sigma/mu = 0.5 (mu = eta = 1):
+    U = 0.5 (1 - exp(-t)).
+
+    >>> import math
+    >>> import numpy as np
+    >>> from vep_exact.context import FLOAT64
+    >>> seg = elastic_segment(FLOAT64, "elastic", 0.0, 0.0, 0.5, 1, 1.0, 1.0, FLOAT64.inf, None, 0.5)
+    >>> U, rate, strain = seg.evaluate(np.array([1.0]))
+    >>> bool(abs(U[0] - 0.5 * (1 - math.exp(-1.0))) < 1e-16), bool(abs(rate[0] - 0.5 * math.exp(-1.0)) < 1e-16)
+    (True, True)
     """
     ln2 = ctx.log(2)
 
@@ -138,7 +179,17 @@ def elastic_segment(ctx, kind, t0, u_s, P, d, mu, eta, dur, u_end, sp):
 
 
 def flow_segment(ctx, t0, u_v, excess, d, eta):
-    """U stays at u_v (h = 1 there): constant strain rate excess/eta (excess = |sigma - mu U|)."""
+    """U stays at u_v (h = 1 there): constant strain rate excess/eta (excess = |sigma - mu U|).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from vep_exact.context import FLOAT64
+    >>> seg = flow_segment(FLOAT64, 0.0, 1.0, 0.5, 1, 2.0)      # U held at 1, rate 0.5/2
+    >>> U, rate, strain = evaluate_segments([seg], np.array([4.0]), FLOAT64)
+    >>> float(U[0]), float(rate[0]), float(strain[0])
+    (1.0, 0.25, 1.0)
+    """
     rate = d * excess / eta
 
     def evaluate(t):
@@ -149,7 +200,16 @@ def flow_segment(ctx, t0, u_v, excess, d, eta):
 
 
 def stationary_segment(ctx, t0, U0):
-    """sigma = mu U0: nothing moves."""
+    """sigma = mu U0: nothing moves.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from vep_exact.context import FLOAT64
+    >>> U, rate, strain = evaluate_segments([stationary_segment(FLOAT64, 0.0, 0.3)], np.array([0.0, 5.0]), FLOAT64)
+    >>> U.tolist(), rate.tolist()
+    ([0.3, 0.3], [0.0, 0.0])
+    """
     def evaluate(t):
         tau = ctx.array(t) - t0
         return U0 + 0 * tau, 0 * tau, 0 * tau
@@ -158,7 +218,17 @@ def stationary_segment(ctx, t0, U0):
 
 
 def evaluate_segments(segments, times, ctx, strain0=0):
-    """U, strain rate and strain at ``times`` along a chain of segments (each on [t0, t1))."""
+    """U, strain rate and strain at ``times`` along a chain of segments (each on [t0, t1)).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from vep_exact.context import FLOAT64
+    >>> segs = [flow_segment(FLOAT64, 0.0, 1.0, 0.5, 1, 1.0)]
+    >>> U, rate, strain = evaluate_segments(segs, np.array([0.0, 2.0]), FLOAT64, strain0=0.1)
+    >>> rate.tolist(), strain.tolist()
+    ([0.5, 0.5], [0.1, 1.1])
+    """
     times = ctx.array(times)
     U = ctx.zeros_like(times)
     rate = ctx.zeros_like(times)
@@ -199,6 +269,15 @@ class LoadingFrame:
     t = lambda int_{v0}^{u} dU / ((s - U)(1 - h(U))) (paper, section "Creep
     under constant applied stress"): ``segment`` wraps the family's solution
     (w, Delta = w0 - w, strain increment) at the times t into a :class:`Segment`.
+
+    Examples
+    --------
+    Above yield (s = 1.5 > U_Y = 1) the asymptote is U_Y and the excess g = s - U_Y:
+
+    >>> from vep_exact.context import FLOAT64
+    >>> fr = LoadingFrame(FLOAT64, 1, 0.0, 1.0, 1.0, 1.5, 1.0, 0.5, 0.0, 1.0)
+    >>> fr.above, fr.A, fr.g, fr.tau([2.0]).tolist()
+    (True, 1.0, 0.5, [2.0])
     """
 
     __slots__ = ("ctx", "d", "t0", "mu", "eta", "sp", "Y", "v0", "w0", "above", "g", "c1", "c2", "A")
@@ -261,6 +340,17 @@ class SineStress:
     U = U_p(t) + (U_a - U_p(t_a)) exp(-(t - t_a)/lambda) with
     U_p = s0 (sin(w t) - w lambda cos(w t)) / (1 + w^2 lambda^2).
     ``T2`` is the half period pi/w.
+
+    Examples
+    --------
+    The periodic solution of lambda U' + U = s0 sin(w t) is
+    s0 (sin(w t) - lambda w cos(w t))/(1 + (lambda w)^2):
+
+    >>> import math
+    >>> from vep_exact.context import FLOAT64
+    >>> ss = SineStress(FLOAT64, 1.0, 1.0, 1.0)
+    >>> round(float(ss.particular(0.0)), 15), round(float(ss.s(math.pi / 2)), 15)
+    (-0.5, 1.0)
     """
 
     __slots__ = ("ctx", "s0", "w", "lam", "T2", "_wl", "_den")
