@@ -40,7 +40,17 @@ def _is_mp(ctx):
 
 
 def check_digits(digits, what="--digits"):
-    """``digits`` (significant digits of printed numbers) as an int between 1 and 10000, or None."""
+    """``digits`` (significant digits of printed numbers) as an int between 1 and 10000, or None.
+
+    Examples
+    --------
+    >>> check_digits(None), check_digits("8")
+    (None, 8)
+    >>> check_digits(0)
+    Traceback (most recent call last):
+    ...
+    vep_exact.errors.InvalidParameter: --digits=0 must be an integer between 1 and 10000
+    """
     if digits is None:
         return None
     try:
@@ -111,6 +121,12 @@ def json_value(x, ctx, digits=None):
     (``digits``: rounded as :func:`format_number`).
 
     ``None``, strings and booleans are returned unchanged.
+
+    Examples
+    --------
+    >>> from vep_exact.context import FLOAT64, mp
+    >>> json_value(0.1, FLOAT64), json_value(mp(20).mpf(1) / 3, mp(20))
+    (0.1, '0.33333333333333333333')
     """
     s = format_number(x, ctx, digits)
     if isinstance(s, str) and not _is_mp(ctx) and s not in ("inf", "-inf") and not isinstance(x, str):
@@ -119,14 +135,29 @@ def json_value(x, ctx, digits=None):
 
 
 def write_json(doc, stream=None):
-    """Write a JSON document (indent 1) and a final newline."""
+    """Write a JSON document (indent 1) and a final newline.
+
+    Examples
+    --------
+    >>> write_json({"mu": 1.0})
+    {
+     "mu": 1.0
+    }
+    """
     stream = stream or sys.stdout
     json.dump(doc, stream, indent=1)
     stream.write("\n")
 
 
 def write_comments(pairs, stream=None, *, prefix="# ", sep="="):
-    """Write one ``<prefix>key<sep>value`` line per (key, text) pair."""
+    """Write one ``<prefix>key<sep>value`` line per (key, text) pair.
+
+    Examples
+    --------
+    >>> write_comments([("mu", "1.0"), ("eta", "2")])
+    # mu=1.0
+    # eta=2
+    """
     stream = stream or sys.stdout
     for key, text in pairs:
         stream.write(f"{prefix}{key}{sep}{text}\n")
@@ -149,6 +180,13 @@ def write_records(records, ctx, *, columns=None, fmt="table", stream=None, units
         (:func:`units_comment`), a second header line of bracketed units in the table.
     digits : int, optional
         Significant digits of every printed number (default: all, :func:`format_number`).
+
+    Examples
+    --------
+    >>> from vep_exact.context import FLOAT64
+    >>> write_records([{"gamma": 0.1, "G": 2.5}], FLOAT64, fmt="csv")
+    gamma,G
+    0.1,2.5
     """
     stream = stream or sys.stdout
     if fmt == "json":

@@ -606,6 +606,14 @@ def generate(out_dir=DEFAULT_OUT, *, quick=False, formats=("png", "pdf"), dpi=15
     -------
     dict
         stem -> list of the paths written (CSV first), plus ``"index"`` -> [README.md path].
+
+    Examples
+    --------
+    >>> import os
+    >>> import tempfile
+    >>> written = generate(tempfile.mkdtemp(), quick=True, formats=("png",), figures=["fig3_cycles"], dpi=40)
+    >>> {k: [os.path.basename(p) for p in v] for k, v in written.items()}
+    {'fig3_cycles': ['fig3_cycles.csv', 'fig3_cycles.png'], 'index': ['README.md']}
     """
     from .errors import InvalidParameter
     from .outputs import check_formats, make_output_dir, write_text

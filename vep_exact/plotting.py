@@ -36,12 +36,24 @@ COLOURS = ["#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#0
 
 
 def asymptote_style():
-    """Line properties of a drawn asymptote (thin, grey, behind the curves)."""
+    """Line properties of a drawn asymptote (thin, grey, behind the curves).
+
+    Examples
+    --------
+    >>> asymptote_style()["ls"]
+    '-.'
+    """
     return dict(color="0.55", lw=0.9, ls="-.", zorder=1)
 
 
 def require_matplotlib():
-    """Import matplotlib (raising InvalidParameter with an install hint if missing); return the module."""
+    """Import matplotlib (raising InvalidParameter with an install hint if missing); return the module.
+
+    Examples
+    --------
+    >>> require_matplotlib().__name__
+    'matplotlib'
+    """
     try:
         import matplotlib
     except ImportError as exc:  # pragma: no cover - depends on the installation
@@ -71,6 +83,15 @@ def save_figure(fig, out_dir, stem, formats=("png", "pdf"), dpi=150):
     PNG goes through Agg (``dpi`` dots per inch); PDF is vector output.  The formats are checked
     before the first file is written, and each file is written atomically
     (:func:`vep_exact.outputs.atomic_file`): an interruption leaves no truncated figure.
+
+    Examples
+    --------
+    >>> import os
+    >>> import tempfile
+    >>> fig, axes = new_figure()
+    >>> paths = save_figure(fig, tempfile.mkdtemp(), "empty", formats=("png", "svg"), dpi=50)
+    >>> [os.path.basename(p) for p in paths]
+    ['empty.png', 'empty.svg']
     """
     formats = check_formats(formats, "format")
     paths = []
@@ -82,7 +103,17 @@ def save_figure(fig, out_dir, stem, formats=("png", "pdf"), dpi=150):
 
 
 def save_figure_file(fig, path, fmt=None, dpi=150):
-    """Write ``fig`` to the file ``path`` atomically, in ``fmt`` (default: the suffix of ``path``)."""
+    """Write ``fig`` to the file ``path`` atomically, in ``fmt`` (default: the suffix of ``path``).
+
+    Examples
+    --------
+    >>> import os
+    >>> import tempfile
+    >>> fig, axes = new_figure()
+    >>> path = save_figure_file(fig, os.path.join(tempfile.mkdtemp(), "empty.pdf"))
+    >>> open(path, "rb").read(5)
+    b'%PDF-'
+    """
     fmt = check_formats([fmt if fmt is not None else os.path.splitext(path)[1]], "format")[0]
     kw = {"dpi": dpi} if fmt == "png" else {}
     if fmt == "pdf":
@@ -95,7 +126,19 @@ def save_figure_file(fig, path, fmt=None, dpi=150):
 def write_csv(path, columns, rows, units=None):
     """Write ``rows`` (dicts) to ``path`` atomically; floats are written with repr (shortest round
     trip, :func:`vep_exact.formatting.format_number`).  ``units`` ({column: unit}) adds a first
-    comment line ``# units: column=unit,...`` (:func:`vep_exact.formatting.units_comment`)."""
+    comment line ``# units: column=unit,...`` (:func:`vep_exact.formatting.units_comment`).
+
+    Examples
+    --------
+    >>> import os
+    >>> import tempfile
+    >>> path = write_csv(os.path.join(tempfile.mkdtemp(), "t.csv"), ["t", "x"], [{"t": 0.1, "x": 2}],
+    ...                  units={"t": "s", "x": "1"})
+    >>> print(open(path).read(), end="")
+    # units: t=s,x=1
+    t,x
+    0.1,2
+    """
     from .formatting import format_number, units_comment
 
     with atomic_file(path, "w", newline="") as fh:
@@ -116,7 +159,14 @@ def write_csv(path, columns, rows, units=None):
 
 def lissajous_figure(strain, rate, stress, title=None):
     """The elastic (stress against strain) and viscous (stress against strain rate) Lissajous-Bowditch
-    curves of one period, closed, on a new Figure with ``title`` above both panels."""
+    curves of one period, closed, on a new Figure with ``title`` above both panels.
+
+    Examples
+    --------
+    >>> fig = lissajous_figure([0, 1, 0, -1], [1, 0, -1, 0], [0.5, 1, -0.5, -1], title="four points")
+    >>> len(fig.axes)
+    2
+    """
     import numpy as np
 
     e, r, s = (np.asarray(v, dtype=float) for v in (strain, rate, stress))

@@ -101,6 +101,16 @@ class Sweep:
         Where the data came from (file name or ``"<text>"``), for messages.
     lines : ndarray of int
         1-based line number of each point in the source.
+
+    Examples
+    --------
+    >>> s = Sweep([0.1, 0.01], [50.0, 100.0], [10.0, 5.0])
+    >>> len(s), s.sorted().gamma.tolist(), s.omega_or(2.0).tolist()
+    (2, [0.01, 0.1], [2.0, 2.0])
+    >>> Sweep([0.1], [-1.0], [1.0])
+    Traceback (most recent call last):
+    ...
+    vep_exact.errors.InvalidParameter: Gp must be > 0 (first offending index 0)
     """
 
     gamma: np.ndarray
@@ -255,6 +265,17 @@ def read_sweep(path, columns=None, strain_unit=None, frequency_unit=None, delimi
     Returns
     -------
     Sweep
+
+    Examples
+    --------
+    >>> import os
+    >>> import tempfile
+    >>> path = os.path.join(tempfile.mkdtemp(), "sweep.csv")
+    >>> with open(path, "w") as fh:
+    ...     _ = fh.write("strain (%),G' (Pa),G'' (Pa)\\n1,100,5\\n10,50,10\\n")
+    >>> s = read_sweep(path)
+    >>> s.gamma.tolist(), s.Gp.tolist()                     # percent read as absolute strain
+    ([0.01, 0.1], [100.0, 50.0])
     """
     p = os.fspath(path)
     try:
@@ -278,7 +299,14 @@ def read_sweep(path, columns=None, strain_unit=None, frequency_unit=None, delimi
 
 
 def read_sweep_text(text, columns=None, strain_unit=None, frequency_unit=None, delimiter=None, source="<text>"):
-    """Read an amplitude sweep from a string (same rules as :func:`read_sweep`)."""
+    """Read an amplitude sweep from a string (same rules as :func:`read_sweep`).
+
+    Examples
+    --------
+    >>> s = read_sweep_text("gamma,storage_modulus,loss_modulus\\n0.01,100,5\\n0.1,50,10\\n")
+    >>> s.gamma.tolist(), s.Gpp.tolist()
+    ([0.01, 0.1], [5.0, 10.0])
+    """
     if strain_unit not in (None, "abs", "percent"):
         raise InvalidParameter(f"strain_unit={strain_unit!r} must be 'abs' or 'percent'")
     if frequency_unit not in (None, "rad/s", "Hz", "hz"):
@@ -407,6 +435,18 @@ def write_sweep(path_or_stream, sweep, strain_unit="abs", comment=None):
 
     ``strain_unit="percent"`` writes the strain in percent under the header ``strain (%)``.
     Numbers are written with ``repr`` (round-trip exact, :func:`vep_exact.formatting.format_number`).
+
+    Examples
+    --------
+    >>> import io
+    >>> buf = io.StringIO()
+    >>> write_sweep(buf, Sweep([0.01, 0.1], [100.0, 50.0], [5.0, 10.0]))
+    >>> print(buf.getvalue(), end="")
+    strain,G',G''
+    0.01,100.0,5.0
+    0.1,50.0,10.0
+    >>> read_sweep_text(buf.getvalue()).Gp.tolist()
+    [100.0, 50.0]
     """
     from .formatting import format_number
 

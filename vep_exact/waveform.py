@@ -69,6 +69,20 @@ class Waveform:
         and the exact LAOS measures ``G_M``, ``G_L``, ``eta_M``, ``eta_L``, ``S``, ``T``
         (:func:`vep_exact.laos.laos_measures`).
     ctx : context
+
+    Examples
+    --------
+    Abrupt yielding at gamma = 2 U_Y, 8 samples per cycle: at t = 3T/8 the
+    strain 2 sin(3 pi/4) = sqrt(2) lies on the down-leg from (2, U_Y), so
+    U = 1 - (2 - sqrt(2)):
+
+    >>> import math
+    >>> from vep_exact import Heaviside, Material
+    >>> w = waveform(Material(1.0, 0.0, Heaviside(1.0)), 2.0, points_per_cycle=8)
+    >>> isinstance(w, Waveform), bool(abs(w.stress[3] - (math.sqrt(2) - 1)) < 1e-15)
+    (True, True)
+    >>> print(w.laos_text().splitlines()[0])
+    omega=1.0;gamma=2.0;mu=1.0;eta=0.0;U_Y=1.0;yield=heaviside;
     """
 
     material: object
@@ -213,6 +227,17 @@ def waveform(material, gamma, omega=1, points_per_cycle=256, cycles=1, *, n_harm
     Returns
     -------
     Waveform
+
+    Examples
+    --------
+    >>> import math
+    >>> import numpy as np
+    >>> from vep_exact import Heaviside, Material
+    >>> w = waveform(Material(1.0, 0.0, Heaviside(1.0)), 2.0, points_per_cycle=8)
+    >>> float(w.storage), bool(abs(w.loss - 1 / math.pi) < 1e-15)        # mu/2 and 4 mu U_Y (gamma - U_Y)/(pi gamma^2)
+    (0.5, True)
+    >>> len(w.t), np.round(w.stress[:3], 12).tolist()
+    (8, [1.0, 1.0, 1.0])
     """
     from .context import as_context
     from .errors import check_positive
@@ -282,6 +307,16 @@ def fft_harmonics(t, stress, omega, gamma, n_max=15):
     The samples must cover an integer number of periods at equal spacing.
     Returns (k, Gp_k, Gpp_k) with sigma ~ gamma sum_k [G'_k sin(k w t) + G''_k cos(k w t)],
     k = 1, 3, ..., n_max.
+
+    Examples
+    --------
+    A pure sine stress 3 sin(t) + 2 cos(t) under gamma = 1: G'_1 = 3, G''_1 = 2:
+
+    >>> import numpy as np
+    >>> t = np.arange(64) * 2 * np.pi / 64
+    >>> k, Gp, Gpp = fft_harmonics(t, 3 * np.sin(t) + 2 * np.cos(t), 1.0, 1.0, n_max=3)
+    >>> k.tolist(), np.round(Gp, 12).tolist(), np.round(Gpp, 12).tolist()
+    ([1, 3], [3.0, 0.0], [2.0, 0.0])
     """
     from .errors import check_positive
 
@@ -367,6 +402,19 @@ def read_laos(path):
 
     The numeric parameters of the header line (omega, gamma, mu, eta, U_Y, U_y, n) must be finite numbers
     in their range, every data line three finite numbers, and the file must hold at least one data line.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import os
+    >>> import tempfile
+    >>> from vep_exact import Heaviside, Material
+    >>> w = waveform(Material(1.0, 0.0, Heaviside(1.0)), 2.0, points_per_cycle=8)
+    >>> path = os.path.join(tempfile.mkdtemp(), "w.laos")
+    >>> w.write(path, format="laos")
+    >>> params, t, strain, stress = read_laos(path)
+    >>> params["gamma"], params["yield"], bool(np.array_equal(stress, w.stress))
+    (2.0, 'heaviside', True)
     """
     p, lines = _read_text_lines(path)
     if not lines:
@@ -398,7 +446,21 @@ def read_laos(path):
 
 
 def read_waveform_csv(path):
-    """Read a waveform CSV written by :meth:`Waveform.write`: (metadata dict, t, strain, stress)."""
+    """Read a waveform CSV written by :meth:`Waveform.write`: (metadata dict, t, strain, stress).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import os
+    >>> import tempfile
+    >>> from vep_exact import Heaviside, Material
+    >>> w = waveform(Material(1.0, 0.0, Heaviside(1.0)), 2.0, points_per_cycle=8)
+    >>> path = os.path.join(tempfile.mkdtemp(), "w.csv")
+    >>> w.write(path)
+    >>> meta, t, strain, stress = read_waveform_csv(path)
+    >>> meta["yield"], meta["Gp_exact"], bool(np.array_equal(stress, w.stress))
+    ('heaviside', '0.5', True)
+    """
     p, lines = _read_text_lines(path)
     meta, rows = {}, []
     for no, ln in enumerate(lines, start=1):

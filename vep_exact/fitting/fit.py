@@ -60,6 +60,19 @@ class FitResult:
     nfev : int
     at_bound : tuple of str
         Free parameters that ended on a bound (their uncertainty is not meaningful).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from vep_exact.fitting import model_moduli
+    >>> g = 0.045 * np.geomspace(1e-2, 100, 40)
+    >>> f = fit_sweep(g, *model_moduli("heaviside", 1.7e3, 30.0, 0.045, g))
+    >>> isinstance(f, FitResult), f.success, f.free
+    (True, True, ('mu', 'eta', 'U_Y'))
+    >>> {k: round(v, 6) for k, v in f.params.items()}
+    {'mu': 1700.0, 'eta': 30.0, 'U_Y': 0.045}
+    >>> f.material().yield_function.kind
+    'heaviside'
     """
 
     yield_kind: str
@@ -284,6 +297,18 @@ def compare_yield_functions(sweep, Gp=None, Gpp=None, *, kinds=None, omega=1.0, 
     ``fix`` may map a kind to its fixed parameters, e.g. ``{"linear": {"U_y": 0}}``.
     Returns a list of records sorted by AIC, each with kind, rss, aic, bic,
     delta_aic, akaike_weight, the parameters and the :class:`FitResult` (key ``fit``).
+
+    Examples
+    --------
+    Data of the power law h = (U/U_Y)^2: the power law wins against abrupt yielding.
+
+    >>> import numpy as np
+    >>> from vep_exact.fitting import model_moduli
+    >>> g = 0.045 * np.geomspace(1e-2, 100, 40)
+    >>> ranked = compare_yield_functions(g, *model_moduli("power", 1.7e3, 30.0, 0.045, g, n=2),
+    ...                                  kinds=["heaviside", "power"])
+    >>> [(r["kind"], round(r["akaike_weight"], 3)) for r in ranked]
+    [('power', 1.0), ('heaviside', 0.0)]
     """
     fix = fix or {}
     fits = []

@@ -28,6 +28,18 @@ def model_moduli(kind, mu, eta, U_Y, gamma, omega=1.0, *, U_y=None, n=None, mode
     ``model``, if given, replaces that call: ``model(material, x)`` returns
     (G', G'') of ``material`` (mu = 1, eta = 0, U_Y = 1) at the amplitudes x.
     ``U_y`` (linear), ``n`` (power) or ``**shape`` (another registered family) give the shape.
+
+    Examples
+    --------
+    Abrupt yielding at gamma = 2 U_Y: G' = mu/2, G'' = 4 mu U_Y (gamma - U_Y)/(pi gamma^2) + eta omega:
+
+    >>> import math
+    >>> import numpy as np
+    >>> Gp, Gpp = model_moduli("heaviside", 1.0, 0.5, 1.0, [0.5, 2.0], omega=2.0)
+    >>> Gp.tolist()
+    [1.0, 0.5]
+    >>> bool(np.allclose(Gpp, [1.0, 1 / math.pi + 1.0], rtol=1e-14))
+    True
     """
     gamma = np.asarray(gamma, dtype=float)
     x = gamma / float(U_Y)

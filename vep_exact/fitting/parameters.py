@@ -84,6 +84,11 @@ def make_yield_function(kind, U_Y, U_y=None, n=None, **shape):
         Exponent of ``power`` (default 2).
     **shape
         The parameters of another registered family.
+
+    Examples
+    --------
+    >>> make_yield_function("linear", 0.1, U_y=0.02), make_yield_function("power", 0.1, n=3)
+    (Linear(U_Y=0.1, U_y=0.02), PowerLaw(U_Y=0.1, n=3.0))
     """
     from ..families import kinds, make, parameters
 

@@ -15,6 +15,16 @@ def plot_fit(result, path=None, ax=None):
 
     Without ``ax`` the plot is a new :class:`matplotlib.figure.Figure` (no pyplot, no global backend
     change: :func:`vep_exact.plotting.new_figure`).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from vep_exact import fit_sweep
+    >>> from vep_exact.fitting import model_moduli
+    >>> g = 0.045 * np.geomspace(1e-2, 100, 20)
+    >>> fig = plot_fit(fit_sweep(g, *model_moduli("heaviside", 1.7e3, 30.0, 0.045, g)))
+    >>> [line.get_label() for line in fig.axes[0].get_lines()]
+    ["G' data", "G'' data", "G' fit", "G'' fit"]
     """
     if ax is None:
         from ..plotting import new_figure

@@ -48,6 +48,22 @@ class RecipeResult:
     slope : float
         Diagnostic: the log-log slope of G' fitted freely on the power-law points
         (the model predicts -3/2 at large amplitude; a note is added when it is off by more than 0.25).
+
+    Examples
+    --------
+    The recipe on the exact moduli of the abrupt model (mu = 1700 Pa,
+    eta = 30 Pa s, U_Y = 0.045): mu and eta from the plateau are exact, U_Y
+    from the crossing gamma_c = C^(2/3) U_Y within the accuracy of the
+    graphical construction:
+
+    >>> import numpy as np
+    >>> from vep_exact.fitting import model_moduli
+    >>> g = 0.045 * np.geomspace(1e-2, 100, 40)
+    >>> r = recipe(g, *model_moduli("heaviside", 1.7e3, 30.0, 0.045, g))
+    >>> isinstance(r, RecipeResult), round(r.mu, 6), round(r.eta, 6), round(r.U_Y, 3)
+    (True, 1700.0, 30.0, 0.044)
+    >>> abs(r.crossing - r.coefficient ** (2 / 3) * r.U_Y) < 1e-15
+    True
     """
 
     mu: float

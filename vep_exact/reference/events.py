@@ -38,6 +38,14 @@ class Switch:
     while unloading), "load" / "unload" (the strain rate changes sign),
     "saturation" (|U| reaches U_Y while loading a clipped h), "breakpoint" (the
     branch changes at one of the given times, a kink of the history).
+
+    Examples
+    --------
+    >>> from vep_exact import Heaviside, Material
+    >>> from vep_exact.reference import creep_reference
+    >>> s = creep_reference(Material(1.0, 1.0, Heaviside(1.0)), 1.3, [0.0, 5.0]).switches[0]
+    >>> isinstance(s, Switch), s.kind, s.U, s.mode
+    (True, 'yield+', 1.0, 'saturated')
     """
 
     t: object

@@ -62,6 +62,19 @@ class ReferenceResult(_History):
     pieces : tuple
         ``(t_start, t_end, mode, sign, dense)`` for each smooth piece; ``dense(t)``
         returns ``[U, eps]`` on the piece (scipy OdeSolution or mpmath odefun).
+
+    Examples
+    --------
+    eps = 2 sin(t) from rest, abrupt yielding at U_Y = 1: elastic until
+    eps = 1, at t = pi/6, found by the integrator's event:
+
+    >>> import math
+    >>> from vep_exact import Heaviside, Material
+    >>> from vep_exact.reference import oscillation_reference
+    >>> r = oscillation_reference(Material(1.0, 0.1, Heaviside(1.0)), 2.0, 1.0, cycles=1, points_per_cycle=8)
+    >>> type(r).__name__, r.switches[0].kind, abs(r.switches[0].t - math.pi / 6) < 1e-8
+    ('ReferenceResult', 'yield+', True)
+    >>> t, strain, U, stress = r
     """
 
     _unpack: ClassVar[tuple] = ("t", "strain", "U", "stress")
@@ -81,6 +94,19 @@ class StressReferenceResult(_History):
     """Stress-controlled reference solution.  Unpacks as ``t, U, strain_rate, strain``.
 
     Attributes as in :class:`ReferenceResult`, plus ``stress`` (the imposed stress).
+
+    Examples
+    --------
+    Creep at sigma = 1.3 (mu = eta = U_Y = 1): yield at t = -log(1 - 1/1.3), then the rate 0.3:
+
+    >>> import math
+    >>> from vep_exact import Heaviside, Material
+    >>> from vep_exact.reference import creep_reference
+    >>> r = creep_reference(Material(1.0, 1.0, Heaviside(1.0)), 1.3, [0.0, 5.0])
+    >>> type(r).__name__, abs(r.switches[0].t + math.log(1 - 1 / 1.3)) < 1e-8
+    ('StressReferenceResult', True)
+    >>> [round(float(x), 8) for x in r.strain_rate]
+    [1.3, 0.3]
     """
 
     _unpack: ClassVar[tuple] = ("t", "U", "strain_rate", "strain")
@@ -108,6 +134,17 @@ class ModuliReference:
     (quadrature carried as ODE components, and Gauss-Legendre on the dense
     output split at every step and switch), plus 20 rtol (|G'| + |G''|) for the
     global integration error (a heuristic estimate, not a bound).
+
+    Examples
+    --------
+    Abrupt yielding at gamma = 2 U_Y: G' = mu/2 and G'' = 1/pi, integrated:
+
+    >>> import math
+    >>> from vep_exact import Heaviside, Material
+    >>> from vep_exact.reference import moduli_reference
+    >>> storage, loss, error = moduli_reference(Material(1.0, 0.0, Heaviside(1.0)), 2.0, 1.0)
+    >>> abs(storage - 0.5) < 1e-8, abs(loss - 1 / math.pi) < 1e-8
+    (True, True)
     """
 
     storage: float
