@@ -43,6 +43,9 @@ extensions = [
     "sphinx_gallery.gen_gallery",
     "_ext.cli_help",
     "_ext.plain_docstrings",
+    "_ext.resolve_aliases",
+    "_ext.api_members",
+    "_ext.source_anchors",
 ]
 
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
@@ -92,5 +95,14 @@ html_static_path = ["_static"]
 html_css_files = ["custom.css"]
 html_show_sourcelink = False
 
-# Warnings as errors (-W) must mean something: every cross-reference resolves.
-nitpicky = False
+# Warnings as errors (-W) must mean something: every cross-reference resolves (nitpicky mode).
+# The docstrings' references to names of the package resolve to the page where each is
+# documented (_ext/resolve_aliases).  The site is built offline (no intersphinx inventories
+# of mpmath or matplotlib can be fetched), so the few references to their types stay plain
+# text, and only these are ignored:
+nitpicky = True
+nitpick_ignore = [
+    ("py:class", "mpmath.MPContext"),          # mpmath's documentation
+    ("py:func", "mpmath.findroot"),
+    ("py:class", "matplotlib.figure.Figure"),  # matplotlib's documentation
+]

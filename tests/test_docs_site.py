@@ -7,7 +7,9 @@ come from the package: ``vep_exact.__all__``, the ``__all__`` of the public
 subpackages (families, fitting, reference) and the functions named like their
 module (creep.creep, stress_history.stress_history, waveform.waveform); the pages
 from the build's own inventory (``objects.inv``).  Internal links are checked by
-Sphinx's ``linkcheck`` builder restricted to the site's own files.
+Sphinx's ``linkcheck`` builder restricted to the site's own files, and their
+``#anchors`` by reading the ids of the built pages.  The configuration is nitpicky:
+with ``-W`` every cross-reference of the docstrings must resolve.
 """
 
 from __future__ import annotations
@@ -17,7 +19,9 @@ import importlib
 import json
 import os
 import re
+from html.parser import HTMLParser
 from pathlib import Path
+from urllib.parse import unquote
 
 # the docs stack is part of the test extra: a missing package fails here instead of skipping the site
 import furo  # noqa: F401
@@ -132,3 +136,44 @@ def test_paper_figures_drawn_at_build_time(site):
     stem = "plot_11_paper_figures"
     assert (site / "auto_examples" / f"{stem}.html").is_file()
     assert len(list((site / "_images").glob(f"sphx_glr_{stem}_0*.png"))) == len(FIGURES)
+
+
+class _Anchors(HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.ids, self.hrefs = set(), []
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if a.get("id"):
+            self.ids.add(a["id"])
+        if tag == "a" and a.get("name"):
+            self.ids.add(a["name"])
+        if tag == "a" and a.get("href"):
+            self.hrefs.append(a["href"])
+
+
+def test_internal_links_reach_their_anchors(site):
+    """Every link of the site to one of its own pages with a #fragment lands on an element of that id."""
+    pages = {}
+    for f in site.rglob("*.html"):
+        p = _Anchors()
+        p.feed(f.read_text(encoding="utf-8"))
+        pages[f.resolve()] = p
+    broken = []
+    checked = 0
+    for f, p in pages.items():
+        for href in p.hrefs:
+            if "://" in href or href.startswith(("mailto:", "javascript:")) or "#" not in href:
+                continue
+            path, frag = href.split("#", 1)
+            if not frag:
+                continue
+            target = f if not path else (f.parent / unquote(path)).resolve()
+            if target.suffix != ".html":
+                continue
+            checked += 1
+            if target not in pages or unquote(frag) not in pages[target].ids:
+                broken.append((str(f.relative_to(site.resolve())), href))
+    assert checked > 1000, checked
+    assert not broken, f"{len(broken)} links to missing anchors, e.g. {broken[:10]}"

@@ -113,7 +113,7 @@ def _quantities(exact, gam, U_Y, U_y, p):
 
 
 def interpolated_moduli(yf, g, exact):
-    """(G'/mu, G''_ep/mu, (abs. errors), U_m, s_m) for float64 amplitudes ``g`` (1-d), as :func:`exact` would.
+    """(G'/mu, G''_ep/mu, (abs. errors), U_m, s_m) for float64 amplitudes ``g`` (1-d), as ``exact`` would.
 
     ``exact(g)`` is the exact float64 computation with the same return values
     (``cycle_moduli._chunked_moduli`` bound to the yield function).

@@ -16,7 +16,17 @@ _REGISTRY: dict = {}
 
 
 def register_section(key, order=100):
-    """Decorator: register ``func() -> (title, items)`` under ``key`` (sorted by ``order``, then key)."""
+    """Decorator: register ``func() -> (title, items)`` under ``key`` (sorted by ``order``, then key).
+
+    Examples
+    --------
+    >>> @register_section("example:empty", order=999)
+    ... def _empty():
+    ...     return "An empty section", []
+    >>> ("example:empty", _empty) in sorted_sections()
+    True
+    >>> del _REGISTRY["example:empty"]
+    """
     def deco(func):
         _REGISTRY[key] = (order, func)
         return func
@@ -24,7 +34,13 @@ def register_section(key, order=100):
 
 
 def sorted_sections():
-    """[(key, func)] of the sections registered so far, sorted by order, then key."""
+    """[(key, func)] of the sections registered so far, sorted by order, then key.
+
+    Examples
+    --------
+    >>> all(isinstance(key, str) and callable(func) for key, func in sorted_sections())
+    True
+    """
     return [(k, f) for k, (o, f) in sorted(_REGISTRY.items(), key=lambda kv: (kv[1][0], kv[0]))]
 
 
@@ -33,6 +49,12 @@ _ESC = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#
 
 
 def plain(text):
-    """Plain text escaped for LaTeX ('->' becomes an arrow)."""
+    """Plain text escaped for LaTeX ('->' becomes an arrow).
+
+    Examples
+    --------
+    >>> print(plain("U -> U_Y & 50%"))
+    U $\\to$ U\\_Y \\& 50\\%
+    """
     out = "".join(_ESC.get(c, c) for c in text)
     return out.replace("->", r"$\to$")

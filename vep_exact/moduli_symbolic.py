@@ -47,6 +47,16 @@ def heaviside_moduli() -> HeavisideModuli:
     Up-leg, theta = omega t in [-pi/2, pi/2], eps = gamma sin(theta): U = eps + gamma - U_Y
     (elastic, from -U_Y) until theta_1 = asin(2 U_Y/gamma - 1), then U = U_Y.  Both legs contribute
     equally (U(t + T/2) = -U(t)); the viscous stress eta*gamma*omega*cos(theta) adds eta*omega to G''.
+
+    Examples
+    --------
+    At gamma = 2 U_Y: G' = mu/2, G'' = mu/pi + eta omega (eta omega from the viscous term):
+
+    >>> m = heaviside_moduli()
+    >>> at = {x: {"U_Y": 1, "gamma": 2}[x.name] for x in m.storage.free_symbols | m.loss.free_symbols
+    ...       if x.name in ("U_Y", "gamma")}
+    >>> [str(sp.simplify(e.subs(at))) for e in (m.storage, m.loss)]
+    ['mu/2', 'eta*omega + mu/pi']
     """
     th1 = sp.asin(2 * UY / gamma - 1)
     U_el = gamma * sp.sin(theta) + gamma - UY
@@ -61,7 +71,18 @@ def heaviside_moduli() -> HeavisideModuli:
 
 
 def heaviside_series(order=4):
-    """Large-amplitude series of the abrupt G'/mu and (G'' - eta omega)/mu in r = U_Y/gamma."""
+    """Large-amplitude series of the abrupt G'/mu and (G'' - eta omega)/mu in r = U_Y/gamma.
+
+    Examples
+    --------
+    The corrected large-amplitude coefficient 16/(3 pi) of G' (docs/errata.md),
+    and the exact abrupt loss 4 r (1 - r)/pi:
+
+    >>> Gp, Gpp = heaviside_series(2)
+    >>> (r,) = Gpp.free_symbols
+    >>> str(Gp), sp.simplify(Gpp - 4 * r * (1 - r) / sp.pi)
+    ('16*r**(3/2)/(3*pi)', 0)
+    """
     x = 4 * sp.asin(sp.sqrt(r))
     gp = sp.series((x - sp.sin(x)) / (2 * sp.pi), r, 0, order).removeO()
     gpp = sp.expand(4 * r * (1 - r) / sp.pi)
@@ -88,6 +109,16 @@ def loop_area(kind):
 
     The plastic work per cycle is 4 mu int_{U_y}^{U_m} U h/(1-h) dU; dividing by pi gamma^2 gives
     G''_el (eq. G''integral).  Valid for U_y <= U_m < U_Y.
+
+    Examples
+    --------
+    For the linear h with U_y = 0, U_Y = 1 the loop area int_0^{U_m} U^2/(1 - U) dU
+    = -log(1 - U_m) - U_m - U_m^2/2:
+
+    >>> A = loop_area("linear")
+    >>> s = {x.name: x for x in A.free_symbols}
+    >>> sp.simplify(A.subs({s["U_y"]: 0, s["U_Y"]: 1}) - (-sp.log(1 - s["U_m"]) - s["U_m"] - s["U_m"] ** 2 / 2))
+    0
     """
     h = _h_of(kind)
     lower = Uy if kind == "linear" else 0
@@ -103,7 +134,13 @@ def loop_area(kind):
 
 
 def storage_integral():
-    """The storage-modulus integral evaluated numerically by :mod:`vep_exact.cycle_moduli` (unevaluated)."""
+    """The storage-modulus integral evaluated numerically by :mod:`vep_exact.cycle_moduli` (unevaluated).
+
+    Examples
+    --------
+    >>> str(storage_integral().lhs)
+    "G'"
+    """
     eps_up = sp.Function(r"\varepsilon_{\mathrm{up}}")(U)
     return sp.Eq(sp.Symbol("G'"), 2 * mu / (sp.pi * gamma ** 2)
                  * sp.Integral(sp.sqrt(gamma ** 2 - eps_up ** 2), (U, -Um, Um)))
@@ -117,6 +154,12 @@ def small_amplitude_coefficients():
     storage = 2 c0 B_n/(pi (n+1)), loss = 2 c0/(pi (n+2)) and B_n = int_0^1 t^(n+2)/sqrt(1-t^2) dt,
     integrated here by sympy (the numeric side, :func:`vep_exact.asymptotes.moduli_asymptotes`,
     uses the Gamma-function form of B_n).  Returns a dict of the symbols and expressions.
+
+    Examples
+    --------
+    >>> c = small_amplitude_coefficients()
+    >>> str(c["loss"])
+    '2*c0/(pi*(n + 2))'
     """
     n_, c0_, t_ = sp.symbols("n c0 t", positive=True)
     Bn = sp.simplify(sp.integrate(t_ ** (n_ + 2) / sp.sqrt(1 - t_ ** 2), (t_, 0, 1)))

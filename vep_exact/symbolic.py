@@ -98,6 +98,12 @@ class BranchSolution:
     cycle_equation : sympy Eq for U_m(gamma)
     cycle_solution : U_m(gamma) where closed, else None
     notes : list of str (what is not closed and why)
+
+    Examples
+    --------
+    >>> d = derive("power2")
+    >>> isinstance(d, BranchSolution), d.kind, str(d.from_rest)       # Table I: U = U_Y tanh(eps/U_Y)
+    (True, 'power2', 'U_Y*tanh(varepsilon/U_Y)')
     """
 
     kind: str
@@ -183,7 +189,13 @@ _SYMPY_FORMS = {
 
 def derivable_kinds():
     """The derivation kinds, in registry order: each registered family with a sympy form, by variant
-    ("power1", "power2", "power" for the power law; "sin2_paper" is Table I's parametrisation)."""
+    ("power1", "power2", "power" for the power law; "sin2_paper" is Table I's parametrisation).
+
+    Examples
+    --------
+    >>> list(derivable_kinds())[:6]
+    ['heaviside', 'linear', 'power1', 'power2', 'power', 'sin2']
+    """
     from . import families
 
     return tuple(v for kind in families.builtin_kinds() for v in _SYMPY_FORMS.get(kind, {}))
@@ -197,12 +209,24 @@ def _variant(kind):
 
 
 def title(kind):
-    """The title of the derivation of ``kind`` (LaTeX)."""
+    """The title of the derivation of ``kind`` (LaTeX).
+
+    Examples
+    --------
+    >>> title("power2")
+    'Power law $n = 2$'
+    """
     return _variant(kind)[1][0]
 
 
 def family_of(kind):
-    """(registry kind, the parameters the variant fixes) of a derivation kind, or None (no family)."""
+    """(registry kind, the parameters the variant fixes) of a derivation kind, or None (no family).
+
+    Examples
+    --------
+    >>> family_of("power2"), family_of("linear")
+    (('power', {'n': 2}), ('linear', {}))
+    """
     family_kind, (_, fixed, _) = _variant(kind)
     return None if fixed is None else (family_kind, dict(fixed))
 
@@ -217,13 +241,24 @@ def yield_expression(kind):
     Matches :mod:`vep_exact.families`: Sin2 is sin^2(pi U/(2 U_Y)) clipped to 1
     beyond U_Y (U_Y is its saturation yield); "sin2_paper" is Table I's
     sin^2(U/U_Y), which saturates at (pi/2) U_Y.
+
+    Examples
+    --------
+    >>> [str(e) for e in yield_expression("power2")]
+    ['U**2/U_Y**2', 'U**2/U_Y**2', '0', 'U_Y']
     """
     return _variant(kind)[1][2]()
 
 
 def family_instance(kind, values):
     """The run-time yield function of a derivation kind at the sympy parameter values ``values``
-    ({U_Y: ..., U_y: ..., n: ...}), its parameters given as Fractions (mp reads them exactly)."""
+    ({U_Y: ..., U_y: ..., n: ...}), its parameters given as Fractions (mp reads them exactly).
+
+    Examples
+    --------
+    >>> family_instance("power2", {U_Y: sp.Rational(1, 2)})
+    PowerLaw(U_Y=Fraction(1, 2), n=2)
+    """
     from . import families
 
     got = family_of(kind)
@@ -244,6 +279,13 @@ def realify_logs(expr, sample=None):
     sympy's antiderivatives of 1/(U_Y - V) come as log(V - U_Y), complex on the
     branch V < U_Y; in a difference F(U) - F(u0) the i*pi parts cancel, so the
     real form uses log|A|.  The residual tests check the result.
+
+    Examples
+    --------
+    Below U_Y the argument U - U_Y of the logarithm is negative: it becomes U_Y - U.
+
+    >>> str(realify_logs(sp.log(U - U_Y), {U: sp.Rational(1, 2), U_Y: 1}))
+    'log(-U + U_Y)'
     """
     sample = dict(_SAMPLE if sample is None else sample)
     reps = {}
@@ -421,13 +463,26 @@ def derive(kind):
 
 
 def derive_all():
-    """:func:`derive` for every built-in kind, as a dict."""
+    """:func:`derive` for every built-in kind, as a dict.
+
+    Examples
+    --------
+    >>> d = derive_all()
+    >>> sorted(d) == sorted(BUILTIN_KINDS), str(d["linear"].h_branch)
+    (True, '(U - U_y)/(U_Y - U_y)')
+    """
     return {k: derive(k) for k in BUILTIN_KINDS}
 
 
 # ----------------------------------------------------------------- checks (a)
 def loading_residual(kind):
-    """(residual of U(u0, delta) in dU/d(delta) = 1 - h(U), U(u0, 0) - u0), simplified; both 0."""
+    """(residual of U(u0, delta) in dU/d(delta) = 1 - h(U), U(u0, 0) - u0), simplified; both 0.
+
+    Examples
+    --------
+    >>> loading_residual("power2")
+    (0, 0)
+    """
     sol = derive(kind)
     if sol.loading is None:
         raise InvalidParameter(f"{kind}: no closed-form loading branch")
@@ -447,7 +502,13 @@ def loading_residual(kind):
 
 
 def strain_residual(kind):
-    """d eps(u0 -> U)/dU - 1/(1 - h(U)) and eps(u0 -> u0), simplified; both 0."""
+    """d eps(u0 -> U)/dU - 1/(1 - h(U)) and eps(u0 -> u0), simplified; both 0.
+
+    Examples
+    --------
+    >>> strain_residual("sin2")
+    (0, 0)
+    """
     sol = derive(kind)
     r = sp.diff(sol.strain, U) - 1 / (1 - sol.h_branch)
     if kind == "power":
@@ -464,6 +525,12 @@ def runtime_deviation(kind, values, dps=60, samples=12, seed=11):
     ``values``: the sympy parameter values ({U_Y: ..., U_y: ..., n: ...}, rationals).  Where the inverse is
     not closed (the general power law) "loading" measures the derived strain of the code's branch
     against the loading strain asked.
+
+    Examples
+    --------
+    >>> dev = runtime_deviation("power2", {U_Y: sp.Rational(1, 2)}, dps=30, samples=3)
+    >>> sorted(dev), all(v < 1e-25 for v in dev.values())
+    (['loading', 'strain'], True)
     """
     import random
 
@@ -502,6 +569,12 @@ def table_I():
     U(eps) is the elastic strain from rest (U = 0 at eps = 0, eps increasing).
     The printed column is U/U_Y; here both columns are U itself (printed ones
     multiplied by U_Y), so a dimensional slip shows up as a difference.
+
+    Examples
+    --------
+    >>> rows = table_I()
+    >>> len(rows), rows[0][0]
+    (7, 'heaviside')
     """
     a = U_Y - U_y
     printed_lin = U_Y / a - (U_Y / a - U_y) * sp.exp(-(eps - U_y) / a)   # eq. finite_Um, eps >= U_y
@@ -521,7 +594,15 @@ def table_I():
 
 def saturation_gap(kind):
     """sympy limit of eps * (U_sat - U(eps)) as eps -> oo: finite nonzero for an algebraic approach
-    to saturation (h'(U_sat) = 0), zero for an exponential one (h'(U_sat) finite)."""
+    to saturation (h'(U_sat) = 0), zero for an exponential one (h'(U_sat) finite).
+
+    Examples
+    --------
+    h = (U/U_Y)^2 approaches U_Y exponentially (tanh): no algebraic gap.
+
+    >>> saturation_gap("power2")
+    0
+    """
     sol = derive(kind)
     Usat = sol.U_Y
     rest = sol.from_rest.args[-1][0] if isinstance(sol.from_rest, sp.Piecewise) else sol.from_rest
@@ -534,6 +615,11 @@ def table_I_discrepancies():
 
     The n = 0 row (h = 1 identically, U = 0) agrees: h(0) = 1 makes the
     material purely plastic from the start.
+
+    Examples
+    --------
+    >>> table_I_discrepancies()[0][0]
+    'heaviside'
     """
     out = []
     for name, _h, printed, derived in table_I():

@@ -128,7 +128,18 @@ def _guarded(m, names):
 
 
 def numpy_function(expr, args):
-    """Compile ``expr`` to a vectorised numpy float64 function (erf through math.erf)."""
+    """Compile ``expr`` to a vectorised numpy float64 function (erf through math.erf).
+
+    Examples
+    --------
+    >>> import math
+    >>> import numpy as np
+    >>> import sympy as sp
+    >>> x = sp.Symbol("x")
+    >>> f = numpy_function(x * sp.exp(x), [x])
+    >>> f(np.array([0.0, 1.0])).tolist() == [0.0, math.e]
+    True
+    """
     import math
 
     import numpy as np

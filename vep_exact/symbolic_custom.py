@@ -21,6 +21,16 @@ def derive_from_h(h_expr, U_y_value, U_Y_value, var=None, *, timeout=10.0):
     ``stopped`` a sentence saying where the derivation stopped (or None).
     Each sympy step runs in a child process killed after ``timeout`` seconds,
     so sympy cannot hang the caller.
+
+    Examples
+    --------
+    h = U/U_Y with U_Y = 1 from U_y = 0: from rest U = 1 - exp(-eps).
+
+    >>> import sympy as sp
+    >>> U = sp.Symbol("U", real=True)
+    >>> steps, stopped = derive_from_h(U, 0, 1, var=U)
+    >>> stopped is None, str(steps[-1][1])
+    (True, 'Eq(U, 1 - exp(-varepsilon))')
     """
     var = var if var is not None else sp.Symbol("U", real=True)
     hU = h_expr.subs(var, U)

@@ -38,7 +38,26 @@ GROUPS = [
      "An ODE integration of the model (scipy or mpmath), independent of the closed forms; the "
      "tests hold every exact result against it.",
      ["reference"]),
+    ("symbolic", "Symbolic derivations (sympy)",
+     "The closed forms derived by sympy from the model's equations, their compilation to numpy "
+     "and mpmath functions, the symbolic moduli, and the derivation document (``vep derive``).  "
+     "These modules import sympy; the numerical paths never do.",
+     ["symbolic", "symbolic_compile", "symbolic_custom", "moduli_symbolic", "derivation_sections",
+      "derivation_doc"]),
+    ("internals", "Internals: numerical building blocks",
+     "The modules the scenes are built on, shown here for their documentation (what they compute "
+     "and how); their functions are not part of the public interface and may change.",
+     ["algorithms", "quadrature", "circular_segment", "outputs", "families.base", "families.heaviside",
+      "families.linear", "families.power", "families.sin2", "families.custom", "families.power_strain",
+      "families.creep_quadrature", "families.stress_ode", "fitting.solve", "fitting.covariance"]),
 ]
+
+#: pages whose modules are shown by their docstring alone (no table, no page per name)
+DOCSTRING_ONLY = {"internals"}
+
+
+def _with_names():
+    return {m for page, _, _, modules in GROUPS if page not in DOCSTRING_ONLY for m in modules}
 
 
 def _kind(obj):
@@ -51,30 +70,36 @@ def _kind(obj):
 
 def public_names(modname):
     """[(documented full name, kind)] of a module's ``__all__``: the top-level name where ``vep_exact``
-    exports the same object, the module's otherwise."""
+    exports the same object, the module's otherwise.  A name the module re-exports from another
+    module of the reference is documented there, once."""
     import vep_exact
 
     mod = importlib.import_module(f"vep_exact.{modname}")
+    elsewhere = {f"vep_exact.{m}" for m in _with_names()} - {mod.__name__}
     out = []
     for name in getattr(mod, "__all__", []):
         obj = getattr(mod, name)
+        if getattr(obj, "__module__", None) in elsewhere and callable(obj):
+            continue
         top = name in vep_exact.__all__ and getattr(vep_exact, name) is obj
         out.append((f"vep_exact.{name}" if top else f"vep_exact.{modname}.{name}", _kind(obj)))
     return out
 
 
-def _section(modname):
-    names = public_names(modname)
+def _section(modname, names=True):
     title = f"``vep_exact.{modname}``"
     lines = [title, "-" * len(title), "", f".. automodule:: vep_exact.{modname}", "",
              ".. currentmodule:: vep_exact", ""]
+    if not names:
+        return lines
+    names = public_names(modname)
     for kind in ("class", "function", "data"):
         chosen = [full for full, k in names if k == kind]
         if not chosen:
             continue
         heading = {"class": "Classes", "function": "Functions", "data": "Constants"}[kind]
         lines += [f".. rubric:: {heading}", "", ".. autosummary::", "   :toctree: generated",
-                  f"   :template: {kind}.rst", ""]
+                  f"   :template: autosummary/{kind}.rst", ""]
         lines += [f"   ~{full[len('vep_exact.'):]}" for full in chosen]
         lines.append("")
     return lines
@@ -87,7 +112,7 @@ def write_pages(docs_dir):
         lines = [title, "=" * len(title), "", intro, "", ".. contents:: Modules", "   :local:",
                  "   :depth: 1", ""]
         for modname in modules:
-            lines += _section(modname)
+            lines += _section(modname, page not in DOCSTRING_ONLY)
         _write(os.path.join(api, f"{page}.rst"), "\n".join(lines) + "\n")
 
 
