@@ -46,7 +46,8 @@ print(f"{len(sweep)} points, gamma from {sweep.gamma.min():g} to {sweep.gamma.ma
 fig, ax = plt.subplots(figsize=(5.5, 4), layout="constrained")
 ax.loglog(sweep.gamma, sweep.Gp, "o", mfc="none", label="$G'$")
 ax.loglog(sweep.gamma, sweep.Gpp, "^", mfc="none", label="$G''$")
-ax.set(xlabel=r"strain amplitude $\gamma$", ylabel="moduli (Pa)", title="the measured sweep")
+ax.set(xlabel=r"strain amplitude $\gamma$", ylabel="moduli (Pa)",
+       title="the measured sweep")
 ax.legend()
 
 # %%
@@ -60,7 +61,8 @@ ax.legend()
 # prints :math:`4/\pi` for the abrupt one; see the errata).  The numbers are
 # close, and a fit starts from them.
 start = recipe(sweep, yield_function="power", n=2)
-print(f"recipe: mu = {start.mu:.1f} Pa, eta = {start.eta:.2f} Pa s, U_Y = {start.U_Y:.4f}")
+print(f"recipe: mu = {start.mu:.1f} Pa, eta = {start.eta:.2f} Pa s, "
+      f"U_Y = {start.U_Y:.4f}")
 print(f"crossing of the plateau and the power law: gamma_c = {start.crossing:.4f}")
 
 # %%
@@ -74,7 +76,8 @@ print(f"crossing of the plateau and the power law: gamma_c = {start.crossing:.4f
 # recovers the parameters the sweep was made with.
 ranked = compare_yield_functions(sweep, kinds=["heaviside", "linear", "power"])
 for r in ranked:
-    print(f"{r['kind']:>9}: AIC = {r['aic']:8.1f}, Akaike weight {r['akaike_weight']:.3f}")
+    print(f"{r['kind']:>9}: AIC = {r['aic']:8.1f}, "
+          f"Akaike weight {r['akaike_weight']:.3f}")
 fit = fit_sweep(sweep, yield_function="power")
 print(fit.summary())
 
@@ -104,14 +107,16 @@ for i, ratio in enumerate((0.5, 0.9, 1.1, 1.5)):
     ls = "-" if ratio < 1 else "--"
     ax_s.plot(t, res.strain, f"C{i}", ls=ls, label=rf"$\sigma = {ratio}\,\mu U_Y$")
     ax_r.plot(t, res.strain_rate, f"C{i}", ls=ls)
-ax_s.set(xlabel="time (s)", ylabel=r"strain $\varepsilon$", title="creep of the fitted material")
+ax_s.set(xlabel="time (s)", ylabel=r"strain $\varepsilon$",
+         title="creep of the fitted material")
 ax_r.set(xlabel="time (s)", ylabel=r"strain rate $\dot\varepsilon$ (1/s)")
 ax_s.legend(fontsize=8)
 
 # %%
 # Far above yield the rate is the viscous flow of the excess stress:
 res = creep(material, 1.5 * sigma_Y, [0.2])
-print(f"rate at t = 0.2 s: {res.strain_rate[0]:.4f} 1/s;  (sigma - mu U_Y)/eta = {0.5 * sigma_Y / eta:.4f} 1/s")
+print(f"rate at t = 0.2 s: {res.strain_rate[0]:.4f} 1/s")
+print(f"(sigma - mu U_Y)/eta = {0.5 * sigma_Y / eta:.4f} 1/s")
 
 # %%
 # 5. A LAOS waveform for another tool
@@ -127,8 +132,9 @@ out_dir = tempfile.mkdtemp()
 laos_file = os.path.join(out_dir, "fitted_material.laos")
 wave.write(laos_file, format="laos")
 with open(laos_file, encoding="utf-8") as fh:
-    head = [next(fh) for _ in range(6)]
-print("".join(head), end="")
+    head = [next(fh).rstrip("\n") for _ in range(5)]
+for line in head:                          # the first lines, cut at 88 characters
+    print(line if len(line) <= 88 else line[:85] + "...")
 
 # %%
 # The file read back (:func:`~vep_exact.read_laos`) and analysed by a plain
@@ -138,12 +144,16 @@ params, t_s, strain, stress = read_laos(laos_file)
 k, Gp_k, Gpp_k = fft_harmonics(t_s, stress, params["omega"], params["gamma"], n_max=5)
 print(f"G'  exact {wave.storage:.4f} Pa, FFT of the file {Gp_k[0]:.4f} Pa")
 print(f"G'' exact {wave.loss:.4f} Pa, FFT of the file {Gpp_k[0]:.4f} Pa")
-print("relative third harmonic |G*_3|/|G*_1| =", f"{np.hypot(Gp_k[1], Gpp_k[1]) / np.hypot(Gp_k[0], Gpp_k[0]):.4f}")
+third = np.hypot(Gp_k[1], Gpp_k[1]) / np.hypot(Gp_k[0], Gpp_k[0])
+print(f"relative third harmonic |G*_3|/|G*_1| = {third:.4f}")
 
 fig, (ax_t, ax_l) = plt.subplots(1, 2, figsize=(8.5, 3.4), layout="constrained")
 ax_t.plot(t_s, stress, "C0")
-ax_t.plot(t_s, wave.storage * strain, "C1:", label=r"$G'\varepsilon$ (first harmonic, elastic part)")
-ax_t.set(xlabel="time (s)", ylabel=r"stress $\sigma$ (Pa)", title=r"exact waveform, $\gamma = 0.2$")
+ax_t.plot(t_s, wave.storage * strain, "C1:",
+          label=r"$G'\varepsilon$ (first harmonic, elastic part)")
+ax_t.set(xlabel="time (s)", ylabel=r"stress $\sigma$ (Pa)",
+         title=r"exact waveform, $\gamma = 0.2$")
 ax_t.legend(fontsize=8)
 ax_l.plot(strain, stress, "C0")
-ax_l.set(xlabel=r"strain $\varepsilon$", ylabel=r"stress $\sigma$ (Pa)", title="elastic Lissajous curve")
+ax_l.set(xlabel=r"strain $\varepsilon$", ylabel=r"stress $\sigma$ (Pa)",
+         title="elastic Lissajous curve")

@@ -21,7 +21,8 @@ out_dir = Path(tempfile.mkdtemp()) / "paper_output"
 written = generate(out_dir, formats=("png",), dpi=110)
 for stem, title in FIGURES:
     csv_file = Path(written[stem][0])
-    print(f"{stem}: {title} ({len(csv_file.read_text().splitlines()) - 1} rows in {csv_file.name})")
+    rows = len(csv_file.read_text().splitlines()) - 1
+    print(f"{csv_file.name:<24} {rows:5d} rows: {title}")
 
 # %%
 # Responses from rest (paper Table I)
