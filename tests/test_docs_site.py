@@ -177,3 +177,10 @@ def test_internal_links_reach_their_anchors(site):
                 broken.append((str(f.relative_to(site.resolve())), href))
     assert checked > 1000, checked
     assert not broken, f"{len(broken)} links to missing anchors, e.g. {broken[:10]}"
+
+
+def test_no_page_shows_a_theme_error(site):
+    """The theme renders an error box in the page (not a build warning) for directives it refuses."""
+    shown = [str(f.relative_to(site)) for f in site.rglob("*.html")
+             if "Adding a table of contents in Furo" in f.read_text(encoding="utf-8")]
+    assert not shown, shown

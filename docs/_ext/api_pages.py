@@ -109,8 +109,10 @@ def write_pages(docs_dir):
     api = os.path.join(docs_dir, "api")
     os.makedirs(api, exist_ok=True)
     for page, title, intro, modules in GROUPS:
-        lines = [title, "=" * len(title), "", intro, "", ".. contents:: Modules", "   :local:",
-                 "   :depth: 1", ""]
+        # the theme shows the page's sections on the right; here a plain list of the modules
+        # (a ``contents`` directive is refused by furo)
+        lines = [title, "=" * len(title), "", intro, "", ".. rubric:: Modules", ""]
+        lines += [f"* :mod:`vep_exact.{m}`" for m in modules] + [""]
         for modname in modules:
             lines += _section(modname, page not in DOCSTRING_ONLY)
         _write(os.path.join(api, f"{page}.rst"), "\n".join(lines) + "\n")
