@@ -163,3 +163,29 @@ def test_non_finite_strain_message_shows_the_value():
     with pytest.raises(InvalidParameter) as exc:
         leg(Linear(1.0, 0.3), 0.0, np.float64("nan"))
     assert _one_line(exc) == "increment=nan must be finite"
+
+
+# ---- float64's range for numbers given exactly
+@pytest.mark.parametrize("value, rounds_to", [("1e-400", "0.0"), ("-1e-400", "-0.0"), ("1e400", "inf"),
+                                              ("-2e308", "-inf")])
+def test_float64_refuses_an_exact_number_outside_its_range(value, rounds_to):
+    from vep_exact.context import FLOAT64
+
+    with pytest.raises(InvalidParameter) as exc:
+        FLOAT64.convert(value)
+    msg = _one_line(exc)
+    assert repr(value) in msg and "float64 range" in msg and rounds_to in msg and "dps" in msg
+    # an mp context reads the same string exactly
+    assert mp(30).convert(value) != 0
+
+
+def test_float64_takes_an_exact_zero_and_numbers_in_range():
+    from fractions import Fraction
+
+    from vep_exact.context import FLOAT64
+
+    assert FLOAT64.convert("0") == 0 and FLOAT64.convert("-0.0e-500") == 0 and FLOAT64.convert("1e-310") == 1e-310
+    with pytest.raises(InvalidParameter, match="~1e-400"):
+        FLOAT64.convert(Fraction(1, 10 ** 400))
+    with pytest.raises(InvalidParameter, match="'1e-999'"):
+        FLOAT64.convert(np.array(["1", "1e-999"], dtype=object))

@@ -114,6 +114,42 @@ class _Algorithms:
         return quadrature.quad(self, f, a, depth, **options)
 
 
+#: the float64 range a parameter given exactly (str, Fraction, Decimal) must round into
+FLOAT64_RANGE = (float(np.finfo(float).tiny) * float(np.finfo(float).eps), float(np.finfo(float).max))
+
+
+def _rounded(value):
+    try:
+        return float(value)
+    except OverflowError:   # a Fraction beyond 1.8e308
+        return math.inf if value > 0 else -math.inf
+
+
+def _float_in_range(value, x):
+    """``x = float(value)`` of an exact number, or InvalidParameter when it rounds to 0 or +-inf although
+    ``value`` is a finite non-zero number ("1e-400" and "1e400" are not float64 numbers: use dps)."""
+    if x != 0 and math.isfinite(x):
+        return x
+    if isinstance(value, str) and not math.isfinite(x) and value.strip().lower().lstrip("+-") in (
+            "inf", "infinity", "nan"):
+        return x   # not a number that leaves the range: the parameter's own check refuses it
+    try:
+        exact = Decimal(value.strip().replace("_", "")) if isinstance(value, str) else value
+        zero = exact == 0
+    except (ArithmeticError, ValueError):
+        return x
+    if zero:
+        return x
+    lo, hi = FLOAT64_RANGE
+    text = shown(value)
+    if len(text) > 40:   # a Fraction of hundreds of digits: its order of magnitude
+        f = Fraction(value)
+        e = len(str(abs(f.numerator))) - len(str(f.denominator))
+        text = f"{'-' if f < 0 else ''}~1e{e}"
+    raise InvalidParameter(f"value={text} is outside the float64 range ({lo:.3g} to {hi:.3g} in "
+                           f"magnitude, it would round to {float(x)!r}); use dps (an mp context reads it exactly)")
+
+
 class Float64Context(_Algorithms):
     """numpy float64 context, vectorised.  Results carry about 16 significant digits."""
 
@@ -151,9 +187,14 @@ class Float64Context(_Algorithms):
     def convert(self, value):
         """A parameter or array as float64 (strings and Fractions are read exactly, then rounded)."""
         if isinstance(value, (str, Fraction, Decimal)):
-            return float(value)
+            return _float_in_range(value, _rounded(value))
         if isinstance(value, np.ndarray) and value.dtype == object:
-            return value.astype(float)
+            out = value.astype(float)
+            # an exact number (str, Fraction, Decimal) that rounds to 0 or +-inf is outside float64's range
+            for idx in zip(*np.nonzero((out == 0) | np.isinf(out))):
+                if isinstance(value[idx], (str, Fraction, Decimal)):
+                    _float_in_range(value[idx], out[idx])
+            return out
         try:
             return np.asarray(value, dtype=float) if np.ndim(value) else float(value)
         except TypeError:  # an mpf

@@ -230,6 +230,16 @@ class CustomYield(YieldFunction):
                 break
         self._Uy_bracket = (float(xs[last0]), float(xs[last0 + 1]))
         Uy = self._bisect_Uy(m, m.mpf(xs[last0]), m.mpf(xs[last0 + 1]), f)
+        if UY - Uy <= UY * m.mpf(10) ** -25:
+            # h rises from 0 to 1 within 1e-25 U_Y: a jump (Heaviside, eq. ``eq:hHeaviside``) when the two
+            # thresholds still coincide at the most digits the family computes, else a steep but continuous h
+            mm = self._ctx(MAX_CUSTOM_DPS + 10)
+            fm = self._fn(mm)
+            UYm = self._bisect_UY(mm, UY * (1 - m.mpf(10) ** -20), UY * (1 + m.mpf(10) ** -20), fm)
+            Uym = self._bisect_Uy(mm, mm.mpf(Uy) * (1 - mm.mpf(10) ** -20), UYm, fm) if Uy > 0 else mm.zero
+            self.abrupt = bool(UYm - Uym <= UYm * mm.mpf(10) ** -(MAX_CUSTOM_DPS + 5))
+        if self.abrupt:
+            Uy = UY
         self.U_Y = float(UY)
         self.U_y = float(Uy)
         self._UYf = UYf
@@ -276,7 +286,7 @@ class CustomYield(YieldFunction):
             UY = self._bisect_UY(wm, *self._UY_bracket, f)
             Uy = self._bisect_Uy(wm, wm.mpf(self._Uy_bracket[0]), wm.mpf(self._Uy_bracket[1]), f) \
                 if self.U_y != 0 else wm.zero
-            got = (m.mpf(Uy), m.mpf(UY))
+            got = (m.mpf(UY) if self.abrupt else m.mpf(Uy), m.mpf(UY))
             self._thr[key] = got
         return got
 
@@ -289,6 +299,45 @@ class CustomYield(YieldFunction):
         if not ctx.is_mp:  # as U_Y_in
             return float(self.U_y)
         return self._thresholds(ctx.mp)[0]
+
+    # ---------------------------------------------------------- oscillating shear
+    def abrupt_cycle(self, gamma, ctx):
+        """(U_m, Lp_m) of an h that jumps from 0 to 1 at U_Y: those of :class:`Heaviside` (eq. (C))."""
+        from .heaviside import Heaviside
+
+        return Heaviside.abrupt_cycle(self, gamma, ctx)
+
+    def abrupt_moduli(self, gamma, ctx):
+        """The moduli of an h that jumps from 0 to 1 at U_Y: those of :class:`Heaviside` (eq. ``G''integral``)."""
+        from .heaviside import Heaviside
+
+        return Heaviside.abrupt_moduli(self, gamma, ctx)
+
+    def large_amplitude_closed_form(self, ctx):
+        """An h that jumps from 0 to 1 has the coefficients of :class:`Heaviside`; else None (integrated)."""
+        if self.abrupt:
+            from .heaviside import Heaviside
+
+            return Heaviside.large_amplitude_closed_form(self, ctx)
+        return None
+
+    def _table(self):
+        """The float64 tables of the plastic branch (:class:`~vep_exact.families.custom_table.CustomTable`),
+        built on first use."""
+        if getattr(self, "_tab", None) is None:
+            from .custom_table import CustomTable
+
+            self._tab = CustomTable(self)
+        return self._tab
+
+    def moduli_parametrisation(self, ctx):
+        """float64: the tabulated branch (:class:`~vep_exact.families.custom_table.CustomParametrisation`,
+        w = U_Y - U exact to any depth of saturation); mp: the generic route through the quadratures."""
+        if ctx.is_mp:
+            return super().moduli_parametrisation(ctx)
+        from .custom_table import CustomParametrisation
+
+        return CustomParametrisation(self, ctx, self._table())
 
     def _kink_brackets(self):
         """Float brackets [a, b] of the zeros of the switch expressions in (0, 10 U_Y), found once."""
@@ -412,6 +461,17 @@ class CustomYield(YieldFunction):
         g = self._g(hm, UYh, sign)
         return wm.mpf(self._G(hm, g, UYh, sign, hm.mpf(s0), hm.mpf(s1)))
 
+    def _below_saturation(self, v0, ctx):
+        """float64 entries with U_y <= v0 < U_Y, which the table computes (mask), or None."""
+        if ctx.is_mp or self.abrupt:
+            return None
+        v = np.asarray(v0, dtype=float)
+        return (v >= float(self.U_y)) & (v < float(self.U_Y))
+
+    def _s_of_U(self, v, tab):
+        with np.errstate(divide="ignore"):
+            return np.log((float(self.U_Y) - v) / tab.a)
+
     def plastic_strain(self, v0, v1, ctx):
         wm, out = self._work(ctx)
         v0a = np.asarray(v0, dtype=object)
@@ -419,7 +479,19 @@ class CustomYield(YieldFunction):
         v0a, v1a = np.broadcast_arrays(v0a, v1a)
         res = np.empty(v0a.shape, dtype=object)
         UYf = float(self.U_Y)
+        fast = self._below_saturation(v0a, ctx)
+        if fast is not None:
+            f0, f1 = v0a.astype(float), v1a.astype(float)
+            fast = fast & (f1 >= f0)
+            if np.any(fast):
+                tab = self._table()
+                with np.errstate(invalid="ignore"):
+                    s1 = self._s_of_U(np.minimum(f1, UYf), tab)
+                L = np.where(f1 >= UYf, np.inf, tab.Lp(np.where(f1 >= UYf, 0.0, s1)) - tab.Lp(self._s_of_U(f0, tab)))
+                res[fast] = np.maximum(L[fast], 0.0)
         for idx in np.ndindex(v0a.shape):
+            if fast is not None and fast[idx]:
+                continue
             # float64 compares with the float U_Y (the threshold it reports), mp with the refined one
             if not ctx.is_mp and float(v0a[idx]) < UYf <= float(v1a[idx]):
                 res[idx] = math.inf   # float64: U_Y compared as the float it rounds to, like the built-ins
@@ -492,7 +564,17 @@ class CustomYield(YieldFunction):
         target = ctx.dps if ctx.is_mp else 17  # digits asked of U: the context's, or a float's 17
         v0a, da = np.broadcast_arrays(np.asarray(v0, dtype=object), np.asarray(delta, dtype=object))
         res = np.empty(v0a.shape, dtype=object)
+        fast = self._below_saturation(v0a, ctx)
+        if fast is not None and np.any(fast):
+            # float64: the strain from U_y to v0 plus delta, inverted on the table
+            tab = self._table()
+            f0, d = v0a.astype(float)[fast], da.astype(float)[fast]
+            s = tab.s_of(tab.Lp(self._s_of_U(f0, tab)) + d)
+            U = float(self.U_y) - tab.a * np.expm1(s)
+            res[fast] = np.where(d > 0, np.minimum(U, float(self.U_Y)), f0)
         for idx in np.ndindex(v0a.shape):
+            if fast is not None and fast[idx]:
+                continue
             res[idx] = out(self._plastic_one(wm.mpf(v0a[idx]), wm.mpf(da[idx]), wm, target))
         if not ctx.is_mp:  # as in plastic_strain
             res = res.astype(float)
