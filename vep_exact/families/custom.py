@@ -237,7 +237,10 @@ class CustomYield(YieldFunction):
             fm = self._fn(mm)
             UYm = self._bisect_UY(mm, UY * (1 - m.mpf(10) ** -20), UY * (1 + m.mpf(10) ** -20), fm)
             Uym = self._bisect_Uy(mm, mm.mpf(Uy) * (1 - mm.mpf(10) ** -20), UYm, fm) if Uy > 0 else mm.zero
-            self.abrupt = bool(UYm - Uym <= UYm * mm.mpf(10) ** -(MAX_CUSTOM_DPS + 5))
+            # a jump, or a rise narrower than float64 resolves: the closed forms of the jump, exact to the
+            # relative width of the rise (an mp context asking more digits is refused, :meth:`_check_jump`)
+            self.abrupt = True
+            self._jump_width = float((UYm - Uym) / UYm)
         if self.abrupt:
             Uy = UY
         self.U_Y = float(UY)
@@ -301,16 +304,28 @@ class CustomYield(YieldFunction):
         return self._thresholds(ctx.mp)[0]
 
     # ---------------------------------------------------------- oscillating shear
+    _jump_width = 0.0
+
+    def _check_jump(self, ctx):
+        """An h rising from 0 to 1 within a relative width d > 0 is a jump to d: refuse more digits than that."""
+        d = self._jump_width
+        if d > 0 and ctx.is_mp and 10.0 ** -ctx.dps < d:
+            raise InvalidParameter(
+                f"custom yield function {self.formula!r} rises from 0 to 1 within (U_Y - U_y)/U_Y = {d:.3g}: "
+                f"computed as a jump, exact to {-math.log10(d):.0f} digits; dps={ctx.dps} asks more")
+
     def abrupt_cycle(self, gamma, ctx):
         """(U_m, Lp_m) of an h that jumps from 0 to 1 at U_Y: those of :class:`Heaviside` (eq. (C))."""
         from .heaviside import Heaviside
 
+        self._check_jump(ctx)
         return Heaviside.abrupt_cycle(self, gamma, ctx)
 
     def abrupt_moduli(self, gamma, ctx):
         """The moduli of an h that jumps from 0 to 1 at U_Y: those of :class:`Heaviside` (eq. ``G''integral``)."""
         from .heaviside import Heaviside
 
+        self._check_jump(ctx)
         return Heaviside.abrupt_moduli(self, gamma, ctx)
 
     def large_amplitude_closed_form(self, ctx):
