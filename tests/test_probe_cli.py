@@ -330,3 +330,19 @@ def test_fit_errors_speak_of_command_line_options():
 
     msg = _command_line_hint("no crossing; give a starting value start={'U_Y': ...} or fix U_Y")
     assert msg == "no crossing; fix it on the command line, e.g. --fix U_Y=0.05" and "start=" not in msg
+
+
+@pytest.mark.parametrize("argv", [
+    ("moduli", "--yield", "heaviside", "--U_Y", "0.05", "--gamma", "0.1,1"),
+    ("creep", "--yield", "heaviside", "--U_Y", "0.05", "--mu", "100", "--eta", "10", "--stress", "7", "--time", "0:2:3"),
+    ("shear", "--yield", "linear", "--U_Y", "1", "--U_y", "0.5", "--strain", "0.5,1,2"),
+])
+def test_json_units_wraps_the_array_of_records_with_a_unit_for_every_key(capsys, argv):
+    code, out, err = run(capsys, *argv, "--json")
+    assert code == 0, err
+    plain = json.loads(out)
+    code, out, err = run(capsys, *argv, "--json-units")
+    assert code == 0, err
+    doc = json.loads(out)
+    assert set(doc) == {"units", "records"} and doc["records"] == plain and isinstance(plain, list)
+    assert set(doc["units"]) == set(plain[0]) and all(doc["units"].values())

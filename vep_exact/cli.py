@@ -11,7 +11,8 @@ Conventions shared by every sub-command:
   (``0:1:11`` gives 0.7, each value the correctly rounded number of start + (stop - start) k/(count - 1));
 * values starting with ``-`` are read as values (``--strain -0.5,-0.1``, ``--formula "-Abs(U)"``);
 * ``--dps N`` computes at N decimal digits; ``--digits N`` prints N significant digits;
-  ``--json`` prints a JSON array of records, ``--csv`` a CSV table whose first line is a
+  ``--json`` prints a JSON array of records (``--json-units``: the object
+  ``{"units": {column: unit}, "records": [...]}``), ``--csv`` a CSV table whose first line is a
   units comment ``# units: strain=1,U=1,stress=Pa`` (``1`` = dimensionless; the table format
   prints the units under the header); with ``--dps`` every number keeps all its
   digits (a JSON string where a JSON number would round it);
@@ -108,6 +109,8 @@ def add_output_options(p):
     f = g.add_mutually_exclusive_group()
     f.add_argument("--json", action="store_true", help="print a JSON array of records")
     f.add_argument("--csv", action="store_true", help="print a CSV table")
+    f.add_argument("--json-units", action="store_true",
+                   help='print a JSON object {"units": {column: unit}, "records": [...]}')
 
 
 def _int_arg(name):
@@ -230,6 +233,8 @@ def output_format(args):
     """The table format asked by the output options: "json", "csv" or "table"."""
     if getattr(args, "json", False):
         return "json"
+    if getattr(args, "json_units", False):
+        return "json-units"
     return "csv" if getattr(args, "csv", False) else "table"
 
 

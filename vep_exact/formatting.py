@@ -32,7 +32,7 @@ import sys
 
 from .errors import InvalidParameter
 
-__all__ = ["check_digits", "units_comment", "format_number", "format_value", "json_value", "write_json", "write_records", "write_comments"]
+__all__ = ["check_digits", "units_comment", "json_units", "format_number", "format_value", "json_value", "write_json", "write_records", "write_comments"]
 
 
 def _is_mp(ctx):
@@ -132,6 +132,20 @@ def write_comments(pairs, stream=None, *, prefix="# ", sep="="):
         stream.write(f"{prefix}{key}{sep}{text}\n")
 
 
+def json_units(records, units):
+    """The ``units`` object of ``--json-units``: {key: unit} for every key of the records, in order
+    (``"1"`` = dimensionless, ``""`` where the command names no unit).
+
+    >>> json_units([{"strain": 0.1, "stress": 2.0}], {"strain": "1", "stress": "Pa"})
+    {'strain': '1', 'stress': 'Pa'}
+    """
+    keys = []
+    for r in records:
+        keys += [k for k in r if k not in keys]
+    units = units or {}
+    return {k: units.get(k, "") for k in keys}
+
+
 def write_records(records, ctx, *, columns=None, fmt="table", stream=None, units=None, digits=None):
     """Write records (a list of dicts) as an aligned text table, a CSV table or a JSON array.
 
@@ -143,16 +157,22 @@ def write_records(records, ctx, *, columns=None, fmt="table", stream=None, units
     columns : list of str, optional
         Columns of the table and CSV formats, in order (default: the keys of the first record).
         JSON writes every key of every record.
-    fmt : {"table", "csv", "json"}
+    fmt : {"table", "csv", "json", "json-units"}
+        "json" is an array of records (what scripts read); "json-units" wraps that array as
+        ``{"units": {...}, "records": [...]}`` (:func:`json_units`).
     units : dict, optional
         {column: unit} (``"1"`` = dimensionless): a first comment line ``# units: ...`` in CSV
-        (:func:`units_comment`), a second header line of bracketed units in the table.
+        (:func:`units_comment`), a second header line of bracketed units in the table, the ``units``
+        object of "json-units".
     digits : int, optional
         Significant digits of every printed number (default: all, :func:`format_number`).
     """
     stream = stream or sys.stdout
-    if fmt == "json":
-        write_json([{k: json_value(v, ctx, digits) for k, v in r.items()} for r in records], stream)
+    if fmt in ("json", "json-units"):
+        doc = [{k: json_value(v, ctx, digits) for k, v in r.items()} for r in records]
+        if fmt == "json-units":
+            doc = {"units": json_units(records, units), "records": doc}
+        write_json(doc, stream)
         return
     if columns is None:
         columns = list(records[0].keys()) if records else []

@@ -43,7 +43,7 @@ def run(args):
 
     from ..cli import _number, context_from_args, digits_from_args, emit, material_from_args, parse_list_or_range
     from ..creep import creep
-    from ..formatting import format_number, json_value, write_comments, write_json
+    from ..formatting import format_number, write_comments
 
     material = material_from_args(args)
     ctx = context_from_args(args)
@@ -51,10 +51,12 @@ def run(args):
     res = creep(material, _number("stress", args.stress), times, U0=_number("U0", args.U0), ctx=ctx)
     cols = ["time", "U", "strain_rate", "strain"]
     digits = digits_from_args(args)
-    if args.json:
+    if args.json or args.json_units:
         whole = {"yield_time": res.yield_time, "onset_time": res.onset_time,
                  "long_time_rate": res.long_time_rate, "effective_viscosity": res.effective_viscosity}
-        write_json([{k: json_value(v, ctx, digits) for k, v in {**r, **whole}.items()} for r in res.records()])
+        emit([{**r, **whole} for r in res.records()], args, ctx,
+             units={**UNITS, "yield_time": "s", "onset_time": "s", "long_time_rate": "1/s",
+                    "effective_viscosity": "Pa s"})
         return 0
     emit(res.records(), args, ctx, columns=cols, units=UNITS)
     yt = "none" if res.yield_time is None else format_number(res.yield_time, ctx, digits)

@@ -71,7 +71,7 @@ def run(args):
     if args.plot is not None:
         e, rate, s = lissajous(c, points=max(args.points, 256))
         save_figure_file(lissajous_figure(e, rate, s, title=_title(material, args)), args.plot)
-    if args.json or args.csv:
+    if args.json or args.json_units or args.csv:
         return 0
     r = moduli(material, gamma, omega=omega, ctx=ctx)
     f = lambda x: format_number(x, ctx)  # noqa: E731
