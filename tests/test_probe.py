@@ -189,3 +189,21 @@ def test_float64_takes_an_exact_zero_and_numbers_in_range():
         FLOAT64.convert(Fraction(1, 10 ** 400))
     with pytest.raises(InvalidParameter, match="'1e-999'"):
         FLOAT64.convert(np.array(["1", "1e-999"], dtype=object))
+
+
+def test_the_readme_states_the_digit_limits_the_code_enforces():
+    import pathlib
+    import re
+
+    from vep_exact.context import MIN_DPS
+    from vep_exact.families.custom import MAX_CUSTOM_DPS
+    from vep_exact.families.power_strain import MAX_TABLE_DPS
+
+    text = " ".join(pathlib.Path(__file__).parents[1].joinpath("README.md").read_text().split())
+    m = re.search(r"--dps N` computes at N digits \((\d+) to (\d+); at most (\d+) for the power law with n other "
+                  r"than 1 and 2, .*? and (\d+) for a custom formula\)", text)
+    assert m and tuple(map(int, m.groups())) == (MIN_DPS, MAX_DPS, MAX_TABLE_DPS, MAX_CUSTOM_DPS)
+    with pytest.raises(InvalidParameter, match=str(MAX_TABLE_DPS)):
+        from vep_exact import Material, PowerLaw, moduli
+
+        moduli(Material(1, 0, PowerLaw(0.2, 1.5)), "0.5", dps=MAX_TABLE_DPS + 1)

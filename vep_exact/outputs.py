@@ -144,7 +144,7 @@ def atomic_file(path, mode="w", **open_kw):
     """Open a temporary file beside ``path`` for writing (``mode`` "w" or "wb"); rename it onto
     ``path`` once the block has finished and the data reached the disk, remove it on any error."""
     if mode not in ("w", "wb"):
-        raise ValueError(f"mode={mode!r} must be 'w' or 'wb'")
+        raise InvalidParameter(f"mode={mode!r} must be 'w' or 'wb'")
     if mode == "w":
         open_kw.setdefault("encoding", "utf-8")
     with atomic_path(path) as tmp:
