@@ -90,3 +90,13 @@ def test_custom_h_jumping_to_one_refuses_cycles_beyond_its_saturation_strain_in_
         moduli(Material(1, 0, yf), [0.3, 5.0])
     msg = str(exc.value)
     assert "\n" not in msg and "finite strain" in msg and "gamma =" in msg
+
+
+def test_custom_moduli_beyond_the_family_digits_are_refused_up_front():
+    from vep_exact.families.custom import MAX_CUSTOM_DPS
+
+    yf = CustomYield("Min(1, (Abs(U)/0.3)**2)")
+    t0 = time.perf_counter()
+    with pytest.raises(InvalidParameter) as exc:
+        moduli(Material(1, 0, yf), ["0.5"], dps=MAX_CUSTOM_DPS + 1000)
+    assert time.perf_counter() - t0 < 5 and "\n" not in str(exc.value) and str(MAX_CUSTOM_DPS) in str(exc.value)

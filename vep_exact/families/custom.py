@@ -39,8 +39,13 @@ divergence of the strain at U_Y becomes a linear growth in s), split at the
 kinks of h.  The loading branch U(v0, delta) is found by a bracketed Newton
 iteration on log G(s) = log delta, G(s) the strain from v0; U reaches U_Y
 at a finite strain when h'(U_Y) is infinite, which the bracket detects.
-The float64 path runs the mp path at 20 digits and rounds (accurate to
-about 1e-15 relative); it is slower than the built-ins' closed forms.
+The float64 path tabulates the plastic branch once (Chebyshev panels of
+w/(1 - h) in s = log((U_Y - U)/(U_Y - U_y)), evaluated in mp without
+cancellation in 1 - h: :mod:`vep_exact.families.custom_table`); its loading
+branch below U_Y, loading strain and moduli are then Clenshaw sums, exact in
+w = U_Y - U at any depth of saturation.  A state above U_Y (h > 1 there) goes
+through the mp path at 20 digits, rounded.  An h that jumps from 0 to 1 (U_y =
+U_Y) is :attr:`abrupt`: the closed forms of :class:`Heaviside`.
 """
 
 from __future__ import annotations
@@ -296,11 +301,13 @@ class CustomYield(YieldFunction):
     def U_Y_in(self, ctx):
         if not ctx.is_mp:  # float64: the threshold found at construction; mp: refined to the precision
             return float(self.U_Y)
+        self._work(ctx)    # more digits than the family computes: refused before any threshold is refined
         return self._thresholds(ctx.mp)[1]
 
     def U_y_in(self, ctx):
         if not ctx.is_mp:  # as U_Y_in
             return float(self.U_y)
+        self._work(ctx)
         return self._thresholds(ctx.mp)[0]
 
     # ---------------------------------------------------------- oscillating shear
