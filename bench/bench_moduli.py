@@ -53,11 +53,16 @@ def rel(a, b):
 def _rate(mat, g, method, reps=3):
     """Steady-state amplitudes per second: one untimed call on the whole array first (it pays for the
     first touch of the result memory and for the cached per-material tables), then ``reps`` timed calls."""
+    from vep_exact.amplitude_interpolant import _FITS
+
     moduli(mat, g, method=method)
-    t = time.perf_counter()
+    total = 0.0
     for _ in range(reps):
+        _FITS.clear()   # the sweep's fit afresh in every call (the per-material tables stay cached)
+        t = time.perf_counter()
         moduli(mat, g, method=method)
-    return reps * len(g) / (time.perf_counter() - t)
+        total += time.perf_counter() - t
+    return reps * len(g) / total
 
 
 def bench_case(name, yf, n, quick=False):
@@ -133,7 +138,7 @@ def main(argv=None):
     lines += [
         "",
         "Amplitudes log-spaced in gamma/U_Y = 1e-6..1e8 (10^6 for Heaviside, 2e4 otherwise): one untimed call,",
-        "then the mean of three timed calls.  The sweep path builds its interpolant afresh in every call (no cache).",
+        "then the mean of three timed calls.  The sweep path builds its interpolant afresh in every call (its store of fits is emptied before each; a second call of the same sweep reuses the fit: docs/performance.md).",
         "\"direct\": every amplitude by the exact computation (`moduli(..., method=\"direct\")`).  \"sweep\": the",
         "default for float64 sweeps of >= 2000 amplitudes, a Chebyshev interpolant in log amplitude built from",
         "exact values and checked at points it was not fitted to (vep_exact.amplitude_interpolant); its error",
