@@ -2,18 +2,13 @@
 
 Several computations depend on the material only and cost far more than one evaluation:
 
-=====================================  ==========================================  =========
-store                                  key                                         size
-=====================================  ==========================================  =========
-power-law strain tables                (n, number context)                         32
-(:mod:`vep_exact.families.power_strain`)
-float forms of the yield functions     the yield function (family and parameters)  64
-of the one-amplitude path
-(:mod:`vep_exact.moduli_scalar`)
-fitted pieces of the float64 sweep     (yield function scaled to U_Y ~ 1, digest   16
-interpolant                            of the amplitudes, their number)
-(:mod:`vep_exact.amplitude_interpolant`)
-=====================================  ==========================================  =========
+* the power-law strain tables (``vep_exact.families.power_strain``), keyed by (n, number context),
+  32 entries;
+* the float forms of the yield functions of the one-amplitude path (``vep_exact.moduli_scalar``),
+  keyed by the yield function (family and parameters), 64 entries;
+* the fitted pieces of the float64 sweep interpolant (:mod:`vep_exact.amplitude_interpolant`), keyed by
+  (the yield function scaled to U_Y ~ 1, a digest of the amplitudes, their number, the rules of the
+  fit), 16 entries.
 
 The keys hold everything the stored value depends on (family, parameters as given, precision,
 the amplitudes themselves for an interpolant), so a stored value is exactly what a new

@@ -59,7 +59,7 @@ def chunks(n, size):
 
 
 def map_chunks(fn, tasks, executor=None, progress=None, desc="vep", weights=None, unit="amplitude"):
-    """[fn(*task) for task in tasks], in order, each task submitted to ``executor`` (None: serially here).
+    """``[fn(*task) for task in tasks]``, in order, each task submitted to ``executor`` (None: serially here).
 
     At most twice as many tasks as workers are in flight at once (a long sweep does not pickle every
     chunk up front); ``progress`` as in :mod:`vep_exact.progress`, advancing by ``weights[i]`` per task.
@@ -87,7 +87,7 @@ def map_chunks(fn, tasks, executor=None, progress=None, desc="vep", weights=None
 
 
 def sweep(fn, values, *args, executor=None, progress=None, desc="vep", unit="value", **kwargs):
-    """[fn(v, *args, **kwargs) for v in values], in order, one task per value on ``executor``.
+    """``[fn(v, *args, **kwargs) for v in values]``, in order, one task per value on ``executor``.
 
     The generic sweep: waveforms over many amplitudes (``sweep(partial(waveform, material), gammas)``), fits
     of many files (``sweep(fit_file, paths)``), anything of one value; :func:`periodic_cycles` and

@@ -38,6 +38,10 @@ GROUPS = [
      "An ODE integration of the model (scipy or mpmath), independent of the closed forms; the "
      "tests hold every exact result against it.",
      ["reference"]),
+    ("speed", "Speed: parallel sweeps, progress, the cache",
+     "Sweeps on any concurrent.futures executor with the digits of the serial run, progress bars on "
+     "standard error, and the bounded stores of tables and interpolants kept across calls.",
+     ["parallel", "progress", "cache"]),
 ]
 
 
