@@ -21,7 +21,7 @@ from vep_exact.precision import PiMultiple
 UY = "0.05"
 RATIOS = ["1e-6", "1e-3", "0.5", "0.999999999999", "1.000000000001", "3", "50", "1e4", "1e8"]
 FAMILIES = {"heaviside": Heaviside(UY), "linear": Linear(UY), "linear_Uy_0.999": Linear(UY, "0.04995"),
-            "linear_Uy_0.3": Linear(UY, "0.015")}
+            "linear_Uy_0.3": Linear(UY, "0.015"), "power2": PowerLaw(UY, 2), "sin2": Sin2(UY)}
 
 
 @pytest.fixture(autouse=True)
@@ -56,8 +56,8 @@ def _check(res, ref, d):
 @pytest.mark.parametrize("ratio", RATIOS)
 @pytest.mark.parametrize("name", list(FAMILIES))
 def test_enclosures_contain_the_value_at_twice_the_digits(name, ratio):
-    """Heaviside against its closed form in plain mpmath; linear against the library's mp route (its
-    quadrature in s and safeguarded Newton, not Arb) at 60 digits."""
+    """Heaviside against its closed form in plain mpmath; the others against the library's mp route (its
+    Gauss-Legendre quadrature in s and safeguarded Newton, not Arb) at 60 digits."""
     yf = FAMILIES[name]
     g = str(Decimal(ratio) * Decimal(UY))
     m = Material("1.7e3", "30", yf)
@@ -74,7 +74,7 @@ def test_enclosures_contain_the_value_at_twice_the_digits(name, ratio):
     assert lo - 2 * res.ctx.eps * hi <= res.storage <= hi + 2 * res.ctx.eps * hi
 
 
-@pytest.mark.parametrize("name", ["heaviside", "linear", "linear_Uy_0.3"])
+@pytest.mark.parametrize("name", ["heaviside", "linear", "linear_Uy_0.3", "power2", "sin2"])
 def test_one_hundred_digits(name):
     yf = FAMILIES[name]
     m = Material("1", "0", yf)
@@ -94,10 +94,10 @@ def test_arrays_keep_their_shape():
     assert [len(r) for r in res.records()] == [8, 8, 8]
 
 
-@pytest.mark.parametrize("yf", [Sin2(UY), PowerLaw(UY, 2), PowerLaw(UY, "2.5"),
+@pytest.mark.parametrize("yf", [PowerLaw(UY, 8), PowerLaw(UY, "2.5"),
                                 CustomYield("Min(1, (Abs(U)/0.05)**2)")], ids=lambda y: y.kind)
 def test_what_cannot_be_certified_is_refused_in_one_line(yf):
-    with pytest.raises(InvalidParameter, match=r"cannot be certified") as e:
+    with pytest.raises(InvalidParameter, match=r"cannot be certified") as e:  # one line, no unproven interval
         moduli(Material("1", "0", yf), "0.1", dps=30, certify=True)
     assert "\n" not in str(e.value)
 
@@ -119,6 +119,6 @@ def test_cli_json_has_the_enclosure_keys():
         lo, hi = rec[f"{key}_enclosure"]
         assert mpmath.mpf(lo) <= value <= mpmath.mpf(hi)
         assert abs(mpmath.mpf(rec[key]) - value) <= mpmath.mpf("1e-29") * value
-    err = subprocess.run([sys.executable, "-m", "vep_exact", "moduli", "--yield", "sin2", "--U_Y", UY,
+    err = subprocess.run([sys.executable, "-m", "vep_exact", "moduli", "--yield", "power", "--n", "3", "--U_Y", UY,
                           "--gamma", "0.1", "--dps", "30", "--certify"], capture_output=True, text=True)
     assert err.returncode == 2 and len(err.stderr.strip().splitlines()) == 1 and "cannot be certified" in err.stderr

@@ -17,8 +17,13 @@ the target (cancellation costs precision, never correctness).  The inputs enter 
   elastic segment g^2/2 [pi - 2 asin(sqrt(p/2)) ... ] in closed form with p = -a s_m/gamma, and
   G''_ep/mu = (2 a/(pi gamma^2)) [U_Y (-s_m) - (U_Y + a) E + a E (2 - E)/2], E = -expm1(s_m).
 
-Anything else (the power law, Sin2, a user formula, a parameter without an exact value) is refused in one
-line (:class:`~vep_exact.errors.InvalidParameter`), never answered with an unproven interval.
+* the power law n = 2 and Sin2 (U_y = 0), in the same s = log((U_Y - U)/U_Y): Lp = (U_Y/2)(log(2 - e^s) - s),
+  resp. cot(k U_Y e^s)/k (k = pi/(2 U_Y)); s_m by bisection on Arb balls, then interval Newton; the plastic
+  G' by ``acb.integral`` of 2 sqrt(t^2 D (2 gamma - D)) e^s, s = s_m + t^2, D = Lp(s_m) - Lp(s); G''_ep in
+  closed form (U_Y^2 [-x^2/2 - log(1 - x^2)/2], resp. U tan(kU)/k + log cos(kU)/k^2 - U^2/2 at U_m).
+
+Anything else (the power law with n other than 2, a user formula, a parameter without an exact value) is
+refused in one line (:class:`~vep_exact.errors.InvalidParameter`), never answered with an unproven interval.
 """
 
 from __future__ import annotations
@@ -198,15 +203,111 @@ def _linear(flint, g, Y, Uy):
     return Um, g1, g2
 
 
+class _Smooth:
+    """Lp(s) and dLp/ds of a family with U_y = 0 in s = log((U_Y - U)/U_Y) (a = U_Y), as Arb balls, and the
+    loss integral int_0^{U_m} U h/(1 - h) dU in closed form at s_m."""
+
+    def __init__(self, flint, kind, Y):
+        self.flint, self.kind, self.Y = flint, kind, _ball(flint, Y)
+        self.k = flint.arb.pi() / (2 * self.Y)
+
+    def Lp(self, s):
+        Y = self.Y
+        if self.kind == "power2":      # U_Y artanh(U/U_Y) = (U_Y/2)(log(2 - e^s) - s)
+            return Y / 2 * ((2 - s.exp()).log() - s)
+        w = Y * s.exp()                # sin2: tan(k U)/k = cot(k w)/k
+        return (self.k * w).cot() / self.k
+
+    def dLp(self, s):
+        Y, e = self.Y, s.exp()
+        if self.kind == "power2":
+            return -Y / 2 * (e / (2 - e) + 1)
+        w = Y * e
+        sw = (self.k * w).sin()
+        return -w / (sw * sw)
+
+    def loss(self, sm):
+        Y, e = self.Y, sm.exp()
+        if self.kind == "power2":      # U_Y^2 [-x^2/2 - log(1 - x^2)/2], 1 - x^2 = e^s (2 - e^s)
+            x = -sm.expm1()
+            return -Y * Y / 2 * (x * x + sm + (2 - e).log())
+        k, w = self.k, Y * e           # U tan(kU)/k + log cos(kU)/k^2 - U^2/2, cos(k U_m) = sin(k w_m)
+        U = Y - w
+        return U * (k * w).cot() / k + (k * w).sin().log() / (k * k) - U * U / 2
+
+
+def _smooth_root(flint, fam, g):
+    """Ball of the root s_m of F(s) = U_Y (1 - e^s) + Lp(s) - 2 gamma, proven by interval Newton."""
+    arb = flint.arb
+    gb = _ball(flint, g)
+    F = lambda s: fam.Y * (-s.expm1()) + fam.Lp(s) - 2 * gb          # noqa: E731
+    dF = lambda s: -fam.Y * s.exp() + fam.dLp(s)                       # noqa: E731
+    # start: bisection on midpoints in [lo, 0], lo widened until F(lo) > 0
+    lo, hi = arb(-1), arb(0)
+    while F(lo) < 0:
+        lo = 2 * lo
+    m = (lo + hi) / 2
+    for _ in range(flint.ctx.prec + 40):
+        m = arb(((lo + hi) / 2).mid())
+        if F(m) > 0:
+            lo = m
+        else:
+            hi = m
+        if float((hi - lo).mid()) <= 2.0 ** (-flint.ctx.prec + 6) * max(1.0, abs(float(m.mid()))):
+            break
+    r = arb(2) ** (-flint.ctx.prec + 8) * max(1.0, abs(float(m.mid())))
+    for _ in range(20):
+        X = arb(m.mid(), r)
+        N = m - F(m) / dF(X)
+        if X.contains(N):
+            return N
+        r = r * 16
+    raise NoConvergence("certify: the interval Newton step for U_m did not contract")
+
+
+def _smooth(flint, g, Y, kind):
+    """(U_m, G'/mu, G''_ep/mu) balls for the power law n = 2 and Sin2 (U_y = 0)."""
+    arb, acb = flint.arb, flint.acb
+    fam = _Smooth(flint, kind, Y)
+    sm = _smooth_root(flint, fam, g)
+    gb, Yb = _ball(flint, g), fam.Y
+    Um = Yb * (-sm.expm1())
+    Lpm = fam.Lp(sm)
+    p = Lpm / gb
+    seg = gb * gb / 2 * (arb.pi() - 2 * (p / 2).sqrt().asin() + (1 - p) * (p * (2 - p)).sqrt())
+    smc, Lpc, two_g = acb(sm), acb(Lpm), 2 * gb
+    fc = _Smooth(flint, kind, Y)
+
+    def integrand(t, analytic):
+        s = smc + t * t
+        if kind == "power2":
+            Lp = fc.Y / 2 * ((2 - s.exp()).log(analytic=analytic) - s)
+        else:
+            Lp = (fc.k * fc.Y * s.exp()).cot() / fc.k     # analytic at U = 0 (k w = pi/2), unlike 1/tan
+        D = Lpc - Lp
+        # 2 t sqrt(D (2 gamma - D)) e^s: D ~ t^2 at t = 0, held as sqrt(t^2 D (2 gamma - D))
+        return 2 * (t * t * D * (two_g - D)).sqrt(analytic=analytic) * s.exp()
+
+    I = acb.integral(integrand, 0, (-sm).sqrt(), rel_tol=arb(2) ** (-flint.ctx.prec))
+    g1 = 2 * (seg + Yb * I.real) / (arb.pi() * gb * gb)
+    g2 = 2 * fam.loss(sm) / (arb.pi() * gb * gb)
+    return Um, g1, g2
+
+
 def _family(yf):
-    from .families import Heaviside, Linear
+    from .families import Heaviside, Linear, PowerLaw, Sin2
 
     if type(yf) is Heaviside:
         return "heaviside"
     if type(yf) is Linear:
         return "linear"
-    raise InvalidParameter(f"certify: the {yf.kind} yield function cannot be certified (certified: heaviside, "
-                           "linear); drop certify=True for its mp value with guard digits")
+    if type(yf) is PowerLaw and float(yf.n) == 2.0 and exact(yf.n) == 2:
+        return "power2"
+    if type(yf) is Sin2:
+        return "sin2"
+    what = f"power law with n={yf.n!r}" if type(yf) is PowerLaw else f"{yf.kind} yield function"
+    raise InvalidParameter(f"certify: the {what} cannot be certified (certified: heaviside, linear, power n = 2, "
+                           "sin2); drop certify=True for its mp value with guard digits")
 
 
 def certified_moduli(material, gamma, omega=1, dps=30) -> CertifiedModuliResult:
@@ -233,7 +334,12 @@ def certified_moduli(material, gamma, omega=1, dps=30) -> CertifiedModuliResult:
         prec = int(dps * 3.33) + 32
         for _ in range(8):
             with flint.ctx.workprec(prec):
-                Um, g1, g2 = _heaviside(flint, g, Y) if kind == "heaviside" else _linear(flint, g, Y, Uy)
+                if kind == "heaviside":
+                    Um, g1, g2 = _heaviside(flint, g, Y)
+                elif kind == "linear":
+                    Um, g1, g2 = _linear(flint, g, Y, Uy)
+                else:
+                    Um, g1, g2 = _smooth(flint, g, Y, kind)
                 G1 = _ball(flint, mu) * g1
                 G2 = _ball(flint, mu) * g2 + _ball(flint, eta) * _ball(flint, om)
                 widths = [_rel_width(x) for x in (Um, G1, G2)]

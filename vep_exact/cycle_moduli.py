@@ -351,7 +351,8 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto", certify=
 
     certify : bool
         True: certified enclosures with Arb balls (python-flint, the ``certify`` extra) at ``dps`` digits,
-        a :class:`vep_exact.certify.CertifiedModuliResult` (Heaviside and Linear; others refused in one line).
+        a :class:`vep_exact.certify.CertifiedModuliResult` (Heaviside, Linear, PowerLaw n = 2, Sin2; others
+        refused in one line).
 
     Returns
     -------
