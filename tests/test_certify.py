@@ -21,7 +21,8 @@ from vep_exact.precision import PiMultiple
 UY = "0.05"
 RATIOS = ["1e-6", "1e-3", "0.5", "0.999999999999", "1.000000000001", "3", "50", "1e4", "1e8"]
 FAMILIES = {"heaviside": Heaviside(UY), "linear": Linear(UY), "linear_Uy_0.999": Linear(UY, "0.04995"),
-            "linear_Uy_0.3": Linear(UY, "0.015"), "power2": PowerLaw(UY, 2), "sin2": Sin2(UY)}
+            "linear_Uy_0.3": Linear(UY, "0.015"), "power1": PowerLaw(UY, 1), "power2": PowerLaw(UY, 2),
+            "sin2": Sin2(UY)}
 
 
 @pytest.fixture(autouse=True)

@@ -9,7 +9,7 @@ the target (cancellation costs precision, never correctness).  The inputs enter 
 * Heaviside (eq. ``hHeaviside``), closed forms (eq. ``G''integral``): U_m = min(gamma, U_Y),
   G'/mu = (x - sin x)/(2 pi), x = 4 acos(sqrt(q)), q = (gamma - U_Y)/gamma (= 4 asin(sqrt(U_Y/gamma)),
   written without its cancellation at gamma -> U_Y), G''/mu = (4/pi)(U_Y/gamma) q + eta omega/mu;
-* Linear between U_y and U_Y (eq. ``h_interpolate``), in s = log((U_Y - U)/(U_Y - U_y)), a = U_Y - U_y:
+* Linear between U_y and U_Y (eq. ``h_interpolate``; the power law n = 1 is U_y = 0), in s = log((U_Y - U)/(U_Y - U_y)), a = U_Y - U_y:
   Lp = -a s, so eq. (C) reads f(s) = U_Y + U_y - 2 gamma - a (e^s + s) = 0, whose root s_m is enclosed by
   interval Newton (N(X) = m - f(m)/f'(X) inside X proves a unique root in X); U_m = U_Y - a e^{s_m};
   G'/mu = (2/(pi gamma^2)) [segment + a int_0^{sqrt(-s_m)} 2 t^2 sqrt(a (2 gamma - a t^2)) e^{s_m + t^2} dt]
@@ -299,15 +299,15 @@ def _family(yf):
 
     if type(yf) is Heaviside:
         return "heaviside"
-    if type(yf) is Linear:
+    if type(yf) is Linear or (type(yf) is PowerLaw and exact(yf.n) == 1):   # n = 1: the linear h, U_y = 0
         return "linear"
     if type(yf) is PowerLaw and float(yf.n) == 2.0 and exact(yf.n) == 2:
         return "power2"
     if type(yf) is Sin2:
         return "sin2"
     what = f"power law with n={yf.n!r}" if type(yf) is PowerLaw else f"{yf.kind} yield function"
-    raise InvalidParameter(f"certify: the {what} cannot be certified (certified: heaviside, linear, power n = 2, "
-                           "sin2); drop certify=True for its mp value with guard digits")
+    raise InvalidParameter(f"certify: the {what} cannot be certified (certified: heaviside, linear, power n = 1 "
+                           "and 2, sin2); drop certify=True for its mp value with guard digits")
 
 
 def certified_moduli(material, gamma, omega=1, dps=30) -> CertifiedModuliResult:

@@ -27,8 +27,8 @@ from fractions import Fraction
 
 import numpy as np
 
-__all__ = ["exact", "exact_difference", "srfs_amplitudes", "conditioning_digits", "working_context", "rounded", "PiMultiple",
-           "GUARD_DIGITS"]
+__all__ = ["exact", "exact_difference", "srfs_amplitudes", "conditioning_digits", "working_context", "rounded",
+           "PiMultiple", "GUARD_DIGITS"]
 
 #: guard digits of every mp moduli computation beyond the conditioning's (measured: 3 leave the worst row
 #: of the extreme table of tests/test_digits.py at 2e-31 relative at 30 digits, 6 at 1e-35)
