@@ -124,7 +124,8 @@ def page(rows, A, cr, levels, ratios, minutes):
                + " | ".join(_shown(cr[d], d) for d in levels) + " | not certified | not certified |")
     out.append("| large-amplitude coefficient A | PowerLaw n = 2 | "
                + " | ".join(_shown(A[d], d) for d in levels) + " | not certified | not certified |")
-    out += ["", "\">= d\": every digit asked for is right (the error is below one unit of the d-th digit).", END]
+    out += ["", "\">= d\": every digit asked for is right (the error is below one unit of the d-th digit).  "
+            "Times: one run on this 2-core machine while other jobs shared it.", END]
     return "\n".join(out) + "\n"
 
 
