@@ -9,7 +9,7 @@ import mpmath
 import numpy as np
 import pytest
 
-from vep_exact import Heaviside, Linear, Material, PowerLaw
+from vep_exact import Heaviside, Linear, Material, PowerLaw, Sin2
 from vep_exact.cycle import periodic_cycle, saturation, transient_cycles
 from vep_exact.cycle_moduli import moduli
 
@@ -114,3 +114,37 @@ def test_moduli_carry_the_saturation_gap_and_its_log():
         assert abs(r.log_saturation_gap - mpmath.log(w)) < mpmath.mpf(10) ** -27 * abs(mpmath.log(w))
     h = moduli(Material(1, 0, Heaviside(0.3)), [0.1, 2.0])
     assert list(h.saturation_gap) == [0.19999999999999998, 0.0] and h.log_saturation_gap[1] == -math.inf
+
+
+@pytest.mark.parametrize("yf", [PowerLaw(1.0, 5), PowerLaw(1.0, 3.5), Linear(1.0, 0.5), Sin2(1.0)], ids=repr)
+def test_storage_deficit_without_cancellation(yf):
+    """1 - G'/mu in float64 against 1 - G'/mu formed at 40 digits (where the deficit is 1e-17 .. 1)."""
+    from vep_exact.cycle_moduli import storage_deficit
+
+    mat = Material(1, 0, yf)
+    gs = [1e-3, 0.1, 0.51, 1.0, 3.0, 30.0]
+    d = storage_deficit(mat, gs)
+    ref = moduli(mat, gs, dps=40)
+    for x, s in zip(d, ref.storage):
+        exact = 1 - s
+        assert abs(x - float(exact)) <= 4e-15 * float(exact), (x, exact)
+
+
+def test_storage_deficit_of_the_abrupt_h_just_above_U_Y():
+    """Heaviside at gamma = U_Y (1 + 1e-8): (x - sin x)/(2 pi) of the complementary angle, against mpmath
+    at 50 digits of 1 - (x - sin x)/(2 pi), x = 4 asin(sqrt(U_Y/gamma)) (1 - G'/mu from G' is 7e-5 off)."""
+    from vep_exact.cycle_moduli import storage_deficit
+
+    g = 1.0 + 1e-8
+    d = storage_deficit(Material(1, 0, Heaviside(1.0)), g)
+    with mpmath.workdps(50):
+        x = 4 * mpmath.asin(mpmath.sqrt(1 / mpmath.mpf(g)))
+        exact = 1 - (x - mpmath.sin(x)) / (2 * mpmath.pi)
+        assert abs(d - float(exact)) < 1e-13 * float(exact)
+    dm = storage_deficit(Material(1, 0, Heaviside(1)), "1.00000001", dps=30)
+    with mpmath.workdps(30):
+        g30 = mpmath.mpf("1.00000001")   # the amplitude as the 30-digit context reads it (the deficit's
+    with mpmath.workdps(60):             # condition number is 1.5 gamma/(gamma - U_Y) = 1.5e8)
+        x = 4 * mpmath.asin(mpmath.sqrt(1 / g30))
+        exact = 1 - (x - mpmath.sin(x)) / (2 * mpmath.pi)
+        assert abs(dm - exact) < mpmath.mpf(10) ** -27 * exact

@@ -52,7 +52,7 @@ from .cycle import _cycle_state, _gamma_array, _material, _omega, _scale_back, _
 from .errors import InvalidParameter
 from .quadrature import target_digits
 
-__all__ = ["storage_modulus", "loss_modulus", "moduli", "ModuliResult"]
+__all__ = ["storage_modulus", "loss_modulus", "moduli", "ModuliResult", "storage_deficit"]
 
 
 @dataclass(frozen=True)
@@ -469,3 +469,64 @@ def loss_modulus(material, gamma, omega=1, ctx=None, dps=None):
     """G''(gamma, omega): first-harmonic out-of-phase modulus, eta*omega included (eq. ``G''integral``)."""
     return moduli(material, gamma, omega, ctx, dps).loss
 
+
+
+def storage_deficit(material, gamma, ctx=None, dps=None):
+    """1 - G'/mu without cancellation (G' of eq. ``G''integral``), as numbers of ``ctx``.
+
+    With d eps = dU/(1 - h) on the plastic part of the up-leg, the unit integral
+    (2/(pi gamma^2)) int sqrt(gamma^2 - eps^2) d eps minus the G' integral is
+
+        1 - G'/mu = (2/(pi gamma^2)) int_{plastic} sqrt(gamma^2 - eps^2) h(U(eps)) d eps
+                  = (2/(pi gamma^2)) int_{s_m}^0 sqrt(D E) r(s) ds,   r = h w/(1 - h),
+
+    a positive integrand (D, E of the G' integrand, r that of G''): accurate however small the deficit.
+    Abrupt h: the circular segment (x - sin x)/(2 pi) at x = 4 asin(sqrt((gamma - U_Y)/gamma)).  Where
+    G'/mu < 1/2 the deficit is formed as 1 - G'/mu (no cancellation there); elastic cycles: 0.
+
+    >>> from vep_exact import Material, Heaviside
+    >>> print(f"{float(storage_deficit(Material(1.0, 0.0, Heaviside(1.0)), 1.0 + 1e-8)):.4e}")   # (16/(3 pi)) 1e-12
+    1.6977e-12
+    """
+    material = _material(material)
+    ctx = as_context(ctx, dps)
+    g, shape = _gamma_array(gamma, ctx)
+    yu, gu, _ = _unit_scale(material.yield_function, g, ctx)
+    if yu.abrupt:
+        UY = yu.U_Y_in(ctx)
+        pl = np.asarray(gu > UY, dtype=bool)
+        q = ctx.where(pl, (gu - UY) / gu, 0 * gu)
+        out = ctx.where(pl, x_minus_sin(4 * ctx.asin(ctx.sqrt(q)), ctx) / (2 * ctx.pi), 0 * gu)
+    else:
+        g1 = _normalised_moduli(yu, gu, ctx)[0]
+        out = 1 - g1
+        st = _cycle_state(yu, gu, ctx)
+        pr = _plastic_rows(st, ctx, 4.0, 0.5)
+        if pr is not None:
+            sp = st.sp
+            gp = st.gamma[pr.idx]
+            near = np.asarray(ctx.to_float(g1[pr.idx]), dtype=float) > 0.5
+
+            def f(s_nodes, rows):
+                D, E, w = sp.DE(pr.sm[rows][:, None, None], pr.Lpm[rows][:, None, None],
+                                pr.Um[rows][:, None, None], s_nodes)
+                if hasattr(sp, "r"):
+                    r = sp.r(s_nodes, ctx)
+                else:  # h w/(1 - h) from h itself: exact where h << 1, the regime of a small deficit
+                    with np.errstate(all="ignore"):
+                        h = ctx.array(sp.yf.h(sp.U(s_nodes, ctx), ctx))
+                        om = 1 - h   # > 0 on the interval; padded nodes of unused panels may sit at U_Y
+                        ok = np.asarray(om > 0, dtype=bool)
+                        r = ctx.where(ok, h * w / ctx.where(ok, om, 1 + 0 * om), 0 * om)
+                if ctx.is_mp:
+                    return ctx.sqrt(ctx.where(D > 0, D, 0 * D) * E) * r
+                gr = gp[rows][:, None, None]
+                with np.errstate(all="ignore"):
+                    return ctx.sqrt(ctx.where(D > 0, D, 0 * D) / gr * (E / gr)) * r
+
+            q, _ = ctx.quad(f, pr.sm, pr.Sstar_f, sqrt_lower=True, graded_upper=sp.graded_top,
+                            singular_points=sp.singular_points)
+            d = 2 * (q / gp) / (ctx.pi * gp) if ctx.is_mp else 2 * q / (math.pi * gp)
+            out[pr.idx] = ctx.where(near, d, out[pr.idx])
+        out = ctx.where(st.elastic, 0 * gu, out)
+    return out[0] if shape == () else out.reshape(shape)
