@@ -26,7 +26,10 @@ sigma''(rate) = mu (U_up(x) + U_up(-x))/2 + eta rate (x = gamma sqrt(1 - (rate/(
     eta'_L = mu U_up(0)/(gamma omega) + eta,  eta'_M = eta.
 
 The harmonics are computed by Gauss-Legendre quadrature of the time signal on
-the smooth pieces between switch times (float64; mpmath quad in mp).
+the smooth pieces between switch times: fixed panels in float64, panels bisected
+to the working precision in mp (the stress sampled once per round for every
+order); in mp they are mp numbers.  A cycle from a prepared state (``U0``) has
+a mean stress; the harmonics are those of the oscillating part.
 """
 
 from __future__ import annotations
