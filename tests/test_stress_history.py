@@ -215,8 +215,6 @@ def test_oscillation_fp_vs_mp_and_periodicity():
 
 
 def test_oscillation_bad_input():
-    with pytest.raises(InvalidParameter, match="analytic"):
-        stress_oscillation(Material(1.0, 1.0, PowerLaw(1.0, 3.5)), 1.5, 1.0, dps=20)
     with pytest.raises(InvalidParameter, match="eta"):
         stress_oscillation(Material(1.0, 0.0, Heaviside(1.0)), 1.0, 1.0)
     with pytest.raises(InvalidParameter, match="omega"):

@@ -218,11 +218,15 @@ class StressOscillationResult:
     ----------
     U0 : U at t = 0 (mod T) in the periodic cycle (U(t + T/2) = -U(t)).
     switches : times in [0, T/2) where the half-period changes regime, with the regime
-        that starts there ('elastic' or 'plastic').
+        that starts there ('elastic' or 'plastic'): one entry per regime change, the first at 0,
+        never two of the same regime in a row.
     J1, J2 : first-harmonic storage and loss compliances, strain =
         sigma0 (J' sin(omega t) - J'' cos(omega t)) + higher harmonics (1/Pa).
     G1, G2 : the moduli G' + i G'' = 1/(J' - i J'').
-    strain_offset : mean strain of the cycle.
+    strain_offset : the mean over a period of eps(t) - eps(0) along the periodic cycle, which
+        is eps(T/2)/2 with eps counted from t = 0 (the centred strain eps(t) - eps(0) - strain_offset
+        is what :meth:`evaluate` returns).  It is not the strain accumulated from rest: a start
+        from rest reaches the cycle with a transient, see :mod:`vep_exact.stress_laos`.
     """
 
     sigma0: object
@@ -238,25 +242,35 @@ class StressOscillationResult:
     _half: object = field(repr=False, default=None)
 
     def evaluate(self, times):
-        """(U, strain_rate, strain) of the periodic cycle at ``times`` (strain with zero mean)."""
+        """(U, strain_rate, strain) of the periodic cycle at ``times`` (strain eps(t) - eps(0) - strain_offset).
+
+        The times are folded onto [0, T/2) with U(t + T/2) = -U(t) (the centred strain and the
+        strain rate are antisymmetric in the same way), then each piece evaluates its own times
+        at once.
+        """
         ctx = self.ctx
         t = ctx.array(times)
-        T = 2 * ctx.pi / ctx.convert(self.omega)
-        flat = t.reshape(-1)
-        U = ctx.zeros_like(flat)
-        R = ctx.zeros_like(flat)
-        E = ctx.zeros_like(flat)
-        for i, ti in enumerate(flat):
-            k = int(math.floor(float(ti / (T / 2))))
-            tau = ti - k * (T / 2)
-            if tau < 0:
-                tau, k = tau + T / 2, k - 1
-            sgn = -1 if k % 2 else 1
-            u, r, e = self._half(tau)
-            # U(t + T/2) = -U(t); the centred strain is antisymmetric in the same way
-            U[i], R[i], E[i] = sgn * u, sgn * r, sgn * (e - self.strain_offset)
         sh = t.shape
-        return U.reshape(sh), R.reshape(sh), E.reshape(sh)
+        flat = t.reshape(-1)
+        T2 = ctx.pi / ctx.convert(self.omega)
+        k = np.array([int(math.floor(float(ti / T2))) for ti in flat], dtype=int)
+        tau = flat - k * T2 if not ctx.is_mp else np.array([ti - int(ki) * T2 for ti, ki in zip(flat, k)],
+                                                             dtype=object)
+        neg = np.asarray(tau < 0, dtype=bool)        # float64 rounding of the floor near a multiple of T/2
+        if np.any(neg):
+            tau = ctx.where(neg, tau + T2, tau)
+            k = np.where(neg, k - 1, k)
+        sgn = np.where(k % 2 == 1, -1, 1)
+        U, R, E = self._half(tau)
+        return (sgn * U).reshape(sh), (sgn * R).reshape(sh), (sgn * (E - self.strain_offset)).reshape(sh)
+
+
+def _panels(a, b, lam, T2):
+    """[a, b] cut into panels no longer than min(lambda, T/2)/4 (the elastic exponential and the sine resolved)."""
+    L = min(lam, T2) / 4
+    n = max(1, min(4096, int(math.ceil(float((b - a) / L)))))
+    step = (b - a) / n
+    return [(a + i * step, a + (i + 1) * step if i + 1 < n else b) for i in range(n)]
 
 
 def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOscillationResult:
@@ -271,12 +285,19 @@ def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOsc
     U_p = s0 (sin(omega t) - omega lambda cos(omega t)) / (1 + omega^2 lambda^2);
     plastic segments stay at U = +-U_Y while s(t) exceeds U_Y for the abrupt h
     (eq. ``eq:hHeaviside``; switch times to the working precision), and are
-    integrated numerically for a smooth one, lambda dU/dt = (s(t) - U)(1 - h(U)):
-    DOP853 (scipy, rtol 1e-13) in float64 -- about 1e-13 relative on J', J'' --
-    and mpmath's Taylor-series odefun in an mp context (yield functions with an
-    analytic branch formula only, e.g. sin^2, linear, integer power laws).  The periodic state is the
-    fixed point U(T/2) = -U(0) of the half-period map, found by bracketed root
-    finding; first-harmonic compliances by quadrature over the segments.
+    integrated numerically for a smooth one, lambda dU/dt = (s(t) - U)(1 - h(U)),
+    in z = log(U_Y - |U|) by Gauss-Legendre collocation with step doubling
+    (:mod:`vep_exact.families.gauss_collocation`; the same code in float64 and
+    mp, every yield function, |U| < U_Y by construction), values at any time by
+    a fresh step from the stored node before it.  Measured against an
+    independent mpmath ODE solution: U0, J', J'' and the evaluated U, strain
+    and strain rate within ~1e-15 relative in float64
+    (tests/test_stress_oscillation_accuracy.py).  The periodic state is the fixed
+    point U(T/2) = -U(0) of the half-period map, found by bracketed root finding
+    (in mp started from the float64 state); the first-harmonic compliances come
+    from integrals of the strain against sin and cos carried by each piece
+    (closed forms on the elastic pieces, quadrature components of the
+    collocation on the plastic ones).
 
     >>> from vep_exact import Material, Heaviside
     >>> r = stress_oscillation(Material(2.0, 1.0, Heaviside(1.0)), 1.0, 1.0)   # below yield
@@ -297,8 +318,13 @@ def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOsc
     s0, T2 = load.s0, load.T2
     Y = yf.U_Y_in(ctx)
 
+    cache = {}
+
     def half(u0):
-        return yf.stress_oscillation_half(load, u0, ctx)
+        if u0 not in cache:
+            cache.clear()            # only the last one is asked again (the final state)
+            cache[u0] = yf.stress_oscillation_half(load, u0, ctx)
+        return cache[u0]
 
     def end_U(segs):
         return segs[-1].evaluate(segs[-1].t1)[0]
@@ -307,11 +333,38 @@ def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOsc
     bound = Y if s0 > Y else s0 + 0 * Y
     tol = yf.stress_oscillation_rtol(ctx)
     lo, hi = -bound, bound
-    Flo, Fhi = end_U(half(lo)) + lo, end_U(half(hi)) + hi
+    if ctx.is_mp:
+        # start from the float64 periodic state in a bracket of 1e-9 bound (the map is Lipschitz
+        # near the root): a few mp half periods instead of a bracketing from scratch
+        u64 = ctx.convert(stress_oscillation(material, sigma0, omega).U0)
+        dl = bound * ctx.mpf("1e-9")
+        lo_, hi_ = max(lo, u64 - dl), min(hi, u64 + dl)
+        Flo_, Fhi_ = end_U(half(lo_)) + lo_, end_U(half(hi_)) + hi_
+        if Flo_ <= 0 <= Fhi_:
+            lo, hi, Flo, Fhi = lo_, hi_, Flo_, Fhi_
+            # F is smooth and nearly linear on so small a bracket: secant steps converge in two or three
+            a_, Fa, b_, Fb = lo, Flo, hi, Fhi
+            for _ in range(6):
+                if Fb == Fa:
+                    break
+                c_ = b_ - Fb * (b_ - a_) / (Fb - Fa)
+                if not (lo <= c_ <= hi):
+                    break
+                Fc = end_U(half(c_)) + c_
+                a_, Fa, b_, Fb = b_, Fb, c_, Fc
+                if ctx.fabs(Fc) <= tol * bound / 8:
+                    lo = hi = c_
+                    break
+        else:
+            Flo, Fhi = end_U(half(lo)) + lo, end_U(half(hi)) + hi
+    else:
+        Flo, Fhi = end_U(half(lo)) + lo, end_U(half(hi)) + hi
     side = 0
     u = lo
+    if lo == hi:
+        u = lo
     # Illinois regula falsi, not ctx.findroot: F has no derivative and every value costs a half period
-    for _ in range(400):
+    for _ in range(0 if lo == hi else 400):
         if Fhi == Flo:
             u = (lo + hi) / 2
         else:
@@ -331,17 +384,25 @@ def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOsc
             if side == 1:
                 Flo = Flo / 2
             side = 1
+        if ctx.fabs(Fu) <= tol * bound / 8:
+            break
     segs = half(u)
     offsets = [0 * T2]
     for seg in segs[:-1]:
         offsets.append(offsets[-1] + seg.evaluate(seg.t1)[2])
 
     def half_eval(tau):
+        """(U, rate, strain from t = 0) at the times tau of [0, T/2] (an array), each piece on its own times."""
+        tau = ctx.array(tau)
+        U, R, E = ctx.zeros_like(tau), ctx.zeros_like(tau), ctx.zeros_like(tau)
+        done = np.zeros(tau.shape, dtype=bool)
         for k in range(len(segs) - 1, -1, -1):
-            if tau >= segs[k].t0 or k == 0:
-                U, r, e = segs[k].evaluate(tau)
-                return U, r, offsets[k] + e
-        raise AssertionError  # pragma: no cover
+            sel = ~done & (np.asarray(tau >= segs[k].t0, dtype=bool) | (k == 0))
+            if np.any(sel):
+                u_, r_, e_ = segs[k].evaluate(tau[sel])
+                U[sel], R[sel], E[sel] = u_, r_, offsets[k] + e_
+                done |= sel
+        return U, R, E
 
     # first harmonics: over a full period the second half is the negated first half
     # int_0^T eps sin = 2 int_0^{T/2} (eps - c) sin with c the mean; same for cos
@@ -358,10 +419,17 @@ def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOsc
         a_, b_ = seg.t0, seg.t1
         if not b_ > a_:
             continue
-        Is = Is + quad(lambda t, k=k, seg=seg: (offsets[k] + seg.evaluate(t)[2]) * sin(w * t), a_, b_)
-        Ic = Ic + quad(lambda t, k=k, seg=seg: (offsets[k] + seg.evaluate(t)[2]) * cos(w * t), a_, b_)
+        fh = getattr(seg.evaluate, "first_harmonic", None)
+        if fh is not None:
+            # the piece integrated int e sin, int e cos with its own collocation: add the offset's share
+            Is = Is + fh[0] + offsets[k] * (cos(w * a_) - cos(w * b_)) / w
+            Ic = Ic + fh[1] + offsets[k] * (sin(w * b_) - sin(w * a_)) / w
+            continue
+        for pa, pb in ([(a_, b_)] if ctx.is_mp else _panels(a_, b_, load.lam, T2)):
+            Is = Is + quad(lambda t, k=k, seg=seg: (offsets[k] + seg.evaluate(t)[2]) * sin(w * t), pa, pb)
+            Ic = Ic + quad(lambda t, k=k, seg=seg: (offsets[k] + seg.evaluate(t)[2]) * cos(w * t), pa, pb)
     # eps(t + T/2) = c - (eps(t) - c)  with c = eps(T/2)/2 (antisymmetry about the mean)
-    eT2 = half_eval(T2)[2]
+    eT2 = half_eval(ctx.array([T2]))[2][0]
     c = eT2 / 2
     # int_0^{T/2} sin = 2/w, int_0^{T/2} cos = 0
     Is_c = Is - c * 2 / w
@@ -371,5 +439,12 @@ def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOsc
     J1 = 2 * (2 * Is_c) / (sig0 * T)
     J2 = -2 * (2 * Ic_c) / (sig0 * T)
     mod2 = J1 * J1 + J2 * J2
-    sw = tuple((seg.t0, seg.kind) for seg in segs)
+    sw = []
+    for seg in segs:   # regime changes only: no repeated regime, no piece of zero length
+        if not seg.t1 > seg.t0 and seg is not segs[-1]:
+            continue
+        if sw and sw[-1][1] == seg.kind:
+            continue
+        sw.append((seg.t0, seg.kind))
+    sw = tuple(sw)
     return StressOscillationResult(sig0, w, u, sw, J1, J2, J1 / mod2, J2 / mod2, c, ctx, half_eval)

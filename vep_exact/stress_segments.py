@@ -36,7 +36,7 @@ import numpy as np
 from .errors import InvalidParameter
 
 __all__ = ["Segment", "KINDS", "stress_difference", "elastic_segment", "flow_segment", "stationary_segment",
-           "LoadingFrame", "SineStress", "evaluate_segments", "is_inf", "scalar"]
+           "LoadingFrame", "SineStress", "ElasticPiece", "evaluate_segments", "is_inf", "scalar"]
 
 #: the kinds of stress-controlled segment
 KINDS = ("stationary", "unloading", "elastic", "flow", "plastic", "instant")
@@ -294,9 +294,75 @@ class SineStress:
         return (self.s(t) - U) / self.lam
 
     def elastic_segment(self, ta, tb, Ua):
-        """The elastic :class:`Segment` on [ta, tb) from U(ta) = Ua."""
-        def evaluate(t):
-            U = self.elastic_U(ta, Ua, t)
-            return U, self.rate(t, U), U - Ua
+        """The elastic :class:`Segment` on [ta, tb) from U(ta) = Ua (its evaluator has ``harmonic(n)``)."""
+        return Segment("elastic", ta, tb, Ua, ElasticPiece(self, ta, tb, Ua))
 
-        return Segment("elastic", ta, tb, Ua, evaluate)
+    # -- closed-form integrals over [a, b] of the pieces of an elastic solution
+    def _int_sin(self, m, a, b):
+        """int_a^b sin(m w t) dt (0 for m = 0), without cancellation for b close to a."""
+        if m == 0:
+            return 0 * a
+        ctx, k = self.ctx, m * self.w
+        return 2 * ctx.sin(k * (a + b) / 2) * ctx.sin(k * (b - a) / 2) / k
+
+    def _int_cos(self, m, a, b):
+        """int_a^b cos(m w t) dt (b - a for m = 0)."""
+        if m == 0:
+            return b - a
+        ctx, k = self.ctx, m * self.w
+        return 2 * ctx.cos(k * (a + b) / 2) * ctx.sin(k * (b - a) / 2) / k
+
+    def elastic_harmonic(self, ta, Ua, a, b, n):
+        """(int_a^b e sin(n w t) dt, int_a^b e cos(n w t) dt), e = U(t) - Ua on the elastic piece from (ta, Ua).
+
+        U = U_p(t) + c exp(-(t - ta)/lambda), c = Ua - U_p(ta): products of sines by the
+        product formulas, the exponential term by its antiderivative (closed forms, both contexts).
+        """
+        ctx, w, lam = self.ctx, self.w, self.lam
+        A = self.s0 / self._den              # U_p = A sin(w t) - A w lambda cos(w t)
+        B = -A * self._wl
+        c = Ua - self.particular(ta)
+        Si, Ci = self._int_sin, self._int_cos
+        ss = (Ci(n - 1, a, b) - Ci(n + 1, a, b)) / 2      # int sin(wt) sin(nwt)
+        cs = (Si(n + 1, a, b) + Si(n - 1, a, b)) / 2      # int cos(wt) sin(nwt)
+        sc = (Si(n + 1, a, b) - Si(n - 1, a, b)) / 2      # int sin(wt) cos(nwt)
+        cc = (Ci(n - 1, a, b) + Ci(n + 1, a, b)) / 2      # int cos(wt) cos(nwt)
+        k = n * w
+        den = 1 / (lam * lam) + k * k
+
+        def expo(t, which):
+            e = ctx.exp(-(t - ta) / lam)
+            if which == "sin":
+                return e * (-ctx.sin(k * t) / lam - k * ctx.cos(k * t)) / den
+            return e * (k * ctx.sin(k * t) - ctx.cos(k * t) / lam) / den
+
+        Is = A * ss + B * cs + c * (expo(b, "sin") - expo(a, "sin")) - Ua * Si(n, a, b)
+        Ic = A * sc + B * cc + c * (expo(b, "cos") - expo(a, "cos")) - Ua * Ci(n, a, b)
+        return Is, Ic
+
+
+class ElasticPiece:
+    """The evaluator of an elastic piece of a :class:`SineStress` on [ta, tb) from U(ta) = Ua.
+
+    Called at times t: (U, strain rate, strain increment U - Ua since ta).  ``harmonic(n)``:
+    the closed-form integrals of the strain increment against sin(n w t), cos(n w t) over
+    the piece (:meth:`SineStress.elastic_harmonic`); ``first_harmonic`` is ``harmonic(1)``.
+    """
+
+    __slots__ = ("load", "ta", "tb", "Ua", "_c")
+
+    def __init__(self, load, ta, tb, Ua):
+        self.load, self.ta, self.tb, self.Ua = load, ta, tb, Ua
+        self._c = Ua - load.particular(ta)
+
+    def __call__(self, t):
+        ld = self.load
+        U = ld.particular(t) + self._c * ld.ctx.exp(-(t - self.ta) / ld.lam)
+        return U, ld.rate(t, U), U - self.Ua
+
+    def harmonic(self, n):
+        return self.load.elastic_harmonic(self.ta, self.Ua, self.ta, self.tb, n)
+
+    @property
+    def first_harmonic(self):
+        return self.harmonic(1)

@@ -37,8 +37,8 @@ asymptotes                                     ``small_amplitude_law(ctx)``, ``l
 creep (creep)                                  ``creep_plastic_segment`` (quadrature in log w,
                                                :mod:`.creep_quadrature`), ``creep_above_saturation``,
                                                ``one_minus_h_near_saturation(ctx)``
-stress oscillation (stress_history)            ``stress_oscillation_half`` (ODE, :mod:`.stress_ode`),
-                                               ``loading_h_function``, ``h_analytic_at_zero``,
+stress oscillation (stress_history)            ``stress_oscillation_half`` (collocation, :mod:`.stress_ode`),
+                                               ``one_minus_h_near_saturation(ctx)``,
                                                ``stress_oscillation_rtol``
 =============================================  =========================================================
 
@@ -154,25 +154,14 @@ class YieldFunction:
         """Whether h is analytic at U = 0 on the loading branch (decides the quadrature rule next to U = 0)."""
         return False
 
-    def loading_h_function(self, ctx):
-        """h(u) on the loading branch u >= U_y as a function of one number of ``ctx`` (eq. ``def_h``).
-
-        It is the right-hand side of the loading ODE lambda dU/dt = (s(t) - U)(1 - h(U))
-        (eq. ``eq-evol-u-smooth``) under a time-dependent stress.  float64: h itself.  mp:
-        the ODE is integrated by Taylor series (mpmath's odefun), which needs a formula
-        analytic on the branch; the generic answer is None (no such formula known).
-        """
-        if ctx.is_mp:
-            return None
-        return lambda u: float(self.h(u, ctx))
-
     def stress_oscillation_half(self, load, u0, ctx):
         """The segments of the half period [0, T/2] from U(0) = u0 under the stress s0 sin(w t).
 
         ``load`` is a :class:`~vep_exact.stress_segments.SineStress`.  Elastic pieces in closed
         form; plastic (loading) pieces of lambda dU/dt = (s - U)(1 - h(U)) (eqs.
-        ``eq:stresselasticviscous``, ``eq-evol-u-smooth``) by an ODE solver
-        (:mod:`vep_exact.families.stress_ode`).  Returns a list of
+        ``eq:stresselasticviscous``, ``eq-evol-u-smooth``) in log(U_Y - |U|) by Gauss-Legendre
+        collocation (:mod:`vep_exact.families.stress_ode`, :mod:`vep_exact.families.gauss_collocation`;
+        1 - h from :meth:`one_minus_h_near_saturation`).  Returns a list of
         :class:`~vep_exact.stress_segments.Segment` whose strains count from their own start.
         """
         from .stress_ode import numerical_oscillation_half
@@ -182,10 +171,10 @@ class YieldFunction:
     def stress_oscillation_rtol(self, ctx):
         """Relative accuracy of :meth:`stress_oscillation_half`, to which the periodic state is solved.
 
-        The ODE solver of the generic route runs at rtol 1e-13 in float64 (DOP853) and to the
-        working precision in mp (Taylor series).
+        The collocation of the generic route is controlled to ~1e-13 per step on its full steps
+        and keeps the two half steps (~1e-17); the periodic state is solved to 16 eps.
         """
-        return 8 * ctx.eps if ctx.is_mp else 1e-13
+        return 16 * ctx.eps
 
     # -- shared loading logic: elastic up to U_y, then the plastic branch
     def loading(self, u0, delta, ctx=FLOAT64):

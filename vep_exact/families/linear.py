@@ -91,14 +91,6 @@ class Linear(YieldFunction):
         a = self._a(ctx)
         return lambda q, u: ctx.where(q >= a, 1 + 0 * q, q / a)
 
-    def loading_h_function(self, ctx):
-        """h = (u - U_y)/a on the loading branch (eq. ``h_interpolate``, analytic there);
-        see :meth:`YieldFunction.loading_h_function`."""
-        if not ctx.is_mp:
-            return YieldFunction.loading_h_function(self, ctx)
-        Uy, a = self.U_y_in(ctx), self._a(ctx)
-        return lambda u: (u - Uy) / a
-
     def _a(self, ctx):
         return self.U_Y_in(ctx) - self.U_y_in(ctx)
 

@@ -122,17 +122,6 @@ class PowerLaw(YieldFunction):
         """(U/U_Y)^n is analytic at U = 0 for an integer n only."""
         return float(self.n).is_integer()
 
-    def loading_h_function(self, ctx):
-        """(u/U_Y)^n (eq. ``eq:hpowerlaw``) on the loading branch; in mp for an integer n only (analytic there), see
-        :meth:`YieldFunction.loading_h_function`."""
-        if not ctx.is_mp:
-            return YieldFunction.loading_h_function(self, ctx)
-        if not float(self.n).is_integer():
-            return None
-        Y, ni = self.U_Y_in(ctx), int(self.n)
-        return lambda u: (u / Y) ** ni
-
-    @property
     def closed_form_inverse(self):  # type: ignore[override]
         return float(self.n) in (1.0, 2.0)
 

@@ -49,15 +49,6 @@ class Sin2(YieldFunction):
         """sin^2(k U) is analytic at U = 0."""
         return True
 
-    def loading_h_function(self, ctx):
-        """sin^2(k u) on the loading branch, 1 beyond U_Y (Table ``tab:hfunctions``);
-        see :meth:`YieldFunction.loading_h_function`."""
-        if not ctx.is_mp:
-            return YieldFunction.loading_h_function(self, ctx)
-        m, k, Y = ctx.mp, self._k(ctx), self.U_Y_in(ctx)
-        return lambda u: m.sin(k * u) ** 2 if u < Y else m.one
-
-    @classmethod
     def from_paper(cls, a):
         """The paper's h = sin^2(U/a) (Table I), clipped at its saturation U_Y = pi a / 2."""
         check_positive("a", a)
