@@ -29,7 +29,7 @@ LAYERS = [
     ("segments", "stitch", "shear", "cycle", "cycle_moduli", "asymptotes", "amplitude_interpolant",
      "creep", "stress_history", "phase", "reference"),
     ("derivation_sections", "symbolic", "symbolic_custom", "moduli_symbolic", "derivation_doc"),
-    ("formatting", "plotting", "laos", "waveform", "sweepio", "fitting", "paper"),
+    ("formatting", "plotting", "laos", "stress_laos", "waveform", "sweepio", "fitting", "paper"),
     ("cli", "commands", "__main__"),
 ]
 

@@ -240,6 +240,8 @@ class StressOscillationResult:
     strain_offset: object
     ctx: object = field(repr=False, default=None)
     _half: object = field(repr=False, default=None)
+    #: (segments of [0, T/2], strain offsets at their starts, the SineStress, the material)
+    _pieces: object = field(repr=False, default=None)
 
     def evaluate(self, times):
         """(U, strain_rate, strain) of the periodic cycle at ``times`` (strain eps(t) - eps(0) - strain_offset).
@@ -447,4 +449,5 @@ def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOsc
             continue
         sw.append((seg.t0, seg.kind))
     sw = tuple(sw)
-    return StressOscillationResult(sig0, w, u, sw, J1, J2, J1 / mod2, J2 / mod2, c, ctx, half_eval)
+    return StressOscillationResult(sig0, w, u, sw, J1, J2, J1 / mod2, J2 / mod2, c, ctx, half_eval,
+                                   (segs, offsets, load, material))

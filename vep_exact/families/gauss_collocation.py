@@ -391,3 +391,35 @@ class SaturationPiece:
         rate = d * (d * self.load.s0 * ctx.sin(self.load.w * flat) - self.Y + q) / self.lam
         E = d * (Ea + dE)
         return U.reshape(shape), rate.reshape(shape), E.reshape(shape)
+
+    def harmonic(self, n, nodes=12):
+        """(int e sin(n w t) dt, int e cos(n w t) dt) over the piece, e the strain increment since t0.
+
+        n = 1: the integrals carried by the collocation.  Other n: Gauss-Legendre with ``nodes``
+        points on every stored half step (the values by fresh steps, as everywhere).
+        """
+        if n == 1:
+            return self.first_harmonic
+        ctx = self.ctx
+        ts = self._ts
+        if ctx.is_mp:
+            xs, ws = _legendre_nodes_mp(ctx.mp, nodes)
+            xg = [(1 + x) / 2 for x in xs]
+            wg = [w / 2 for w in ws]
+        else:
+            xg, wg = np.polynomial.legendre.leggauss(nodes)
+            xg, wg = (xg + 1) / 2, wg / 2
+        pts, wts = [], []
+        for a, b in zip(ts[:-1], ts[1:]):
+            if b > a:
+                for x, w in zip(xg, wg):
+                    pts.append(a + (b - a) * x)
+                    wts.append((b - a) * w)
+        if not pts:
+            return 0 * self.t0, 0 * self.t0
+        tt = ctx.array(pts)
+        _, _, e = self(tt)
+        wt = np.array(wts, dtype=object if ctx.is_mp else float)
+        k = n * self.load.w
+        arg = tt * (self._w_arr * n if ctx.is_mp else k)
+        return np.dot(wt, e * ctx.sin(arg)), np.dot(wt, e * ctx.cos(arg))
