@@ -82,7 +82,7 @@ def _half_integrals(r, n):
 
 
 def _panel_integrals(ctx, evaluate, a, b, k, load, nodes=24):
-    L = min(load.lam, load.T2) / 8
+    L = min(min(load.lam, load.T2) / 8, 3 / k)      # the exponential and sin(k t) resolved
     m = max(1, min(4096, int(math.ceil(float((b - a) / L)))))
     if ctx.is_mp:
         f_s = ctx.mp.quad(lambda t: evaluate(ctx.array([t]))[2][0] * ctx.mp.sin(k * t),

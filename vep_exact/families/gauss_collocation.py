@@ -410,8 +410,14 @@ class SaturationPiece:
             xg, wg = np.polynomial.legendre.leggauss(nodes)
             xg, wg = (xg + 1) / 2, wg / 2
         pts, wts = [], []
-        for a, b in zip(ts[:-1], ts[1:]):
-            if b > a:
+        kf = n * float(self.load.w)
+        for a0, b0 in zip(ts[:-1], ts[1:]):
+            if not b0 > a0:
+                continue
+            m = max(1, int(math.ceil(kf * float(b0 - a0) / 3)))   # sub-panels: 3 radians of sin(n w t) each
+            for j in range(m):
+                a = a0 + (b0 - a0) * j / m
+                b = a0 + (b0 - a0) * (j + 1) / m if j + 1 < m else b0
                 for x, w in zip(xg, wg):
                     pts.append(a + (b - a) * x)
                     wts.append((b - a) * w)
