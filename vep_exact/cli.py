@@ -36,7 +36,7 @@ __all__ = ["main", "build_parser"]
 MAX_COUNT = 200_000
 
 #: sub-command modules under vep_exact.commands, in the order of ``vep --help``
-COMMAND_MODULES = ["shear", "moduli", "cycle", "creep", "waveform", "fit", "derive", "paper"]
+COMMAND_MODULES = ["shear", "moduli", "cycle", "creep", "stress_cycle", "waveform", "fit", "derive", "paper"]
 
 
 class _Parser(argparse.ArgumentParser):
@@ -260,7 +260,7 @@ def build_parser():
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name in COMMAND_MODULES:  # every one must import: a missing command is an error, not skipped
         mod = importlib.import_module(f"{__package__}.commands.{name}")
-        p = sub.add_parser(name, help=mod.HELP, description=mod.__doc__)
+        p = sub.add_parser(name.replace("_", "-"), help=mod.HELP, description=mod.__doc__)
         mod.add_arguments(p)
         p.set_defaults(_run=mod.run)
     return parser
