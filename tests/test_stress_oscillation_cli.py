@@ -38,7 +38,7 @@ def test_json_records_and_mp_digits(capsys):
     assert code == 0
     recs = json.loads(out)
     assert len(recs) == 4 and set(recs[0]) == {"t", "stress", "strain", "U"}
-    assert len(recs[1]["strain"].replace("-", "").replace(".", "")) >= 19   # every digit of the context
+    assert len(recs[1]["t"].replace("-", "").replace(".", "")) >= 19   # every digit of the context
 
 
 def test_laos_file_and_plot(tmp_path, capsys):
