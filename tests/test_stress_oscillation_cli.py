@@ -56,7 +56,8 @@ def test_laos_file_and_plot(tmp_path, capsys):
 
 @pytest.mark.parametrize("args, msg", [
     (["--sigma0", "-1"], "sigma0"),
-    (["--sigma0", "1", "--sigma-mean", "0.5"], "sigma-mean"),
+    (["--sigma0", "1", "--sigma-mean", "0.5", "--format", "laos"], "sigma-mean"),
+    (["--sigma0", "1", "--sigma-mean", "x"], "sigma-mean"),
     (["--sigma0", "1", "--points", "1"], "points"),
     (["--sigma0", "1", "--harmonics", "0"], "harmonics"),
     (["--sigma0", "1", "--out", "x.laos"], "--out"),
@@ -66,3 +67,13 @@ def test_laos_file_and_plot(tmp_path, capsys):
 def test_bad_options_fail_in_one_line(capsys, args, msg):
     code, out, err = run(capsys, *args)
     assert code == 2 and msg in err and err.count("\n") == 1
+
+
+def test_mean_stress_prints_the_ratcheting(capsys):
+    from vep_exact.stress_laos import stress_ratchet
+
+    code, out, _ = run(capsys, "--sigma0", "2", "--sigma-mean", "0.5", "--omega", "1", "--points", "4")
+    assert code == 0
+    r = stress_ratchet(Material(1.0, 1.0, Linear(1.0, 0.5)), 0.5, 2.0, 1.0)
+    assert f"# strain per cycle = {float(r.strain_per_cycle)!r}" in out
+    assert "# ratchet rate = " in out

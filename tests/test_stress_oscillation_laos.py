@@ -143,3 +143,41 @@ def test_amplitude_sweep_matches_single_cycles():
     assert sw["G1"][0] == pytest.approx(1 / (sw["J1"][0] + sw["J2"][0] ** 2 / sw["J1"][0]), rel=1e-14)
     with pytest.raises(InvalidParameter, match="empty"):
         stress_amplitude_sweep(m, [], 1.0)
+
+
+@pytest.mark.parametrize("yf", [Heaviside(1.0), Linear(1.0, 0.5), PowerLaw(1, 1.5), Sin2(1.0)], ids=repr)
+def test_ratcheting_under_a_mean_stress_agrees_with_the_scipy_reference(yf):
+    from vep_exact.reference import stress_history_reference
+    from vep_exact.stress_laos import stress_ratchet
+
+    m = Material(1.0, 1.0, yf)
+    r = stress_ratchet(m, 0.5, 2.0, 1.0)
+    T = 2 * math.pi
+    n = 14                                            # transients decay like exp(-t/lambda) or faster
+    tt = np.array([n * T, n * T + 1.0, (n + 1) * T])
+    ref = stress_history_reference(m, [0, (n + 1) * T], lambda x: 0.5 + 2.0 * math.sin(x), t_eval=tt,
+                                   rtol=1e-12)
+    assert float(ref.strain[2] - ref.strain[0]) == pytest.approx(float(r.strain_per_cycle), rel=1e-9)
+    U, R, E = r.evaluate(tt)
+    np.testing.assert_allclose(np.asarray(U, float), np.asarray(ref.U, float), atol=1e-9)
+    np.testing.assert_allclose(np.asarray(R, float), np.asarray(ref.strain_rate, float), atol=1e-9)
+    assert float(E[2] - E[0]) == pytest.approx(float(r.strain_per_cycle), rel=1e-14)
+    assert float(r.ratchet_rate) == pytest.approx(float(r.strain_per_cycle) / T, rel=1e-15)
+
+
+def test_ratcheting_without_mean_is_the_symmetric_cycle():
+    from vep_exact.stress_laos import stress_ratchet
+
+    m = Material(1.0, 1.0, Linear(1.0, 0.5))
+    r = stress_ratchet(m, 0.0, 3.0, 1.0)
+    p = stress_oscillation(m, 3.0, 1.0)
+    assert abs(float(r.U0) - float(p.U0)) < 1e-14
+    assert abs(float(r.strain_per_cycle)) < 1e-13
+
+
+def test_ratcheting_far_above_yield_approaches_viscous_flow():
+    from vep_exact.stress_laos import stress_ratchet
+
+    # sigma_m - sigma0 > mu U_Y: U stays at U_Y and the mean rate is (sigma_m - mu U_Y)/eta
+    r = stress_ratchet(Material(1.0, 2.0, Heaviside(1.0)), 5.0, 1.0, 1.0)
+    assert float(r.ratchet_rate) == pytest.approx((5.0 - 1.0) / 2.0, rel=1e-13)

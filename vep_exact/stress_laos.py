@@ -51,7 +51,7 @@ from .stress_history import StressOscillationResult, stress_oscillation
 
 __all__ = ["StressHarmonics", "stress_harmonics", "stress_laos_measures", "stress_lissajous",
            "dissipated_energy", "stress_amplitude_sweep", "StressTransient", "stress_transient",
-           "plot_stress_lissajous"]
+           "plot_stress_lissajous", "StressRatchet", "stress_ratchet"]
 
 
 def _result(obj, sigma0=None, omega=None, ctx=None, dps=None) -> StressOscillationResult:
@@ -329,6 +329,129 @@ def stress_transient(material, sigma0, omega, cycles=5, U_start=0, ctx=None, dps
     last_centred = per.evaluate(ctx.array([th[-1]]))[2][0]
     return StressTransient(np.array(th, dtype=dtype), np.array(uh, dtype=dtype), np.array(eh, dtype=dtype),
                            per.U0, eh[-1] - last_centred, ctx, halves)
+
+
+@dataclass(frozen=True)
+class StressRatchet:
+    """The periodic state under sigma_m + sigma0 sin(omega t): U(T) = U(0), the strain ratcheting per cycle.
+
+    ``U0``: U at t = 0 (mod T); ``strain_per_cycle``: eps(t + T) - eps(t); ``ratchet_rate``: that over T
+    (the mean strain rate, (sigma_m - mu <U>)/eta); ``switches``: regime changes in [0, T).
+    ``evaluate(times)``: (U, strain rate, strain) at times t >= 0 along the periodic state, the
+    strain counted from t = 0 (it grows by ``strain_per_cycle`` each period).
+    """
+
+    sigma_mean: object
+    sigma0: object
+    omega: object
+    U0: object
+    strain_per_cycle: object
+    ratchet_rate: object
+    switches: tuple
+    ctx: object = None
+    _segs: object = None
+
+    def evaluate(self, times):
+        ctx = self.ctx
+        t = ctx.array(times)
+        flat = t.reshape(-1)
+        if np.any(np.asarray(flat < 0, dtype=bool)):
+            raise InvalidParameter("times must be >= 0")
+        T = 2 * ctx.pi / self.omega
+        k = np.array([int(math.floor(float(ti / T))) for ti in flat], dtype=int)
+        tau = ctx.array([ti - int(ki) * T for ti, ki in zip(flat, k)])
+        neg = np.asarray(tau < 0, dtype=bool)        # float64 rounding of the floor near a multiple of T
+        if np.any(neg):
+            tau = ctx.where(neg, tau + T, tau)
+            k = np.where(neg, k - 1, k)
+        segs, offsets = self._segs
+        U, R, E = ctx.zeros_like(tau), ctx.zeros_like(tau), ctx.zeros_like(tau)
+        done = np.zeros(tau.shape, dtype=bool)
+        for j in range(len(segs) - 1, -1, -1):
+            sel = ~done & (np.asarray(tau >= segs[j].t0, dtype=bool) | (j == 0))
+            if np.any(sel):
+                u_, r_, e_ = segs[j].evaluate(tau[sel])
+                U[sel], R[sel], E[sel] = u_, r_, offsets[j] + e_
+                done |= sel
+        E = E + ctx.array([int(ki) for ki in k]) * self.strain_per_cycle
+        return U.reshape(t.shape), R.reshape(t.shape), E.reshape(t.shape)
+
+
+def stress_ratchet(material, sigma_mean, sigma0, omega, ctx=None, dps=None) -> StressRatchet:
+    """Ratcheting under a stress offset, sigma = sigma_mean + sigma0 sin(omega t) (eta > 0).
+
+    The stress has no half-period antisymmetry, so the periodic state is the fixed point
+    U(T) = U(0) of the full-period map, every yield function (the abrupt one included) through
+    the collocation route of :mod:`vep_exact.families.stress_ode` (eqs. ``eq:stresselasticviscous``,
+    ``eq-evol-u-smooth``); the strain then grows by ``strain_per_cycle`` every period.
+
+    >>> from vep_exact import Material, Heaviside
+    >>> r = stress_ratchet(Material(1.0, 1.0, Heaviside(1.0)), 0.3, 0.5, 1.0)   # below yield: no ratchet
+    >>> abs(float(r.strain_per_cycle)) < 1e-14
+    True
+    """
+    from .creep import _check_stress
+    from .families.stress_ode import numerical_oscillation_half
+    from .stress_segments import SineStress
+
+    ctx = as_context(ctx, dps)
+    _check_stress("sigma_mean", sigma_mean)
+    check_positive("sigma0", sigma0)
+    check_positive("omega", omega)
+    if float(material.eta) <= 0:
+        raise InvalidParameter("stress_ratchet needs eta > 0")
+    mu, eta = material.params(ctx)
+    yf = material.yield_function
+    sm, s0 = ctx.convert(sigma_mean) / mu, ctx.convert(sigma0) / mu
+    load = SineStress(ctx, s0, ctx.convert(omega), eta / mu, sm)
+    T = 2 * load.T2
+    Y = yf.U_Y_in(ctx)
+    top = ctx.fabs(sm) + s0
+    bound = Y if top > Y else top
+    cache = {}
+
+    def full(u):
+        if u not in cache:
+            cache.clear()
+            cache[u] = numerical_oscillation_half(yf, load, u, ctx, t_end=T)
+        return cache[u]
+
+    def F(u):   # U(T; u) - u: decreasing, F(-bound) >= 0 >= F(bound)
+        segs = full(u)
+        return segs[-1].evaluate(ctx.array([T]))[0][0] - u
+
+    lo, hi = -bound, bound
+    Flo, Fhi = F(lo), F(hi)
+    u, side = lo, 0
+    tol = 16 * ctx.eps
+    for _ in range(400):
+        u = (lo + hi) / 2 if Fhi == Flo else hi - Fhi * (hi - lo) / (Fhi - Flo)
+        if not (lo < u < hi):
+            u = (lo + hi) / 2
+        Fu = F(u)
+        if Fu == 0 or hi - lo <= tol * bound or ctx.fabs(Fu) <= tol * bound / 8:
+            break
+        if Fu > 0:
+            lo, Flo = u, Fu
+            if side == -1:
+                Fhi = Fhi / 2
+            side = -1
+        else:
+            hi, Fhi = u, Fu
+            if side == 1:
+                Flo = Flo / 2
+            side = 1
+    segs = full(u)
+    offsets = [0 * T]
+    for seg in segs:
+        offsets.append(offsets[-1] + seg.evaluate(ctx.array([seg.t1]))[2][0])
+    dE = offsets.pop()
+    sw = []
+    for seg in segs:
+        if seg.t1 > seg.t0 and (not sw or sw[-1][1] != seg.kind):
+            sw.append((seg.t0, seg.kind))
+    return StressRatchet(ctx.convert(sigma_mean), ctx.convert(sigma0), ctx.convert(omega), u, dE, dE / T,
+                         tuple(sw), ctx, (segs, offsets))
 
 
 def plot_stress_lissajous(result_or_material, filename, sigma0=None, omega=None, points=512):

@@ -255,29 +255,30 @@ class LoadingFrame:
 
 # ----------------------------------------------------------------------------- the stress s0 sin(omega t)
 class SineStress:
-    """The imposed stress sigma0 sin(omega t) in units of mu, s(t) = s0 sin(w t), with lambda = eta/mu.
+    """The imposed stress sigma_m + sigma0 sin(omega t) in units of mu, s(t) = s_m + s0 sin(w t), lambda = eta/mu.
 
     Elastic pieces solve the linear ODE lambda dU/dt = s(t) - U in closed form,
     U = U_p(t) + (U_a - U_p(t_a)) exp(-(t - t_a)/lambda) with
-    U_p = s0 (sin(w t) - w lambda cos(w t)) / (1 + w^2 lambda^2).
+    U_p = s_m + s0 (sin(w t) - w lambda cos(w t)) / (1 + w^2 lambda^2) (s_m = 0 by default).
     ``T2`` is the half period pi/w.
     """
 
-    __slots__ = ("ctx", "s0", "w", "lam", "T2", "_wl", "_den")
+    __slots__ = ("ctx", "s0", "w", "lam", "T2", "_wl", "_den", "sm")
 
-    def __init__(self, ctx, s0, w, lam):
+    def __init__(self, ctx, s0, w, lam, sm=None):
         self.ctx, self.s0, self.w, self.lam = ctx, s0, w, lam
+        self.sm = 0 * s0 if sm is None else sm
         self.T2 = ctx.pi / w
         self._wl = w * lam
         self._den = 1 + self._wl * self._wl
 
     def s(self, t):
-        return self.s0 * self.ctx.sin(self.w * t)
+        return self.sm + self.s0 * self.ctx.sin(self.w * t)
 
     def particular(self, t):
-        """U_p(t), the periodic solution of the elastic ODE."""
+        """U_p(t), the periodic solution of the elastic ODE (the mean stress s_m included)."""
         ctx = self.ctx
-        return self.s0 * (ctx.sin(self.w * t) - self._wl * ctx.cos(self.w * t)) / self._den
+        return self.sm + self.s0 * (ctx.sin(self.w * t) - self._wl * ctx.cos(self.w * t)) / self._den
 
     def elastic_U(self, ta, Ua, t):
         """U(t) on an elastic piece that starts at (ta, Ua)."""
@@ -336,8 +337,8 @@ class SineStress:
                 return e * (-ctx.sin(k * t) / lam - k * ctx.cos(k * t)) / den
             return e * (k * ctx.sin(k * t) - ctx.cos(k * t) / lam) / den
 
-        Is = A * ss + B * cs + c * (expo(b, "sin") - expo(a, "sin")) - Ua * Si(n, a, b)
-        Ic = A * sc + B * cc + c * (expo(b, "cos") - expo(a, "cos")) - Ua * Ci(n, a, b)
+        Is = A * ss + B * cs + c * (expo(b, "sin") - expo(a, "sin")) + (self.sm - Ua) * Si(n, a, b)
+        Ic = A * sc + B * cc + c * (expo(b, "cos") - expo(a, "cos")) + (self.sm - Ua) * Ci(n, a, b)
         return Is, Ic
 
 

@@ -29,7 +29,7 @@ GROUPS = [
     ("analysis", "Analysis: LAOS, fits, figures",
      "Higher harmonics and LAOS measures of the exact cycle, fits of measured amplitude sweeps, "
      "and the figures of the paper.",
-     ["laos", "fitting", "plotting", "paper"]),
+     ["laos", "stress_laos", "fitting", "plotting", "paper"]),
     ("data", "Data: sweeps, waveforms, number formatting",
      "Reading and writing amplitude sweeps and LAOS waveforms, and the printing of numbers at "
      "full precision.",

@@ -5,7 +5,9 @@ mean over the cycle removed), then (in the table format) U(0), the regime
 switch times, the first-harmonic compliances J', J'' (with an a-posteriori
 error estimate) and moduli, the odd harmonics J'_n, J''_n of the strain with
 |J_n|/|J_1|, the stress-controlled LAOS measures J'_M, J'_L, phi'_M, phi'_L
-(exact, from the cycle) and the energy dissipated per cycle.  ``--plot FILE``
+(exact, from the cycle) and the energy dissipated per cycle.  With a nonzero
+``--sigma-mean`` the stress is sigma_m + sigma0 sin(omega t): the samples of the
+periodic state (strain from t = 0) and the strain ratcheting per cycle.  ``--plot FILE``
 writes the Lissajous curves (strain and strain rate against stress; needs
 matplotlib).  ``--format laos`` writes the samples as a RepTate-style
 ``.laos`` file (first line ``omega=..;sigma0=..;``, then ``time gamma
@@ -78,9 +80,7 @@ def run(args):
     ctx = context_from_args(args)
     sigma0 = _number("sigma0", args.sigma0)
     omega = _number("omega", args.omega)
-    if float(_number("sigma-mean", args.sigma_mean)) != 0:
-        raise InvalidParameter(f"--sigma-mean={args.sigma_mean} must be 0: the periodic cycle is computed "
-                               "for a stress without mean (see stress_transient for start-up)")
+    sigma_mean = _number("sigma-mean", args.sigma_mean)
     if not 2 <= args.points <= MAX_POINTS:
         raise InvalidParameter(f"--points={args.points} must be between 2 and {MAX_POINTS}")
     if not 1 <= args.harmonics <= MAX_HARMONIC:
@@ -94,6 +94,10 @@ def run(args):
     if args.plot is not None:  # before any work: a bad path or a missing matplotlib costs nothing
         check_output_file(args.plot, suffixes=FIGURE_FORMATS, what="--plot")
         require_matplotlib()
+    if float(sigma_mean) != 0:
+        if args.format == "laos" or args.plot is not None:
+            raise InvalidParameter("--format laos and --plot are for a stress without mean (--sigma-mean 0)")
+        return _ratchet(args, material, sigma_mean, sigma0, omega, ctx)
     r = stress_oscillation(material, sigma0, omega, ctx=ctx)
     t, s, e, _ = stress_lissajous(r, points=args.points)
     if args.format == "laos":
@@ -126,4 +130,29 @@ def run(args):
     write_comments(notes, sys.stdout, sep=" = ")
     meas = "  ".join(f"{k} = {f(v)}" for k, v in stress_laos_measures(r).items())
     write_comments([("LAOStress (exact)", meas)], sys.stdout, sep=": ")
+    return 0
+
+
+def _ratchet(args, material, sigma_mean, sigma0, omega, ctx):
+    """sigma_m + sigma0 sin(omega t): the periodic state, its samples over one period and the ratcheting."""
+    import sys
+
+    from ..cli import emit
+    from ..formatting import format_number, write_comments
+    from ..stress_laos import stress_ratchet
+
+    r = stress_ratchet(material, sigma_mean, sigma0, omega, ctx=ctx)
+    T = 2 * ctx.pi / r.omega
+    t = ctx.array([T * k / args.points for k in range(args.points)])
+    U, _, E = r.evaluate(t)
+    s = r.sigma_mean + r.sigma0 * ctx.sin(r.omega * t)
+    recs = [{"t": a, "stress": b, "strain": c, "U": d} for a, b, c, d in zip(t, s, E, U)]
+    emit(recs, args, ctx, columns=["t", "stress", "strain", "U"], units=UNITS)
+    if args.json or args.csv:
+        return 0
+    f = lambda x: format_number(x, ctx)  # noqa: E731
+    write_comments([("U(0)", f(r.U0)),
+                    ("switch times", ", ".join(f"{f(x)} ({k})" for x, k in r.switches)),
+                    ("strain per cycle", f(r.strain_per_cycle)),
+                    ("ratchet rate", f"{f(r.ratchet_rate)} 1/s")], sys.stdout, sep=" = ")
     return 0

@@ -140,8 +140,12 @@ def collocation_tableau(ctx, s):
 
 
 def _stages(ctx):
-    """Stages of the collocation in a context: 8 (order 16) in float64, about 0.4 dps in mp."""
-    return 8 if not ctx.is_mp else max(8, int(math.ceil(0.4 * ctx.dps)) + 2)
+    """Stages of the collocation in a context: 8 (order 16) in float64, dps/3 (at least 8) in mp.
+
+    At 30 digits 10 stages took 3.7 s for a half period of the linear h at omega lambda = 0.1,
+    against 5.0 s for 14 and 7.2 s for 18 (more steps against more work per step).
+    """
+    return 8 if not ctx.is_mp else max(8, int(math.ceil(ctx.dps / 3)))
 
 
 class SaturationPiece:
@@ -169,11 +173,12 @@ class SaturationPiece:
         self._zmax = math.log(float(self.Y))
         if ctx.is_mp:
             obj = lambda x: np.array(x, dtype=object)  # noqa: E731
-            self._w_arr, self._ds0_arr = obj(load.w), obj(d * load.s0)
+            self._w_arr, self._ds0_arr, self._dsm_arr = obj(load.w), obj(d * load.s0), obj(d * load.sm)
             self._Y_arr, self._lam_arr = obj(self.Y), obj(load.lam)
         q0 = self.Y - d * U0
-        tiny = ctx.convert(5e-324) if not ctx.is_mp else ctx.mpf(2) ** -100000
-        z0 = ctx.log(q0 if q0 > 0 else tiny)
+        # at saturation (an abrupt h, or U_Y reached exactly) U stays there while loading: q = 0
+        self._sat = not q0 > 0
+        z0 = ctx.log(q0) if q0 > 0 else 0 * q0
         self._integrate(z0, t_max)
 
     # -- the right-hand side: z' = -R g(q), R = (s_d - Y + q)/lambda
@@ -181,9 +186,11 @@ class SaturationPiece:
         ctx = self.ctx
         if ctx.is_mp:
             # arrays on the left of every operation: an mpf on the left tries (slowly) to convert the array
-            q = ctx.exp(Z)
+            q = ctx.exp(Z) if not self._sat else 0 * Z
             sn = ctx.sin(T * self._w_arr)
-            R = (sn * self._ds0_arr - self._Y_arr + q) / self._lam_arr
+            R = (sn * self._ds0_arr + self._dsm_arr - self._Y_arr + q) / self._lam_arr
+            if self._sat:
+                return 0 * Z, R
             g = self._omh(q, -(q - self._Y_arr)) / q
             return -(R * g), R
         else:
@@ -191,7 +198,11 @@ class SaturationPiece:
             Zc = np.minimum(Z, self._zmax)
             q = np.exp(Zc)
             qg = np.exp(np.maximum(Zc, -690.0))   # g(q) -> its limit as q underflows
-        R = (self.d * self.load.s0 * ctx.sin(self.load.w * T) - self.Y + q) / self.lam
+        if self._sat:
+            q = 0 * q
+        R = (self.d * (self.load.sm + self.load.s0 * ctx.sin(self.load.w * T)) - self.Y + q) / self.lam
+        if self._sat:
+            return 0 * Z, R
         g = self._omh(qg, self.Y - qg) / qg
         return -R * g, R
 
@@ -213,7 +224,7 @@ class SaturationPiece:
             Kn, R = self._rhs(T, Z)
             delta = np.max(np.abs(np.asarray(ctx.to_float(hh * (Kn - K)) if ctx.is_mp else hh * (Kn - K))))
             K = Kn
-            if not ctx.is_mp and not np.all(Z <= self._zmax + 1e-12):
+            if not ctx.is_mp and not self._sat and not np.all(Z <= self._zmax + 1e-12):
                 return None                      # left the branch: the step is too long
             scale = float(np.max(np.abs(ctx.to_float(Z) if ctx.is_mp else Z))) + 1.0
             if delta <= 2 * float(self.eps) * scale:
@@ -246,7 +257,8 @@ class SaturationPiece:
     def _g_end(self, t, z):
         """d s(t) - Y + q: the loading-frame strain rate times lambda (loading ends where it turns negative)."""
         ctx = self.ctx
-        return self.d * self.load.s0 * ctx.sin(self.load.w * t) - self.Y + ctx.exp(z)
+        q = 0 * z if self._sat else ctx.exp(z)
+        return self.d * (self.load.sm + self.load.s0 * ctx.sin(self.load.w * t)) - self.Y + q
 
     def _integrate(self, z0, t_max):
         ctx = self.ctx
@@ -323,7 +335,7 @@ class SaturationPiece:
         self._tsf = np.array([float(x) for x in ts])
         self.knots = tuple(ts)
         d = self.d
-        self.U1 = d * (self.Y - ctx.exp(zs[-1]))
+        self.U1 = d * (self.Y - (0 * zs[-1] if self._sat else ctx.exp(zs[-1])))
         self.strain1 = d * Es[-1]
         self.first_harmonic = (d * S, d * C)
 
@@ -385,10 +397,10 @@ class SaturationPiece:
         if r is None:
             raise NoConvergence("stress_oscillation: evaluation step did not converge")
         z, dE = r[0], r[1]
-        q = ctx.exp(z)
+        q = 0 * z if self._sat else ctx.exp(z)
         d = self.d
         U = d * (self.Y - q)
-        rate = d * (d * self.load.s0 * ctx.sin(self.load.w * flat) - self.Y + q) / self.lam
+        rate = d * (d * (self.load.sm + self.load.s0 * ctx.sin(self.load.w * flat)) - self.Y + q) / self.lam
         E = d * (Ea + dE)
         return U.reshape(shape), rate.reshape(shape), E.reshape(shape)
 

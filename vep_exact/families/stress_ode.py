@@ -59,24 +59,25 @@ def _scan(ctx, g, ta, tb, tol, n=64):
     return None
 
 
-def numerical_oscillation_half(yf, load, u0, ctx):
-    """Segments of [0, T/2] from U(0) = u0 under ``load`` (a SineStress) for the yield function ``yf``.
+def numerical_oscillation_half(yf, load, u0, ctx, t_end=None):
+    """Segments of [0, T/2] (or [0, t_end]) from U(0) = u0 under ``load`` (a SineStress) for ``yf``.
 
     Returns a list of :class:`~vep_exact.stress_segments.Segment` (strain counted from each start),
     elastic and plastic alternately (no two elastic segments in a row, none of zero length).
     """
     Uy = yf.U_y_in(ctx)
-    s0, w, T2 = load.s0, load.w, load.T2
+    s0, w = load.s0, load.w
+    T2 = load.T2 if t_end is None else t_end
     cos = ctx.cos
     tol = 16 * ctx.eps
     segs = []
     t, U = 0 * T2, u0
     el_start = None          # (t, U) where the current elastic stretch began
-    for _guard in range(200):
+    for _guard in range(400):
         if not t < T2:
             break
         r = load.s(t) - U
-        if ctx.fabs(r) <= 64 * ctx.eps * (s0 + ctx.fabs(U)):
+        if ctx.fabs(r) <= 64 * ctx.eps * (s0 + ctx.fabs(load.sm) + ctx.fabs(U)):
             r = s0 * w * cos(w * t)           # at a rate reversal: the direction just after t
         d = 1 if r > 0 else -1
         if d * U >= 0 and d * U >= Uy:
