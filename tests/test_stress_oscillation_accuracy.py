@@ -105,3 +105,16 @@ def test_mp_route_for_a_non_integer_power_law_to_20_digits():
     M = r.ctx.mp
     assert abs(r.J1 - M.mpf(ref["J1"])) < M.mpf(10) ** -20 * abs(r.J1)
     assert abs(r.J2 - M.mpf(ref["J2"])) < M.mpf(10) ** -20 * abs(r.J2)
+
+
+def test_mp_route_at_a_long_plastic_piece_to_20_digits():
+    ref = DATA["linear 3 0.1"]
+    r = stress_oscillation(Material(1, 1, Linear(1, "0.5")), "3", "0.1", dps=30)
+    M = r.ctx.mp
+    for got, key in ((r.J1, "J1"), (r.J2, "J2"), (r.U0, "U0"), (r.strain_offset, "strain_offset")):
+        assert abs(got - M.mpf(ref[key])) < M.mpf(10) ** -20 * abs(M.mpf(ref[key]))
+    t = [M.mpf(row[0]) for row in ref["samples"]]
+    U, R, E = r.evaluate(t)
+    for k, row in enumerate(ref["samples"]):
+        assert abs(U[k] - M.mpf(row[1])) < M.mpf(10) ** -20
+        assert abs(E[k] - M.mpf(row[3])) < M.mpf(10) ** -20 * 20
