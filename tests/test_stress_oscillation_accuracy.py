@@ -118,3 +118,14 @@ def test_mp_route_at_a_long_plastic_piece_to_20_digits():
     for k, row in enumerate(ref["samples"]):
         assert abs(U[k] - M.mpf(row[1])) < M.mpf(10) ** -20
         assert abs(E[k] - M.mpf(row[3])) < M.mpf(10) ** -20 * 20
+
+
+def test_a_user_formula_takes_the_same_route_in_both_contexts():
+    from vep_exact.families.custom import CustomYield
+
+    yf = CustomYield("Min(1, (U/0.8)**2)")          # the quadratic power law with U_Y = 0.8
+    ref = stress_oscillation(Material(1, 1, PowerLaw("0.8", 2)), 3, 1, dps=20)
+    a = stress_oscillation(Material(1.0, 1.0, yf), 3.0, 1.0)
+    b = stress_oscillation(Material(1, 1, yf), 3, 1, dps=20)
+    assert _rel(a.J1, ref.J1) < 1e-13 and _rel(a.J2, ref.J2) < 1e-13
+    assert abs(b.J1 - ref.J1) < 1e-18 * abs(ref.J1) and abs(b.J2 - ref.J2) < 1e-18 * abs(ref.J2)
