@@ -44,8 +44,8 @@ def test_float64_compliances_and_samples_within_1e13_of_the_reference(key):
 
 
 def test_reference_covers_every_smooth_family():
-    assert {k.split()[0] for k in DATA} >= {"linear", "sin2"}
-    assert len(DATA) >= 10
+    assert {k.split()[0] for k in DATA} == set(FAMILIES)
+    assert len(DATA) == 60          # 5 families x sigma0 in {0.5, 1.2, 3, 10} x omega in {0.1, 1, 10}
 
 
 def test_reference_script_reproduces_a_stored_case():

@@ -42,6 +42,9 @@ from ..errors import NoConvergence
 
 __all__ = ["collocation_tableau", "SaturationPiece"]
 
+#: the error allowed on a full step in float64 (the two half steps kept are ~2^-16 of it)
+_TOL = 1e-13
+
 
 def _legendre_nodes_mp(m, s):
     """Gauss-Legendre nodes and weights on [-1, 1] at the precision of the mpmath context m (Newton refined)."""
@@ -169,7 +172,7 @@ class SaturationPiece:
         self.c, self.A, self.b, self._L1, self._L2 = collocation_tableau(ctx, s)
         self.order = 2 * s
         self.eps = ctx.eps
-        self.tol = 1e-13 if not ctx.is_mp else ctx.eps * 1e3
+        self.tol = _TOL if not ctx.is_mp else ctx.eps * 1e3
         self._zmax = math.log(float(self.Y))
         if ctx.is_mp:
             obj = lambda x: np.array(x, dtype=object)  # noqa: E731
