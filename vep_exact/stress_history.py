@@ -293,7 +293,7 @@ def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOsc
     mp, every yield function, |U| < U_Y by construction), values at any time by
     a fresh step from the stored node before it.  Measured against an
     independent mpmath ODE solution: U0, J', J'' and the evaluated U, strain
-    and strain rate within ~1e-15 relative in float64
+    and strain rate within 7e-14 relative in float64 (mostly a few 1e-15)
     (tests/test_stress_oscillation_accuracy.py).  The periodic state is the fixed
     point U(T/2) = -U(0) of the half-period map, found by bracketed root finding
     (in mp started from the float64 state); the first-harmonic compliances come
