@@ -36,7 +36,7 @@ import numpy as np
 from .errors import InvalidParameter
 
 __all__ = ["Segment", "KINDS", "stress_difference", "elastic_segment", "flow_segment", "stationary_segment",
-           "LoadingFrame", "SineStress", "evaluate_segments", "is_inf", "scalar"]
+           "LoadingFrame", "SineStress", "ElasticPiece", "evaluate_segments", "is_inf", "scalar"]
 
 #: the kinds of stress-controlled segment
 KINDS = ("stationary", "unloading", "elastic", "flow", "plastic", "instant")
@@ -334,11 +334,11 @@ class LoadingFrame:
 
 # ----------------------------------------------------------------------------- the stress s0 sin(omega t)
 class SineStress:
-    """The imposed stress sigma0 sin(omega t) in units of mu, s(t) = s0 sin(w t), with lambda = eta/mu.
+    """The imposed stress sigma_m + sigma0 sin(omega t) in units of mu, s(t) = s_m + s0 sin(w t), lambda = eta/mu.
 
     Elastic pieces solve the linear ODE lambda dU/dt = s(t) - U in closed form,
     U = U_p(t) + (U_a - U_p(t_a)) exp(-(t - t_a)/lambda) with
-    U_p = s0 (sin(w t) - w lambda cos(w t)) / (1 + w^2 lambda^2).
+    U_p = s_m + s0 (sin(w t) - w lambda cos(w t)) / (1 + w^2 lambda^2) (s_m = 0 by default).
     ``T2`` is the half period pi/w.
 
     Examples
@@ -353,21 +353,22 @@ class SineStress:
     (-0.5, 1.0)
     """
 
-    __slots__ = ("ctx", "s0", "w", "lam", "T2", "_wl", "_den")
+    __slots__ = ("ctx", "s0", "w", "lam", "T2", "_wl", "_den", "sm")
 
-    def __init__(self, ctx, s0, w, lam):
+    def __init__(self, ctx, s0, w, lam, sm=None):
         self.ctx, self.s0, self.w, self.lam = ctx, s0, w, lam
+        self.sm = 0 * s0 if sm is None else sm
         self.T2 = ctx.pi / w
         self._wl = w * lam
         self._den = 1 + self._wl * self._wl
 
     def s(self, t):
-        return self.s0 * self.ctx.sin(self.w * t)
+        return self.sm + self.s0 * self.ctx.sin(self.w * t)
 
     def particular(self, t):
-        """U_p(t), the periodic solution of the elastic ODE."""
+        """U_p(t), the periodic solution of the elastic ODE (the mean stress s_m included)."""
         ctx = self.ctx
-        return self.s0 * (ctx.sin(self.w * t) - self._wl * ctx.cos(self.w * t)) / self._den
+        return self.sm + self.s0 * (ctx.sin(self.w * t) - self._wl * ctx.cos(self.w * t)) / self._den
 
     def elastic_U(self, ta, Ua, t):
         """U(t) on an elastic piece that starts at (ta, Ua)."""
@@ -384,9 +385,75 @@ class SineStress:
         return (self.s(t) - U) / self.lam
 
     def elastic_segment(self, ta, tb, Ua):
-        """The elastic :class:`Segment` on [ta, tb) from U(ta) = Ua."""
-        def evaluate(t):
-            U = self.elastic_U(ta, Ua, t)
-            return U, self.rate(t, U), U - Ua
+        """The elastic :class:`Segment` on [ta, tb) from U(ta) = Ua (its evaluator has ``harmonic(n)``)."""
+        return Segment("elastic", ta, tb, Ua, ElasticPiece(self, ta, tb, Ua))
 
-        return Segment("elastic", ta, tb, Ua, evaluate)
+    # -- closed-form integrals over [a, b] of the pieces of an elastic solution
+    def _int_sin(self, m, a, b):
+        """int_a^b sin(m w t) dt (0 for m = 0), without cancellation for b close to a."""
+        if m == 0:
+            return 0 * a
+        ctx, k = self.ctx, m * self.w
+        return 2 * ctx.sin(k * (a + b) / 2) * ctx.sin(k * (b - a) / 2) / k
+
+    def _int_cos(self, m, a, b):
+        """int_a^b cos(m w t) dt (b - a for m = 0)."""
+        if m == 0:
+            return b - a
+        ctx, k = self.ctx, m * self.w
+        return 2 * ctx.cos(k * (a + b) / 2) * ctx.sin(k * (b - a) / 2) / k
+
+    def elastic_harmonic(self, ta, Ua, a, b, n):
+        """(int_a^b e sin(n w t) dt, int_a^b e cos(n w t) dt), e = U(t) - Ua on the elastic piece from (ta, Ua).
+
+        U = U_p(t) + c exp(-(t - ta)/lambda), c = Ua - U_p(ta): products of sines by the
+        product formulas, the exponential term by its antiderivative (closed forms, both contexts).
+        """
+        ctx, w, lam = self.ctx, self.w, self.lam
+        A = self.s0 / self._den              # U_p = A sin(w t) - A w lambda cos(w t)
+        B = -A * self._wl
+        c = Ua - self.particular(ta)
+        Si, Ci = self._int_sin, self._int_cos
+        ss = (Ci(n - 1, a, b) - Ci(n + 1, a, b)) / 2      # int sin(wt) sin(nwt)
+        cs = (Si(n + 1, a, b) + Si(n - 1, a, b)) / 2      # int cos(wt) sin(nwt)
+        sc = (Si(n + 1, a, b) - Si(n - 1, a, b)) / 2      # int sin(wt) cos(nwt)
+        cc = (Ci(n - 1, a, b) + Ci(n + 1, a, b)) / 2      # int cos(wt) cos(nwt)
+        k = n * w
+        den = 1 / (lam * lam) + k * k
+
+        def expo(t, which):
+            e = ctx.exp(-(t - ta) / lam)
+            if which == "sin":
+                return e * (-ctx.sin(k * t) / lam - k * ctx.cos(k * t)) / den
+            return e * (k * ctx.sin(k * t) - ctx.cos(k * t) / lam) / den
+
+        Is = A * ss + B * cs + c * (expo(b, "sin") - expo(a, "sin")) + (self.sm - Ua) * Si(n, a, b)
+        Ic = A * sc + B * cc + c * (expo(b, "cos") - expo(a, "cos")) + (self.sm - Ua) * Ci(n, a, b)
+        return Is, Ic
+
+
+class ElasticPiece:
+    """The evaluator of an elastic piece of a :class:`SineStress` on [ta, tb) from U(ta) = Ua.
+
+    Called at times t: (U, strain rate, strain increment U - Ua since ta).  ``harmonic(n)``:
+    the closed-form integrals of the strain increment against sin(n w t), cos(n w t) over
+    the piece (:meth:`SineStress.elastic_harmonic`); ``first_harmonic`` is ``harmonic(1)``.
+    """
+
+    __slots__ = ("load", "ta", "tb", "Ua", "_c")
+
+    def __init__(self, load, ta, tb, Ua):
+        self.load, self.ta, self.tb, self.Ua = load, ta, tb, Ua
+        self._c = Ua - load.particular(ta)
+
+    def __call__(self, t):
+        ld = self.load
+        U = ld.particular(t) + self._c * ld.ctx.exp(-(t - self.ta) / ld.lam)
+        return U, ld.rate(t, U), U - self.Ua
+
+    def harmonic(self, n):
+        return self.load.elastic_harmonic(self.ta, self.Ua, self.ta, self.tb, n)
+
+    @property
+    def first_harmonic(self):
+        return self.harmonic(1)
