@@ -504,10 +504,9 @@ def test_paper_large_amplitude_coefficient_is_a_slip():
 
 
 def test_custom_yield_goes_through_the_generic_route():
-    """CustomYield (user formula) through loading_strain agrees with the built-in power law below saturation,
-    and deep saturation raises a clear NoConvergence instead of a silent inf."""
+    """CustomYield (user formula) agrees with the built-in power law below saturation and deep in it
+    (1 - h near saturation from the formula's table: no silent inf, no request for more digits)."""
     from vep_exact.families import custom
-    from vep_exact.errors import NoConvergence
 
     cy = custom.CustomYield("Min(1, (Abs(U)/0.2)**3)")
     g = [0.05, 0.3]
@@ -515,5 +514,8 @@ def test_custom_yield_goes_through_the_generic_route():
     b = moduli(Material(1.0, 0.0, PowerLaw(0.2, 3)), g)
     np.testing.assert_allclose(a.storage, b.storage, rtol=1e-11)
     np.testing.assert_allclose(a.loss, b.loss, rtol=1e-11)
-    with pytest.raises(NoConvergence, match="saturation"):
-        moduli(Material(1.0, 0.0, cy), 2.0)
+    deep = [2.0, 200.0]
+    a = moduli(Material(1.0, 0.0, cy), deep)
+    b = moduli(Material(1.0, 0.0, PowerLaw(0.2, 3)), deep)
+    assert np.all(np.abs(a.storage - b.storage) <= a.storage_error + b.storage_error)
+    assert np.all(np.abs(a.loss - b.loss) <= a.loss_error + b.loss_error)

@@ -85,14 +85,13 @@ class Waveform:
 
     Examples
     --------
-    Abrupt yielding at gamma = 2 U_Y, 8 samples per cycle: at t = 3T/8 the
-    strain 2 sin(3 pi/4) = sqrt(2) lies on the down-leg from (2, U_Y), so
-    U = 1 - (2 - sqrt(2)):
+    Abrupt yielding at gamma = 2 U_Y, 8 samples per cycle on the half-step grid t_j = (j + 1/2) T/8:
+    at t = 7T/16 the strain 2 sin(7 pi/8) lies on the down-leg from (2, U_Y), so U = 1 - (2 - 2 sin(pi/8)):
 
     >>> import math
     >>> from vep_exact import Heaviside, Material
     >>> w = waveform(Material(1.0, 0.0, Heaviside(1.0)), 2.0, points_per_cycle=8)
-    >>> isinstance(w, Waveform), bool(abs(w.stress[3] - (math.sqrt(2) - 1)) < 1e-15)
+    >>> isinstance(w, Waveform), bool(abs(w.stress[3] - (2 * math.sin(math.pi / 8) - 1)) < 1e-15)
     (True, True)
     >>> print(w.laos_text().splitlines()[0])
     omega=1.0;gamma=2.0;mu=1.0;eta=0.0;U_Y=1.0;yield=heaviside;
@@ -282,8 +281,10 @@ def waveform(material, gamma, omega=1, points_per_cycle=1024, cycles=2, *, n_har
     >>> w = waveform(Material(1.0, 0.0, Heaviside(1.0)), 2.0, points_per_cycle=8)
     >>> float(w.storage), bool(abs(w.loss - 1 / math.pi) < 1e-15)        # mu/2 and 4 mu U_Y (gamma - U_Y)/(pi gamma^2)
     (0.5, True)
-    >>> len(w.t), np.round(w.stress[:3], 12).tolist()
-    (8, [1.0, 1.0, 1.0])
+    >>> len(w.t), np.round(w.stress[:2], 12).tolist()        # two cycles; saturated at t = T/16, 3T/16
+    (16, [1.0, 1.0])
+    >>> bool(abs(w.stress[2] - (2 * math.sin(5 * math.pi / 8) - 1)) < 1e-15)   # down-leg at t = 5T/16
+    True
     """
     from .context import as_context
     from .errors import check_positive

@@ -313,6 +313,20 @@ class CustomYield(YieldFunction):
     # ---------------------------------------------------------- oscillating shear
     _jump_width = 0.0
 
+    def dps_limit(self):
+        """The most digits the family computes at (:func:`vep_exact.precision.working_context` adds no guard
+        digits past it): a rise narrower than float64 resolves is a jump exact to its relative width d
+        (the largest L with 10^-L >= d, :meth:`_check_jump`); else :data:`MAX_CUSTOM_DPS`."""
+        d = self._jump_width
+        if not d > 0:
+            return MAX_CUSTOM_DPS
+        L = max(1, int(-math.log10(d)))
+        while 10.0 ** -L < d and L > 1:
+            L -= 1
+        while not 10.0 ** -(L + 1) < d:
+            L += 1
+        return min(L, MAX_CUSTOM_DPS)
+
     def _check_jump(self, ctx):
         """An h rising from 0 to 1 within a relative width d > 0 is a jump to d: refuse more digits than that."""
         d = self._jump_width
