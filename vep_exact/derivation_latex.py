@@ -282,5 +282,5 @@ def display_form(expr):
 
 
 def latex(expr):
-    """LaTeX of a sympy expression as the document prints it (:func:`display_form`, then the printer)."""
+    """LaTeX of a sympy expression as the document prints it (``display_form``, then the printer)."""
     return _printer().doprint(display_form(expr))

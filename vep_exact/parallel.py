@@ -42,6 +42,7 @@ class SerialExecutor(cf.Executor):
     """An executor that runs each task at once in the calling thread (the serial reference run)."""
 
     def submit(self, fn, /, *args, **kwargs):
+        """Run ``fn(*args, **kwargs)`` now, in this thread; a finished future holding its result or exception."""
         f = cf.Future()
         try:
             f.set_result(fn(*args, **kwargs))

@@ -138,7 +138,7 @@ def _digits_of(value, threshold) -> int:
 
 
 def conditioning_digits(values, thresholds) -> int:
-    """The most digits any of ``values`` loses against any non-zero threshold (see :func:`_digits_of`),
+    """The most digits any of ``values`` loses against any non-zero threshold (see ``_digits_of``),
     plus those lost between the thresholds themselves (U_Y - U_y)."""
     ts = [t for t in thresholds if t is not None]
     out = 0

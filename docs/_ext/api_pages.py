@@ -38,6 +38,11 @@ GROUPS = [
      "An ODE integration of the model (scipy or mpmath), independent of the closed forms; the "
      "tests hold every exact result against it.",
      ["reference"]),
+    ("precision", "Precision: exact inputs, guard digits, certified enclosures",
+     "How a result at dps digits is computed: decimal inputs read as exact rationals, guard digits "
+     "chosen from the conditioning, one final rounding; and the certified enclosures (Arb balls of "
+     "python-flint) of the moduli.",
+     ["precision", "certify"]),
     ("speed", "Speed: parallel sweeps, progress, the cache",
      "Sweeps on any concurrent.futures executor with the digits of the serial run, progress bars on "
      "standard error, and the bounded stores of tables and interpolants kept across calls.",
@@ -47,13 +52,15 @@ GROUPS = [
      "and mpmath functions, the symbolic moduli, and the derivation document (``vep derive``).  "
      "These modules import sympy; the numerical paths never do.",
      ["symbolic", "symbolic_compile", "symbolic_custom", "moduli_symbolic", "derivation_sections",
-      "derivation_doc"]),
+      "derivation_latex", "derivation_doc"]),
     ("internals", "Internals: numerical building blocks",
      "The modules the scenes are built on, shown here for their documentation (what they compute "
      "and how); their functions are not part of the public interface and may change.",
      ["algorithms", "quadrature", "circular_segment", "outputs", "families.base", "families.heaviside",
       "families.linear", "families.power", "families.sin2", "families.custom", "families.power_strain",
-      "families.creep_quadrature", "families.stress_ode", "fitting.solve", "fitting.covariance"]),
+      "families.creep_quadrature", "families.stress_ode", "families.custom_table", "families.gauss_collocation",
+      "moduli_scalar", "heaviside_sweep", "quadrature_scalar", "cli_parallel", "fitting.solve",
+      "fitting.covariance"]),
 ]
 
 #: pages whose modules are shown by their docstring alone (no table, no page per name)

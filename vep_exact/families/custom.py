@@ -45,7 +45,7 @@ cancellation in 1 - h: :mod:`vep_exact.families.custom_table`); its loading
 branch below U_Y, loading strain and moduli are then Clenshaw sums, exact in
 w = U_Y - U at any depth of saturation.  A state above U_Y (h > 1 there) goes
 through the mp path at 20 digits, rounded.  An h that jumps from 0 to 1 (U_y =
-U_Y) is :attr:`abrupt`: the closed forms of :class:`Heaviside`.
+U_Y) is ``abrupt``: the closed forms of :class:`Heaviside`.
 """
 
 from __future__ import annotations
@@ -367,7 +367,7 @@ class CustomYield(YieldFunction):
         return self._tab
 
     def moduli_parametrisation(self, ctx):
-        """float64: the tabulated branch (:class:`~vep_exact.families.custom_table.CustomParametrisation`,
+        """float64: the tabulated branch (``CustomParametrisation`` of :mod:`vep_exact.families.custom_table`,
         w = U_Y - U exact to any depth of saturation); mp: the generic route through the quadratures."""
         if ctx.is_mp:
             return super().moduli_parametrisation(ctx)

@@ -13,7 +13,7 @@ every kink of h (the zeros of its Piecewise conditions, Min/Max and Abs argument
 last three coefficients of the degree-:data:`DEGREE` Chebyshev series of g and of r fall below
 :data:`TAIL` of their largest value on the panel (their geometric decay then puts the truncation below 1e-16 of
 the panel's scale).  Lp is the integral of the series of g, summed panel by panel from s = 0 (the error
-estimates of the panels are summed alongside, :attr:`CustomTable.error`).  Below the table's end
+estimates of the panels are summed alongside, ``CustomTable.error``).  Below the table's end
 :data:`S_END` (w/a = e^-52 ~ 2.6e-23) g is g_end e^(-k (s - S_END)) to a relative e^-52, with k measured
 at three points (and checked): k = 0 where h'(U_Y) is finite (Lp linear in s), k > 0 where h touches 1
 tangentially (1 - h ~ w^(1+k): Lp grows like e^(-k s)), k < 0 where h reaches 1 with an infinite slope or

@@ -5,7 +5,7 @@ the loading kinetics (paper, eqs. ``eq:stresselasticviscous`` and
 ``eq-evol-u-smooth``) read lambda dU/dt = (s(t) - U)(1 - h(U)), which has no
 closed form for a smooth h.  The plastic (loading) pieces are integrated in
 the log of the saturation distance by Gauss-Legendre collocation
-(:class:`~vep_exact.families.gauss_collocation.SaturationPiece`, the same code
+(``SaturationPiece`` of :mod:`vep_exact.families.gauss_collocation`, the same code
 in float64 and in mp, for every yield function); the elastic pieces (unloading,
 or loading below U_y) solve lambda dU/dt = s - U in closed form
 (:class:`~vep_exact.stress_segments.SineStress`) and form one segment between
