@@ -64,3 +64,25 @@ def test_cli_yield_sin2_paper_bad_options(capsys, argv, message):
     assert main(["moduli", "--gamma", "0.1"] + argv) == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1
+
+
+def test_cli_sin2_paper_reads_a_exactly_at_high_precision():
+    """`--yield sin2-paper --a 1 --dps 40`: U_Y = pi/2 to 40 digits (not a float), the same moduli as
+    Sin2 given pi/2 as a 45-digit string."""
+    import io
+    import contextlib
+
+    import mpmath
+
+    from vep_exact import Material, Sin2, moduli
+    from vep_exact.cli import main
+
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        assert main(["moduli", "--yield", "sin2-paper", "--a", "1", "--gamma", "3", "--dps", "40", "--json"]) == 0
+    import json
+
+    rec = json.loads(out.getvalue())[0]
+    mpmath.mp.dps = 45
+    ref = moduli(Material(1, 0, Sin2(mpmath.nstr(mpmath.pi / 2, 45))), "3", dps=40)
+    assert abs(mpmath.mpf(str(rec["storage_modulus"])) - ref.storage) < mpmath.mpf(10) ** -38

@@ -179,7 +179,7 @@ def _paper_sin2(args):
     a = _number("a", args.a)
     if float(a) <= 0:
         raise InvalidParameter(f"--a={a} must be > 0")
-    return Material(args.mu, args.eta, Sin2.from_paper(float(a)))
+    return Material(args.mu, args.eta, Sin2.from_paper(a))   # the text: U_Y = pi a/2 exact at any dps
 
 
 def _default_text(value):

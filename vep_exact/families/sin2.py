@@ -61,6 +61,7 @@ class Sin2(YieldFunction):
         """sin^2(k U) is analytic at U = 0."""
         return True
 
+    @classmethod
     def from_paper(cls, a):
         """The paper's h = sin^2(U/a) (Table I), clipped at its saturation U_Y = pi a / 2.
 
