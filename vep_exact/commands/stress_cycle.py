@@ -15,7 +15,7 @@ sigma`` rows) to ``--out`` or the standard output.
 
 Example::
 
-    vep stress-cycle --yield linear --U_Y 1 --U_y 0.5 --sigma0 3 --omega 0.1 --points 8
+    vep stress-cycle --yield linear --U_Y 1 --U_y 0.5 --eta 1 --sigma0 3 --omega 0.1 --points 8
 """
 
 from __future__ import annotations
