@@ -260,16 +260,78 @@ def _graded_ratios(n, ctx):
     return _graded_ratio_cache(float(n), None if not ctx.is_mp else ctx.dps, counts(0), counts(1), counts(-1))
 
 
-def _mp_nodes(ctx, degree):
-    from mpmath.calculus.quadrature import GaussLegendre
+def _legendre_fixed(X, n, bits):
+    """(P_n(x), P_{n-1}(x)) by the three-term recurrence in fixed point: integers scaled by 2^bits."""
+    p0, p1 = 1 << bits, X
+    for k in range(1, n):
+        p0, p1 = p1, ((2 * k + 1) * ((X * p1) >> bits) - k * p0) // (k + 1)
+    return p1, p0
 
+
+def _newton_fixed(X, n, bits):
+    """One Newton step towards a root of P_n from X (fixed point at ``bits``): x - P_n (x^2 - 1)/(n (x P_n - P_n-1))."""
+    pn, pm = _legendre_fixed(X, n, bits)
+    den = n * (((X * pn) >> bits) - pm)
+    return X - ((pn * (((X * X) >> bits) - (1 << bits))) // den)
+
+
+def _gauss_legendre_fixed(n, prec):
+    """Gauss-Legendre nodes and weights on [-1, 1], n nodes, as integers scaled by 2^(prec + 40) (x > 0 half).
+
+    The roots of P_n are refined by Newton's method from float64 (Tricomi's asymptotic guess, then float64
+    Newton steps) with the working precision doubled at each step, so that only the last two steps cost the
+    full precision; the recurrence runs on Python integers (no mpf objects).  Weights w = 2 (1 - x^2) /
+    (n P_n-1(x))^2.  The same nodes as mpmath's ``GaussLegendre.calc_nodes``, far faster at hundreds of digits.
+    """
+    guard = 40
+    top = prec + guard
+    k = np.arange(1, n // 2 + 1)
+    x = np.cos(np.pi * (4 * k - 1) / (4 * n + 2)) * (1 - 1 / (8.0 * n * n) + 1 / (8.0 * n ** 3))
+    for _ in range(3):  # float64 Newton: ~1e-16
+        p0, p1 = np.ones_like(x), x.copy()
+        for j in range(1, n):
+            p0, p1 = p1, ((2 * j + 1) * x * p1 - j * p0) / (j + 1)
+        x = x - p1 * (x * x - 1) / (n * (x * p1 - p0))
+    nodes = []
+    for xf in x:
+        bits = 48
+        X = int(round(float(xf) * 2.0 ** bits))
+        while bits < top:
+            nb = min(2 * bits, top)
+            X = _newton_fixed(X << (nb - bits), n, nb)
+            bits = nb
+        X = _newton_fixed(X, n, top)
+        pn, pm = _legendre_fixed(X, n, top)
+        one = 1 << top
+        one_minus_x2 = one - ((X * X) >> top)
+        # w = 2 (1 - x^2)/(n P_n-1)^2 in fixed point
+        W = (2 * one_minus_x2 << (2 * top)) // ((n * pm) ** 2)
+        nodes.append((X, W))
+    return nodes, top
+
+
+def _mp_nodes(ctx, degree):
+    """Gauss-Legendre rule of 3 2^(degree-1) nodes on [0, 1] at the context's precision (cached per dps)."""
     key = (ctx.dps, degree)
     cache = _mp_nodes.cache
     if key not in cache:
-        nodes = GaussLegendre(ctx.mp).calc_nodes(degree, ctx.mp.prec)
-        x = np.array([(n[0] + 1) / 2 for n in nodes], dtype=object)
-        w = np.array([n[1] / 2 for n in nodes], dtype=object)
-        cache[key] = (x, w)
+        m = ctx.mp
+        n = 3 * 2 ** (degree - 1)
+        fixed, top = _gauss_legendre_fixed(n, m.prec)
+        xs, ws = [], []
+        for X, W in fixed:
+            xv = m.ldexp(m.mpf(X), -top)
+            wv = m.ldexp(m.mpf(W), -top - 1)
+            xs += [(1 + xv) / 2, (1 - xv) / 2]
+            ws += [wv, wv]
+        if n % 2:
+            # the root x = 0 (n odd); the weight 2/(n P_n-1(0))^2
+            pm = m.mpf(1)
+            for j in range(1, n - 1, 2):
+                pm = -pm * j / (j + 1)
+            xs.append(m.mpf(1) / 2)
+            ws.append(1 / (n * pm) ** 2)
+        cache[key] = (np.array(xs, dtype=object), np.array(ws, dtype=object))
     return cache[key]
 
 

@@ -166,6 +166,13 @@ def _tan_series_coeffs(nterms):
     return tuple(out[1:])  # from n = 2
 
 
+def _tan_series_coeff_mp(m, n):
+    """c_n of :func:`_tan_series_coeffs` as an mpf of the mpmath context m: 2^2n (2^2n - 1) |B_2n| (2n - 1)
+    / ((2n)! 2n)."""
+    return (m.mpf(2) ** (2 * n) * (m.mpf(2) ** (2 * n) - 1) * abs(m.bernoulli(2 * n)) * (2 * n - 1)
+            / (m.factorial(2 * n) * (2 * n)))
+
+
 
 class _Sin2Parametrisation(LoadingParametrisation):
     """h = sin^2(k U), k = pi/(2 U_Y): Lp = tan(k U)/k = cot(k w)/k."""
@@ -234,12 +241,15 @@ class _Sin2Parametrisation(LoadingParametrisation):
         ys = ctx.where(small, y, 0 * y)
         y2 = ys * ys
         nterms = 30 if not ctx.is_mp else int(ctx.dps * 1.1) + 10
-        coeffs = _tan_series_coeffs(nterms)
+        # float64: 30 exact Fractions; mp: the same c_n from mpmath's Bernoulli numbers, term by term
+        # (the exact recurrence costs O(nterms^2) big Fractions: seconds at 300 digits)
+        coeffs = _tan_series_coeffs(nterms) if not ctx.is_mp else (_tan_series_coeff_mp(ctx.mp, n)
+                                                                     for n in range(2, nterms + 1))
         total = 0 * ys
         p = y2 * y2
         # a power series with tabulated coefficients (not a ratio of consecutive terms): summed here
         for c in coeffs:
-            cc = (c.numerator / c.denominator) if not ctx.is_mp else ctx.mp.mpf(c.numerator) / c.denominator
+            cc = (c.numerator / c.denominator) if not ctx.is_mp else c
             term = cc * p
             total = total + term
             p = p * y2
