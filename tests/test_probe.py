@@ -196,13 +196,15 @@ def test_the_readme_states_the_digit_limits_the_code_enforces():
     import re
 
     from vep_exact.context import MIN_DPS
+    from vep_exact.cycle_moduli import MAX_MODULI_DPS
     from vep_exact.families.custom import MAX_CUSTOM_DPS
     from vep_exact.families.power_strain import MAX_TABLE_DPS
 
     text = " ".join(pathlib.Path(__file__).parents[1].joinpath("README.md").read_text().split())
     m = re.search(r"--dps N` computes at N digits \((\d+) to (\d+); at most (\d+) for the power law with n other "
-                  r"than 1 and 2, .*? and (\d+) for a custom formula\)", text)
-    assert m and tuple(map(int, m.groups())) == (MIN_DPS, MAX_DPS, MAX_TABLE_DPS, MAX_CUSTOM_DPS)
+                  r"than 1 and 2, .*? and (\d+) for a custom formula; `vep moduli` at most (\d+) for every yield "
+                  r"function but Heaviside", text)
+    assert m and tuple(map(int, m.groups())) == (MIN_DPS, MAX_DPS, MAX_TABLE_DPS, MAX_CUSTOM_DPS, MAX_MODULI_DPS)
     with pytest.raises(InvalidParameter, match=str(MAX_TABLE_DPS)):
         from vep_exact import Material, PowerLaw, moduli
 

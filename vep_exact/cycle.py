@@ -77,7 +77,16 @@ def _gamma_array(gamma, ctx):
         if not math.isfinite(f):
             raise InvalidParameter(f"gamma={v!r} must be finite")
         if f <= 0:
-            raise InvalidParameter(f"gamma={v!r} must be > 0 (a strain amplitude)")
+            # the sign read exactly: "1e-400" is positive (an mp context reads it; float64 refuses its range)
+            try:
+                check_positive("gamma", v)
+            except InvalidParameter:
+                raise InvalidParameter(f"gamma={v!r} must be > 0 (a strain amplitude)") from None
+            if not ctx.is_mp:
+                try:
+                    ctx.convert(v)
+                except InvalidParameter as exc:
+                    raise InvalidParameter(str(exc).replace(f"value={v!r}", f"gamma={v!r}")) from None
         fl.append(f)
     if ctx.is_mp:  # mp reads each amplitude as given (a str keeps its digits); float64 takes the floats
         arr = ctx.array([v if not isinstance(v, (np.floating,)) else float(v) for v in vals])
@@ -88,19 +97,8 @@ def _gamma_array(gamma, ctx):
 
 
 def _omega(omega, ctx):
-    if isinstance(omega, str):
-        check_positive("omega", float(omega) if _isnum(omega) else omega)
-    else:
-        check_positive("omega", omega)
+    check_positive("omega", omega)  # the sign read exactly ("1e-400" > 0: an mp context reads it)
     return ctx.convert(omega)
-
-
-def _isnum(text):
-    try:
-        float(text)
-        return True
-    except ValueError:
-        raise InvalidParameter(f"omega={text!r} must be a number") from None
 
 
 

@@ -52,9 +52,9 @@ from .context import as_context
 from .cycle import _cycle_state, _gamma_array, _material, _omega, _scale_back, _unit_scale
 from .errors import InvalidParameter
 from . import moduli_scalar as _scalar
-from .quadrature import target_digits
+from .quadrature import error_number, magnitude, target_digits
 
-__all__ = ["storage_modulus", "loss_modulus", "moduli", "ModuliResult"]
+__all__ = ["storage_modulus", "loss_modulus", "moduli", "ModuliResult", "MAX_MODULI_DPS"]
 
 
 @dataclass(frozen=True)
@@ -86,7 +86,7 @@ def _gprime_plastic(st, ctx):
     """(2/(pi gamma^2)) int_{U_y}^{U_m} sqrt(gamma^2 - eps_up^2) dU over the plastic amplitudes, and its error."""
     sp = st.sp
     out = ctx.zeros_like(st.gamma)
-    err = np.zeros(len(st.gamma))
+    err = _zero_errors(ctx, len(st.gamma))
     pr = _plastic_rows(st, ctx, 4.0, 0.5)
     if pr is None:
         return out, err
@@ -113,7 +113,7 @@ def _gprime_plastic(st, ctx):
         out[pr.idx] = 2 * q / (ctx.pi * g)
         e_quad = e_rule * 2 / (math.pi * pr.gf)
     # tail beyond S*: int sqrt(D E) w ds <= 2 gamma a e^{-S*}
-    tail = 2 * 2 * float(sp.a) * np.exp(-pr.Sstar_f) / (math.pi * pr.gf)
+    tail = 2 * 2 * float(sp.a) * _exp_neg(ctx, pr.Sstar_f) / (math.pi * pr.gf)
     truncated = np.asarray(ctx.to_float(pr.sm), dtype=float) < -pr.Sstar_f
     err[pr.idx] = e_quad + tail * truncated
     return out, err
@@ -129,7 +129,7 @@ def _gsecond_quad(st, ctx):
     """
     sp = st.sp
     out = ctx.zeros_like(st.gamma)
-    err = np.zeros(len(st.gamma))
+    err = _zero_errors(ctx, len(st.gamma))
     pr = _plastic_rows(st, ctx, 6.0, 1.0)
     if pr is None:
         return out, err
@@ -145,12 +145,20 @@ def _gsecond_quad(st, ctx):
     q, e = ctx.quad(f, pr.sm, Sstar_f, graded_upper=sp.graded_top, singular_points=sp.singular_points)
     byparts = Um * Lpm - (Um * Um - sp.Uy * sp.Uy) / 2 - q
     out[idx] = ctx.where(trunc, byparts, q)
-    tail = (Sstar_f + 2) * np.exp(-Sstar_f) * float(sp.a) * float(sp.a) * 4
-    err[idx] = e + np.where(trunc, tail, 0.0) + np.where(trunc, 8 * float(ctx.eps) * np.abs(
-        np.asarray(ctx.to_float(Um * Lpm), dtype=float)), 0.0)
+    tail = (Sstar_f + 2) * _exp_neg(ctx, Sstar_f) * float(sp.a) * float(sp.a) * 4
+    err[idx] = e + np.where(trunc, tail, 0.0) + np.where(trunc, 8 * error_number(ctx, ctx.eps) * magnitude(
+        ctx, Um * Lpm), 0.0)
     return out, err
 
 
+def _zero_errors(ctx, n):
+    """n zero error estimates: float64, or mpf numbers in mp (:func:`vep_exact.quadrature.magnitude`)."""
+    return np.zeros(n) if not ctx.is_mp else magnitude(ctx, ctx.zeros_like(np.zeros(n)))
+
+
+def _exp_neg(ctx, S):
+    """e^-S of float depths S as error numbers (mp: e^-S ~ 10^-dps does not underflow there)."""
+    return np.exp(-S) if not ctx.is_mp else magnitude(ctx, ctx.exp(ctx.array(-np.asarray(S, dtype=float))))
 
 
 # ----------------------------------------------------------------------------- moduli
@@ -225,7 +233,7 @@ def _normalised_moduli(yf, g, ctx):
     """(G'/mu, G''_elastic-plastic/mu, error estimate, U_m) for amplitudes g (1-d array of ctx)."""
     if yf.abrupt:
         g1, g2 = yf.abrupt_moduli(g, ctx)
-        err = np.zeros(len(g))
+        err = _zero_errors(ctx, len(g))
         return g1, g2, (err, err), yf.abrupt_cycle(g, ctx)[0], None
     st = _cycle_state(yf, g, ctx)
     sp = st.sp
@@ -241,7 +249,7 @@ def _normalised_moduli(yf, g, ctx):
     if I2 is None:
         I2, e2 = _gsecond_quad(st, ctx)
     else:
-        e2 = np.zeros(len(g))
+        e2 = _zero_errors(ctx, len(g))
     g2 = ctx.where(el, 0 * g, 2 * (I2 / gp) / (ctx.pi * gp))
     gpf = np.asarray(ctx.to_float(gp), dtype=float)
     e2 = e2 / gpf * 2 / (math.pi * gpf)
@@ -257,7 +265,7 @@ def _normalised_moduli(yf, g, ctx):
             s_at = ctx.where(pl, st.sm, -1 + 0 * g)
             slope = np.abs(np.asarray(ctx.to_float(sp.dLp_ds(s_at, ctx)), dtype=float))
             wf = np.asarray(ctx.to_float(sp.a * ctx.exp(s_at)), dtype=float)
-            ds = 4 * float(ctx.eps) * np.abs(smf)  # findroot: relative tolerance 4 eps in s
+            ds = 4 * error_number(ctx, ctx.eps) * np.abs(smf)  # findroot: relative tolerance 4 eps in s
             Umf = np.asarray(ctx.to_float(st.Um), dtype=float)
             hm = np.abs(np.asarray(ctx.to_float(ctx.array(sp.yf.h(st.Um, ctx))), dtype=float))
             e2 = e2 + np.where(pl, 2 / math.pi * (Umf / gpf) * (np.minimum(hm, 1.0) * slope / gpf) * ds, 0.0)
@@ -266,7 +274,7 @@ def _normalised_moduli(yf, g, ctx):
     if not sp.exact:
         # U(s) is held as U_y - a expm1(s): near saturation w = U_Y - U keeps only eps U_Y absolutely
         w = np.asarray(ctx.to_float(sp.a * ctx.exp(st.sm)), dtype=float)
-        extra = np.where(el, 0.0, float(ctx.eps) * float(sp.UY) / np.maximum(w, 1e-300)) * 1e-2
+        extra = np.where(el, 0.0, error_number(ctx, ctx.eps) * float(sp.UY) / np.maximum(w, 1e-300)) * 1e-2
         e1 = e1 + extra
         e2 = e2 + extra
     return g1, g2, (e1, e2), st.Um, st.sm
@@ -401,6 +409,7 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto", *, U0=No
         from .certify import certified_moduli
 
         return certified_moduli(material, gamma, omega, _certify_dps(ctx, dps))
+    _check_digits(material, ctx, dps)
     if executor is not None or progress or chunk is not None:
         from functools import partial
 
@@ -444,9 +453,11 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto", *, U0=No
     storage = mu * g1
     loss = mu * g2 + eta * om
     scale = float(mu)
-    # quadrature estimate + rounding of the closed forms (a few ulp of the values)
-    e1 = np.asarray(e1, dtype=float) * scale + 32 * float(ctx.eps) * np.abs(np.asarray(ctx.to_float(storage), dtype=float))
-    e2 = np.asarray(e2, dtype=float) * scale + 32 * float(ctx.eps) * np.abs(np.asarray(ctx.to_float(loss), dtype=float))
+    # quadrature estimate + rounding of the closed forms (a few ulp of the values); mp: mpf numbers (an
+    # error below 1e-308 at more than 305 digits does not read 0)
+    edt = float if not ctx.is_mp else object
+    e1 = np.asarray(e1, dtype=edt) * scale + 32 * error_number(ctx, ctx.eps) * magnitude(ctx, storage)
+    e2 = np.asarray(e2, dtype=edt) * scale + 32 * error_number(ctx, ctx.eps) * magnitude(ctx, loss)
     if not ctx.is_mp:
         # a subnormal value keeps fewer than 53 bits: at least 4 of its ulps (np.spacing is exact there)
         e1 = np.maximum(e1, 4 * np.spacing(np.abs(np.asarray(storage, dtype=float))))
@@ -497,6 +508,22 @@ def _prepared(material, g, U0, mu, ctx):
     states = [_prepared_state(material, gi, U0, ctx) for gi in g]
     ms = ctx.array([st[0] * mu for st in states])
     return ms, np.array([st[1] for st in states], dtype=object)
+
+
+#: the most digits the moduli of a gradual yield function (every one but Heaviside) are computed at: their
+#: quadratures' Gauss rules grow with the digits (nodes ~ dps, each node and evaluation costing ~ dps^1.6):
+#: 8 s for the power law n = 2 at 350 digits on a loaded 2-core machine, 22 s at 400, minutes at 700
+MAX_MODULI_DPS = 350
+
+
+def _check_digits(material, ctx, dps):
+    """Refuse up front (one line) more than :data:`MAX_MODULI_DPS` digits for a gradual yield function."""
+    c = as_context(ctx, dps)
+    yf = _material(material).yield_function
+    if c.is_mp and c.dps > MAX_MODULI_DPS and not yf.abrupt:
+        raise InvalidParameter(
+            f"dps={c.dps} must be <= {MAX_MODULI_DPS} for the moduli of {type(yf).__name__} (every yield function "
+            "but Heaviside: the Gauss rules of their quadratures grow with the digits, minutes beyond)")
 
 
 def _certify_dps(ctx, dps):

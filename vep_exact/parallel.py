@@ -206,7 +206,8 @@ def _unpack(x, ctx=None):
     return x
 
 
-_MP_FIELDS = ("gamma", "omega", "storage", "loss", "U_m", "mean_stress", "saturation_gap", "log_saturation_gap")
+_MP_FIELDS = ("gamma", "omega", "storage", "loss", "U_m", "mean_stress", "saturation_gap", "log_saturation_gap",
+              "error_estimate", "storage_error", "loss_error")   # mp: the errors are mpf numbers too
 #: the optional per-amplitude fields of a ModuliResult (None when not computed)
 _OPTIONAL_FIELDS = ("mean_stress", "approach", "saturation_gap", "log_saturation_gap")
 
@@ -260,6 +261,6 @@ def moduli_sweep(fn, material, gamma, omega=1, ctx=None, dps=None, method="auto"
                     if all(getattr(r, f, None) is not None for r in res) else None)
                 for f in _OPTIONAL_FIELDS if hasattr(res[0], f)}
     return type(res[0])(cat("gamma", obj), res[0].omega, cat("storage", obj), cat("loss", obj),
-                        cat("error_estimate", float), cat("U_m", obj), ctx, cat("storage_error", float),
-                        cat("loss_error", float), "interpolated" if "interpolated" in methods else "direct",
+                        cat("error_estimate", obj), cat("U_m", obj), ctx, cat("storage_error", obj),
+                        cat("loss_error", obj), "interpolated" if "interpolated" in methods else "direct",
                         **optional)

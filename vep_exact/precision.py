@@ -203,6 +203,14 @@ def rounded_result(result, ctx, numbers, errors=None):
         e = getattr(result, name)
         if e is None:
             continue
+        if np.asarray(e).dtype == object:
+            # mpf error numbers (no exponent range: an error below 1e-308 does not read 0), rounded up to
+            # 3 significant digits
+            m = ctx.mp
+            mags = [np.abs(np.asarray(ctx.array(np.asarray(changes[n], dtype=object)), dtype=object)) for n in of]
+            total = np.asarray(e, dtype=object) + ctx.eps * np.maximum.reduce(mags)
+            changes[name] = np.vectorize(lambda x: m.mpf(m.nstr(x * m.mpf("1.01"), 3)), otypes=[object])(total)
+            continue
         mags = [np.abs(np.asarray(ctx.to_float(np.asarray(changes[n], dtype=object)), dtype=float)) for n in of]
         changes[name] = np.asarray(e, dtype=float) + float(ctx.eps) * np.maximum.reduce(mags)
     if any(f.name == "ctx" for f in dataclasses.fields(result)):

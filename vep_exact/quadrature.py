@@ -31,7 +31,7 @@ from functools import lru_cache
 
 import numpy as np
 
-__all__ = ["quad", "panels", "level_sums", "target_digits"]
+__all__ = ["quad", "panels", "level_sums", "target_digits", "magnitude", "error_number"]
 
 
 def quad(ctx, f, a, depth, *, sqrt_lower=False, graded_upper=0.0, singular_points=None):
@@ -279,8 +279,8 @@ def _gauss_legendre_fixed(n, prec):
     """Gauss-Legendre nodes and weights on [-1, 1], n nodes, as integers scaled by 2^(prec + 40) (x > 0 half).
 
     The roots of P_n are refined by Newton's method from float64 (Tricomi's asymptotic guess, then float64
-    Newton steps) with the working precision doubled at each step, so that only the last two steps cost the
-    full precision; the recurrence runs on Python integers (no mpf objects).  Weights w = 2 (1 - x^2) /
+    Newton steps) with the working precision doubled at each step, so that only the last step and the
+    weight cost the full precision; the recurrence runs on Python integers (no mpf objects).  Weights w = 2 (1 - x^2) /
     (n P_n-1(x))^2.  The same nodes as mpmath's ``GaussLegendre.calc_nodes``, far faster at hundreds of digits.
     """
     guard = 40
@@ -293,14 +293,17 @@ def _gauss_legendre_fixed(n, prec):
             p0, p1 = p1, ((2 * j + 1) * x * p1 - j * p0) / (j + 1)
         x = x - p1 * (x * x - 1) / (n * (x * p1 - p0))
     nodes = []
+    lose = math.log2(n) + 2
     for xf in x:
-        bits = 48
+        bits, acc = 60, 44.0   # float64 roots: 44 correct bits at least
         X = int(round(float(xf) * 2.0 ** bits))
-        while bits < top:
-            nb = min(2 * bits, top)
-            X = _newton_fixed(X << (nb - bits), n, nb)
-            bits = nb
-        X = _newton_fixed(X, n, top)
+        while acc < top - lose:
+            # a step from acc correct bits gives 2 acc - log2(P''/2P') >= 2 acc - 2 log2 n correct bits, less
+            # the recurrence's rounding (log2 n bits) at the working precision nb
+            nb = int(min(2 * acc - 2 * math.log2(n) - 8, top))
+            X = _newton_fixed(X << (nb - bits) if nb >= bits else X >> (bits - nb), n, nb)
+            bits, acc = nb, nb - lose
+        X <<= top - bits
         pn, pm = _legendre_fixed(X, n, top)
         one = 1 << top
         one_minus_x2 = one - ((X * X) >> top)
@@ -366,11 +369,11 @@ def _rule_error(q, q2, ctx, level=0):
     (n_f nodes) errs by at most |d| 3^-2(n_f - n_c) (with the margin (n_f/n_c)^1.5:
     2.8 in mp, 1.8 in float64), never below 4 ulp of q.
     """
-    d = np.abs(np.asarray(ctx.to_float(q - q2), dtype=float))
-    qa = np.abs(np.asarray(ctx.to_float(q), dtype=float))
+    d = magnitude(ctx, q - q2)
+    qa = magnitude(ctx, q)
     (x_fine, _), (x_coarse, _) = _rules(ctx, level)
-    est = d * 3.0 ** (-2 * (len(x_fine) - len(x_coarse)))
-    return np.maximum(est, 4 * float(ctx.eps) * qa)
+    est = d * error_number(ctx, 3) ** (-2 * (len(x_fine) - len(x_coarse)))
+    return np.maximum(est, 4 * error_number(ctx, ctx.eps) * qa)
 
 
 def _panel_sums(lo, hi, sing, f, ctx, level=0, fine_only=False):
@@ -439,14 +442,26 @@ def level_sums(lo, hi, sing, levels, f, ctx):
         q, q2 = _panel_sums(lo[:, cols], hi[:, cols], sing[:, cols], f, ctx, base, fine_only=graded)
         total = q if total is None else total + q
         if graded:
-            err = err + 10.0 ** -(digits + 1) * int(cols.sum()) * np.abs(np.asarray(ctx.to_float(q), dtype=float))
+            err = err + error_number(ctx, 10) ** -(digits + 1) * int(cols.sum()) * magnitude(ctx, q)
         else:
             err = err + _rule_error(q, q2, ctx, base)
     if np.any(graded_cols):
         # the graded panels' bound is relative to the whole integral
-        err = err + 10.0 ** -(digits + 1) * int(graded_cols.sum()) * np.abs(
-            np.asarray(ctx.to_float(total), dtype=float))
+        err = err + error_number(ctx, 10) ** -(digits + 1) * int(graded_cols.sum()) * magnitude(ctx, total)
     return total, err
+
+
+def magnitude(ctx, x):
+    """|x| as error numbers: float64 values in float64, mpf numbers in mp (no exponent range: an error
+    of 1e-400 at 400 digits does not read 0)."""
+    if not ctx.is_mp:
+        return np.abs(np.asarray(ctx.to_float(x), dtype=float))
+    return np.abs(np.asarray(ctx.array(x), dtype=object))
+
+
+def error_number(ctx, x):
+    """A scalar of the error arithmetic: float in float64, an mpf in mp (see :func:`magnitude`)."""
+    return float(x) if not ctx.is_mp else ctx.mp.mpf(x)
 
 
 def target_digits(ctx):

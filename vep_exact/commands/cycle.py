@@ -81,7 +81,7 @@ def run(args):
     f = lambda x: format_number(x, ctx)  # noqa: E731
     notes = [("U_m", f(c.U_m)), ("mean stress", f"{f(c.mean_stress)} Pa (U0 = {f(c.U0)}; cycle reached {c.approach})"),
              ("switch times", ", ".join(f(t) for t in c.switch_times)),
-             ("G'", f"{f(r.storage)}  G'' = {f(r.loss)}  (error estimate {float(r.error_estimate):.2e})")]
+             ("G'", f"{f(r.storage)}  G'' = {f(r.loss)}  (error estimate {format_number(r.error_estimate[()], ctx, 3)})")]
     h = harmonics(c, nmax=args.harmonics)  # numbers of the context: all digits at --dps
     notes += [(f"harmonic {int(k)}: G'_n", f"{format_value(a, ctx)}  G''_n = {format_value(b, ctx)}")
               for k, a, b in zip(h.n, h.storage, h.loss)]

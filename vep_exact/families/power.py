@@ -489,4 +489,6 @@ class _PowerNParametrisation(LoadingParametrisation):
         # representation of f1 has its own bound
         ctx = self.ctx
         n_f = float(_s(self.n))
-        return (4 * (n_f + 2) * float(ctx.eps) + self.ps.rel_error) * np.abs(np.asarray(ctx.to_float(g2), dtype=float))
+        from ..quadrature import error_number, magnitude
+
+        return (4 * (n_f + 2) * error_number(ctx, ctx.eps) + self.ps.rel_error) * magnitude(ctx, g2)
