@@ -173,7 +173,8 @@ class ModuliResult:
     omega : number
     storage, loss : arrays
         G' and G'' (Pa), numbers of ``ctx``.
-    error_estimate : ndarray of float
+    error_estimate : ndarray of float (float64), of mpf numbers (mp: no exponent range, so that an
+        error of 1e-400 at 400 digits does not read 0; rounded up to 3 significant digits)
         Estimated absolute error (Pa) of the worse of G' and G'' per amplitude
         (max of ``storage_error`` and ``loss_error``).
     storage_error, loss_error : ndarray of float
@@ -520,6 +521,9 @@ def _check_digits(material, ctx, dps):
     """Refuse up front (one line) more than :data:`MAX_MODULI_DPS` digits for a gradual yield function."""
     c = as_context(ctx, dps)
     yf = _material(material).yield_function
+    limit = getattr(yf, "dps_limit", lambda: None)()
+    if limit is not None and limit < MAX_MODULI_DPS:
+        return   # the family's own, lower limit is refused by it (the general power law's tables)
     if c.is_mp and c.dps > MAX_MODULI_DPS and not yf.abrupt:
         raise InvalidParameter(
             f"dps={c.dps} must be <= {MAX_MODULI_DPS} for the moduli of {type(yf).__name__} (every yield function "
