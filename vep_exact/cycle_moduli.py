@@ -525,6 +525,10 @@ def _check_digits(material, ctx, dps):
     if limit is not None and limit < MAX_MODULI_DPS:
         return   # the family's own, lower limit is refused by it (the general power law's tables)
     if c.is_mp and c.dps > MAX_MODULI_DPS and not yf.abrupt:
+        from .families.custom import MAX_CUSTOM_DPS, CustomYield
+
+        if isinstance(yf, CustomYield) and c.dps > MAX_CUSTOM_DPS:
+            return   # beyond every computation of a custom formula: refused by it, naming its limit
         raise InvalidParameter(
             f"dps={c.dps} must be <= {MAX_MODULI_DPS} for the moduli of {type(yf).__name__} (every yield function "
             "but Heaviside: the Gauss rules of their quadratures grow with the digits, minutes beyond)")
