@@ -93,7 +93,7 @@ def test_linear_moduli_at_320_digits_agree_with_340_digits_and_the_loss_closed_f
     assert abs(r.loss - 2 * integral / (m.pi * g * g)) <= r.loss_error
 
 
-@pytest.mark.parametrize("dps", [400, 1000])
+@pytest.mark.parametrize("dps", [400, 1000, 5000])
 def test_heaviside_error_estimates_beyond_305_digits_are_nonzero_bounds(dps):
     r = moduli(Material(1, 0, Heaviside("0.2")), "0.5", dps=dps)
     m = mpmath.MPContext()

@@ -209,13 +209,20 @@ def rounded_result(result, ctx, numbers, errors=None):
             m = ctx.mp
             mags = [np.abs(np.asarray(ctx.array(np.asarray(changes[n], dtype=object)), dtype=object)) for n in of]
             total = np.asarray(e, dtype=object) + ctx.eps * np.maximum.reduce(mags)
-            changes[name] = np.vectorize(lambda x: m.mpf(m.nstr(x * m.mpf("1.01"), 3)), otypes=[object])(total)
+            changes[name] = np.vectorize(lambda x: m.mpf(_up3(m, x)), otypes=[object])(total)
             continue
         mags = [np.abs(np.asarray(ctx.to_float(np.asarray(changes[n], dtype=object)), dtype=float)) for n in of]
         changes[name] = np.asarray(e, dtype=float) + float(ctx.eps) * np.maximum.reduce(mags)
     if any(f.name == "ctx" for f in dataclasses.fields(result)):
         changes["ctx"] = ctx
     return dataclasses.replace(result, **changes)
+
+
+def _up3(m, x):
+    """An error number x > 0 as a decimal string of 3 significant digits not below it (rounded in a 30-bit
+    context: the digits of x's full mantissa are never formed)."""
+    with m.workprec(30):
+        return m.nstr(m.mpf(x) * m.mpf("1.01"), 3)
 
 
 def srfs_amplitudes(material, rate_amplitude, omegas, ctx):
