@@ -72,7 +72,18 @@ class PiMultiple:
 
 def exact(value):
     """``value`` as an exact Fraction (str, int, float, Fraction, Decimal, numpy scalar, mpf), or None
-    where it has none (a :class:`PiMultiple`, NaN, inf, anything else)."""
+    where it has none (a :class:`PiMultiple`, NaN, inf, anything else).
+
+    Examples
+    --------
+    >>> from fractions import Fraction
+    >>> exact("0.05") == Fraction(1, 20), exact(0.5) == Fraction(1, 2)
+    (True, True)
+    >>> exact(0.1) == Fraction(3602879701896397, 2 ** 55)     # the binary float, not 1/10
+    True
+    >>> exact(float("nan")) is None, exact(PiMultiple("1/2")) is None
+    (True, True)
+    """
     if isinstance(value, bool):
         return None
     if isinstance(value, Fraction):
@@ -104,6 +115,14 @@ def exact_difference(ctx, a, b, X):
     Every operand with an exact rational (:func:`exact`) enters exactly, so the difference keeps every
     digit however much it cancels; an operand without one (a :class:`PiMultiple`) is read at three times
     the working precision plus 64 bits.
+
+    Examples
+    --------
+    >>> from fractions import Fraction
+    >>> from vep_exact.context import mp
+    >>> d = exact_difference(mp(30), "1.000000000001", 1, "1")
+    >>> abs(exact(d) - Fraction(1, 10 ** 12)) < Fraction(1, 10 ** 41)    # every digit kept: 1e-12 to 30 digits
+    True
     """
     fa, fb, fx = exact(a), exact(b), exact(X)
     m = ctx.mp
@@ -139,7 +158,16 @@ def _digits_of(value, threshold) -> int:
 
 def conditioning_digits(values, thresholds) -> int:
     """The most digits any of ``values`` loses against any non-zero threshold (see ``_digits_of``),
-    plus those lost between the thresholds themselves (U_Y - U_y)."""
+    plus those lost between the thresholds themselves (U_Y - U_y).
+
+    Examples
+    --------
+    >>> import math
+    >>> conditioning_digits(["1.000000000001"], [1, None])       # 1 / (gamma - 1) = 1e12
+    12
+    >>> conditioning_digits(["2"], [1, None]), math.ceil(math.log10(1 / (2 - 1)))
+    (0, 0)
+    """
     ts = [t for t in thresholds if t is not None]
     out = 0
     for i, t in enumerate(ts):
@@ -159,7 +187,17 @@ def _values(gamma):
 def working_context(ctx, yield_function, gamma=()):
     """The context to compute in for results at ``ctx``: ``ctx`` itself in float64; in mp, ctx.dps plus
     :data:`GUARD_DIGITS` plus the conditioning digits of the amplitudes ``gamma`` with respect to the
-    thresholds of ``yield_function`` (at most the library's working limit)."""
+    thresholds of ``yield_function`` (at most the library's working limit).
+
+    Examples
+    --------
+    >>> from vep_exact import Heaviside
+    >>> from vep_exact.context import FLOAT64, mp
+    >>> working_context(FLOAT64, Heaviside(1.0), 2.0) is FLOAT64
+    True
+    >>> working_context(mp(30), Heaviside(1.0), "1.000000000001").dps == 30 + GUARD_DIGITS + 12
+    True
+    """
     if not ctx.is_mp:
         return ctx
     from .context import MAX_WORK_DPS, mp
@@ -179,7 +217,19 @@ def working_context(ctx, yield_function, gamma=()):
 
 
 def rounded(ctx, x):
-    """``x`` (an mpf, or an array of them) rounded once to the precision of ``ctx``; anything else as is."""
+    """``x`` (an mpf, or an array of them) rounded once to the precision of ``ctx``; anything else as is.
+
+    Examples
+    --------
+    >>> from fractions import Fraction
+    >>> from vep_exact.context import FLOAT64, mp
+    >>> x = mp(40).mpf(1) / 3
+    >>> r = rounded(mp(15), x)
+    >>> abs(exact(r) - Fraction(1, 3)) < Fraction(1, 10 ** 15), exact(r) != exact(x)
+    (True, True)
+    >>> rounded(FLOAT64, 0.25)
+    0.25
+    """
     if not ctx.is_mp:
         return x
     if isinstance(x, np.ndarray):
@@ -228,7 +278,19 @@ def _up3(m, x):
 def srfs_amplitudes(material, rate_amplitude, omegas, ctx):
     """(omegas, amplitudes gamma = gamma0_dot/omega, U_Y/gamma) of a strain-rate frequency superposition in
     the mp context ``ctx``: omega and gamma exact rationals where the inputs have them (the moduli read them
-    exactly), else numbers of ctx; U_Y/gamma rounded once."""
+    exactly), else numbers of ctx; U_Y/gamma rounded once.
+
+    Examples
+    --------
+    >>> from fractions import Fraction
+    >>> from vep_exact import Heaviside, Material
+    >>> from vep_exact.context import mp
+    >>> om, gam, UY_over_gamma = srfs_amplitudes(Material(1.0, 0.0, Heaviside(1.0)), "0.1", ["0.5", "2"], mp(20))
+    >>> om == [Fraction(1, 2), 2], gam == [Fraction(1, 5), Fraction(1, 20)]      # gamma = 0.1 / omega
+    (True, True)
+    >>> [float(v) for v in UY_over_gamma]                                       # U_Y = 1
+    [5.0, 20.0]
+    """
     raw = list(np.atleast_1d(np.asarray(omegas, dtype=object)).ravel())
     rate = exact(rate_amplitude)
     om, gam = [], []
