@@ -29,7 +29,16 @@ _STORES = {}
 
 
 class BoundedStore:
-    """A least-recently-used mapping of at most ``maxsize`` entries (thread-safe), registered by name."""
+    """A least-recently-used mapping of at most ``maxsize`` entries (thread-safe), registered by name.
+
+    Examples
+    --------
+    >>> store = BoundedStore("example.squares", 2)
+    >>> [store.get(k, lambda k=k: k * k) for k in (3, 4, 3, 5)]
+    [9, 16, 9, 25]
+    >>> store.info() == {"size": 2, "maxsize": 2, "hits": 1, "misses": 3}   # 4 dropped: least recently used
+    True
+    """
 
     def __init__(self, name, maxsize):
         self.name = name
@@ -87,7 +96,18 @@ class _LruStore:
 
 
 def memo(name, maxsize):
-    """``functools.lru_cache(maxsize)`` registered under ``name``, so that :func:`clear_cache` empties it."""
+    """``functools.lru_cache(maxsize)`` registered under ``name``, so that :func:`clear_cache` empties it.
+
+    Examples
+    --------
+    >>> @memo("example.cube", 8)
+    ... def cube(x):
+    ...     return x ** 3
+    >>> cube(3), cube(3) == 3 * 3 * 3
+    (27, True)
+    >>> cache_info()["example.cube"] == {"size": 1, "maxsize": 8, "hits": 1, "misses": 1}
+    True
+    """
 
     def deco(fn):
         cached = functools.lru_cache(maxsize=maxsize)(fn)
@@ -110,5 +130,14 @@ def clear_cache():
 
 
 def cache_info():
-    """{store name: {"size", "maxsize", "hits", "misses"}} of the stores created so far."""
+    """{store name: {"size", "maxsize", "hits", "misses"}} of the stores created so far.
+
+    Examples
+    --------
+    >>> store = BoundedStore("example.info", 4)
+    >>> store.get("a", lambda: 1), store.get("a", lambda: 2)      # the second is a hit: 1, not rebuilt
+    (1, 1)
+    >>> cache_info()["example.info"]
+    {'size': 1, 'maxsize': 4, 'hits': 1, 'misses': 1}
+    """
     return {name: store.info() for name, store in sorted(_STORES.items())}

@@ -39,7 +39,14 @@ CHUNK_FLOAT64 = 16384
 
 
 class SerialExecutor(cf.Executor):
-    """An executor that runs each task at once in the calling thread (the serial reference run)."""
+    """An executor that runs each task at once in the calling thread (the serial reference run).
+
+    Examples
+    --------
+    >>> f = SerialExecutor().submit(pow, 2, 10)          # already run when submit returns
+    >>> f.done(), f.result() == 2 ** 10
+    (True, True)
+    """
 
     def submit(self, fn, /, *args, **kwargs):
         """Run ``fn(*args, **kwargs)`` now, in this thread; a finished future holding its result or exception."""
@@ -52,7 +59,15 @@ class SerialExecutor(cf.Executor):
 
 
 def chunks(n, size):
-    """[(start, stop)] covering range(n) in blocks of ``size`` (the last one shorter)."""
+    """[(start, stop)] covering range(n) in blocks of ``size`` (the last one shorter).
+
+    Examples
+    --------
+    >>> chunks(10, 4)
+    [(0, 4), (4, 8), (8, 10)]
+    >>> sum(b - a for a, b in chunks(10, 4)) == 10
+    True
+    """
     if isinstance(size, bool) or not isinstance(size, (int, np.integer)) or size < 1:
         raise InvalidParameter(f"chunk={size!r} must be a positive integer (amplitudes per chunk)")
     size = int(size)
@@ -64,6 +79,15 @@ def map_chunks(fn, tasks, executor=None, progress=None, desc="vep", weights=None
 
     At most twice as many tasks as workers are in flight at once (a long sweep does not pickle every
     chunk up front); ``progress`` as in :mod:`vep_exact.progress`, advancing by ``weights[i]`` per task.
+
+    Examples
+    --------
+    >>> from concurrent.futures import ThreadPoolExecutor
+    >>> tasks = [(2, 3), (3, 2), (10, 0)]
+    >>> with ThreadPoolExecutor(2) as ex:
+    ...     out = map_chunks(pow, tasks, ex, progress=False)
+    >>> out == [a ** b for a, b in tasks] == map_chunks(pow, tasks, progress=False)
+    True
     """
     if executor is not None and not isinstance(executor, cf.Executor):
         raise InvalidParameter(f"executor={executor!r} must be a concurrent.futures.Executor (or None)")
@@ -161,14 +185,38 @@ def _creep_one(sigma, material, times, U0, ctx, dps):
 
 def periodic_cycles(material, gammas, omega=1, ctx=None, dps=None, *, executor=None, progress=None):
     """[:func:`vep_exact.cycle.periodic_cycle` (material, gamma, omega) for gamma in gammas], in order, on
-    ``executor`` (one task per amplitude)."""
+    ``executor`` (one task per amplitude).
+
+    Examples
+    --------
+    >>> from vep_exact import Heaviside, Material
+    >>> from vep_exact.cycle import periodic_cycle
+    >>> m = Material(1.0, 0.0, Heaviside(1.0))
+    >>> cycles = periodic_cycles(m, [0.5, 2.0])
+    >>> [float(c.U_m) for c in cycles]                    # U_m = gamma below U_Y = 1, U_Y above
+    [0.5, 1.0]
+    >>> [float(c.U_m) for c in cycles] == [float(periodic_cycle(m, g).U_m) for g in (0.5, 2.0)]
+    True
+    """
     return sweep(_cycle_one, gammas, material, omega, ctx, dps, executor=executor, progress=progress,
                  desc="cycles", unit="cycle")
 
 
 def creeps(material, stresses, times, U0=0, ctx=None, dps=None, *, executor=None, progress=None):
     """[:func:`vep_exact.creep.creep` (material, sigma, times, U0) for sigma in stresses], in order, on
-    ``executor`` (one task per stress)."""
+    ``executor`` (one task per stress).
+
+    Examples
+    --------
+    >>> import math
+    >>> from vep_exact import Heaviside, Material
+    >>> m = Material(1.0, 1.0, Heaviside(1.0))           # yield stress mu U_Y = 1, lambda = eta/mu = 1
+    >>> out = creeps(m, [2.0, 3.0], [0.0, 10.0])
+    >>> [abs(float(r.yield_time) + math.log(1 - 1 / s)) < 1e-14 for r, s in zip(out, (2.0, 3.0))]
+    [True, True]
+    >>> [round(float(r.long_time_rate), 12) for r in out]   # (sigma - mu U_Y) / eta
+    [1.0, 2.0]
+    """
     return sweep(_creep_one, stresses, material, times, U0, ctx, dps, executor=executor, progress=progress,
                  desc="creep", unit="stress")
 
@@ -228,6 +276,23 @@ def moduli_sweep(fn, material, gamma, omega=1, ctx=None, dps=None, method="auto"
 
     ``chunk``: amplitudes per chunk (default :data:`CHUNK_MP` at high precision, :data:`CHUNK_FLOAT64`
     in float64).  Returns a result of ``fn``'s type and of the input's shape.
+
+    Examples
+    --------
+    >>> import math
+    >>> from concurrent.futures import ThreadPoolExecutor
+    >>> from vep_exact import Heaviside, Material
+    >>> from vep_exact.cycle_moduli import moduli
+    >>> m = Material(1.0, 0.0, Heaviside(1.0))
+    >>> with ThreadPoolExecutor(2) as ex:
+    ...     r = moduli_sweep(moduli, m, [0.5, 2.0, 4.0], executor=ex, chunk=1, progress=False)
+    >>> serial = moduli_sweep(moduli, m, [0.5, 2.0, 4.0], chunk=1)
+    >>> r.storage.tolist() == serial.storage.tolist()             # digit for digit
+    True
+    >>> round(float(r.storage[0]), 12), round(float(r.storage[1]), 12)   # elastic: mu; G' = mu/2 at 2 U_Y
+    (1.0, 0.5)
+    >>> abs(float(r.loss[1]) - 1 / math.pi) < 1e-12                       # G'' = mu / pi at 2 U_Y, eta = 0
+    True
     """
     from .context import as_context
     from .cycle import _gamma_array, _material

@@ -46,7 +46,18 @@ def _tqdm():
 
 
 def progress_bar(total, desc, progress=None, unit="amplitude"):
-    """A bar of ``total`` steps on standard error, or an object that does nothing (same methods)."""
+    """A bar of ``total`` steps on standard error, or an object that does nothing (same methods).
+
+    Examples
+    --------
+    >>> bar = progress_bar(10, "demo", progress=False)   # never a bar: an object with the same methods
+    >>> bar.update(3), bar.close()
+    (None, None)
+    >>> progress_bar(10, "demo", progress="yes")
+    Traceback (most recent call last):
+    ...
+    vep_exact.errors.InvalidParameter: progress='yes' must be True, False or None (automatic)
+    """
     if progress is not None and not isinstance(progress, bool):
         raise InvalidParameter(f"progress={progress!r} must be True, False or None (automatic)")
     if progress is False:
