@@ -96,14 +96,29 @@ def document_sections():
 
 # ------------------------------------------------------------------ LaTeX (vep_exact.derivation_latex)
 def latex(expr):
-    """LaTeX of a sympy expression as the document prints it (:func:`vep_exact.derivation_latex.latex`)."""
+    """LaTeX of a sympy expression as the document prints it (:func:`vep_exact.derivation_latex.latex`).
+
+    Examples
+    --------
+    >>> from vep_exact import derivation_latex, symbolic as S
+    >>> latex(S.U_Y - S.U), latex(S.U_Y - S.U) == derivation_latex.latex(S.U_Y - S.U)
+    ('U_{Y} - U', True)
+    """
     from .derivation_latex import latex as _latex
 
     return _latex(expr)
 
 
 def display_form(expr):
-    """The expression as the document shows it (:func:`vep_exact.derivation_latex.display_form`)."""
+    """The expression as the document shows it (:func:`vep_exact.derivation_latex.display_form`).
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from vep_exact import symbolic as S
+    >>> display_form(sp.log(S.U_Y - S.u0) - sp.log(S.U_Y - S.U)).count(sp.log)    # one logarithm of a quotient
+    1
+    """
     from .derivation_latex import display_form as _display_form
 
     return _display_form(expr)
@@ -113,7 +128,16 @@ def display_form(expr):
 @register_section("model", order=5)
 def general_section():
     """The equations every family section specialises: loading, plastic-branch strain, hardening,
-    creep time and the periodic cycle (the paper's equations, named in words)."""
+    creep time and the periodic cycle (the paper's equations, named in words).
+
+    Examples
+    --------
+    >>> title, items = general_section()
+    >>> title
+    'The model and the equations solved'
+    >>> [item.label for item in items if isinstance(item, Equation)]
+    ['eq:loading', 'eq:strain-integral', 'eq:hardening', 'eq:creep-integral', 'eq:cycle']
+    """
     import sympy as sp
 
     from . import symbolic as S
@@ -195,7 +219,20 @@ _FAMILIES = (("heaviside", "The Heaviside yield function (abrupt transition)", (
 def stable_forms(kind):
     """{name: sympy expression} of the forms the library's run-time code evaluates for ``kind``
     (``plastic_branch``: "loading" in u_0, delta; ``plastic_strain``: "strain" in u_0, U), written
-    with expm1/log1p as the code is.  Empty where the code evaluates no closed form."""
+    with expm1/log1p as the code is.  Empty where the code evaluates no closed form.
+
+    Examples
+    --------
+    >>> import mpmath
+    >>> from vep_exact.derivation_latex import sample_point
+    >>> forms = stable_forms("linear")                # a = U_Y - U_y = 7/10, u_0 = 2/5, delta = 1/3, U = 7/10
+    >>> p = sample_point()
+    >>> loading = 1 - (1 - mpmath.mpf(2) / 5) * mpmath.exp(-(mpmath.mpf(1) / 3) / (mpmath.mpf(7) / 10))
+    >>> abs(float(forms["loading"].subs(p)) - float(loading)) < 1e-15       # U_Y - (U_Y - u_0) e^(-delta/a)
+    True
+    >>> abs(float(forms["strain"].subs(p)) - 0.7 * float(mpmath.log(2))) < 1e-15   # -a ln((U_Y - U)/(U_Y - u_0))
+    True
+    """
     import sympy as sp
     from sympy.codegen.cfunctions import expm1, log1p
 
@@ -471,7 +508,15 @@ _PREAMBLE = r"""\documentclass[11pt]{article}
 
 def source_digest(body):
     """sha256 of a document's body (from ``\\begin{document}`` on), stored in its PDF's metadata so that a
-    test can tell whether a PDF was built from the .tex beside it."""
+    test can tell whether a PDF was built from the .tex beside it.
+
+    Examples
+    --------
+    >>> source_digest("")[:16]                       # the sha256 of the empty string: e3b0c442 98fc1c14 ...
+    'e3b0c44298fc1c14'
+    >>> len(source_digest("body")), source_digest("a") == source_digest("b")
+    (64, False)
+    """
     return hashlib.sha256(body.encode("utf-8")).hexdigest()
 
 
@@ -637,7 +682,15 @@ def overfull_boxes(log, limit_pt=0.0):
 
 
 def undefined_references(log):
-    """The undefined references and citations of a pdflatex log (names), plus the summary warning."""
+    """The undefined references and citations of a pdflatex log (names), plus the summary warning.
+
+    Examples
+    --------
+    >>> log = ("LaTeX Warning: Reference `eq:x' on page 2 undefined on input line 5." + chr(10)
+    ...        + "LaTeX Warning: There were undefined references.")
+    >>> undefined_references(log)
+    ['eq:x', '(there were undefined references)']
+    """
     names = re.findall(r"(?:Reference|Citation) `([^']+)' on page \d+ undefined", log)
     if "There were undefined references" in log:
         names.append("(there were undefined references)")

@@ -27,7 +27,15 @@ MODULI = {sp.Symbol(x, positive=True) for x in ("mu", "eta")}
 
 
 def sample_point():
-    """A point of the branch (U_y < u_0 < U < U_Y < s, ...) at which the printer decides signs."""
+    """A point of the branch (U_y < u_0 < U < U_Y < s, ...) at which the printer decides signs.
+
+    Examples
+    --------
+    >>> from vep_exact import symbolic as S
+    >>> p = sample_point()
+    >>> bool(p[S.U_y] < p[S.u0] < p[S.U] < p[S.U_Y] < p[S.s])
+    True
+    """
     point = dict(S._SAMPLE)
     names = {"varepsilon": 2, "gamma": 2, "U_m": sp.Rational(4, 5), "mu": 1, "eta": 1, "omega": 1,
              "r": sp.Rational(1, 3), "theta": sp.Rational(1, 5), "lambda": 1, "t": 1, "x": sp.Rational(1, 2)}
@@ -45,6 +53,15 @@ class DocPrinter(LatexPrinter):
       rather than ``(-U_Y + U_y) e^{...}``, and ``1/(s - U_Y)`` never ``1/(-U_Y + s)``;
     * in a fraction, the functions stand after it: ``\\frac{U_Y - U_y}{s - U_Y} \\ln(...)``;
     * a condition names the variable first: ``\\varepsilon \\le U_y``.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from vep_exact import symbolic as S
+    >>> sp.latex(S.U_Y - S.U)                    # sympy's canonical order
+    '- U + U_{Y}'
+    >>> DocPrinter(sample_point()).doprint(S.U_Y - S.U)
+    'U_{Y} - U'
     """
 
     def __init__(self, sample):
@@ -218,14 +235,40 @@ def _printer():
 
 
 def product_parts(expr):
-    """(sign, numerator factors, denominator factors) of a product as :class:`DocPrinter` prints it."""
+    """(sign, numerator factors, denominator factors) of a product as :class:`DocPrinter` prints it.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from vep_exact import symbolic as S
+    >>> e = (S.U_y - S.U_Y) / (S.U_Y - S.s)
+    >>> sign, num, den = product_parts(e)
+    >>> sign, num == [S.U_Y - S.U_y], den == [S.s - S.U_Y]     # both differences turned round: the signs cancel
+    (1, True, True)
+    >>> sp.simplify(sign * sp.Mul(*num) / sp.Mul(*den) - e) == 0
+    True
+    """
     return _printer().parts(expr)
 
 
 def display_form(expr):
     """``expr`` as the document shows it: logarithms of one coefficient combined into one logarithm of a
     factored argument larger than 1 on the branch (a value-preserving rewrite there; the tests check it
-    numerically).  Returns an expression equal to ``expr`` on the branch."""
+    numerically).  Returns an expression equal to ``expr`` on the branch.
+
+    Examples
+    --------
+    >>> import mpmath
+    >>> import sympy as sp
+    >>> from vep_exact import symbolic as S
+    >>> e = sp.log(S.U_Y - S.u0) - sp.log(S.U_Y - S.U)
+    >>> d = display_form(e)
+    >>> d.count(sp.log), e.count(sp.log)                      # one logarithm instead of two
+    (1, 2)
+    >>> p = sample_point()                                     # U_Y = 1, u_0 = 2/5, U = 7/10
+    >>> abs(float(d.subs(p)) - float(mpmath.log(mpmath.mpf(3) / 5) - mpmath.log(mpmath.mpf(3) / 10))) < 1e-15
+    True
+    """
     printer = _printer()
 
     def orient_log(c, arg):
@@ -282,5 +325,13 @@ def display_form(expr):
 
 
 def latex(expr):
-    """LaTeX of a sympy expression as the document prints it (``display_form``, then the printer)."""
+    """LaTeX of a sympy expression as the document prints it (``display_form``, then the printer).
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from vep_exact import symbolic as S
+    >>> print(latex(sp.log(S.U_Y - S.u0) - sp.log(S.U_Y - S.U)))
+    \\ln{\\left(\\frac{U_{Y} - u_{0}}{U_{Y} - U} \\right)}
+    """
     return _printer().doprint(display_form(expr))

@@ -61,7 +61,21 @@ def sorted_sections():
 @dataclass(frozen=True)
 class Equation:
     """A sentence (LaTeX) and a numbered equation; ``label`` (e.g. ``"eq:linear:loading"``) makes it
-    citable as ``\\eqref{label}``; ``after`` is a sentence set after the equation (e.g. "where ...")."""
+    citable as ``\\eqref{label}``; ``after`` is a sentence set after the equation (e.g. "where ...").
+
+    Examples
+    --------
+    >>> import dataclasses
+    >>> import sympy as sp
+    >>> eq = Equation("The hardening modulus:", sp.Eq(sp.Symbol("K"), sp.Symbol("mu")), label="eq:example")
+    >>> eq.label, eq.after is None
+    ('eq:example', True)
+    >>> try:
+    ...     eq.label = "eq:other"
+    ... except dataclasses.FrozenInstanceError:
+    ...     print("frozen")
+    frozen
+    """
 
     text: str
     expr: object
@@ -73,7 +87,15 @@ class Equation:
 class Erratum:
     """Erratum ``number`` of docs/errata.md, set beside the equation it corrects: a sentence (LaTeX),
     the formula as the paper prints it (sympy, or None), the sentence that follows it, and the correct
-    formula where the section does not already show it (sympy, or None)."""
+    formula where the section does not already show it (sympy, or None).
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> e = Erratum(8, "The paper prints", printed=sp.Eq(sp.Symbol("K"), sp.Symbol("x")), after="instead of ...")
+    >>> e.number, e.correct is None
+    (8, True)
+    """
 
     number: int
     text: str
@@ -84,7 +106,13 @@ class Erratum:
 
 @dataclass(frozen=True)
 class Subsection:
-    """A subsection heading (LaTeX) inside a section."""
+    """A subsection heading (LaTeX) inside a section.
+
+    Examples
+    --------
+    >>> Subsection("Loading from rest").title
+    'Loading from rest'
+    """
 
     title: str
 
