@@ -438,6 +438,26 @@ class ElasticPiece:
     Called at times t: (U, strain rate, strain increment U - Ua since ta).  ``harmonic(n)``:
     the closed-form integrals of the strain increment against sin(n w t), cos(n w t) over
     the piece (:meth:`SineStress.elastic_harmonic`); ``first_harmonic`` is ``harmonic(1)``.
+
+    Examples
+    --------
+    From rest under s(t) = sin t, lambda = 1: U = (sin t - cos t)/2 + exp(-t)/2, and its first
+    harmonic against a quadrature of that closed form:
+
+    >>> import math
+    >>> import mpmath
+    >>> from vep_exact.context import FLOAT64
+    >>> piece = ElasticPiece(SineStress(FLOAT64, 1.0, 1.0, 1.0), 0.0, math.pi, 0.0)
+    >>> U, rate, strain = piece(1.0)
+    >>> closed = (math.sin(1.0) - math.cos(1.0)) / 2 + math.exp(-1.0) / 2
+    >>> bool(abs(U - closed) < 1e-15), bool(abs(rate - (math.sin(1.0) - closed)) < 1e-15), bool(strain == U)
+    (True, True, True)
+    >>> Is, Ic = piece.first_harmonic
+    >>> u = lambda t: (mpmath.sin(t) - mpmath.cos(t)) / 2 + mpmath.exp(-t) / 2
+    >>> bool(abs(Is - float(mpmath.quad(lambda t: u(t) * mpmath.sin(t), [0, mpmath.pi]))) < 1e-14)
+    True
+    >>> bool(abs(Ic - float(mpmath.quad(lambda t: u(t) * mpmath.cos(t), [0, mpmath.pi]))) < 1e-14)
+    True
     """
 
     __slots__ = ("load", "ta", "tb", "Ua", "_c")
