@@ -331,3 +331,15 @@ def test_cli_errors_are_one_line_exit_2(argv, msg, capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert err.startswith("vep: error:") and msg in err and err.count("\n") == 1
+
+
+def test_printer_prints_the_exponential_of_a_bare_symbol():
+    """exp(U), exp(-U) as powers of e (sympy's LatexPrinter prints exp through _print_ExpBase)."""
+    import sympy as sp
+
+    from vep_exact.derivation_latex import latex
+
+    U = sp.Symbol("U")
+    assert latex(sp.exp(U)) == "e^{U}"
+    assert latex(sp.exp(-U)).replace(" ", "") == "e^{-U}"
+    assert latex(sp.exp(U + 1)) == r"\exp\left(U + 1\right)"

@@ -214,7 +214,7 @@ class DocPrinter(LatexPrinter):
         arg = expr.args[0]
         if arg.is_Symbol or arg.is_Number or (arg.is_Mul and len(arg.args) == 2 and arg.args[0] == -1
                                               and arg.args[1].is_Symbol):
-            return super()._print_exp(expr, exp)
+            return super()._print_ExpBase(expr, exp)   # e^{U}, e^{-U}: short exponents as powers of e
         tex = r"\exp\left(%s\right)" % self._print(arg)
         return tex if exp is None else r"\left(%s\right)^{%s}" % (tex, exp)
 
