@@ -128,13 +128,15 @@ def enclosure_strings(flint, x, digits):
 
 
 def _rel_width(x):
-    mid = abs(float(x.mid())) if x.is_finite() else 0.0
+    """rad/|mid| of the ball x (0 for an exact ball, inf for a non-finite one or one centred on 0), formed
+    in Arb so that a tiny radius or midpoint does not underflow to a float 0."""
     if not x.is_finite():
         return float("inf")
-    r = float(x.rad())
-    if mid == 0:
-        return 0.0 if r == 0 else float("inf")
-    return r / mid
+    if x.rad() == 0:
+        return 0.0
+    if x.mid() == 0:
+        return float("inf")
+    return float((x.rad() / abs(x.mid())).mid())
 
 
 # ----------------------------------------------------------------------------- the families

@@ -41,8 +41,8 @@ GROUPS = [
     ("precision", "Precision: exact inputs, guard digits, certified enclosures",
      "How a result at dps digits is computed: decimal inputs read as exact rationals, guard digits "
      "chosen from the conditioning, one final rounding; and the certified enclosures (Arb balls of "
-     "python-flint) of the moduli.",
-     ["precision", "certify"]),
+     "python-flint) of the moduli, the loading from rest, creep and the cycle amplitude.",
+     ["precision", "certify", "certify_scenes"]),
     ("speed", "Speed: parallel sweeps, progress, the cache",
      "Sweeps on any concurrent.futures executor with the digits of the serial run, progress bars on "
      "standard error, and the bounded stores of tables and interpolants kept across calls.",

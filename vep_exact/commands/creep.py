@@ -15,6 +15,12 @@ of the whole creep (the same in every record):
 units line, the records, then two comment lines "# yield_time=.." and
 "# effective_viscosity=..".
 
+With --certify (needs --dps N; heaviside, linear, power n = 1 and 2, from rest) the numbers are
+certified Arb enclosures (:func:`vep_exact.certify_scenes.certified_creep`): each record holds time, U,
+U_enclosure and the whole-creep yield_time, yield_time_enclosure, onset_time, onset_time_enclosure,
+effective_viscosity, eta_eff_enclosure (enclosures [lower, upper] as decimal strings rounded outwards,
+null for a time never reached, ["inf", "inf"] where the flow stops).
+
 Example::
 
     vep creep --yield heaviside --U_Y 0.05 --mu 100 --eta 10 --stress 7 --time 0:2:5
@@ -35,6 +41,9 @@ def add_arguments(p):
     p.add_argument("--stress", required=True, help="applied stress sigma in Pa")
     p.add_argument("--time", required=True, help="LIST_OR_RANGE of times in s (>= 0, non-decreasing)")
     p.add_argument("--U0", default="0", help="elastic strain at t = 0 (default 0)")
+    p.add_argument("--certify", action="store_true",
+                   help="certified enclosures with Arb balls (needs --dps and python-flint; from rest; heaviside, "
+                        "linear, power n = 1 and 2): yield_time_enclosure, eta_eff_enclosure, U_enclosure")
     add_output_options(p)
 
 
@@ -47,6 +56,8 @@ def run(args):
 
     material = material_from_args(args)
     ctx = context_from_args(args)
+    if args.certify:
+        return _certified(material, args, ctx)
     times = parse_list_or_range("time", args.time, ctx)
     res = creep(material, _number("stress", args.stress), times, U0=_number("U0", args.U0), ctx=ctx)
     cols = ["time", "U", "strain_rate", "strain"]
@@ -61,5 +72,49 @@ def run(args):
     emit(res.records(), args, ctx, columns=cols, units=UNITS)
     yt = "none" if res.yield_time is None else format_number(res.yield_time, ctx, digits)
     write_comments([("yield_time", yt), ("effective_viscosity", format_number(res.effective_viscosity, ctx, digits))],
+                   sys.stdout, prefix="# " if args.csv else "")
+    return 0
+
+
+def _certified(material, args, ctx):
+    """--certify: midpoints in the plain keys, [lower, upper] in the *_enclosure keys (JSON); the table and
+    CSV print each enclosure as one "lower..upper" column."""
+    import numpy as np
+
+    from ..certify_scenes import certified_creep
+    from ..cli import _number, digits_from_args, emit, output_format, parse_list_or_range
+    from ..errors import InvalidParameter
+    from ..formatting import json_value, write_json
+    from ..precision import exact
+
+    if not ctx.is_mp:
+        raise InvalidParameter("--certify needs --dps N (the enclosures are of N digits)")
+    if exact(args.U0) != 0:
+        raise InvalidParameter(f"--certify: creep is certified from rest only (got --U0 {args.U0})")
+    times = parse_list_or_range("time", args.time, ctx)
+    if ":" not in args.time:      # a list keeps its decimal strings, read exactly
+        times = np.array([_number("time", t.strip()) for t in args.time.split(",")], dtype=object)
+    res = certified_creep(material, _number("stress", args.stress), times, dps=ctx.dps)
+    digits = digits_from_args(args)
+    val = lambda x: None if x is None else json_value(x, ctx, digits)            # noqa: E731
+    enc = lambda e: None if e is None else list(e)                               # noqa: E731
+    whole = {"yield_time": val(res.yield_time), "yield_time_enclosure": enc(res.yield_time_enclosure),
+             "onset_time": val(res.onset_time), "onset_time_enclosure": enc(res.onset_time_enclosure),
+             "effective_viscosity": val(res.effective_viscosity), "eta_eff_enclosure": enc(res.eta_eff_enclosure)}
+    recs = [{"time": json_value(t, ctx, digits), "U": json_value(u, ctx, digits), "U_enclosure": list(e)}
+            for t, u, e in zip(res.times, res.U, res.U_enclosure)]
+    if output_format(args) == "json":
+        write_json([{**r, **whole} for r in recs])
+        return 0
+    for r in recs:
+        r["U_enclosure"] = "..".join(r["U_enclosure"])
+    emit(recs, args, ctx, columns=["time", "U", "U_enclosure"], units={"time": "s", "U": "1", "U_enclosure": "1"})
+    import sys
+
+    from ..formatting import write_comments
+
+    show = lambda e: "none" if e is None else "..".join(e)                       # noqa: E731
+    write_comments([("yield_time", show(res.yield_time_enclosure)), ("onset_time", show(res.onset_time_enclosure)),
+                    ("effective_viscosity", show(res.eta_eff_enclosure))],
                    sys.stdout, prefix="# " if args.csv else "")
     return 0
