@@ -139,6 +139,17 @@ def _rel_width(x):
     return float((x.rad() / abs(x.mid())).mid())
 
 
+def _next_prec(prec, widths, target):
+    """The working precision of the next attempt: the bits the widths miss the target by (the digits the
+    cancellation cost, measured) plus 16, at most twice ``prec``; twice where a width is not finite."""
+    import math
+
+    worst = max(widths)
+    if not math.isfinite(worst) or worst <= 0:
+        return 2 * prec
+    return min(2 * prec, prec + max(16, math.ceil(math.log2(worst / target)) + 16))
+
+
 # ----------------------------------------------------------------------------- the families
 def _heaviside(flint, g, Y):
     """(U_m, G'/mu, G''_ep/mu) balls of the abrupt h at the exact rationals g, Y."""
@@ -267,32 +278,71 @@ def _smooth_root(flint, fam, g):
     raise NoConvergence("certify: the interval Newton step for U_m did not contract")
 
 
+def _log1p(z, analytic):
+    """log(1 + z) of an acb ball without the cancellation of 1 + z at small z; indeterminate where the
+    ball may touch the branch cut z <= -1 and the integrand must be holomorphic."""
+    if analytic and not z.real > -1:
+        return z * 0 + z.__class__("nan")
+    return z.log1p()
+
+
 def _smooth(flint, g, Y, kind):
-    """(U_m, G'/mu, G''_ep/mu) balls for the power law n = 2 and Sin2 (U_y = 0)."""
+    """(U_m, G'/mu, G''_ep/mu) balls for the power law n = 2 and Sin2 (U_y = 0).
+
+    Written without cancellation: with q = 2 - p = U_m/gamma (eq. (C): 2 gamma - Lp_m = U_m) the elastic
+    segment is gamma^2/2 [2 asin(sqrt(q/2)) + (1 - p) sqrt(p q)] (= 8 gamma^2 int_0^sqrt(q/2) v^2 sqrt(1 - v^2) dv,
+    its form at q < 1/2, where the two terms cancel); in the plastic integral
+    D = Lp_m - Lp(s) = (U_Y/2)[log1p(e^{s_m} expm1(t^2)/(2 - e^s)) + t^2], resp.
+    sin(k U_Y e^{s_m} expm1(t^2))/(k sin(k w_m) sin(k w)), and 2 gamma - D = U_m + Lp(s); G''_ep by the
+    integral int_0^{U_m} U h/(1 - h) dU where U_m < U_Y/2 (its closed form cancels as (U_m/U_Y)^2 there).
+    """
     arb, acb = flint.arb, flint.acb
     fam = _Smooth(flint, kind, Y)
     sm = _smooth_root(flint, fam, g)
     gb, Yb = _ball(flint, g), fam.Y
     Um = Yb * (-sm.expm1())
     Lpm = fam.Lp(sm)
-    p = Lpm / gb
-    seg = gb * gb / 2 * (arb.pi() - 2 * (p / 2).sqrt().asin() + (1 - p) * (p * (2 - p)).sqrt())
-    smc, Lpc, two_g = acb(sm), acb(Lpm), 2 * gb
-    fc = _Smooth(flint, kind, Y)
+    p, q = Lpm / gb, Um / gb
+    tol = arb(2) ** (-flint.ctx.prec)
+    if q < arb(1) / 2:     # the two terms cancel to O(q^{3/2}): 16 int_0^u v^2 sqrt(1 - v^2) dv, u = sqrt(q/2)
+        u = (q / 2).sqrt()
+        seg = gb * gb * 8 * acb.integral(lambda v, analytic: v * v * (1 - v * v).sqrt(analytic=analytic), 0, acb(u),
+                                         rel_tol=tol, abs_tol=tol * u ** 3 / 8).real
+    else:
+        seg = gb * gb / 2 * (2 * (q / 2).sqrt().asin() + (1 - p) * (p * q).sqrt())
+    smc, Umc, k = acb(sm), acb(Um), fam.k
+    em = smc.exp()
+    sin_km = (k * Yb * sm.exp()).sin()
 
     def integrand(t, analytic):
-        s = smc + t * t
+        t2 = t * t
+        s = smc + t2
+        es = s.exp()
         if kind == "power2":
-            Lp = fc.Y / 2 * ((2 - s.exp()).log(analytic=analytic) - s)
+            D = Yb / 2 * (_log1p(em * t2.expm1() / (2 - es), analytic) + t2)
+            Lp = Yb / 2 * ((2 - es).log(analytic=analytic) - s)
         else:
-            Lp = (fc.k * fc.Y * s.exp()).cot() / fc.k     # analytic at U = 0 (k w = pi/2), unlike 1/tan
-        D = Lpc - Lp
+            kw = k * Yb * es
+            D = (k * Yb * em * t2.expm1()).sin() / (k * sin_km * kw.sin())
+            Lp = kw.cot() / k                                # analytic at U = 0 (k w = pi/2), unlike 1/tan
         # 2 t sqrt(D (2 gamma - D)) e^s: D ~ t^2 at t = 0, held as sqrt(t^2 D (2 gamma - D))
-        return 2 * (t * t * D * (two_g - D)).sqrt(analytic=analytic) * s.exp()
+        return 2 * (t2 * D * (Umc + Lp)).sqrt(analytic=analytic) * es
 
-    I = acb.integral(integrand, 0, (-sm).sqrt(), rel_tol=arb(2) ** (-flint.ctx.prec))
+    # absolute tolerances on the scale of the result (Arb's default 2^-prec is absolute: at a small gamma
+    # it would cost the digits of gamma^2, and of U_m^4 in the loss)
+    I = acb.integral(integrand, 0, (-sm).sqrt(), rel_tol=tol, abs_tol=tol * seg / Yb)    # seg, I > 0
     g1 = 2 * (seg + Yb * I.real) / (arb.pi() * gb * gb)
-    g2 = 2 * fam.loss(sm) / (arb.pi() * gb * gb)
+    if Um < Yb / 2:
+        def h_loss(U, analytic):                             # U h/(1 - h)
+            if kind == "power2":
+                x2 = (U / Yb) ** 2
+                return U * x2 / (1 - x2)
+            return U * (k * U).tan() ** 2
+
+        loss = acb.integral(h_loss, 0, Umc, rel_tol=tol, abs_tol=tol * Um ** 4 / (16 * Yb * Yb)).real
+    else:
+        loss = fam.loss(sm)
+    g2 = 2 * loss / (arb.pi() * gb * gb)
     return Um, g1, g2
 
 
@@ -348,10 +398,10 @@ def certified_moduli(material, gamma, omega=1, dps=30) -> CertifiedModuliResult:
                 if all(w <= target / 4 for w in widths):
                     rows.append(tuple((x, enclosure_strings(flint, x, dps + 2)) for x in (Um, G1, G2)))
                     break
-            prec *= 2
+            last, prec = prec, _next_prec(prec, widths, target / 4)
         else:
             raise NoConvergence(f"certify: no enclosure of relative width 1e-{dps - 1} at gamma={v!r} "
-                                f"within {prec // 2} bits")
+                                f"within {last} bits")
     m = out.mp
 
     def mids(i):

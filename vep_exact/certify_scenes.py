@@ -2,8 +2,8 @@
 
 The companion of :mod:`vep_exact.certify` (the moduli) for the other closed forms of the model: every
 number is an Arb ball (python-flint, optional) whose radius bounds every rounding, at a working precision
-doubled until the relative width is at most 10^-(d-1); the inputs enter as exact rationals
-(:func:`vep_exact.precision.exact`).  Certified here, for the Heaviside, Linear, PowerLaw n = 1 and
+raised (by the bits the measured widths miss the target by) until the relative width is at most
+10^-(d-1); the inputs enter as exact rationals (:func:`vep_exact.precision.exact`).  Certified here, for the Heaviside, Linear, PowerLaw n = 1 and
 n = 2 and Sin2 families (anything else is refused in one line):
 
 * :func:`certified_loading`, U(eps) along the monotone leg from rest (Table I, eq. ``finite_Um``):
@@ -33,8 +33,8 @@ from fractions import Fraction
 
 import numpy as np
 
-from .certify import (_ball, _endpoint, _family, _flint, _linear_root, _rational, _rel_width, _smooth_root,
-                      _Smooth, enclosure_strings)
+from .certify import (_ball, _endpoint, _family, _flint, _linear_root, _next_prec, _rational, _rel_width,
+                      _smooth_root, _Smooth, enclosure_strings)
 from .errors import InvalidParameter, NoConvergence
 
 __all__ = ["certified_loading", "certified_creep", "certified_cycle_amplitude", "CertifiedValues",
@@ -73,17 +73,18 @@ class CertifiedCreepResult:
 
 # ----------------------------------------------------------------------------- the precision loop
 def _certify(flint, dps, compute, what):
-    """Balls of ``compute()`` (a list of arb or None) at a precision doubled until every relative width
-    is <= 10^-(d-1)/4; returns [(ball, (lower, upper)) or None]."""
+    """Balls of ``compute()`` (a list of arb or None) at a precision raised until every relative width
+    is <= 10^-(d-1)/4 (raised by the bits the widths measured miss it by); returns [(ball, (lower, upper)) or None]."""
     target = 10.0 ** -(dps - 1) / 4
     prec = int(dps * 3.33) + 32
     for _ in range(8):
         with flint.ctx.workprec(prec):
             balls = compute()
-            if all(b is None or _rel_width(b) <= target for b in balls):
+            widths = [0.0 if b is None else _rel_width(b) for b in balls]
+            if all(w <= target for w in widths):
                 return [None if b is None else (b, enclosure_strings(flint, b, dps + 2)) for b in balls]
-        prec *= 2
-    raise NoConvergence(f"certify: no enclosure of relative width 1e-{dps - 1} of the {what} within {prec // 2} bits")
+        last, prec = prec, _next_prec(prec, widths, target)
+    raise NoConvergence(f"certify: no enclosure of relative width 1e-{dps - 1} of the {what} within {last} bits")
 
 
 def _mid(out, flint, b):
