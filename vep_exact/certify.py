@@ -314,22 +314,26 @@ def _smooth(flint, g, Y, kind):
     em = smc.exp()
     sin_km = (k * Yb * sm.exp()).sin()
 
-    def integrand(t, analytic):
-        t2 = t * t
-        s = smc + t2
-        es = s.exp()
-        if kind == "power2":
-            D = Yb / 2 * (_log1p(em * t2.expm1() / (2 - es), analytic) + t2)
-            Lp = Yb / 2 * ((2 - es).log(analytic=analytic) - s)
-        else:
-            kw = k * Yb * es
-            D = (k * Yb * em * t2.expm1()).sin() / (k * sin_km * kw.sin())
-            Lp = kw.cot() / k                                # analytic at U = 0 (k w = pi/2), unlike 1/tan
-        # 2 t sqrt(D (2 gamma - D)) e^s: D ~ t^2 at t = 0, held as sqrt(t^2 D (2 gamma - D))
-        return 2 * (t2 * D * (Umc + Lp)).sqrt(analytic=analytic) * es
+    c = k * Yb * em                                          # sin2: k U_Y e^{s_m}
 
-    # absolute tolerances on the scale of the result (Arb's default 2^-prec is absolute: at a small gamma
-    # it would cost the digits of gamma^2, and of U_m^4 in the loss)
+    def integrand(t, analytic):
+        x = t * t
+        s = smc + x
+        es = s.exp()
+        # Dx = D/x, analytic at x = 0 (D = O(x)): on a ball holding 0, the mean value of D' over [0, x]
+        # lies in D'(ball) (a convex set), so D'(ball) encloses it
+        if kind == "power2":          # D = (U_Y/2)(F(x) + x), F = log1p(e^{s_m} expm1(x)/(2 - e^s)), F' = e^s/(2 - e^s)
+            Fx = es / (2 - es) if x.contains(0) else _log1p(em * x.expm1() / (2 - es), analytic) / x
+            Dx = Yb / 2 * (Fx + 1)
+            Lp = Yb / 2 * ((2 - es).log(analytic=analytic) - s)
+        else:                         # D = sin(c expm1(x))/(k sin(k w_m) sin(k w)), (sin(c expm1(x)))' = c e^x cos(..)
+            kw = k * Yb * es
+            num = c * x.exp() * (c * x.expm1()).cos() if x.contains(0) else (c * x.expm1()).sin() / x
+            Dx = num / (k * sin_km * kw.sin())
+            Lp = kw.cot() / k                                # analytic at U = 0 (k w = pi/2), unlike 1/tan
+        # 2 t sqrt(D (2 gamma - D)) e^s = 2 t^2 sqrt(Dx (U_m + Lp(s))) e^s: no branch point at t = 0
+        return 2 * x * (Dx * (Umc + Lp)).sqrt(analytic=analytic) * es
+
     I = acb.integral(integrand, 0, (-sm).sqrt(), rel_tol=tol, abs_tol=tol * seg / Yb)    # seg, I > 0
     g1 = 2 * (seg + Yb * I.real) / (arb.pi() * gb * gb)
     if Um < Yb / 2:
