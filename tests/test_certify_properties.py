@@ -182,3 +182,18 @@ def test_at_100_digits(d):
     h = certified_creep(Material("2", "0.5", Heaviside("1")), "3", ["1"], dps=d)
     with mpmath.workdps(2 * d + 20):
         _check(h.yield_time_enclosure, -mpmath.mpf("0.25") * mpmath.log(1 - mpmath.mpf(2) / 3), d=d)
+
+
+@settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(materials(("power2", "sin2", "linear")), st.integers(1, 2000))
+def test_moduli_contain_the_mp_route(mat, j):
+    """The certified G', G'' of the smooth families (their plastic integral with D/t^2) against the
+    library's mp route at 2d digits."""
+    from vep_exact.cycle_moduli import moduli
+
+    m, kind, UY = mat
+    g = str(UY * j / 200)                                   # 0.005 .. 10 U_Y
+    c = moduli(m, [g], omega="0.7", dps=D, certify=True)
+    ref = moduli(m, [g], omega="0.7", dps=2 * D)
+    _check(c.storage_enclosure[0], ref.storage[0], slack=mpmath.mpf(10) ** -(2 * D - 10))
+    _check(c.loss_enclosure[0], ref.loss[0], slack=mpmath.mpf(10) ** -(2 * D - 10))

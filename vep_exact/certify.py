@@ -19,8 +19,14 @@ the target (cancellation costs precision, never correctness).  The inputs enter 
 
 * the power law n = 2 and Sin2 (U_y = 0), in the same s = log((U_Y - U)/U_Y): Lp = (U_Y/2)(log(2 - e^s) - s),
   resp. cot(k U_Y e^s)/k (k = pi/(2 U_Y)); s_m by bisection on Arb balls, then interval Newton; the plastic
-  G' by ``acb.integral`` of 2 sqrt(t^2 D (2 gamma - D)) e^s, s = s_m + t^2, D = Lp(s_m) - Lp(s); G''_ep in
-  closed form (U_Y^2 [-x^2/2 - log(1 - x^2)/2], resp. U tan(kU)/k + log cos(kU)/k^2 - U^2/2 at U_m).
+  G' by ``acb.integral`` of 2 t^2 sqrt((D/t^2)(U_m + Lp(s))) e^s, s = s_m + t^2, D = Lp(s_m) - Lp(s)
+  written without its cancellation (and D/t^2 enclosed by D' on a ball holding t = 0, so that the square
+  root has no branch point there); the elastic segment from q = U_m/gamma (eq. (C): 2 gamma - Lp_m = U_m);
+  G''_ep in closed form (U_Y^2 [-x^2/2 - log(1 - x^2)/2], resp. U tan(kU)/k + log cos(kU)/k^2 - U^2/2
+  at U_m), by its integral int_0^{U_m} U h/(1 - h) dU below U_m = U_Y/2 where the closed form cancels.
+
+The working precision starts at 3.33 d + 32 bits and is raised by the bits the measured widths miss the
+target by (a cancellation costs a fixed number of digits, which the first attempt measures).
 
 Anything else (the power law with n other than 2, a user formula, a parameter without an exact value) is
 refused in one line (:class:`~vep_exact.errors.InvalidParameter`), never answered with an unproven interval.
