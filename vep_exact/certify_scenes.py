@@ -3,8 +3,9 @@
 The companion of :mod:`vep_exact.certify` (the moduli) for the other closed forms of the model: every
 number is an Arb ball (python-flint, optional) whose radius bounds every rounding, at a working precision
 raised (by the bits the measured widths miss the target by) until the relative width is at most
-10^-(d-1); the inputs enter as exact rationals (:func:`vep_exact.precision.exact`).  Certified here, for the Heaviside, Linear, PowerLaw n = 1 and
-n = 2 and Sin2 families (anything else is refused in one line):
+10^-(d-1); the inputs enter as exact rationals (:func:`vep_exact.precision.exact`).  Certified here,
+for the Heaviside, Linear, PowerLaw n = 1 and n = 2 and Sin2 families (anything else is refused in one
+line):
 
 * :func:`certified_loading`, U(eps) along the monotone leg from rest (Table I, eq. ``finite_Um``):
   min(eps, U_Y) (abrupt h); U_Y - a exp(-(eps - U_y)/a), a = U_Y - U_y, above U_y (linear h, the power
@@ -108,7 +109,8 @@ def _setup(material, dps):
 
 
 def _values(name, values):
-    vals = [values] if isinstance(values, str) or np.ndim(values) == 0 else list(np.asarray(values, dtype=object).ravel())
+    scalar = isinstance(values, str) or np.ndim(values) == 0
+    vals = [values] if scalar else list(np.asarray(values, dtype=object).ravel())
     if not vals:
         raise InvalidParameter(f"{name} is empty")
     return vals, [_rational(name, v) for v in vals]
