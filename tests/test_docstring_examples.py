@@ -32,7 +32,6 @@ MODULES = [m for page, _, _, modules in _PAGES.GROUPS if page not in _PAGES.DOCS
 PENDING = {
     "stress_laos": {"StressHarmonics", "stress_lissajous", "dissipated_energy", "stress_amplitude_sweep",
                     "StressTransient", "stress_transient", "plot_stress_lissajous", "StressRatchet"},
-    "certify": {"certified_moduli", "CertifiedModuliResult", "enclosure_strings"},
     # to get an example: its one call builds every section of the document (about 30 s from a cold start)
     "derivation_doc": {"document_equations"},
 }

@@ -58,7 +58,15 @@ class CertifiedModuliResult:
     """The fields of a :class:`~vep_exact.cycle_moduli.ModuliResult` (its values the midpoints of certified
     enclosures, its errors their radii) and ``storage_enclosure``, ``loss_enclosure``, ``U_m_enclosure``:
     (lower, upper) pairs of decimal strings (rounded outwards) per amplitude, each proven to contain the
-    exact value of the model."""
+    exact value of the model.
+
+    Examples
+    --------
+    >>> from vep_exact import Heaviside, Material
+    >>> r = certified_moduli(Material(1, 0, Heaviside(1)), 2, dps=20)
+    >>> r.method, sorted(k for k in r.records()[0] if k.endswith("_enclosure"))
+    ('certified', ['U_m_enclosure', 'loss_modulus_enclosure', 'storage_modulus_enclosure'])
+    """
 
     gamma: object
     omega: object
@@ -129,7 +137,14 @@ def _decimal(q: Fraction, digits: int, up: bool) -> str:
 
 
 def enclosure_strings(flint, x, digits):
-    """(lower, upper) of the ball ``x`` as decimal strings of ``digits`` digits, rounded outwards."""
+    """(lower, upper) of the ball ``x`` as decimal strings of ``digits`` digits, rounded outwards.
+
+    Examples
+    --------
+    >>> import flint
+    >>> enclosure_strings(flint, flint.arb(1) / 3, 10)      # 1/3 lies strictly between them
+    ('3.333333333e-1', '3.333333334e-1')
+    """
     return (_decimal(_endpoint(flint, x.lower()), digits, False), _decimal(_endpoint(flint, x.upper()), digits, True))
 
 
@@ -373,7 +388,21 @@ def _family(yf):
 
 
 def certified_moduli(material, gamma, omega=1, dps=30) -> CertifiedModuliResult:
-    """Certified G', G'', U_m of the periodic cycle at ``dps`` digits (see the module docstring)."""
+    """Certified G', G'', U_m of the periodic cycle at ``dps`` digits (see the module docstring).
+
+    Examples
+    --------
+    Abrupt yielding at gamma = 2 U_Y: G' = mu/2 and G'' = 4 mu U_Y (gamma - U_Y)/(pi gamma^2) = mu/pi;
+    both lie in their 20-digit enclosures (1/pi here from mpmath at 40 digits):
+
+    >>> import mpmath
+    >>> from vep_exact import Heaviside, Material
+    >>> r = certified_moduli(Material(1, 0, Heaviside(1)), 2, dps=20)
+    >>> (lo1, hi1), (lo2, hi2) = r.storage_enclosure, r.loss_enclosure     # one amplitude: one pair each
+    >>> with mpmath.workdps(40):
+    ...     mpmath.mpf(lo1) <= 0.5 <= mpmath.mpf(hi1), mpmath.mpf(lo2) <= 1 / mpmath.pi <= mpmath.mpf(hi2)
+    (True, True)
+    """
     from .context import as_context
     from .cycle import _gamma_array, _material
 

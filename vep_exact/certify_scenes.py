@@ -47,7 +47,16 @@ _INF = ("inf", "inf")
 @dataclass(frozen=True)
 class CertifiedValues:
     """``values`` (mp numbers, the midpoints) and ``enclosures`` ((lower, upper) decimal strings per value),
-    each enclosure proven to contain the exact value; ``ctx`` the mp context of the values."""
+    each enclosure proven to contain the exact value; ``ctx`` the mp context of the values.
+
+    Examples
+    --------
+    Loading from rest below U_Y is elastic, U = eps exactly:
+
+    >>> from vep_exact import Heaviside, Material
+    >>> certified_loading(Material(1, 0, Heaviside(1)), ["0.5"], dps=20).enclosures
+    [('5.000000000000000000000e-1', '5.000000000000000000000e-1')]
+    """
 
     values: np.ndarray
     enclosures: list
@@ -58,7 +67,23 @@ class CertifiedValues:
 class CertifiedCreepResult:
     """Certified creep from rest: ``U`` / ``U_enclosure`` at ``times``; ``yield_time``, ``onset_time``
     (None where never reached) and ``effective_viscosity`` (inf where the flow stops), each with its
-    ``*_enclosure`` (None for a time never reached)."""
+    ``*_enclosure`` (None for a time never reached).
+
+    Examples
+    --------
+    Heaviside creep at sigma = 2 mu U_Y, lambda = 1: the yield time is -log(1 - mu U_Y/sigma) = log 2
+    (mpmath at 40 digits lies in the enclosure), and eta_eff = sigma/rate = 2:
+
+    >>> import mpmath
+    >>> from vep_exact import Heaviside, Material
+    >>> c = certified_creep(Material(1, 1, Heaviside(1)), 2, [1.0], dps=20)
+    >>> lo, hi = c.yield_time_enclosure
+    >>> with mpmath.workdps(40):
+    ...     bool(mpmath.mpf(lo) <= mpmath.log(2) <= mpmath.mpf(hi))
+    True
+    >>> c.eta_eff_enclosure
+    ('2.000000000000000000000e+0', '2.000000000000000000000e+0')
+    """
 
     times: np.ndarray
     U: np.ndarray
