@@ -35,7 +35,7 @@ import numpy as np
 from .cache import BoundedStore
 from .chebyshev import clenshaw_scalar
 from .context import FLOAT64
-from .quadrature_scalar import _RULE_FACTOR, _W_REG2, _W_SING2, general_panels, nodes
+from .quadrature_scalar import _RULE_FACTOR, _W_REG2, _W_SING2, general_nodes, general_panels, general_sums, nodes
 
 __all__ = ["scalar_moduli", "fast_moduli"]
 
@@ -254,6 +254,48 @@ class _PowerN(_Linear):
         self.p = self.n
         self.law = (self.n, 1.0 / UY ** self.n)
         self.parts = (self.ps._part(0), self.ps._part(1))
+        from .families.power import _power_law_singularities
+
+        self.pts = _power_law_singularities(yf.n)
+        self.pieces = self.ps.float_pieces(0)
+        p = self.parts[0]
+        self.inv_alpha = 1 / p["alpha"]
+        self.log_n = math.log(self.n)
+        self.y_edges = None if p["B1"] is None else np.asarray(p["y_edges"], dtype=float)
+
+    def L_nodes(self, S):
+        """(Lp, U_Y w) at the float array S: f0 from the refitted pieces of power_strain.float_pieces (one
+        gather, one Clenshaw of degree PIECE_DEGREE), z = x^n and v = 1 - z from one log (PowerStrain._evaluate_wx)."""
+        ps, part, P = self.ps, self.parts[0], self.pieces
+        n, M = self.n, P["M"]
+        w = np.exp(S)
+        x = -np.expm1(S)
+        nl = n * np.where(S > -_LN2, np.log(x), np.log1p(-w))
+        z = np.exp(nl)
+        v = -np.expm1(nl)
+        inA = S >= ps.s_A_f
+        y = np.where(S < -700.0, -S - self.log_n, -np.log(v))
+        b2 = y >= part["Y1_f"]
+        t = np.where(inA, 4 * z - 1, 2 * v / part["v1"] - 1)
+        base = np.where(inA, 0, P["B2"])
+        if self.y_edges is not None:
+            e = self.y_edges
+            b1 = ~(inA | b2)
+            i = np.clip(np.searchsorted(e, y, side="right") - 1, 0, len(e) - 2)
+            lo, hi = e[i], e[i + 1]
+            t = np.where(b1, (2 * y - (lo + hi)) / (hi - lo), t)
+            base = np.where(b1, P["B1"] + M * i, base)
+        u = (t + 1) * M
+        j = np.clip(np.floor(u * 0.5), 0, M - 1)
+        u -= 2 * j + 1
+        C = P["table"][:, base + j.astype(np.intp)]
+        u2 = 2 * u
+        b1_, b2_ = C[-1], 0.0
+        for k in range(C.shape[0] - 2, 0, -1):
+            b1_, b2_ = u2 * b1_ - b2_ + C[k], b1_
+        ser = u * b1_ - b2_ + C[0]
+        f = np.where(inA, x * (self.inv_alpha + z * ser), np.where(b2, y * ps.b + ser, ser))
+        return f * self.UY, w * self.UY
 
     def _eval(self, kind, s):
         """(f, w, v) of power_strain's table ``kind`` at one s (PowerStrain._evaluate_wx on floats)."""
@@ -297,6 +339,10 @@ class _PowerN(_Linear):
 
     def loss_error(self, g2):
         return (4 * (self.n + 2) * EPS + self.ps.rel_error) * abs(g2)
+
+    def plastic_error(self, q):
+        """The refitted pieces' error (relative to f0) on the plastic integral q, taken as relative."""
+        return (self.pieces["error"] + self.ps.rel_error) * abs(q)
 
 
 # ----------------------------------------------------------------------------- eq. (C) and the G' integral
@@ -351,49 +397,11 @@ def _gprime_quad(fam, g, sm, Lpm, Um, Sstar):
 
 def _gprime_quad_general(fam, g, sm, Lpm, Um, Sstar):
     """The same integral for the general power law (quadrature.quad's panels and rules, one amplitude)."""
-    from .families.power import _power_law_singularities
-    from .quadrature import _rules
-
-    n = fam.n
-    pans = general_panels(sm, Sstar, n, _power_law_singularities(n))
-    groups = {}
-    for lo, w, sg, lev, gr in pans:
-        groups.setdefault((lev, gr), []).append((lo, w, sg))
-    nodes, weights, labels, meta = [], [], [], []
-    for (lev, gr), members in groups.items():
-        (xf, wf), (xc, wc) = _rules(FLOAT64, lev)
-        rules = [(xf, wf)] if gr else [(xf, wf), (xc, wc)]
-        for r, (x, wt) in enumerate(rules):
-            lab = len(meta)
-            meta.append((lev, gr, r))
-            for lo, w, sg in members:
-                if sg:
-                    nodes.append(lo + w * (x * x))
-                    weights.append(w * 2 * x * wt)
-                else:
-                    nodes.append(lo + w * x)
-                    weights.append(w * wt)
-                labels.append(np.full(len(x), lab))
-    S = np.concatenate(nodes)
+    S, meta = general_nodes(general_panels(sm, Sstar, fam.n, fam.pts))
     with np.errstate(all="ignore"):
-        fv, w, z, v = fam.ps.evaluate(0, S)
-        L = fv * fam.UY
-        D, E = Lpm - L, Um + L
-        f = np.sqrt(np.maximum(D, 0.0) / g * (E / g)) * (w * fam.UY)
-    sums = np.bincount(np.concatenate(labels), weights=f * np.concatenate(weights), minlength=len(meta)).tolist()
-    total, err, n_graded = 0.0, 0.0, 0
-    tol = 10.0 ** -(17 + 1)          # quadrature.level_sums, target_digits = 17
-    for (lev, gr), members in groups.items():
-        i = meta.index((lev, gr, 0))
-        q = sums[i]
-        total += q
-        if gr:
-            err += tol * len(members) * abs(q)
-            n_graded += len(members)
-        else:
-            (xf, _), (xc, _) = _rules(FLOAT64, lev)
-            err += max(abs(q - sums[i + 1]) * 3.0 ** (-2 * (len(xf) - len(xc))), 4 * EPS * abs(q))
-    return total, err + tol * n_graded * abs(total)
+        L, w = fam.L_nodes(S)
+        f = np.sqrt(np.maximum(Lpm - L, 0.0) / g * ((Um + L) / g)) * w
+    return general_sums(f, meta)
 
 
 def _plastic(fam, g):
@@ -409,6 +417,8 @@ def _plastic(fam, g):
     Sstar = _SSTAR0 + 4.0 + 0.5 * math.log(max(g / UY, 1.0))
     quad = _gprime_quad_general if isinstance(fam, _PowerN) else _gprime_quad
     q, e_rule = quad(fam, g, sm, Lpm, Um, Sstar)
+    if quad is _gprime_quad_general:
+        e_rule += fam.plastic_error(q)
     g1 = min(g1_el + 2 * q / (_PI * g), 1.0)   # G' <= mu: the two parts' roundings may add up past it
     e1 = e_rule * 2 / (_PI * g) + (4 * a * math.exp(-Sstar) / (_PI * g) if sm < -Sstar else 0.0)
     g2 = 2 * (fam.G2(sm) / g) / (_PI * g)

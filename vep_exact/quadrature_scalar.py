@@ -16,7 +16,7 @@ import numpy as np
 from .context import FLOAT64
 from .quadrature import _edges
 
-__all__ = ["nodes", "general_panels"]
+__all__ = ["nodes", "general_panels", "general_nodes", "general_sums"]
 
 EPS = float(np.finfo(float).eps)
 
@@ -128,3 +128,75 @@ def general_panels(sm, Sstar, n, pts):
         for i in range(parts):
             split.append((lo + w * i / parts, w * (i + 1) / parts - w * i / parts, sg and i == 0, lev, gr))
     return split
+
+
+_LEVEL_RULES = {}
+
+
+def _level_rule(lev):
+    """(nodes fine+coarse, weight matrix (K, 2), t^2 nodes, t^2 weight matrix, fine count, rule factor) of a level."""
+    out = _LEVEL_RULES.get(lev)
+    if out is None:
+        from .quadrature import _rules
+
+        (xf, wf), (xc, wc) = _rules(FLOAT64, lev)
+        xf, wf, xc, wc = (np.asarray(a, dtype=float) for a in (xf, wf, xc, wc))
+        X = np.concatenate([xf, xc])
+        W = np.concatenate([wf, wc])
+        nf = len(xf)
+        W2 = np.zeros((len(X), 2))
+        W2[:nf, 0], W2[nf:, 1] = W[:nf], W[nf:]
+        Ws2 = np.zeros((len(X), 2))
+        Ws2[:nf, 0], Ws2[nf:, 1] = (2 * X * W)[:nf], (2 * X * W)[nf:]
+        out = (X, W2, X * X, Ws2, nf, 3.0 ** (-2 * (nf - len(xc))))
+        _LEVEL_RULES[lev] = out
+    return out
+
+
+def general_nodes(pans):
+    """The nodes of the panels ``pans`` (general_panels) as one flat array, and the groups to sum them:
+    [(level, graded, offset, panel count, widths, row of the t^2 panel or -1)]; a graded group keeps
+    its fine rule only (quadrature.level_sums)."""
+    groups = {}
+    for p in pans:
+        groups.setdefault((p[3], p[4]), []).append(p)
+    chunks, meta, off = [], [], 0
+    for (lev, gr), members in groups.items():
+        X, W2, Xs, Ws2, nf, _ = _level_rule(lev)
+        if gr:
+            X, Xs = X[:nf], Xs[:nf]
+        lo = np.array([p[0] for p in members])
+        wd = np.array([p[1] for p in members])
+        S = np.multiply.outer(wd, X)
+        S += lo[:, None]
+        j = -1
+        for i, p in enumerate(members):
+            if p[2]:
+                j = i
+                S[i] = p[0] + p[1] * Xs
+        chunks.append(S.ravel())
+        meta.append((lev, gr, off, len(members), wd, j))
+        off += S.size
+    return np.concatenate(chunks), meta
+
+
+def general_sums(f, meta):
+    """(sum, error) of the integrand values f at general_nodes' nodes: per group the fine sum, its
+    error the difference to the coarse rule (graded groups: the quadrature tolerance per panel)."""
+    total, err, n_graded = 0.0, 0.0, 0
+    tol = 10.0 ** -(17 + 1)          # quadrature.level_sums, target_digits = 17
+    for lev, gr, off, P, wd, j in meta:
+        X, W2, Xs, Ws2, nf, factor = _level_rule(lev)
+        K = nf if gr else len(X)
+        F = f[off:off + P * K].reshape(P, K)
+        r = F @ W2[:K]
+        if j >= 0:
+            r[j] = F[j] @ Ws2[:K]
+        q, q2 = (wd @ r).tolist()
+        total += q
+        if gr:
+            err += tol * P * abs(q)
+            n_graded += P
+        else:
+            err += max(abs(q - q2) * factor, 4 * EPS * abs(q))
+    return total, err + tol * n_graded * abs(total)

@@ -48,6 +48,7 @@ __all__ = ["PowerStrain", "power_strain"]
 
 _MAX_NODES = 1024
 _LN2_F = math.log(2)  # region decisions are taken in float64
+PIECE_DEGREE = 11  # the degree of the refitted float64 pieces (float_pieces)
 _FEW = 8  # float64: up to this many points, Clenshaw runs point by point on Python floats
 
 
@@ -202,6 +203,43 @@ class PowerStrain:
             self._parts[kind] = part
         return part
 
+
+    def float_pieces(self, kind, degree=PIECE_DEGREE):
+        """float64: the series of ``kind`` (A, B2, each B1 piece) cut into ``M`` equal parts of their
+        variable t and refitted at ``degree``, cached: for an array of points, one gather of
+        coefficients and one short Clenshaw (a few numpy operations, whatever the region).
+
+        Returns {"table": (degree + 1, pieces) array, "M": parts per series, "B2": first column of B2,
+        "B1": first column of B1 (or None), "error": bound of |refit - series| relative to the largest
+        |series| on each part}.  Each part interpolates the float64 series at ``K + 1`` Chebyshev points
+        (K its degree: exact for a polynomial, up to rounding); M doubles (up to 256) until the first
+        three dropped coefficients are at the rounding floor of the samples (2^-51 of the part's scale);
+        every dropped coefficient (that floor included), plus the largest deviation from the series at 4 (K + 1) further points,
+        gives ``error`` (about 10 ulp; tested against mpmath).
+        """
+        key = (kind, degree)
+        cache = self.__dict__.setdefault("_float_pieces", {})
+        if key in cache:
+            return cache[key]
+        if self.ctx.is_mp:
+            raise InvalidParameter("float_pieces is a float64 table")
+        part = self._part(kind)
+        series = [part["A_rows"], part["B2_rows"]] + (list(part["B1_rows"]) if part["B1"] is not None else [])
+        M = 1
+        while True:
+            cols, worst, tail = [], 0.0, 0.0
+            for rows in series:
+                for j in range(M):
+                    c, head, err = _refit(rows, -1 + 2 * j / M, -1 + 2 * (j + 1) / M, degree)
+                    cols.append(c)
+                    worst, tail = max(worst, err), max(tail, head)
+            if tail <= 2.0 ** -51 or M >= 256:  # the first dropped coefficients at the rounding floor
+                break
+            M *= 2
+        out = {"table": np.array(cols).T.copy(), "M": M, "B2": M, "B1": 2 * M if len(series) > 2 else None,
+               "error": worst}
+        cache[key] = out
+        return out
 
     # ------------------------------------------------------------------ construction
     def _series_F(self, K, z, alpha, first=0):
@@ -500,3 +538,23 @@ def power_strain(n, ctx):
     """The cached :class:`PowerStrain` of exponent n (a number or the exact string of a PowerLaw) in ``ctx``."""
     key = n if (isinstance(n, (str, Fraction)) and ctx.is_mp) else float(n)
     return _cached(key, ctx)
+
+
+def _refit(rows, t0, t1, degree):
+    """(coefficients at ``degree`` in u of the series ``rows`` on t = (t0 + t1)/2 + u (t1 - t0)/2, relative error)."""
+    K = len(rows) - 1
+    N = max(K, degree) + 1
+    mid, half = (t0 + t1) / 2, (t1 - t0) / 2
+    theta = (np.arange(N) + 0.5) * math.pi / N
+    vals = np.array([clenshaw_scalar(rows, mid + half * math.cos(th)) for th in theta])
+    # cos(k theta_i) = cos(pi m / (2N)), m = k (2i + 1) mod 4N: exact angles, then compensated sums
+    ang = [math.cos(math.pi * m / (2 * N)) for m in range(4 * N)]
+    vl = vals.tolist()
+    c = np.array([2.0 / N * math.fsum(vl[i] * ang[(k * (2 * i + 1)) % (4 * N)] for i in range(N)) for k in range(N)])
+    c[0] /= 2
+    kept = c[:degree + 1]
+    dropped = float(np.abs(c[degree + 1:]).sum())
+    check = np.cos((np.arange(4 * N) + 0.25) * math.pi / (4 * N))
+    dev = max(abs(clenshaw_scalar(kept.tolist(), u) - clenshaw_scalar(rows, mid + half * u)) for u in check.tolist())
+    scale = float(np.abs(vals).max()) or 1.0
+    return kept, float(np.abs(c[degree + 1:degree + 4]).sum()) / scale, (dropped + dev) / scale
