@@ -35,7 +35,7 @@ import numpy as np
 from .cache import BoundedStore
 from .chebyshev import clenshaw_scalar
 from .context import FLOAT64
-from .quadrature_scalar import _RULE_FACTOR, _W_REG2, _W_SING2, general_nodes, general_panels, general_sums, nodes
+from .quadrature_scalar import _EDGES, _RULE_FACTOR, _W_REG2, _W_SING2, general_nodes, general_panels, general_sums, nodes
 
 __all__ = ["scalar_moduli", "fast_moduli"]
 
@@ -95,6 +95,9 @@ class _Linear:
 
     def h(self, U):
         return (U - self.Uy) / self.a
+
+    def Lp_slope(self, s):
+        return self.Lp(s), self.dLp_ds(s)
 
     def guess(self, c):
         a = self.a
@@ -256,46 +259,60 @@ class _PowerN(_Linear):
         self.parts = (self.ps._part(0), self.ps._part(1))
         from .families.power import _power_law_singularities
 
-        self.pts = _power_law_singularities(yf.n)
+        pts = _power_law_singularities(self.n)
+        self.pts = list(zip(pts.real.tolist(), pts.imag.tolist()))
         self.pieces = self.ps.float_pieces(0)
         p = self.parts[0]
         self.inv_alpha = 1 / p["alpha"]
         self.log_n = math.log(self.n)
         self.y_edges = None if p["B1"] is None else np.asarray(p["y_edges"], dtype=float)
+        self.piece_rows = self.pieces["table"].T.tolist()   # Chebyshev coefficients, one row per piece
+        self.mono_rows = self.pieces["monomial"]            # the same in powers of u, one contiguous row per piece
+        self.layouts = {}
 
     def L_nodes(self, S):
-        """(Lp, U_Y w) at the float array S: f0 from the refitted pieces of power_strain.float_pieces (one
-        gather, one Clenshaw of degree PIECE_DEGREE), z = x^n and v = 1 - z from one log (PowerStrain._evaluate_wx)."""
+        """(Lp, U_Y w) at the float array S (s >= -390: S* stays far above the underflow of v): f0 from the
+        refitted pieces of power_strain.float_pieces in monomial form (one gather, one Horner of degree
+        PIECE_DEGREE), z = x^n and v = 1 - z from one log (PowerStrain._evaluate_wx)."""
         ps, part, P = self.ps, self.parts[0], self.pieces
-        n, M = self.n, P["M"]
+        M = P["M"]
         w = np.exp(S)
         x = -np.expm1(S)
-        nl = n * np.where(S > -_LN2, np.log(x), np.log1p(-w))
+        nl = np.where(S > -_LN2, np.log(x), np.log1p(-w))
+        nl *= self.n
         z = np.exp(nl)
         v = -np.expm1(nl)
         inA = S >= ps.s_A_f
-        y = np.where(S < -700.0, -S - self.log_n, -np.log(v))
-        b2 = y >= part["Y1_f"]
-        t = np.where(inA, 4 * z - 1, 2 * v / part["v1"] - 1)
+        y = -np.log(v)
+        h = np.where(inA, z * (2 * M), v * (M / part["v1"]))      # (t + 1) M / 2 of the region's t
         base = np.where(inA, 0, P["B2"])
         if self.y_edges is not None:
             e = self.y_edges
-            b1 = ~(inA | b2)
+            b1 = ~(inA | (y >= part["Y1_f"]))
             i = np.clip(np.searchsorted(e, y, side="right") - 1, 0, len(e) - 2)
             lo, hi = e[i], e[i + 1]
-            t = np.where(b1, (2 * y - (lo + hi)) / (hi - lo), t)
+            h = np.where(b1, (y - lo) / (hi - lo) * M, h)
             base = np.where(b1, P["B1"] + M * i, base)
-        u = (t + 1) * M
-        j = np.clip(np.floor(u * 0.5), 0, M - 1)
-        u -= 2 * j + 1
-        C = P["table"][:, base + j.astype(np.intp)]
-        u2 = 2 * u
-        b1_, b2_ = C[-1], 0.0
-        for k in range(C.shape[0] - 2, 0, -1):
-            b1_, b2_ = u2 * b1_ - b2_ + C[k], b1_
-        ser = u * b1_ - b2_ + C[0]
-        f = np.where(inA, x * (self.inv_alpha + z * ser), np.where(b2, y * ps.b + ser, ser))
-        return f * self.UY, w * self.UY
+        j = np.floor(h)
+        np.clip(j, 0, M - 1, out=j)
+        u = h - j
+        u *= 2
+        u -= 1
+        base += j.astype(np.intp)
+        C = self.mono_rows[base]
+        K = C.shape[1]
+        ser = C[:, K - 1] * u
+        for k in range(K - 2, 0, -1):
+            ser += C[:, k]
+            ser *= u
+        ser += C[:, 0]
+        if self.y_edges is None:
+            f = np.where(inA, x * (z * ser + self.inv_alpha), y * ps.b + ser)
+        else:
+            f = np.where(inA, x * (z * ser + self.inv_alpha), np.where(b1, ser, y * ps.b + ser))
+        f *= self.UY
+        w *= self.UY
+        return f, w
 
     def _eval(self, kind, s):
         """(f, w, v) of power_strain's table ``kind`` at one s (PowerStrain._evaluate_wx on floats)."""
@@ -317,15 +334,58 @@ class _PowerN(_Linear):
         lo, hi = float(e[i]), float(e[i + 1])
         return clenshaw_scalar(part["B1_rows"][i], (2 * y - (lo + hi)) / (hi - lo)), w, vB
 
+    def right_part(self, H):
+        """(Lp, U_Y w, sums) at the nodes of the panels on [-H, 0] (general_panels, left=False), kept (128 H)."""
+        hit = self.layouts.get(H)
+        if hit is None:
+            if len(self.layouts) >= 128:
+                self.layouts.clear()
+            S, meta = general_nodes(general_panels(-2 * H - 1, H, self.n, self.pts, half=H, left=False))
+            with np.errstate(all="ignore"):
+                L, w = self.L_nodes(S)
+            hit = self.layouts[H] = (L, w, meta)
+        return hit
+
+    def _eval0(self, s):
+        """(f0, w, v) at one s from the refitted pieces (the same pieces as L_nodes, so that D = Lp(s_m) - Lp(s)
+        vanishes at s_m on both)."""
+        ps, part, n, P = self.ps, self.parts[0], self.n, self.pieces
+        M = P["M"]
+        w = math.exp(s)
+        x = -math.expm1(s)
+        nl = n * (math.log(x) if s > -_LN2 else math.log1p(-w))
+        z = math.exp(nl)
+        v = -math.expm1(nl)
+        if s >= ps.s_A_f:
+            t, base, kind = 4 * z - 1, 0, 0
+        else:
+            y = -s - self.log_n if s < -700.0 else -math.log(v)
+            if y >= part["Y1_f"]:
+                t, base, kind = 2 * v / part["v1"] - 1, P["B2"], 1
+            else:
+                e = part["y_edges"]
+                i = min(max(bisect.bisect_right(e, y) - 1, 0), len(e) - 2)
+                lo, hi = float(e[i]), float(e[i + 1])
+                t, base, kind = (2 * y - (lo + hi)) / (hi - lo), P["B1"] + M * i, 2
+        u = (t + 1) * M
+        j = min(max(math.floor(u * 0.5), 0), M - 1)
+        ser = clenshaw_scalar(self.piece_rows[base + j], u - (2 * j + 1))
+        if kind == 0:
+            return x * (self.inv_alpha + z * ser), w, v
+        return (y * ps.b + ser if kind == 1 else ser), w, v
+
     def U(self, s):
         return -self.UY * math.expm1(s)
 
     def Lp(self, s):
-        return self._eval(0, s)[0] * self.UY
+        return self._eval0(s)[0] * self.UY
 
     def dLp_ds(self, s):
-        f, w, v = self._eval(0, s)
-        return -(w / v if v > 0 else 1 / self.n) * self.UY
+        return self.Lp_slope(s)[1]
+
+    def Lp_slope(self, s):
+        f, w, v = self._eval0(s)
+        return f * self.UY, -(w / v if v > 0 else 1 / self.n) * self.UY
 
     def h(self, U):
         return (U / self.UY) ** self.n
@@ -363,15 +423,17 @@ def _solve_sm(fam, c):
             break
         lo = 2 * lo - 1
     x = s if lo < s < hi else (lo + hi) / 2
+    both = fam.Lp_slope
     for _ in range(200):
-        f = R(x)
+        L, dL = both(x)
+        f = -a * math.expm1(x) + L - c
         if f == 0:
             return x
         if f > 0:
             lo = x
         else:
             hi = x
-        d = -a * math.exp(x) + fam.dLp_ds(x)
+        d = -a * math.exp(x) + dL
         xn = x - f / d if -math.inf < d < 0 else (lo + hi) / 2   # R decreases: a finite d < 0, else bisect
         if not lo < xn < hi:
             xn = (lo + hi) / 2
@@ -396,12 +458,29 @@ def _gprime_quad(fam, g, sm, Lpm, Um, Sstar):
 
 
 def _gprime_quad_general(fam, g, sm, Lpm, Um, Sstar):
-    """The same integral for the general power law (quadrature.quad's panels and rules, one amplitude)."""
-    S, meta = general_nodes(general_panels(sm, Sstar, fam.n, fam.pts))
+    """The same integral for the general power law (quadrature.quad's panels and rules, one amplitude).
+
+    The part towards s = 0 ends at a fixed point (S* itself when s_m <= -S*, an integer there; else the
+    largest panel edge below -s_m/2): its nodes, Lp and w are kept per yield function, and only the part
+    towards s_m is evaluated anew."""
+    if sm <= -Sstar:
+        H = Sstar
+    else:
+        i = bisect.bisect_right(_EDGES, -sm / 2) - 1
+        H = _EDGES[i] if i >= 1 else None
     with np.errstate(all="ignore"):
-        L, w = fam.L_nodes(S)
-        f = np.sqrt(np.maximum(Lpm - L, 0.0) / g * ((Um + L) / g)) * w
-    return general_sums(f, meta)
+        if H is None:
+            S, meta = general_nodes(general_panels(sm, Sstar, fam.n, fam.pts))
+            L, w = fam.L_nodes(S)
+            return general_sums(np.sqrt(np.maximum(Lpm - L, 0.0) / g * ((Um + L) / g)) * w, meta)
+        Lr, wr, mr = fam.right_part(H)
+        q, e = general_sums(np.sqrt(np.maximum(Lpm - Lr, 0.0) / g * ((Um + Lr) / g)) * wr, mr)
+        if sm > -Sstar:
+            S, meta = general_nodes(general_panels(sm, Sstar, fam.n, fam.pts, half=H, right=False))
+            L, w = fam.L_nodes(S)
+            q2, e2 = general_sums(np.sqrt(np.maximum(Lpm - L, 0.0) / g * ((Um + L) / g)) * w, meta)
+            q, e = q + q2, e + e2
+    return q, e
 
 
 def _plastic(fam, g):
@@ -415,6 +494,14 @@ def _plastic(fam, g):
     x = 4 * math.atan2(math.sqrt(p), math.sqrt(qv))
     g1_el = _xms(x) / (2 * _PI)
     Sstar = _SSTAR0 + 4.0 + 0.5 * math.log(max(g / UY, 1.0))
+    if -Sstar < sm < 0 and g1_el > 0:
+        # the rest of the integral below -S is at most 4 a e^(-S)/(pi gamma) (cycle_moduli._gprime_plastic):
+        # below eps/8 of G'_el <= G' from S_need on, so the end s_m deeper than that is left out (and counted)
+        S_need = math.log(32 * a / (_PI * g * g1_el * EPS))
+        if 0 < S_need < -sm:
+            Sstar = S_need
+    if sm < -Sstar and isinstance(fam, _PowerN) and sm < -math.ceil(Sstar):
+        Sstar = float(math.ceil(Sstar))   # a deeper truncation, an integer: its nodes are kept (right_part)
     quad = _gprime_quad_general if isinstance(fam, _PowerN) else _gprime_quad
     q, e_rule = quad(fam, g, sm, Lpm, Um, Sstar)
     if quad is _gprime_quad_general:

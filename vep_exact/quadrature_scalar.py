@@ -63,48 +63,46 @@ def nodes(sm, Sstar):
     return S, wd_a, j
 
 
-def general_panels(sm, Sstar, n, pts):
-    """[(lo, width, singular, level, graded)] of quadrature.panels for one amplitude of the general power law:
+def general_panels(sm, Sstar, n, pts, half=None, right=True, left=True):
+    """[(lo, width, singular, level, graded)] of quadrature.panels for one amplitude of the general power law
+    (``pts``: the complex singularities as (real, imaginary) pairs):
     the fixed panels, the geometric ones towards s = 0 (non-integer n, quadrature._graded_ratios), every
     panel split in equal parts until the complex singularities ``pts`` lie outside its Bernstein ellipse
-    (quadrature._split_for_singularities)."""
-    from .quadrature import _graded_ratios, _required_rho
-
+    (quadrature._split_for_singularities).  The part towards s = 0 covers [-half, 0] (default: -s_m/2, or
+    S* when s_m <= -S*), the part towards s_m the rest; ``right`` / ``left`` keep only one of them."""
     has_sing = sm > -Sstar
-    half = -sm / 2 if has_sing else Sstar
+    if half is None:
+        half = -sm / 2 if has_sing else Sstar
     m = bisect.bisect_left(_EDGES, half) + 1
     ed = [min(half, t) for t in _EDGES[:m]]
     out = []
     graded = n != round(n)
-    if graded:
+    start = 0
+    if right and graded:
         h0 = min(half, 0.25)
-        grading = _graded_ratios(n, FLOAT64)
-        fracs = [1.0]
-        for r, _ in grading:
-            fracs.append(fracs[-1] / r)
+        grading, fracs = _grading(n)
         out.append((-h0 * fracs[-1], h0 * fracs[-1], False, grading[-1][1] if grading else 0, 1))
         for k in range(len(grading) - 1, -1, -1):
             out.append((-h0 * fracs[k], h0 * (fracs[k] - fracs[k + 1]), False, grading[k][1], 1))
         start = 1
-    else:
-        start = 0
-    for i in range(start, m - 1):
+    for i in range(start, m - 1 if right else 0):
         t0, t1 = max(ed[i], 0.25) if graded else ed[i], ed[i + 1]
         if t1 > t0:
             out.append((-t1, t1 - t0, False, 0, 0))
-    if has_sing:
+    if has_sing and left:
+        wl = -sm - half
+        if wl != half:
+            m = bisect.bisect_left(_EDGES, wl) + 1
+            ed = [min(wl, t) for t in _EDGES[:m]]
         for i in range(m - 1):
             if ed[i + 1] > ed[i]:
                 out.append((sm + ed[i], ed[i + 1] - ed[i], i == 0, 0, 0))
-    if not len(pts):
+    if not len(pts) or not out:
         return out
-    rho = _required_rho(FLOAT64)
-    A = (rho + 1 / rho) / 2
-    B = (rho - 1 / rho) / 2
+    A, B = _ellipse_axes()
     wmax = max(p[1] for p in out) * A
     lo_all = min(p[0] for p in out)
-    cand = pts[(pts.real > lo_all - wmax) & (pts.real < wmax)]
-    cand = list(zip(cand.real.tolist(), cand.imag.tolist()))
+    cand = [(x, y) for x, y in pts if lo_all - wmax < x < wmax]
     split = []
     for lo, w, sg, lev, gr in out:
         parts = 1
@@ -131,6 +129,32 @@ def general_panels(sm, Sstar, n, pts):
 
 
 _LEVEL_RULES = {}
+_GRADING = {}
+_AXES = []
+
+
+def _grading(n):
+    """(quadrature._graded_ratios(n), the panel fractions 1, 1/r_0, 1/(r_0 r_1), ...), kept per n."""
+    out = _GRADING.get(n)
+    if out is None:
+        from .quadrature import _graded_ratios
+
+        grading = _graded_ratios(n, FLOAT64)
+        fracs = [1.0]
+        for r, _ in grading:
+            fracs.append(fracs[-1] / r)
+        out = _GRADING[n] = (grading, fracs)
+    return out
+
+
+def _ellipse_axes():
+    """The half axes (A, B) per unit half width of the Bernstein ellipse quadrature._required_rho."""
+    if not _AXES:
+        from .quadrature import _required_rho
+
+        rho = _required_rho(FLOAT64)
+        _AXES.extend([(rho + 1 / rho) / 2, (rho - 1 / rho) / 2])
+    return _AXES[0], _AXES[1]
 
 
 def _level_rule(lev):
@@ -153,50 +177,68 @@ def _level_rule(lev):
     return out
 
 
-def general_nodes(pans):
-    """The nodes of the panels ``pans`` (general_panels) as one flat array, and the groups to sum them:
-    [(level, graded, offset, panel count, widths, row of the t^2 panel or -1)]; a graded group keeps
-    its fine rule only (quadrature.level_sums)."""
-    groups = {}
-    for p in pans:
-        groups.setdefault((p[3], p[4]), []).append(p)
-    chunks, meta, off = [], [], 0
-    for (lev, gr), members in groups.items():
+_TEMPLATES = {}
+
+
+def _template(lev, gr, sg):
+    """(nodes on [0, 1], fine weights, coarse weights) of one panel kind: level, graded (fine rule only),
+    t^2 substitution at the square-root end."""
+    key = (lev, gr, sg)
+    out = _TEMPLATES.get(key)
+    if out is None:
         X, W2, Xs, Ws2, nf, _ = _level_rule(lev)
+        x, W = (Xs, Ws2) if sg else (X, W2)
         if gr:
-            X, Xs = X[:nf], Xs[:nf]
-        lo = np.array([p[0] for p in members])
-        wd = np.array([p[1] for p in members])
-        S = np.multiply.outer(wd, X)
-        S += lo[:, None]
-        j = -1
-        for i, p in enumerate(members):
-            if p[2]:
-                j = i
-                S[i] = p[0] + p[1] * Xs
-        chunks.append(S.ravel())
-        meta.append((lev, gr, off, len(members), wd, j))
-        off += S.size
-    return np.concatenate(chunks), meta
+            x, W = x[:nf], W[:nf]
+        out = _TEMPLATES[key] = (x, W[:, 0].copy(), W[:, 1].copy())
+    return out
+
+
+def general_nodes(pans):
+    """The nodes of the panels ``pans`` (general_panels) as one flat array, and what general_sums needs:
+    (per-node group label, fine and coarse weights times the panel width, the groups (level, graded,
+    panel count)); a graded group keeps its fine rule only (quadrature.level_sums)."""
+    groups = {}
+    labels, xs, wf, wc, lo, wd, cnt = [], [], [], [], [], [], []
+    for p in pans:
+        key = (p[3], p[4])
+        gi = groups.get(key)
+        if gi is None:
+            gi = groups[key] = [len(groups), 0]
+        gi[1] += 1
+        x, f, c = _template(p[3], p[4], p[2])
+        xs.append(x)
+        wf.append(f)
+        wc.append(c)
+        lo.append(p[0])
+        wd.append(p[1])
+        cnt.append(len(x))
+        labels.append(gi[0])
+    cnt = np.array(cnt)
+    wrep = np.repeat(np.array(wd), cnt)
+    S = np.repeat(np.array(lo), cnt)
+    S += wrep * np.concatenate(xs)
+    lab = np.repeat(np.array(labels), cnt)
+    meta = (lab, np.concatenate(wf) * wrep, np.concatenate(wc) * wrep,
+            [(lev, gr, gi[1]) for (lev, gr), gi in groups.items()])
+    return S, meta
 
 
 def general_sums(f, meta):
     """(sum, error) of the integrand values f at general_nodes' nodes: per group the fine sum, its
     error the difference to the coarse rule (graded groups: the quadrature tolerance per panel)."""
+    lab, wf, wc, groups = meta
+    G = len(groups)
+    qf = np.bincount(lab, weights=f * wf, minlength=G).tolist()
+    qc = np.bincount(lab, weights=f * wc, minlength=G).tolist()
     total, err, n_graded = 0.0, 0.0, 0
     tol = 10.0 ** -(17 + 1)          # quadrature.level_sums, target_digits = 17
-    for lev, gr, off, P, wd, j in meta:
-        X, W2, Xs, Ws2, nf, factor = _level_rule(lev)
-        K = nf if gr else len(X)
-        F = f[off:off + P * K].reshape(P, K)
-        r = F @ W2[:K]
-        if j >= 0:
-            r[j] = F[j] @ Ws2[:K]
-        q, q2 = (wd @ r).tolist()
+    for g, (lev, gr, P) in enumerate(groups):
+        q = qf[g]
         total += q
         if gr:
             err += tol * P * abs(q)
             n_graded += P
         else:
-            err += max(abs(q - q2) * factor, 4 * EPS * abs(q))
+            err += max(abs(q - qc[g]) * _level_rule(lev)[5], 4 * EPS * abs(q))
     return total, err + tol * n_graded * abs(total)

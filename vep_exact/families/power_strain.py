@@ -209,13 +209,14 @@ class PowerStrain:
         variable t and refitted at ``degree``, cached: for an array of points, one gather of
         coefficients and one short Clenshaw (a few numpy operations, whatever the region).
 
-        Returns {"table": (degree + 1, pieces) array, "M": parts per series, "B2": first column of B2,
+        Returns {"table": (degree + 1, pieces) array, "monomial": the same parts in powers of u, one row
+        per part (the coefficients decay fast, so Horner loses nothing), "M": parts per series, "B2": first column of B2,
         "B1": first column of B1 (or None), "error": bound of |refit - series| relative to the largest
         |series| on each part}.  Each part interpolates the float64 series at ``K + 1`` Chebyshev points
         (K its degree: exact for a polynomial, up to rounding); M doubles (up to 256) until the first
         three dropped coefficients are at the rounding floor of the samples (2^-51 of the part's scale);
-        every dropped coefficient (that floor included), plus the largest deviation from the series at 4 (K + 1) further points,
-        gives ``error`` (about 10 ulp; tested against mpmath).
+        every dropped coefficient (that floor included), plus the largest deviation of either form from the
+        series at 4 (K + 1) further points, gives ``error`` (about 10 ulp; tested against mpmath).
         """
         key = (kind, degree)
         cache = self.__dict__.setdefault("_float_pieces", {})
@@ -227,16 +228,17 @@ class PowerStrain:
         series = [part["A_rows"], part["B2_rows"]] + (list(part["B1_rows"]) if part["B1"] is not None else [])
         M = 1
         while True:
-            cols, worst, tail = [], 0.0, 0.0
+            cols, monos, worst, tail = [], [], 0.0, 0.0
             for rows in series:
                 for j in range(M):
-                    c, head, err = _refit(rows, -1 + 2 * j / M, -1 + 2 * (j + 1) / M, degree)
+                    c, mono, head, err = _refit(rows, -1 + 2 * j / M, -1 + 2 * (j + 1) / M, degree)
                     cols.append(c)
+                    monos.append(mono)
                     worst, tail = max(worst, err), max(tail, head)
             if tail <= 2.0 ** -51 or M >= 256:  # the first dropped coefficients at the rounding floor
                 break
             M *= 2
-        out = {"table": np.array(cols).T.copy(), "M": M, "B2": M, "B1": 2 * M if len(series) > 2 else None,
+        out = {"table": np.array(cols).T.copy(), "monomial": np.array(monos), "M": M, "B2": M, "B1": 2 * M if len(series) > 2 else None,
                "error": worst}
         cache[key] = out
         return out
@@ -553,8 +555,16 @@ def _refit(rows, t0, t1, degree):
     c = np.array([2.0 / N * math.fsum(vl[i] * ang[(k * (2 * i + 1)) % (4 * N)] for i in range(N)) for k in range(N)])
     c[0] /= 2
     kept = c[:degree + 1]
+    mono = np.zeros(degree + 1)
+    conv = np.polynomial.chebyshev.cheb2poly(kept)
+    mono[:len(conv)] = conv
     dropped = float(np.abs(c[degree + 1:]).sum())
-    check = np.cos((np.arange(4 * N) + 0.25) * math.pi / (4 * N))
-    dev = max(abs(clenshaw_scalar(kept.tolist(), u) - clenshaw_scalar(rows, mid + half * u)) for u in check.tolist())
+    dev = 0.0
+    for u in np.cos((np.arange(4 * N) + 0.25) * math.pi / (4 * N)).tolist():
+        exact = clenshaw_scalar(rows, mid + half * u)
+        acc = 0.0
+        for a in mono[::-1].tolist():
+            acc = acc * u + a
+        dev = max(dev, abs(clenshaw_scalar(kept.tolist(), u) - exact), abs(acc - exact))
     scale = float(np.abs(vals).max()) or 1.0
-    return kept, float(np.abs(c[degree + 1:degree + 4]).sum()) / scale, (dropped + dev) / scale
+    return kept, mono, float(np.abs(c[degree + 1:degree + 4]).sum()) / scale, (dropped + dev) / scale
