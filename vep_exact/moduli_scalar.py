@@ -35,7 +35,7 @@ import numpy as np
 from .cache import BoundedStore
 from .chebyshev import clenshaw_scalar
 from .context import FLOAT64
-from .quadrature_scalar import _EDGES, _RULE_FACTOR, _W_REG2, _W_SING2, general_nodes, general_panels, general_sums, nodes
+from .quadrature_scalar import _EDGES, _RULE_FACTOR, _W_REG2, _W_SING2, general_nodes, general_panels, general_sums, left_nodes, nodes
 
 __all__ = ["scalar_moduli", "fast_moduli"]
 
@@ -269,6 +269,7 @@ class _PowerN(_Linear):
         self.piece_rows = self.pieces["table"].T.tolist()   # Chebyshev coefficients, one row per piece
         self.mono_rows = self.pieces["monomial"]            # the same in powers of u, one contiguous row per piece
         self.layouts = {}
+        self.rel_error = self.ps.rel_error
 
     def L_nodes(self, S):
         """(Lp, U_Y w) at the float array S (s >= -390: S* stays far above the underflow of v): f0 from the
@@ -398,11 +399,11 @@ class _PowerN(_Linear):
         return self._eval(1, sm)[0] * self.UY * self.UY
 
     def loss_error(self, g2):
-        return (4 * (self.n + 2) * EPS + self.ps.rel_error) * abs(g2)
+        return (4 * (self.n + 2) * EPS + self.rel_error) * abs(g2)
 
     def plastic_error(self, q):
         """The refitted pieces' error (relative to f0) on the plastic integral q, taken as relative."""
-        return (self.pieces["error"] + self.ps.rel_error) * abs(q)
+        return (self.pieces["error"] + self.rel_error) * abs(q)
 
 
 # ----------------------------------------------------------------------------- eq. (C) and the G' integral
@@ -476,9 +477,18 @@ def _gprime_quad_general(fam, g, sm, Lpm, Um, Sstar):
         Lr, wr, mr = fam.right_part(H)
         q, e = general_sums(np.sqrt(np.maximum(Lpm - Lr, 0.0) / g * ((Um + Lr) / g)) * wr, mr)
         if sm > -Sstar:
-            S, meta = general_nodes(general_panels(sm, Sstar, fam.n, fam.pts, half=H, right=False))
+            left = left_nodes(sm, H, fam.pts)
+            if left is None:
+                S, meta = general_nodes(general_panels(sm, Sstar, fam.n, fam.pts, half=H, right=False))
+            else:
+                S, wf, wc, factor = left
             L, w = fam.L_nodes(S)
-            q2, e2 = general_sums(np.sqrt(np.maximum(Lpm - L, 0.0) / g * ((Um + L) / g)) * w, meta)
+            f = np.sqrt(np.maximum(Lpm - L, 0.0) / g * ((Um + L) / g)) * w
+            if left is None:
+                q2, e2 = general_sums(f, meta)
+            else:
+                q2, q2c = float(f @ wf), float(f @ wc)
+                e2 = max(abs(q2 - q2c) * factor, 4 * EPS * abs(q2))
             q, e = q + q2, e + e2
     return q, e
 
@@ -488,7 +498,7 @@ def _plastic(fam, g):
     Uy, a, UY = fam.Uy, fam.a, fam.UY
     sm = _solve_sm(fam, 2 * (g - Uy))
     Um = fam.U(sm)
-    Lpm = fam.Lp(sm)
+    Lpm, dLm = fam.Lp_slope(sm)
     p = (Um + Uy) / (2 * g)
     qv = Lpm / (2 * g)
     x = 4 * math.atan2(math.sqrt(p), math.sqrt(qv))
@@ -511,7 +521,7 @@ def _plastic(fam, g):
     g2 = 2 * (fam.G2(sm) / g) / (_PI * g)
     e2 = fam.loss_error(g2)
     # the root's tolerance ds = 4 eps |s_m| (cycle_moduli._normalised_moduli)
-    slope = abs(fam.dLp_ds(sm))
+    slope = abs(dLm)
     wf = a * math.exp(sm)
     ds = 4 * EPS * abs(sm)
     hm = abs(fam.h(Um))

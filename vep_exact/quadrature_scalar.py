@@ -242,3 +242,42 @@ def general_sums(f, meta):
         else:
             err += max(abs(q - qc[g]) * _level_rule(lev)[5], 4 * EPS * abs(q))
     return total, err + tol * n_graded * abs(total)
+
+
+_LEFT = {}
+
+
+def left_nodes(sm, half, pts):
+    """The panels of general_panels(sm, ..., half=half, right=False) (graded towards the square-root end s_m,
+    level 0, one group) as (nodes, fine weights, coarse weights, rule factor) built from offsets kept per
+    panel count, or None when a complex singularity of ``pts`` comes near them (then general_panels splits)."""
+    wl = -sm - half
+    m = bisect.bisect_left(_EDGES, wl) + 1
+    if pts:
+        A, B = _ellipse_axes()
+        ed = [min(wl, t) for t in _EDGES[:m]]
+        for i in range(m - 1):
+            hw = (ed[i + 1] - ed[i]) / 2
+            c = sm + ed[i] + hw
+            for x, y in pts:
+                if ((x - c) / (hw * A)) ** 2 + (y / (hw * B)) ** 2 < 1:
+                    return None   # general_panels splits this panel
+    hit = _LEFT.get(m)
+    if hit is None:
+        X, W2, Xs, Ws2, nf, factor = _level_rule(0)
+        offs, wfs, wcs = [], [], []
+        for i in range(m - 2):
+            lo, w = _EDGES[i], _EDGES[i + 1] - _EDGES[i]
+            x, W = (Xs, Ws2) if i == 0 else (X, W2)
+            offs.append(lo + w * x)
+            wfs.append(w * W[:, 0])
+            wcs.append(w * W[:, 1])
+        cat = (lambda a: np.concatenate(a) if a else np.zeros(0))
+        hit = _LEFT[m] = (cat(offs), cat(wfs), cat(wcs), X, W2, Xs, Ws2, factor)
+    off, wf, wc, X, W2, Xs, Ws2, factor = hit
+    lo = _EDGES[m - 2]
+    w = wl - lo
+    x, W = (Xs, Ws2) if m == 2 else (X, W2)
+    S = np.concatenate([off, lo + w * x])
+    S += sm
+    return S, np.concatenate([wf, w * W[:, 0]]), np.concatenate([wc, w * W[:, 1]]), factor
