@@ -7,8 +7,9 @@ Usage (from the repository root)::
 
 Measured, each in one run of this script:
 
-* one float64 amplitude (gamma = 1.8, U_Y = 1) of every built-in family through ``moduli``: best
-  time per call, error against mp at 50 digits, and the same cycle by the scipy reference (DOP853,
+* one float64 amplitude (gamma = 1.8, U_Y = 1) of every built-in family through ``moduli``, and of
+  PowerLaw(0.2, 2.5) (gamma = 0.3, 1.8, 50) and PowerLaw(0.2, 3.5) (gamma = 1.8) with mu = 100, eta = 15:
+  the minimum time per call over many short repeats, error against mp at 50 digits, and the same cycle by the scipy reference (DOP853,
   rtol 1e-12): its time and error, and the ratios;
 * a Heaviside sweep of 10^6 log-spaced amplitudes (``--quick``: 10^5) against the raw numpy closed
   form on the same amplitudes;
@@ -52,22 +53,26 @@ def one_amplitude(quick=False):
     from vep_exact.cycle_moduli import moduli
     from vep_exact.reference import moduli_reference
 
-    fams = [Heaviside(1.0), Linear(1.0, 0.3), PowerLaw(1.0, 1), PowerLaw(1.0, 2), Sin2(1.0), PowerLaw(1.0, 2.5)]
+    cases = [(Material(1.0, 0.1, yf), 1.8) for yf in
+             (Heaviside(1.0), Linear(1.0, 0.3), PowerLaw(1.0, 1), PowerLaw(1.0, 2), Sin2(1.0), PowerLaw(1.0, 2.5))]
+    cases += [(Material(100, 15, PowerLaw(0.2, 2.5)), g) for g in (0.3, 1.8, 50.0)]
+    cases += [(Material(100, 15, PowerLaw(0.2, 3.5)), 1.8)]
     out = []
-    for yf in fams:
-        m = Material(1.0, 0.1, yf)
-        moduli(m, 1.8)
-        t = _best(lambda: moduli(m, 1.8), repeat=5, number=50 if quick else 400)
-        r = moduli(m, 1.8)
-        ref = moduli(m, "1.8", dps=50)
+    for m, g in cases:
+        yf = m.yield_function
+        moduli(m, g)
+        # the minimum over many short repeats: robust to the other jobs of a shared machine
+        t = _best(lambda: moduli(m, g), repeat=200 if quick else 1000, number=2)
+        r = moduli(m, g)
+        ref = moduli(m, repr(g), dps=50)
         err = max(abs(float(r.storage) - float(ref.storage)) / float(ref.storage),
                   abs(float(r.loss) - float(ref.loss)) / float(ref.loss))
         t0 = time.perf_counter()
-        R = moduli_reference(m, 1.8, 1.0, method="DOP853", rtol=1e-12, time_limit=60)
+        R = moduli_reference(m, g, 1.0, method="DOP853", rtol=1e-12, time_limit=60)
         t_ref = time.perf_counter() - t0
         err_ref = max(abs(R.storage - float(ref.storage)) / float(ref.storage),
                       abs(R.loss - float(ref.loss)) / float(ref.loss))
-        out.append(dict(family=repr(yf), time_us=t * 1e6, error=err, dop853_time_s=t_ref, dop853_error=err_ref,
+        out.append(dict(family=repr(yf), mu=float(m.mu), eta=float(m.eta), gamma=g, time_us=t * 1e6, error=err, dop853_time_s=t_ref, dop853_error=err_ref,
                         speedup=t_ref / t, error_ratio=err_ref / max(err, 1e-17)))
         print(out[-1], flush=True)
     return out
@@ -142,12 +147,14 @@ def section(s):
     L = ["## Speed: one amplitude, long sweeps, parallel runs, the cache", "",
          f"Measured by `python bench/bench_speed.py` ({size}; load average {s['loadavg']:.1f} at the end: "
          "the machine was shared with other jobs, so the times are indicative to a factor ~2).", "",
-         "One float64 amplitude (gamma = 1.8, U_Y = 1, `moduli(m, 1.8)`, best time per call) against the scipy "
-         "reference on the same cycle (DOP853, rtol 1e-12); errors relative to mp at 50 digits:", "",
-         "| yield function | time per call | error | DOP853 time | DOP853 error | speed-up | error ratio |",
-         "|---|---|---|---|---|---|---|"]
+         "One float64 amplitude (`moduli(m, gamma)`, the minimum time per call over many short repeats) against "
+         "the scipy reference on the same cycle (DOP853, rtol 1e-12); errors relative to mp at 50 digits:", "",
+         "| yield function | mu, eta | gamma | time per call | error | DOP853 time | DOP853 error | speed-up | "
+         "error ratio |",
+         "|---|---|---|---|---|---|---|---|---|"]
     for r in s["one_amplitude"]:
-        L.append(f"| {r['family']} | {r['time_us']:.0f} us | {r['error']:.1e} | {r['dop853_time_s'] * 1e3:.0f} ms | "
+        me = f"{r.get('mu', 1.0):g}, {r.get('eta', 0.1):g}"
+        L.append(f"| {r['family']} | {me} | {r.get('gamma', 1.8):g} | {r['time_us']:.0f} us | {r['error']:.1e} | {r['dop853_time_s'] * 1e3:.0f} ms | "
                  f"{r['dop853_error']:.1e} | {r['speedup']:.0f}x | {r['error_ratio']:.0e} |")
     h = s["heaviside_sweep"]
     L += ["", f"Heaviside sweep of {h['amplitudes']:.0e} amplitudes: `moduli` {h['moduli_s'] * 1e3:.0f} ms, the raw "

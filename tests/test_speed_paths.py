@@ -19,12 +19,14 @@ from vep_exact.moduli_scalar import scalar_moduli
 FAMILIES = [
     Heaviside(1.0), Heaviside("0.3"), Linear(1.0, 0.5), Linear(2.5, 0.0), PowerLaw(1.0, 1), PowerLaw(0.7, 2),
     Sin2(1.0), Sin2(3.0), PowerLaw(1.0, 2.5), PowerLaw(1.0, 0.5), PowerLaw(1.0, 7), PowerLaw(0.2, 13.3),
+    PowerLaw(0.2, 3.5), PowerLaw(0.2, 0.3), PowerLaw(1.0, 1.8), PowerLaw(1.0, 50),
 ]
 
 # ratios gamma/U_Y: elastic, just plastic, the knee, large amplitude, deep saturation, the float64 extremes
 RATIOS = [1e-3, 0.3, 0.5000001, 0.7, 1.0, 1.3, 1.8, 4.0, 50.0, 1e5, 1e12, 1e40, 1e250]
 # the small-ratio band of cycle_moduli (the first-order law, G'' a normal number, its integral not)
-SMALL = {1.0: [1e-150, 1e-250], 2.0: [1e-100, 1e-140], 0.5: [1e-200, 1e-300], 7.0: [1e-33, 1e-40]}
+SMALL = {1.0: [1e-150, 1e-250], 2.0: [1e-100, 1e-140], 0.5: [1e-200, 1e-300], 7.0: [1e-33, 1e-40],
+         2.5: [1e-70, 1e-120], 3.5: [1e-55, 1e-90], 0.3: [1e-240, 1e-300]}
 
 
 def _material(yf):
@@ -66,6 +68,11 @@ def test_fast_path_equals_array_path(yf, g):
 
 MP_CASES = [(yf, r * float(yf.U_Y)) for yf in FAMILIES for r in (0.7, 1.8, 50.0, 1e12)]
 MP_CASES += [(PowerLaw(1.0, 2), 1e-100), (Sin2(1.0), 1e-120), (Linear(1.0, 0.0), 1e-200), (PowerLaw(1.0, 2.5), 1e200)]
+# the general power law at U_Y = 0.2 (gamma = 0.3: both ends of the integral; 1.8: the end s_m left out, its
+# rest counted; 50: the integral truncated at an integer depth), just plastic, the small-ratio band, large amplitudes
+MP_CASES += [(PowerLaw(0.2, n), g) for n in (2.5, 3.5, 0.3, 1.3, 50.0)
+             for g in (0.2000001, 0.21, 0.3, 0.5, 1.8, 50.0, 2e4, 1e30)]
+MP_CASES += [(PowerLaw(1.0, 2.5), 1e-80), (PowerLaw(1.0, 3.5), 1e-60), (PowerLaw(1.0, 0.3), 1e-250)]
 
 
 @pytest.mark.parametrize("yf, g", MP_CASES, ids=lambda v: repr(v))
@@ -77,6 +84,29 @@ def test_fast_path_against_mpmath(yf, g):
         assert abs(val - float(exact)) <= err, (val, float(exact), err)
         # the estimate is honest but not vacuous: at most ~1000 ulp of the value
         assert err <= 1e-12 * abs(float(exact)) + 1e-300
+
+
+@pytest.mark.parametrize("n", [2.5, 3.5, 0.3, 1.3, 1.8, 50.0, 13.3])
+def test_refitted_pieces_against_mpmath(n):
+    """f0 of the refitted float64 pieces (power_strain.float_pieces), at the quadrature's points and in the root
+    solve, against phi(x) = x 2F1(1, 1/n; 1 + 1/n; x^n) at 30 digits (DLMF 15.4), within the stated error."""
+    import mpmath
+
+    from vep_exact.moduli_scalar import _cached_family
+
+    _, fam = _cached_family(PowerLaw(1.0, n))
+    s = -np.concatenate([np.logspace(-7, np.log10(380.0), 400), [math.log(2), 0.5, 1.0, 2.0]])
+    L, w = fam.L_nodes(s)
+    bound = fam.pieces["error"] + fam.rel_error + 8 * 2.0 ** -52
+    assert fam.pieces["error"] < 16 * 2.0 ** -52
+    for k, sk in enumerate(s.tolist()):
+        # x^n near 1 keeps its distance v = 1 - x^n ~ n e^s to 1 only with |s|/ln 10 more digits
+        with mpmath.workdps(30 + int(-sk / math.log(10))):
+            nn = mpmath.mpf(n)
+            x = -mpmath.expm1(mpmath.mpf(sk))
+            exact = float(x * mpmath.hyp2f1(1, 1 / nn, 1 + 1 / nn, x ** nn))
+        assert abs(L[k] / fam.UY - exact) <= bound * abs(exact), (sk, L[k] / fam.UY, exact)
+        assert abs(fam.Lp(sk) / fam.UY - exact) <= bound * abs(exact), sk
 
 
 def test_moduli_dispatches_scalars_to_the_fast_path():

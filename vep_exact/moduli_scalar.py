@@ -11,10 +11,12 @@ built-in yield function, without the array machinery that a sweep needs:
   integral G2(s_m), and the plastic part of G' by the fixed rule of :mod:`vep_exact.quadrature`
   (panels graded towards both ends, 24- and 16-node Gauss-Legendre on each, the t^2 substitution
   at the square-root end s_m), all nodes of one amplitude in one small numpy array;
-* PowerLaw, any other n: the root on floats through the Chebyshev tables of
-  :mod:`vep_exact.families.power_strain` evaluated point by point (Clenshaw on floats), the
-  quadrature by ``ctx.quad`` (graded panels towards the non-analytic end, split around the complex
-  singularities) on one row.
+* PowerLaw, any other n: Lp from the refitted degree-11 pieces of the Chebyshev tables of
+  :mod:`vep_exact.families.power_strain` (``float_pieces``, cached per n; one gather and one Horner
+  for all nodes, Horner on floats in the root solve), the panels and rules of ``ctx.quad`` (graded
+  towards the non-analytic end, split around the complex singularities,
+  :func:`vep_exact.quadrature_scalar.general_quad`), the part towards s = 0 ending at a fixed point
+  whose nodes and Lp values are kept per yield function.
 
 The error estimate is built term by term as in :func:`vep_exact.cycle_moduli.moduli` (rule
 difference, truncated tail, the root's tolerance, 32 ulp of the values), and the tests hold the
@@ -35,7 +37,7 @@ import numpy as np
 from .cache import BoundedStore
 from .chebyshev import clenshaw_scalar
 from .context import FLOAT64
-from .quadrature_scalar import _EDGES, _RULE_FACTOR, _W_REG2, _W_SING2, general_nodes, general_panels, general_sums, left_nodes, nodes
+from .quadrature_scalar import _RULE_FACTOR, _W_REG2, _W_SING2, general_nodes, general_panels, general_quad, nodes
 
 __all__ = ["scalar_moduli", "fast_moduli"]
 
@@ -435,8 +437,13 @@ def _solve_sm(fam, c):
         else:
             hi = x
         d = -a * math.exp(x) + dL
-        xn = x - f / d if -math.inf < d < 0 else (lo + hi) / 2   # R decreases: a finite d < 0, else bisect
-        if not lo < xn < hi:
+        if -math.inf < d < 0:   # R decreases: a finite d < 0, else bisect
+            xn = x - f / d
+            if abs(xn - x) <= 2 * EPS * abs(xn):
+                return xn       # converged, even where rounding puts the last step just outside the bracket
+            if not lo < xn < hi:
+                xn = (lo + hi) / 2
+        else:
             xn = (lo + hi) / 2
         if abs(xn - x) <= 2 * EPS * abs(xn) or hi - lo <= 2 * EPS * abs(lo):
             return xn
@@ -458,39 +465,7 @@ def _gprime_quad(fam, g, sm, Lpm, Um, Sstar):
     return q, max(abs(q - q2) * _RULE_FACTOR, 4 * EPS * abs(q))
 
 
-def _gprime_quad_general(fam, g, sm, Lpm, Um, Sstar):
-    """The same integral for the general power law (quadrature.quad's panels and rules, one amplitude).
-
-    The part towards s = 0 ends at a fixed point (S* itself when s_m <= -S*, an integer there; else the
-    largest panel edge below -s_m/2): its nodes, Lp and w are kept per yield function, and only the part
-    towards s_m is evaluated anew."""
-    if sm <= -Sstar:
-        H = Sstar
-    else:
-        i = bisect.bisect_right(_EDGES, -sm / 2) - 1
-        H = _EDGES[i] if i >= 1 else None
-    with np.errstate(all="ignore"):
-        if H is None:
-            S, meta = general_nodes(general_panels(sm, Sstar, fam.n, fam.pts))
-            L, w = fam.L_nodes(S)
-            return general_sums(np.sqrt(np.maximum(Lpm - L, 0.0) / g * ((Um + L) / g)) * w, meta)
-        Lr, wr, mr = fam.right_part(H)
-        q, e = general_sums(np.sqrt(np.maximum(Lpm - Lr, 0.0) / g * ((Um + Lr) / g)) * wr, mr)
-        if sm > -Sstar:
-            left = left_nodes(sm, H, fam.pts)
-            if left is None:
-                S, meta = general_nodes(general_panels(sm, Sstar, fam.n, fam.pts, half=H, right=False))
-            else:
-                S, wf, wc, factor = left
-            L, w = fam.L_nodes(S)
-            f = np.sqrt(np.maximum(Lpm - L, 0.0) / g * ((Um + L) / g)) * w
-            if left is None:
-                q2, e2 = general_sums(f, meta)
-            else:
-                q2, q2c = float(f @ wf), float(f @ wc)
-                e2 = max(abs(q2 - q2c) * factor, 4 * EPS * abs(q2))
-            q, e = q + q2, e + e2
-    return q, e
+_gprime_quad_general = general_quad
 
 
 def _plastic(fam, g):

@@ -16,7 +16,7 @@ import numpy as np
 from .context import FLOAT64
 from .quadrature import _edges
 
-__all__ = ["nodes", "general_panels", "general_nodes", "general_sums"]
+__all__ = ["nodes", "general_panels", "general_nodes", "general_sums", "left_nodes", "general_quad"]
 
 EPS = float(np.finfo(float).eps)
 
@@ -281,3 +281,39 @@ def left_nodes(sm, half, pts):
     S = np.concatenate([off, lo + w * x])
     S += sm
     return S, np.concatenate([wf, w * W[:, 0]]), np.concatenate([wc, w * W[:, 1]]), factor
+
+
+def general_quad(fam, g, sm, Lpm, Um, Sstar):
+    """(q, error of q) of q = int sqrt(D E)/gamma^2 U_Y w ds over [max(s_m, -S*), 0] for the general power law
+    (moduli_scalar._PowerN ``fam``; quadrature.quad's panels and rules, one amplitude).
+
+    The part towards s = 0 ends at a fixed point (S* itself when s_m <= -S*, an integer there; else the
+    largest panel edge below -s_m/2): its nodes, Lp and w are kept per yield function, and only the part
+    towards s_m is evaluated anew."""
+    if sm <= -Sstar:
+        H = Sstar
+    else:
+        i = bisect.bisect_right(_EDGES, -sm / 2) - 1
+        H = _EDGES[i] if i >= 1 else None
+    with np.errstate(all="ignore"):
+        if H is None:
+            S, meta = general_nodes(general_panels(sm, Sstar, fam.n, fam.pts))
+            L, w = fam.L_nodes(S)
+            return general_sums(np.sqrt(np.maximum(Lpm - L, 0.0) / g * ((Um + L) / g)) * w, meta)
+        Lr, wr, mr = fam.right_part(H)
+        q, e = general_sums(np.sqrt(np.maximum(Lpm - Lr, 0.0) / g * ((Um + Lr) / g)) * wr, mr)
+        if sm > -Sstar:
+            left = left_nodes(sm, H, fam.pts)
+            if left is None:
+                S, meta = general_nodes(general_panels(sm, Sstar, fam.n, fam.pts, half=H, right=False))
+            else:
+                S, wf, wc, factor = left
+            L, w = fam.L_nodes(S)
+            f = np.sqrt(np.maximum(Lpm - L, 0.0) / g * ((Um + L) / g)) * w
+            if left is None:
+                q2, e2 = general_sums(f, meta)
+            else:
+                q2, q2c = float(f @ wf), float(f @ wc)
+                e2 = max(abs(q2 - q2c) * factor, 4 * EPS * abs(q2))
+            q, e = q + q2, e + e2
+    return q, e
