@@ -37,7 +37,7 @@ import numpy as np
 from .cache import BoundedStore
 from .chebyshev import clenshaw_scalar
 from .context import FLOAT64
-from .quadrature_scalar import _RULE_FACTOR, _W_REG2, _W_SING2, general_nodes, general_panels, general_quad, nodes
+from .quadrature_scalar import _RULE_FACTOR, _W_REG2, _W_SING2, general_nodes, general_panels, general_quad, nodes, pieces_horner
 
 __all__ = ["scalar_moduli", "fast_moduli"]
 
@@ -273,12 +273,14 @@ class _PowerN(_Linear):
         self.layouts = {}
         self.rel_error = self.ps.rel_error
 
-    def L_nodes(self, S):
+    def L_nodes(self, S, deep=False):
         """(Lp, U_Y w) at the float array S (s >= -390: S* stays far above the underflow of v): f0 from the
         refitted pieces of power_strain.float_pieces in monomial form (one gather, one Horner of degree
         PIECE_DEGREE), z = x^n and v = 1 - z from one log (PowerStrain._evaluate_wx)."""
         ps, part, P = self.ps, self.parts[0], self.pieces
         M = P["M"]
+        if deep and self.y_edges is None:   # every s below the table's region A: B2 alone (z >= 1/2)
+            return self._L_deep(S)
         w = np.exp(S)
         x = -np.expm1(S)
         nl = np.where(S > -_LN2, np.log(x), np.log1p(-w))
@@ -296,19 +298,7 @@ class _PowerN(_Linear):
             lo, hi = e[i], e[i + 1]
             h = np.where(b1, (y - lo) / (hi - lo) * M, h)
             base = np.where(b1, P["B1"] + M * i, base)
-        j = np.floor(h)
-        np.clip(j, 0, M - 1, out=j)
-        u = h - j
-        u *= 2
-        u -= 1
-        base += j.astype(np.intp)
-        C = self.mono_rows[base]
-        K = C.shape[1]
-        ser = C[:, K - 1] * u
-        for k in range(K - 2, 0, -1):
-            ser += C[:, k]
-            ser *= u
-        ser += C[:, 0]
+        ser = pieces_horner(self.mono_rows, h, base, M)
         if self.y_edges is None:
             f = np.where(inA, x * (z * ser + self.inv_alpha), y * ps.b + ser)
         else:
@@ -336,6 +326,22 @@ class _PowerN(_Linear):
         i = min(max(bisect.bisect_right(e, y) - 1, 0), len(e) - 2)
         lo, hi = float(e[i]), float(e[i + 1])
         return clenshaw_scalar(part["B1_rows"][i], (2 * y - (lo + hi)) / (hi - lo)), w, vB
+
+    def _L_deep(self, S):
+        """L_nodes where every s < s_A (x^n >= 1/2, no B1 pieces): f0 = b y + G(v) only."""
+        P, M = self.pieces, self.pieces["M"]
+        w = np.exp(S)
+        nl = np.log1p(-w)
+        nl *= self.n
+        v = -np.expm1(nl)
+        y = -np.log(v)
+        h = v * (M / self.parts[0]["v1"])
+        ser = pieces_horner(self.mono_rows, h, P["B2"], M)
+        y *= self.ps.b
+        y += ser
+        y *= self.UY
+        w *= self.UY
+        return y, w
 
     def right_part(self, H):
         """(Lp, U_Y w, sums) at the nodes of the panels on [-H, 0] (general_panels, left=False), kept (128 H)."""

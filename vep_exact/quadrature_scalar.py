@@ -10,13 +10,14 @@ one-amplitude moduli (:mod:`vep_exact.moduli_scalar`, paper eq. ``G''integral``)
 from __future__ import annotations
 
 import bisect
+import math
 
 import numpy as np
 
 from .context import FLOAT64
 from .quadrature import _edges
 
-__all__ = ["nodes", "general_panels", "general_nodes", "general_sums", "left_nodes", "general_quad"]
+__all__ = ["nodes", "general_panels", "general_nodes", "general_sums", "left_nodes", "general_quad", "pieces_horner"]
 
 EPS = float(np.finfo(float).eps)
 
@@ -293,8 +294,12 @@ def general_quad(fam, g, sm, Lpm, Um, Sstar):
     if sm <= -Sstar:
         H = Sstar
     else:
-        i = bisect.bisect_right(_EDGES, -sm / 2) - 1
-        H = _EDGES[i] if i >= 1 else None
+        # a quarter below 30 (so that the part towards s_m stays about half of [s_m, 0]), else a panel edge
+        hs = -sm / 2
+        if hs < 30.25:
+            H = math.floor(4 * hs) / 4 if hs >= 0.25 else None
+        else:
+            H = _EDGES[bisect.bisect_right(_EDGES, hs) - 1]
     with np.errstate(all="ignore"):
         if H is None:
             S, meta = general_nodes(general_panels(sm, Sstar, fam.n, fam.pts))
@@ -308,7 +313,7 @@ def general_quad(fam, g, sm, Lpm, Um, Sstar):
                 S, meta = general_nodes(general_panels(sm, Sstar, fam.n, fam.pts, half=H, right=False))
             else:
                 S, wf, wc, factor = left
-            L, w = fam.L_nodes(S)
+            L, w = fam.L_nodes(S, deep=-H < fam.ps.s_A_f)
             f = np.sqrt(np.maximum(Lpm - L, 0.0) / g * ((Um + L) / g)) * w
             if left is None:
                 q2, e2 = general_sums(f, meta)
@@ -317,3 +322,21 @@ def general_quad(fam, g, sm, Lpm, Um, Sstar):
                 e2 = max(abs(q2 - q2c) * factor, 4 * EPS * abs(q2))
             q, e = q + q2, e + e2
     return q, e
+
+
+def pieces_horner(rows, h, base, M):
+    """An integrand's piecewise table at the nodes: the polynomial rows[base + floor(h)] (powers of u on [-1, 1],
+    u = 2 (h - floor(h)) - 1, floor(h) clipped to [0, M - 1]) at each node, by Horner (power_strain.float_pieces)."""
+    j = np.floor(h)
+    np.clip(j, 0, M - 1, out=j)
+    u = h - j
+    u *= 2
+    u -= 1
+    C = rows[j.astype(np.intp) + base]
+    K = C.shape[1]
+    ser = C[:, K - 1] * u
+    for k in range(K - 2, 0, -1):
+        ser += C[:, k]
+        ser *= u
+    ser += C[:, 0]
+    return ser
