@@ -3,9 +3,11 @@
 Several computations depend on the material only and cost far more than one evaluation:
 
 * the power-law strain tables (``vep_exact.families.power_strain``), keyed by (n, number context),
-  32 entries;
+  32 entries; each float64 table also keeps its refitted low-degree pieces (``float_pieces``);
 * the float forms of the yield functions of the one-amplitude path (``vep_exact.moduli_scalar``),
-  keyed by the yield function (family and parameters), 64 entries;
+  keyed by the yield function (family and parameters), 64 entries; the float form of a general
+  power law also keeps the nodes and Lp values of the quadrature's part towards s = 0, per end point
+  (at most 128);
 * the fitted pieces of the float64 sweep interpolant (:mod:`vep_exact.amplitude_interpolant`), keyed by
   (the yield function scaled to U_Y ~ 1, a digest of the amplitudes, their number, the rules of the
   fit), 16 entries.
