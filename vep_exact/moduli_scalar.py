@@ -11,10 +11,12 @@ built-in yield function, without the array machinery that a sweep needs:
   integral G2(s_m), and the plastic part of G' by the fixed rule of :mod:`vep_exact.quadrature`
   (panels graded towards both ends, 24- and 16-node Gauss-Legendre on each, the t^2 substitution
   at the square-root end s_m), all nodes of one amplitude in one small numpy array;
-* PowerLaw, any other n: the root on floats through the Chebyshev tables of
-  :mod:`vep_exact.families.power_strain` evaluated point by point (Clenshaw on floats), the
-  quadrature by ``ctx.quad`` (graded panels towards the non-analytic end, split around the complex
-  singularities) on one row.
+* PowerLaw, any other n: Lp from the refitted degree-11 pieces of the Chebyshev tables of
+  :mod:`vep_exact.families.power_strain` (``float_pieces``, cached per n; one gather and one Horner
+  for all nodes, Horner on floats in the root solve), the panels and rules of ``ctx.quad`` (graded
+  towards the non-analytic end, split around the complex singularities,
+  :func:`vep_exact.quadrature_scalar.general_quad`), the part towards s = 0 ending at a fixed point
+  whose nodes and Lp values are kept per yield function.
 
 The error estimate is built term by term as in :func:`vep_exact.cycle_moduli.moduli` (rule
 difference, truncated tail, the root's tolerance, 32 ulp of the values), and the tests hold the
@@ -35,7 +37,7 @@ import numpy as np
 from .cache import BoundedStore
 from .chebyshev import clenshaw_scalar
 from .context import FLOAT64
-from .quadrature_scalar import _RULE_FACTOR, _W_REG2, _W_SING2, general_panels, nodes
+from .quadrature_scalar import _RULE_FACTOR, _W_REG2, _W_SING2, general_nodes, general_panels, general_quad, nodes, pieces_horner
 
 __all__ = ["scalar_moduli", "fast_moduli"]
 
@@ -95,6 +97,9 @@ class _Linear:
 
     def h(self, U):
         return (U - self.Uy) / self.a
+
+    def Lp_slope(self, s):
+        return self.Lp(s), self.dLp_ds(s)
 
     def guess(self, c):
         a = self.a
@@ -254,6 +259,53 @@ class _PowerN(_Linear):
         self.p = self.n
         self.law = (self.n, 1.0 / UY ** self.n)
         self.parts = (self.ps._part(0), self.ps._part(1))
+        from .families.power import _power_law_singularities
+
+        pts = _power_law_singularities(self.n)
+        self.pts = list(zip(pts.real.tolist(), pts.imag.tolist()))
+        self.pieces = self.ps.float_pieces(0)
+        p = self.parts[0]
+        self.inv_alpha = 1 / p["alpha"]
+        self.log_n = math.log(self.n)
+        self.y_edges = None if p["B1"] is None else np.asarray(p["y_edges"], dtype=float)
+        self.piece_rows = self.pieces["table"].T.tolist()   # Chebyshev coefficients, one row per piece
+        self.mono_rows = self.pieces["monomial"]            # the same in powers of u, one contiguous row per piece
+        self.layouts = {}
+        self.rel_error = self.ps.rel_error
+
+    def L_nodes(self, S, deep=False):
+        """(Lp, U_Y w) at the float array S (s >= -390: S* stays far above the underflow of v): f0 from the
+        refitted pieces of power_strain.float_pieces in monomial form (one gather, one Horner of degree
+        PIECE_DEGREE), z = x^n and v = 1 - z from one log (PowerStrain._evaluate_wx)."""
+        ps, part, P = self.ps, self.parts[0], self.pieces
+        M = P["M"]
+        if deep and self.y_edges is None:   # every s below the table's region A: B2 alone (z >= 1/2)
+            return self._L_deep(S)
+        w = np.exp(S)
+        x = -np.expm1(S)
+        nl = np.where(S > -_LN2, np.log(x), np.log1p(-w))
+        nl *= self.n
+        z = np.exp(nl)
+        v = -np.expm1(nl)
+        inA = S >= ps.s_A_f
+        y = -np.log(v)
+        h = np.where(inA, z * (2 * M), v * (M / part["v1"]))      # (t + 1) M / 2 of the region's t
+        base = np.where(inA, 0, P["B2"])
+        if self.y_edges is not None:
+            e = self.y_edges
+            b1 = ~(inA | (y >= part["Y1_f"]))
+            i = np.clip(np.searchsorted(e, y, side="right") - 1, 0, len(e) - 2)
+            lo, hi = e[i], e[i + 1]
+            h = np.where(b1, (y - lo) / (hi - lo) * M, h)
+            base = np.where(b1, P["B1"] + M * i, base)
+        ser = pieces_horner(self.mono_rows, h, base, M)
+        if self.y_edges is None:
+            f = np.where(inA, x * (z * ser + self.inv_alpha), y * ps.b + ser)
+        else:
+            f = np.where(inA, x * (z * ser + self.inv_alpha), np.where(b1, ser, y * ps.b + ser))
+        f *= self.UY
+        w *= self.UY
+        return f, w
 
     def _eval(self, kind, s):
         """(f, w, v) of power_strain's table ``kind`` at one s (PowerStrain._evaluate_wx on floats)."""
@@ -275,15 +327,74 @@ class _PowerN(_Linear):
         lo, hi = float(e[i]), float(e[i + 1])
         return clenshaw_scalar(part["B1_rows"][i], (2 * y - (lo + hi)) / (hi - lo)), w, vB
 
+    def _L_deep(self, S):
+        """L_nodes where every s < s_A (x^n >= 1/2, no B1 pieces): f0 = b y + G(v) only."""
+        P, M = self.pieces, self.pieces["M"]
+        w = np.exp(S)
+        nl = np.log1p(-w)
+        nl *= self.n
+        v = -np.expm1(nl)
+        y = -np.log(v)
+        h = v * (M / self.parts[0]["v1"])
+        ser = pieces_horner(self.mono_rows, h, P["B2"], M)
+        y *= self.ps.b
+        y += ser
+        y *= self.UY
+        w *= self.UY
+        return y, w
+
+    def right_part(self, H):
+        """(Lp, U_Y w, sums) at the nodes of the panels on [-H, 0] (general_panels, left=False), kept (128 H)."""
+        hit = self.layouts.get(H)
+        if hit is None:
+            if len(self.layouts) >= 128:
+                self.layouts.clear()
+            S, meta = general_nodes(general_panels(-2 * H - 1, H, self.n, self.pts, half=H, left=False))
+            with np.errstate(all="ignore"):
+                L, w = self.L_nodes(S)
+            hit = self.layouts[H] = (L, w, meta)
+        return hit
+
+    def _eval0(self, s):
+        """(f0, w, v) at one s from the refitted pieces (the same pieces as L_nodes, so that D = Lp(s_m) - Lp(s)
+        vanishes at s_m on both)."""
+        ps, part, n, P = self.ps, self.parts[0], self.n, self.pieces
+        M = P["M"]
+        w = math.exp(s)
+        x = -math.expm1(s)
+        nl = n * (math.log(x) if s > -_LN2 else math.log1p(-w))
+        z = math.exp(nl)
+        v = -math.expm1(nl)
+        if s >= ps.s_A_f:
+            t, base, kind = 4 * z - 1, 0, 0
+        else:
+            y = -s - self.log_n if s < -700.0 else -math.log(v)
+            if y >= part["Y1_f"]:
+                t, base, kind = 2 * v / part["v1"] - 1, P["B2"], 1
+            else:
+                e = part["y_edges"]
+                i = min(max(bisect.bisect_right(e, y) - 1, 0), len(e) - 2)
+                lo, hi = float(e[i]), float(e[i + 1])
+                t, base, kind = (2 * y - (lo + hi)) / (hi - lo), P["B1"] + M * i, 2
+        u = (t + 1) * M
+        j = min(max(math.floor(u * 0.5), 0), M - 1)
+        ser = clenshaw_scalar(self.piece_rows[base + j], u - (2 * j + 1))
+        if kind == 0:
+            return x * (self.inv_alpha + z * ser), w, v
+        return (y * ps.b + ser if kind == 1 else ser), w, v
+
     def U(self, s):
         return -self.UY * math.expm1(s)
 
     def Lp(self, s):
-        return self._eval(0, s)[0] * self.UY
+        return self._eval0(s)[0] * self.UY
 
     def dLp_ds(self, s):
-        f, w, v = self._eval(0, s)
-        return -(w / v if v > 0 else 1 / self.n) * self.UY
+        return self.Lp_slope(s)[1]
+
+    def Lp_slope(self, s):
+        f, w, v = self._eval0(s)
+        return f * self.UY, -(w / v if v > 0 else 1 / self.n) * self.UY
 
     def h(self, U):
         return (U / self.UY) ** self.n
@@ -296,7 +407,11 @@ class _PowerN(_Linear):
         return self._eval(1, sm)[0] * self.UY * self.UY
 
     def loss_error(self, g2):
-        return (4 * (self.n + 2) * EPS + self.ps.rel_error) * abs(g2)
+        return (4 * (self.n + 2) * EPS + self.rel_error) * abs(g2)
+
+    def plastic_error(self, q):
+        """The refitted pieces' error (relative to f0) on the plastic integral q, taken as relative."""
+        return (self.pieces["error"] + self.rel_error) * abs(q)
 
 
 # ----------------------------------------------------------------------------- eq. (C) and the G' integral
@@ -317,17 +432,24 @@ def _solve_sm(fam, c):
             break
         lo = 2 * lo - 1
     x = s if lo < s < hi else (lo + hi) / 2
+    both = fam.Lp_slope
     for _ in range(200):
-        f = R(x)
+        L, dL = both(x)
+        f = -a * math.expm1(x) + L - c
         if f == 0:
             return x
         if f > 0:
             lo = x
         else:
             hi = x
-        d = -a * math.exp(x) + fam.dLp_ds(x)
-        xn = x - f / d if -math.inf < d < 0 else (lo + hi) / 2   # R decreases: a finite d < 0, else bisect
-        if not lo < xn < hi:
+        d = -a * math.exp(x) + dL
+        if -math.inf < d < 0:   # R decreases: a finite d < 0, else bisect
+            xn = x - f / d
+            if abs(xn - x) <= 2 * EPS * abs(xn):
+                return xn       # converged, even where rounding puts the last step just outside the bracket
+            if not lo < xn < hi:
+                xn = (lo + hi) / 2
+        else:
             xn = (lo + hi) / 2
         if abs(xn - x) <= 2 * EPS * abs(xn) or hi - lo <= 2 * EPS * abs(lo):
             return xn
@@ -349,51 +471,7 @@ def _gprime_quad(fam, g, sm, Lpm, Um, Sstar):
     return q, max(abs(q - q2) * _RULE_FACTOR, 4 * EPS * abs(q))
 
 
-def _gprime_quad_general(fam, g, sm, Lpm, Um, Sstar):
-    """The same integral for the general power law (quadrature.quad's panels and rules, one amplitude)."""
-    from .families.power import _power_law_singularities
-    from .quadrature import _rules
-
-    n = fam.n
-    pans = general_panels(sm, Sstar, n, _power_law_singularities(n))
-    groups = {}
-    for lo, w, sg, lev, gr in pans:
-        groups.setdefault((lev, gr), []).append((lo, w, sg))
-    nodes, weights, labels, meta = [], [], [], []
-    for (lev, gr), members in groups.items():
-        (xf, wf), (xc, wc) = _rules(FLOAT64, lev)
-        rules = [(xf, wf)] if gr else [(xf, wf), (xc, wc)]
-        for r, (x, wt) in enumerate(rules):
-            lab = len(meta)
-            meta.append((lev, gr, r))
-            for lo, w, sg in members:
-                if sg:
-                    nodes.append(lo + w * (x * x))
-                    weights.append(w * 2 * x * wt)
-                else:
-                    nodes.append(lo + w * x)
-                    weights.append(w * wt)
-                labels.append(np.full(len(x), lab))
-    S = np.concatenate(nodes)
-    with np.errstate(all="ignore"):
-        fv, w, z, v = fam.ps.evaluate(0, S)
-        L = fv * fam.UY
-        D, E = Lpm - L, Um + L
-        f = np.sqrt(np.maximum(D, 0.0) / g * (E / g)) * (w * fam.UY)
-    sums = np.bincount(np.concatenate(labels), weights=f * np.concatenate(weights), minlength=len(meta)).tolist()
-    total, err, n_graded = 0.0, 0.0, 0
-    tol = 10.0 ** -(17 + 1)          # quadrature.level_sums, target_digits = 17
-    for (lev, gr), members in groups.items():
-        i = meta.index((lev, gr, 0))
-        q = sums[i]
-        total += q
-        if gr:
-            err += tol * len(members) * abs(q)
-            n_graded += len(members)
-        else:
-            (xf, _), (xc, _) = _rules(FLOAT64, lev)
-            err += max(abs(q - sums[i + 1]) * 3.0 ** (-2 * (len(xf) - len(xc))), 4 * EPS * abs(q))
-    return total, err + tol * n_graded * abs(total)
+_gprime_quad_general = general_quad
 
 
 def _plastic(fam, g):
@@ -401,20 +479,30 @@ def _plastic(fam, g):
     Uy, a, UY = fam.Uy, fam.a, fam.UY
     sm = _solve_sm(fam, 2 * (g - Uy))
     Um = fam.U(sm)
-    Lpm = fam.Lp(sm)
+    Lpm, dLm = fam.Lp_slope(sm)
     p = (Um + Uy) / (2 * g)
     qv = Lpm / (2 * g)
     x = 4 * math.atan2(math.sqrt(p), math.sqrt(qv))
     g1_el = _xms(x) / (2 * _PI)
     Sstar = _SSTAR0 + 4.0 + 0.5 * math.log(max(g / UY, 1.0))
+    if -Sstar < sm < 0 and g1_el > 0:
+        # the rest of the integral below -S is at most 4 a e^(-S)/(pi gamma) (cycle_moduli._gprime_plastic):
+        # below eps/8 of G'_el <= G' from S_need on, so the end s_m deeper than that is left out (and counted)
+        S_need = math.log(32 * a / (_PI * g * g1_el * EPS))
+        if 0 < S_need < -sm:
+            Sstar = S_need
+    if sm < -Sstar and isinstance(fam, _PowerN) and sm < -math.ceil(Sstar):
+        Sstar = float(math.ceil(Sstar))   # a deeper truncation, an integer: its nodes are kept (right_part)
     quad = _gprime_quad_general if isinstance(fam, _PowerN) else _gprime_quad
     q, e_rule = quad(fam, g, sm, Lpm, Um, Sstar)
+    if quad is _gprime_quad_general:
+        e_rule += fam.plastic_error(q)
     g1 = min(g1_el + 2 * q / (_PI * g), 1.0)   # G' <= mu: the two parts' roundings may add up past it
     e1 = e_rule * 2 / (_PI * g) + (4 * a * math.exp(-Sstar) / (_PI * g) if sm < -Sstar else 0.0)
     g2 = 2 * (fam.G2(sm) / g) / (_PI * g)
     e2 = fam.loss_error(g2)
     # the root's tolerance ds = 4 eps |s_m| (cycle_moduli._normalised_moduli)
-    slope = abs(fam.dLp_ds(sm))
+    slope = abs(dLm)
     wf = a * math.exp(sm)
     ds = 4 * EPS * abs(sm)
     hm = abs(fam.h(Um))
