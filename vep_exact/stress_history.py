@@ -312,6 +312,65 @@ def _panels(a, b, lam, T2):
     return [(a + i * step, a + (i + 1) * step if i + 1 < n else b) for i in range(n)]
 
 
+def _mp_periodic_state(material, sigma0, omega, yf, ctx, bound, tol, half, end_U):
+    """(lo, hi, F(lo), F(hi)) for the mp fixed point of F(u) = U(T/2; u) + u; lo == hi when solved.
+
+    Newton from the float64 periodic state u_0: the first step with the float64 slope F'(u_0)
+    (central differences of the float64 half-period map, ~1e-8 relative), the next ones with the
+    secant slope of the last two mp values.  The float64 state is good to ~1e-14, so the first
+    step leaves ~1e-22 and the second the working precision: three mp half periods at 30
+    digits (the last one is the cycle returned), instead of a bracket refined by secant steps.
+    Solved when the next correction is below ``tol`` * bound (or stalls at the noise of F);
+    otherwise the bracket of the values found (or +-bound) for the regula falsi of the caller.
+    """
+    from .context import FLOAT64
+
+    lo, hi = -bound, bound
+    u64 = float(stress_oscillation(material, sigma0, omega).U0)
+    mu64, eta64 = material.params(FLOAT64)
+    load64 = SineStress(FLOAT64, FLOAT64.convert(sigma0) / mu64, FLOAT64.convert(omega), eta64 / mu64)
+    b64 = float(bound)
+    dl = 1e-6 * b64
+    ua, ub = max(-b64, u64 - dl), min(b64, u64 + dl)
+    Fa = float(end_U(yf.stress_oscillation_half(load64, ua, FLOAT64))) + ua
+    Fb = float(end_U(yf.stress_oscillation_half(load64, ub, FLOAT64))) + ub
+    slope = ctx.convert((Fb - Fa) / (ub - ua))
+    pts = []
+    if slope > 0:
+        u = ctx.convert(u64)
+        du_prev = None
+        for _ in range(8):
+            Fu = end_U(half(u)) + u
+            if pts:
+                up, Fp = pts[-1]
+                if u != up and Fu != Fp and (Fu - Fp) / (u - up) > 0:
+                    slope = (Fu - Fp) / (u - up)
+            pts.append((u, Fu))
+            du = Fu / slope
+            adu = ctx.fabs(du)
+            if Fu == 0 or adu <= tol * bound:
+                return u, u, Fu, Fu
+            if du_prev is not None and adu > du_prev / 4 and adu <= 1e6 * tol * bound:
+                return u, u, Fu, Fu          # stalled at the noise of F: u is as good as F allows
+            du_prev = adu
+            un = u - du
+            if not (lo < un < hi):
+                break
+            u = un
+    # fall back on a bracket: the closest values found on either side, else the whole range
+    neg = [(x, F) for x, F in pts if F <= 0]
+    pos = [(x, F) for x, F in pts if F >= 0]
+    if neg:
+        lo, Flo = max(neg, key=lambda p: p[0])
+    else:
+        Flo = end_U(half(lo)) + lo
+    if pos:
+        hi, Fhi = min(pos, key=lambda p: p[0])
+    else:
+        Fhi = end_U(half(hi)) + hi
+    return lo, hi, Flo, Fhi
+
+
 def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOscillationResult:
     """Periodic cycle under the imposed stress sigma0 sin(omega t), eta > 0.
 
@@ -373,35 +432,11 @@ def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOsc
     tol = yf.stress_oscillation_rtol(ctx)
     lo, hi = -bound, bound
     if ctx.is_mp:
-        # start from the float64 periodic state in a bracket of 1e-9 bound (the map is Lipschitz
-        # near the root): a few mp half periods instead of a bracketing from scratch
-        u64 = ctx.convert(stress_oscillation(material, sigma0, omega).U0)
-        dl = bound * ctx.mpf("1e-9")
-        lo_, hi_ = max(lo, u64 - dl), min(hi, u64 + dl)
-        Flo_, Fhi_ = end_U(half(lo_)) + lo_, end_U(half(hi_)) + hi_
-        if Flo_ <= 0 <= Fhi_:
-            lo, hi, Flo, Fhi = lo_, hi_, Flo_, Fhi_
-            # F is smooth and nearly linear on so small a bracket: secant steps converge in two or three
-            a_, Fa, b_, Fb = lo, Flo, hi, Fhi
-            for _ in range(6):
-                if Fb == Fa:
-                    break
-                c_ = b_ - Fb * (b_ - a_) / (Fb - Fa)
-                if not (lo <= c_ <= hi):
-                    break
-                Fc = end_U(half(c_)) + c_
-                a_, Fa, b_, Fb = b_, Fb, c_, Fc
-                if ctx.fabs(Fc) <= tol * bound / 8:
-                    lo = hi = c_
-                    break
-        else:
-            Flo, Fhi = end_U(half(lo)) + lo, end_U(half(hi)) + hi
+        lo, hi, Flo, Fhi = _mp_periodic_state(material, sigma0, omega, yf, ctx, bound, tol, half, end_U)
     else:
         Flo, Fhi = end_U(half(lo)) + lo, end_U(half(hi)) + hi
     side = 0
     u = lo
-    if lo == hi:
-        u = lo
     # Illinois regula falsi, not ctx.findroot: F has no derivative and every value costs a half period
     for _ in range(0 if lo == hi else 400):
         if Fhi == Flo:

@@ -38,6 +38,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from ..context import FLOAT64
 from ..errors import NoConvergence
 
 __all__ = ["collocation_tableau", "SaturationPiece"]
@@ -175,14 +176,40 @@ class SaturationPiece:
         self.tol = _TOL if not ctx.is_mp else ctx.eps * 1e3
         self._zmax = math.log(float(self.Y))
         if ctx.is_mp:
+            self._omh64 = yf.one_minus_h_near_saturation(FLOAT64)
+            self._Y64, self._lam64 = float(self.Y), float(load.lam)
+            w64, s064, sm64 = float(load.w), float(d * load.s0), float(d * load.sm)
+            self._d64s = lambda T: sm64 + s064 * np.sin(w64 * T)  # noqa: E731
+            self._A64 = np.array([[float(x) for x in row] for row in self.A])
+            from mpmath.libmp import to_fixed
+
+            Q = ctx.mp.prec + 10
+            self._Aint = ([[to_fixed(x._mpf_, Q) for x in row] for row in self.A], Q)
             obj = lambda x: np.array(x, dtype=object)  # noqa: E731
             self._w_arr, self._ds0_arr, self._dsm_arr = obj(load.w), obj(d * load.s0), obj(d * load.sm)
             self._Y_arr, self._lam_arr = obj(self.Y), obj(load.lam)
         q0 = self.Y - d * U0
         # at saturation (an abrupt h, or U_Y reached exactly) U stays there while loading: q = 0
         self._sat = not q0 > 0
+        # mp, a start at U = 0 where h is not analytic (a power law of non-integer n): U - U(t0) has
+        # powers of (t - t0)^(1/2) (u^1.5 ~ (t - t0)^1.5), so the piece is integrated in x with
+        # t = t0 + x^2, in which U is smooth (as the reference solution does for n < 2)
+        self._sub = bool(ctx.is_mp and not self._sat and U0 == 0 and not yf.h_analytic_at_zero())
         z0 = ctx.log(q0) if q0 > 0 else 0 * q0
         self._integrate(z0, t_max)
+
+    def _tmap(self, x):
+        """The time at the integration variable x: x itself, or t0 + x^2 under the substitution."""
+        if not self._sub:
+            return x
+        return x * x + self.t0
+
+    def _xmap(self, t):
+        """The integration variable at time t (the inverse of :meth:`_tmap`, t >= t0)."""
+        if not self._sub:
+            return t
+        d = t - self.t0
+        return self.ctx.sqrt(d) if d > 0 else 0 * d
 
     # -- the right-hand side: z' = -R g(q), R = (s_d - Y + q)/lambda
     def _rhs(self, T, Z):
@@ -194,7 +221,10 @@ class SaturationPiece:
             R = (sn * self._ds0_arr + self._dsm_arr - self._Y_arr + q) / self._lam_arr
             if self._sat:
                 return 0 * Z, R
-            g = self._omh(q, -(q - self._Y_arr)) / q
+            # 1 - h element by element: a family's constants (mpf) times an object array would go
+            # through mpmath's conversion attempt (a repr of the array) on every operation
+            Y, omh = self.Y, self._omh
+            g = np.array([omh(x, Y - x) / x for x in q.reshape(-1)], dtype=object).reshape(q.shape)
             return -(R * g), R
         else:
             # q <= U_Y on the branch: a diverging iterate is clipped there (and the step refused)
@@ -215,30 +245,45 @@ class SaturationPiece:
         ``K0``: a prediction of the stage derivatives (default: the derivative at the start).
         """
         ctx, A, b, c = self.ctx, self.A, self.b, self.c
-        T = t[..., None] + h[..., None] * c
+        X = t[..., None] + h[..., None] * c
+        T = X
+        Jst = None
+        if self._sub:   # t = t0 + x^2: dz/dx = 2 x dz/dt, dE = 2 x R dx
+            T = self._tmap(X)
+            Jst = X * 2
         if K0 is None:
-            K, R = self._rhs(t[..., None] + 0 * c, z[..., None] + 0 * c)
+            T0 = self._tmap(t[..., None] + 0 * c)
+            K, R = self._rhs(T0, z[..., None] + 0 * c)
+            if Jst is not None:
+                K = K * (t[..., None] * 2 + 0 * c)
         else:
             K = K0
         prev = None
         hh = h[..., None]
-        for it in range(80):
-            Z = z[..., None] + hh * np.dot(K, A.T)
-            Kn, R = self._rhs(T, Z)
-            delta = np.max(np.abs(np.asarray(ctx.to_float(hh * (Kn - K)) if ctx.is_mp else hh * (Kn - K))))
-            K = Kn
-            if not ctx.is_mp and not self._sat and not np.all(Z <= self._zmax + 1e-12):
-                return None                      # left the branch: the step is too long
-            scale = float(np.max(np.abs(ctx.to_float(Z) if ctx.is_mp else Z))) + 1.0
-            if delta <= 2 * float(self.eps) * scale:
-                break
-            if prev is not None and it > 6 and delta > 0.7 * prev:
-                if delta <= 1e3 * float(self.eps) * scale:   # stalled at rounding level
-                    break
+        if ctx.is_mp:
+            K, R = self._newton(T, z, h, K, Jst)
+            if K is None:
                 return None
-            prev = delta
+            if Jst is not None:
+                R = R * Jst          # dE/dx
         else:
-            return None
+            for it in range(80):
+                Z = z[..., None] + hh * np.dot(K, A.T)
+                Kn, R = self._rhs(T, Z)
+                delta = np.max(np.abs(hh * (Kn - K)))
+                K = Kn
+                if not self._sat and not np.all(Z <= self._zmax + 1e-12):
+                    return None                      # left the branch: the step is too long
+                scale = float(np.max(np.abs(Z))) + 1.0
+                if delta <= 2 * float(self.eps) * scale:
+                    break
+                if prev is not None and it > 6 and delta > 0.7 * prev:
+                    if delta <= 1e3 * float(self.eps) * scale:   # stalled at rounding level
+                        break
+                    return None
+                prev = delta
+            else:
+                return None
         z1 = z + h * np.dot(K, b)
         dE = h * np.dot(R, b)
         if not want_harmonics:
@@ -247,7 +292,93 @@ class SaturationPiece:
         w = self.load.w
         wT = T * (self._w_arr if ctx.is_mp else w)
         sn, cs = ctx.sin(wT), ctx.cos(wT)
+        if Jst is not None:   # dt = 2 x dx
+            sn, cs = sn * Jst, cs * Jst
         return z1, dE, (h * np.dot(sn, b), h * np.dot(cs, b), h * np.dot(Est * sn, b), h * np.dot(Est * cs, b)), K
+
+    def _f64(self, T, Z):
+        """The right-hand side -R g(q) in float64 (for the Jacobian of the mp stage equations)."""
+        if self._sat:
+            return 0 * Z
+        q = np.exp(np.clip(Z, -700.0, self._zmax))
+        R = (self._d64s(T) - self._Y64 + q) / self._lam64
+        return -R * (self._omh64(q, self._Y64 - q) / q)
+
+    def _newton(self, T, z, h, K, Jst=None):
+        """Stage derivatives K of one mp step by simplified Newton: (K, R) at convergence, (None, None) if not.
+
+        The stage equations K_i = f(T_i, z + h sum_j A_ij K_j) have the Jacobian
+        I - h diag(df/dz(T_i, Z_i)) A; it is formed once per step in float64 (central
+        differences of the float64 right-hand side at the predicted stages, ~1e-8 relative),
+        so each iteration gains ~7 digits against ~1 of the fixed-point iteration.
+        """
+        ctx, A = self.ctx, self.A
+        hh = h[..., None]
+        Af = self._A64
+        hf = np.asarray(ctx.to_float(h), dtype=float)
+        Tf = np.asarray(ctx.to_float(T), dtype=float)
+        Zf = np.asarray(ctx.to_float(z[..., None] + hh * np.dot(K, A.T)), dtype=float)
+        dz = 1e-6 * np.maximum(1.0, np.abs(Zf))
+        fz = (self._f64(Tf, Zf + dz) - self._f64(Tf, Zf - dz)) / (2 * dz)
+        if Jst is not None:
+            fz = fz * np.asarray(ctx.to_float(Jst), dtype=float)
+        s = len(self.c)
+        M = np.eye(s) - hf[..., None, None] * fz[..., :, None] * Af
+        try:
+            Minv = np.linalg.inv(M)
+        except np.linalg.LinAlgError:
+            return None, None
+        prev = None
+        eps = self.eps
+        hh_eps = hh / eps
+        # eps/h (0 on a step of length 0, where any K gives the same Z)
+        eps_h = np.array([1 / x if x else 0 * x for x in hh_eps.reshape(-1)], dtype=object).reshape(hh.shape)
+        for it in range(30):
+            Z = z[..., None] + hh * self._dotA(K)
+            F, R = self._rhs(T, Z)
+            if Jst is not None:
+                F = F * Jst
+            r = K - F
+            hr = np.asarray(ctx.to_float(hh_eps * r), dtype=float)   # h r in units of eps
+            delta = float(np.max(np.abs(hr)))
+            scale = float(np.max(np.abs(np.asarray(ctx.to_float(Z), dtype=float)))) + 1.0
+            if delta <= 2 * scale:
+                return F, R
+            if prev is not None and it > 2 and delta > 0.5 * prev:
+                if delta <= 1e3 * scale:     # stalled at rounding level
+                    return F, R
+                return None, None
+            prev = delta
+            # the correction needs the Jacobian's ~8 digits only: solved in float64, applied in mp
+            corr = np.matmul(Minv, hr[..., None])[..., 0]
+            K = K - np.array([ctx.mpf(float(x)) for x in corr.reshape(-1)], dtype=object).reshape(K.shape) * eps_h
+        return None, None
+
+    def _dotA(self, K):
+        """np.dot(K, A.T) in mp by integer fixed-point dot products (exact products, one rounding per sum).
+
+        Each row of K is scaled by its largest entry to prec + 8 bits below it; the tableau is held
+        as integers of prec + 10 bits.  Some 20 times faster than the object-array product.
+        """
+        from mpmath.libmp import from_man_exp, to_fixed
+
+        m = self.ctx.mp
+        prec, mk = m.prec, m.make_mpf
+        Aint, Q = self._Aint
+        s = len(Aint)
+        Kf = K.reshape(-1, s)
+        out = np.empty(Kf.shape, dtype=object)
+        for n, row in enumerate(Kf):
+            tups = [x._mpf_ for x in row]
+            e = max((t[2] + t[3] for t in tups if t[1]), default=None)
+            if e is None:
+                out[n, :] = [m.zero] * s
+                continue
+            P = prec + 8 - e
+            ints = [to_fixed(t, P) for t in tups]
+            sh = -(P + Q)
+            out[n, :] = [mk(from_man_exp(sum(a * k for a, k in zip(Ai, ints)), sh, prec, "n")) for Ai in Aint]
+        return out.reshape(K.shape)
 
     def _one(self, t, z, h, harm=False, K0=None):
         ctx = self.ctx
@@ -264,11 +395,15 @@ class SaturationPiece:
         return self.d * (self.load.sm + self.load.s0 * ctx.sin(self.load.w * t)) - self.Y + q
 
     def _integrate(self, z0, t_max):
+        # t, ts, t_max, h, ...: the integration variable x (the time unless substituted)
         ctx = self.ctx
-        t, z, E, S, C = self.t0, z0, 0 * z0, 0 * z0, 0 * z0
+        h = min(self.lam, t_max - self.t0) / 32
+        if self._sub:
+            h = ctx.sqrt(h)
+        t_max = self._xmap(t_max)
+        t, z, E, S, C = self._xmap(self.t0), z0, 0 * z0, 0 * z0, 0 * z0
         ts, zs, Es = [t], [z], [E]
-        span = t_max - self.t0
-        h = min(self.lam, span) / 32
+        span = t_max - t
         ended = False
         for _ in range(200000):
             if not t < t_max:
@@ -299,7 +434,7 @@ class SaturationPiece:
             Em = E + a[1]
             S = S + E * sa + Isa + Em * sb + Isb
             C = C + E * ca + Ica + Em * cb + Icb
-            if self._g_end(t1, z2) <= 0:
+            if self._g_end(self._tmap(t1), z2) <= 0:
                 # loading ends inside this step: locate R = 0 on fresh steps from the nodes t, tm,
                 # then redo the step's harmonics up to it
                 te = self._locate(t, z, tm, a[0], t1)
@@ -333,9 +468,12 @@ class SaturationPiece:
         if not ctx.is_mp:   # plain floats out of the numpy steps
             t, ts, zs, Es, S, C = float(t), [float(x) for x in ts], [float(x) for x in zs], \
                 [float(x) for x in Es], float(S), float(C)
+        self._xs = ts
+        self._xsf = np.array([float(x) for x in ts])
+        if self._sub:
+            t, ts = self._tmap(t), [self._tmap(x) for x in ts]
         self.t1, self.ended = t, ended
         self._ts, self._zs, self._Es = ts, zs, Es
-        self._tsf = np.array([float(x) for x in ts])
         self.knots = tuple(ts)
         d = self.d
         self.U1 = d * (self.Y - (0 * zs[-1] if self._sat else ctx.exp(zs[-1])))
@@ -346,12 +484,12 @@ class SaturationPiece:
         """The time in (t, t1] where d s - Y + q turns negative, to the working precision."""
         def g(x):
             if x == t:
-                return self._g_end(t, z)
+                return self._g_end(self._tmap(t), z)
             if x <= tm:
                 zx = self._one(t, z, x - t)[0]
             else:
                 zx = self._one(tm, zm, x - tm)[0]
-            return self._g_end(x, zx)
+            return self._g_end(self._tmap(x), zx)
 
         lo, hi = t, t1
         glo, ghi = g(lo), g(hi)
@@ -376,6 +514,11 @@ class SaturationPiece:
                 side = -1
             if hi - lo <= tol * (abs(hi) + abs(t1 - t)):
                 break
+            # mp: also done when the secant correction from x is below the tolerance (the
+            # one-sided regula falsi otherwise takes ~60 fresh steps at 30 digits to close the bracket)
+            if self.ctx.is_mp and ghi != glo and \
+                    abs(gx) * (hi - lo) <= tol * (abs(hi) + abs(t1 - t)) * abs(ghi - glo):
+                return x
         return hi
 
     def __call__(self, times):
@@ -384,10 +527,12 @@ class SaturationPiece:
         t = ctx.array(times)
         shape = np.shape(t)
         flat = t.reshape(-1)
+        if self._sub:
+            flat_t, flat = flat, np.array([self._xmap(x) for x in flat], dtype=object)
         tf = np.asarray(ctx.to_float(flat) if ctx.is_mp else flat, dtype=float)
-        k = np.clip(np.searchsorted(self._tsf, tf, side="right") - 1, 0, len(self._ts) - 1)
+        k = np.clip(np.searchsorted(self._xsf, tf, side="right") - 1, 0, len(self._xs) - 1)
         # a float64 image of an mp time may sit on the wrong side of a node: step back where needed
-        ts = np.array(self._ts, dtype=object if ctx.is_mp else float)
+        ts = np.array(self._xs, dtype=object if ctx.is_mp else float)
         if ctx.is_mp:
             for i in range(len(flat)):
                 while k[i] > 0 and flat[i] < ts[k[i]]:
@@ -403,6 +548,8 @@ class SaturationPiece:
         q = 0 * z if self._sat else ctx.exp(z)
         d = self.d
         U = d * (self.Y - q)
+        if self._sub:
+            flat = flat_t
         rate = d * (d * (self.load.sm + self.load.s0 * ctx.sin(self.load.w * flat)) - self.Y + q) / self.lam
         E = d * (Ea + dE)
         return U.reshape(shape), rate.reshape(shape), E.reshape(shape)
@@ -416,7 +563,7 @@ class SaturationPiece:
         if n == 1:
             return self.first_harmonic
         ctx = self.ctx
-        ts = self._ts
+        ts = self._xs      # panels in the integration variable (t = t0 + x^2 under the substitution)
         if ctx.is_mp:
             xs, ws = _legendre_nodes_mp(ctx.mp, nodes)
             xg = [(1 + x) / 2 for x in xs]
@@ -429,13 +576,14 @@ class SaturationPiece:
         for a0, b0 in zip(ts[:-1], ts[1:]):
             if not b0 > a0:
                 continue
-            m = max(1, int(math.ceil(kf * float(b0 - a0) / 3)))   # sub-panels: 3 radians of sin(n w t) each
+            m = max(1, int(math.ceil(kf * float(self._tmap(b0) - self._tmap(a0)) / 3)))   # 3 radians of sin(n w t)
             for j in range(m):
                 a = a0 + (b0 - a0) * j / m
                 b = a0 + (b0 - a0) * (j + 1) / m if j + 1 < m else b0
                 for x, w in zip(xg, wg):
-                    pts.append(a + (b - a) * x)
-                    wts.append((b - a) * w)
+                    xx = a + (b - a) * x
+                    pts.append(self._tmap(xx))
+                    wts.append((b - a) * w * (2 * xx if self._sub else 1))
         if not pts:
             return 0 * self.t0, 0 * self.t0
         tt = ctx.array(pts)
