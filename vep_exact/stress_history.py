@@ -392,7 +392,9 @@ def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOsc
     and strain rate within 7e-14 relative in float64 (mostly a few 1e-15)
     (tests/test_stress_oscillation_accuracy.py).  The periodic state is the fixed
     point U(T/2) = -U(0) of the half-period map, found by bracketed root finding
-    (in mp started from the float64 state); the first-harmonic compliances come
+    in float64 and in mp by Newton steps from the float64 state (three half
+    periods at 30 digits; every built-in family in ~2-4 s at omega lambda = 0.1,
+    sigma0 = 3 mu U_Y on a loaded 2-core machine); the first-harmonic compliances come
     from integrals of the strain against sin and cos carried by each piece
     (closed forms on the elastic pieces, quadrature components of the
     collocation on the plastic ones).

@@ -20,9 +20,13 @@ dt and the first-harmonic integrals int E sin(omega t), int E cos(omega t) are
 quadrature components of the same collocation, so they carry its order.
 
 The method is the s-stage Gauss-Legendre collocation (order 2s; s = 8 in
-float64, more in mp), its stage equations solved by fixed-point iteration (the
-problem is not stiff on the steps taken), the step size controlled by step
-doubling, every accepted step stored as its two half steps.  A value at any
+float64, more in mp), its stage equations solved by fixed-point iteration in
+float64 (the problem is not stiff on the steps taken) and by simplified Newton
+in mp (the Jacobian in float64, the tableau products in integer fixed point),
+the step size controlled by step doubling, every accepted step stored as its
+two half steps.  In mp a piece that starts at U = 0 where h is not analytic
+(a power law of non-integer n: U - U(t0) has powers of (t - t0)^(1/2)) is
+integrated in x with t = t0 + x^2, where the solution is smooth.  A value at any
 time t is a fresh collocation step from the stored node before t (never an
 interpolant across a step); the end of loading, R = 0, is located by
 bracketed secant iteration on such fresh steps.  The collocation tableau is
@@ -146,8 +150,8 @@ def collocation_tableau(ctx, s):
 def _stages(ctx):
     """Stages of the collocation in a context: 8 (order 16) in float64, dps/3 (at least 8) in mp.
 
-    At 30 digits 10 stages took 3.7 s for a half period of the linear h at omega lambda = 0.1,
-    against 5.0 s for 14 and 7.2 s for 18 (more steps against more work per step).
+    Chosen with the fixed-point stage solver (at 30 digits 10 stages took 3.7 s for a half period
+    of the linear h at omega lambda = 0.1, against 5.0 s for 14 and 7.2 s for 18).
     """
     return 8 if not ctx.is_mp else max(8, int(math.ceil(ctx.dps / 3)))
 
