@@ -49,3 +49,33 @@ def test_mp_route_at_30_digits_against_40(name, s0, w):
     for x, y in ((a.J1, b.J1), (a.J2, b.J2), (a.U0, b.U0), (a.strain_offset, b.strain_offset)):
         assert abs(M.mpf(x) - y) < M.mpf(10) ** -28 * abs(y)
 
+
+
+def test_mp_harmonics_against_gauss_panels_and_an_fft():
+    """PowerLaw n = 1.5 (pieces substituted t = t0 + x^2): the harmonics by the collocation steps
+    against Gauss-Legendre panels of the evaluated strain (1e-26) and against a float64 FFT of
+    2048 samples of the strain over a period (1e-10: the FFT of a strain with jumps in its second
+    derivative converges like N^-3)."""
+    import numpy as np
+
+    from vep_exact.families.gauss_collocation import SaturationPiece
+    from vep_exact.stress_laos import stress_harmonics
+
+    r = stress_oscillation(Material(1, 1, PowerLaw(1, "1.5")), "3", "1", dps=30)
+    M = r.ctx.mp
+    pieces = [seg.evaluate for seg in r._pieces[0] if isinstance(seg.evaluate, SaturationPiece)]
+    assert pieces and all(p._sub for p in pieces)
+    for p in pieces:
+        for n in (3, 5):
+            a, b = p.harmonic(n), p.harmonic(n, carried=False)
+            for x, y in zip(a, b):
+                assert abs(x - y) < M.mpf(10) ** -26 * (abs(y) + 1)
+    h = stress_harmonics(r, nmax=5)
+    assert h.J1_error < M.mpf(10) ** -25 and h.J2_error < M.mpf(10) ** -25
+    N = 2048
+    _, _, E = r.evaluate([M.mpf(k) * 2 * M.pi / N for k in range(N)])
+    F = np.fft.rfft(np.array([float(x) for x in E])) / N
+    for i, n in enumerate((1, 3, 5)):
+        # strain = sigma0 sum_n (J'_n sin(n t) - J''_n cos(n t)) + const
+        assert abs(-2 * F[n].imag / 3 - float(h.storage[i])) < 1e-10
+        assert abs(-2 * F[n].real / 3 - float(h.loss[i])) < 1e-10

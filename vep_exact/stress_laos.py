@@ -47,6 +47,7 @@ import numpy as np
 
 from .context import as_context
 from .errors import InvalidParameter, check_count, check_int, check_positive, MAX_POINTS
+from .families.gauss_collocation import SaturationPiece
 from .stress_history import StressOscillationResult, stress_oscillation
 
 __all__ = ["StressHarmonics", "stress_harmonics", "stress_laos_measures", "stress_lissajous",
@@ -168,7 +169,12 @@ def stress_harmonics(result_or_material, sigma0=None, omega=None, nmax=15, ctx=N
     Is = Ic = 0 * T2
     for k, seg in enumerate(segs):
         if seg.t1 > seg.t0:
-            s_, c_ = _panel_integrals(ctx, seg.evaluate, seg.t0, seg.t1, w, load)
+            if ctx.is_mp and isinstance(seg.evaluate, SaturationPiece):
+                # a collocation piece: its own stored steps, all nodes in one evaluation (not
+                # mpmath's quad, point by point: 150 s against ~2 s at 30 digits)
+                s_, c_ = seg.evaluate.harmonic(1, nodes=16, carried=False)
+            else:
+                s_, c_ = _panel_integrals(ctx, seg.evaluate, seg.t0, seg.t1, w, load)
             Is = Is + s_ + offsets[k] * load._int_sin(1, seg.t0, seg.t1)
             Ic = Ic + c_ + offsets[k] * load._int_cos(1, seg.t0, seg.t1)
     e1 = ctx.fabs(4 * (Is - c * 2 / w) / (s0c * T) - r.J1) + 16 * ctx.eps * ctx.fabs(r.J1)

@@ -243,7 +243,7 @@ class SaturationPiece:
         g = self._omh(qg, self.Y - qg) / qg
         return -R * g, R
 
-    def _step(self, t, z, h, want_harmonics=False, K0=None):
+    def _step(self, t, z, h, want_harmonics=False, K0=None, harm_n=1):
         """One collocation step from (t, z) of sizes h (arrays of one shape): (z1, dE, stage data, K) or None.
 
         ``K0``: a prediction of the stage derivatives (default: the derivative at the start).
@@ -295,6 +295,8 @@ class SaturationPiece:
         Est = hh * np.dot(R, A.T)            # E at the stages, relative to the step start
         w = self.load.w
         wT = T * (self._w_arr if ctx.is_mp else w)
+        if harm_n != 1:
+            wT = wT * harm_n
         sn, cs = ctx.sin(wT), ctx.cos(wT)
         if Jst is not None:   # dt = 2 x dx
             sn, cs = sn * Jst, cs * Jst
@@ -312,26 +314,27 @@ class SaturationPiece:
         """Stage derivatives K of one mp step by simplified Newton: (K, R) at convergence, (None, None) if not.
 
         The stage equations K_i = f(T_i, z + h sum_j A_ij K_j) have the Jacobian
-        I - h diag(df/dz(T_i, Z_i)) A; it is formed once per step in float64 (central
-        differences of the float64 right-hand side at the predicted stages, ~1e-8 relative),
-        so each iteration gains ~7 digits against ~1 of the fixed-point iteration.
+        I - h diag(df/dz(T_i, Z_i)) A; it is formed in float64 (central differences of the
+        float64 right-hand side at the current stages, ~1e-8 relative) on the first iterations
+        and while the residual is large, so each iteration gains ~7 digits against ~1 of the
+        fixed-point iteration.
         """
-        ctx, A = self.ctx, self.A
+        ctx = self.ctx
         hh = h[..., None]
         Af = self._A64
         hf = np.asarray(ctx.to_float(h), dtype=float)
         Tf = np.asarray(ctx.to_float(T), dtype=float)
-        Zf = np.asarray(ctx.to_float(z[..., None] + hh * np.dot(K, A.T)), dtype=float)
-        dz = 1e-6 * np.maximum(1.0, np.abs(Zf))
-        fz = (self._f64(Tf, Zf + dz) - self._f64(Tf, Zf - dz)) / (2 * dz)
-        if Jst is not None:
-            fz = fz * np.asarray(ctx.to_float(Jst), dtype=float)
+        Jf = None if Jst is None else np.asarray(ctx.to_float(Jst), dtype=float)
         s = len(self.c)
-        M = np.eye(s) - hf[..., None, None] * fz[..., :, None] * Af
-        try:
-            Minv = np.linalg.inv(M)
-        except np.linalg.LinAlgError:
-            return None, None
+
+        def jacobian_inverse(Z):
+            Zf = np.asarray(ctx.to_float(Z), dtype=float)
+            dz = 1e-6 * np.maximum(1.0, np.abs(Zf))
+            fz = (self._f64(Tf, Zf + dz) - self._f64(Tf, Zf - dz)) / (2 * dz)
+            if Jf is not None:
+                fz = fz * Jf
+            return np.linalg.inv(np.eye(s) - hf[..., None, None] * fz[..., :, None] * Af)
+
         prev = None
         eps = self.eps
         hh_eps = hh / eps
@@ -353,6 +356,13 @@ class SaturationPiece:
                     return F, R
                 return None, None
             prev = delta
+            if it < 3 or delta > 1e8 * scale:
+                # the Jacobian at the current stages while they are far from converged (a long
+                # evaluation step from a constant predictor); then kept
+                try:
+                    Minv = jacobian_inverse(Z)
+                except np.linalg.LinAlgError:
+                    return None, None
             # the correction needs the Jacobian's ~8 digits only: solved in float64, applied in mp
             corr = np.matmul(Minv, hr[..., None])[..., 0]
             K = K - np.array([ctx.mpf(float(x)) for x in corr.reshape(-1)], dtype=object).reshape(K.shape) * eps_h
@@ -407,6 +417,7 @@ class SaturationPiece:
         t_max = self._xmap(t_max)
         t, z, E, S, C = self._xmap(self.t0), z0, 0 * z0, 0 * z0, 0 * z0
         ts, zs, Es = [t], [z], [E]
+        Ks = []            # the stage derivatives of the step from each node to the next
         span = t_max - t
         ended = False
         for _ in range(200000):
@@ -447,6 +458,7 @@ class SaturationPiece:
                 if te > tm:
                     S, C = S + E * sa + Isa, C + E * ca + Ica
                     ts.append(tm)
+                    Ks.append(a[3])
                     zs.append(a[0])
                     Es.append(Em)
                     ta, za, Ea = tm, a[0], Em
@@ -457,12 +469,14 @@ class SaturationPiece:
                     sx, cx, Isx, Icx = r[2]
                     S, C = S + Ea * sx + Isx, C + Ea * cx + Icx
                     ts.append(te)
+                    Ks.append(r[3])
                     zs.append(r[0])
                     Es.append(Ea + r[1])
                 t = te
                 ended = True
                 break
             ts += [tm, t1]
+            Ks += [a[3], bb[3]]
             zs += [a[0], z2]
             Es += [Em, E + dE2]
             t, z, E = t1, z2, E + dE2
@@ -472,7 +486,7 @@ class SaturationPiece:
         if not ctx.is_mp:   # plain floats out of the numpy steps
             t, ts, zs, Es, S, C = float(t), [float(x) for x in ts], [float(x) for x in zs], \
                 [float(x) for x in Es], float(S), float(C)
-        self._xs = ts
+        self._xs, self._Ks = ts, Ks
         self._xsf = np.array([float(x) for x in ts])
         if self._sub:
             t, ts = self._tmap(t), [self._tmap(x) for x in ts]
@@ -545,7 +559,9 @@ class SaturationPiece:
         za = np.array(self._zs, dtype=object if ctx.is_mp else float)[k]
         Ea = np.array(self._Es, dtype=object if ctx.is_mp else float)[k]
         h = flat - ta
-        r = self._step(ta, za, h)
+        r = self._step(ta, za, h, K0=self._predict(k, h)) if ctx.is_mp else None
+        if r is None:
+            r = self._step(ta, za, h)
         if r is None:
             raise NoConvergence("stress_oscillation: evaluation step did not converge")
         z, dE = r[0], r[1]
@@ -558,16 +574,74 @@ class SaturationPiece:
         E = d * (Ea + dE)
         return U.reshape(shape), rate.reshape(shape), E.reshape(shape)
 
-    def harmonic(self, n, nodes=12):
+    def _predict(self, k, h):
+        """mp: stage derivatives of steps of sizes h from the nodes k, from the stored step of each node.
+
+        The collocation polynomial of the stored step (its derivatives at the nodes c_j) evaluated
+        in float64 at the new stages (h/H) c_i: a predictor good to ~1e-16, so that the Newton
+        solve of an evaluation step takes two or three iterations instead of six from a constant.
+        None when a node has no stored step (the end of the piece).
+        """
+        ctx, Ks, xs = self.ctx, self._Ks, self._xsf
+        if len(Ks) == 0 or np.any(k >= len(Ks)):
+            return None
+        c = np.asarray(ctx.to_float(self.c), dtype=float)
+        H = xs[k + 1] - xs[k]
+        if np.any(H <= 0):
+            return None
+        theta = np.asarray(ctx.to_float(h), dtype=float) / H
+        Y = theta[:, None] * c[None, :]                      # (n, s): the new stages in the stored step
+        s = len(c)
+        L = np.ones(Y.shape + (s,))
+        for j in range(s):
+            for m in range(s):
+                if m != j:
+                    L[..., j] *= (Y - c[m]) / (c[j] - c[m])
+        Kf = np.array([[float(x) for x in Ks[i]] for i in k])
+        P = np.einsum("nij,nj->ni", L, Kf)
+        return np.array([ctx.mpf(float(x)) for x in P.reshape(-1)], dtype=object).reshape(P.shape)
+
+    def harmonic(self, n, nodes=12, carried=True):
         """(int e sin(n w t) dt, int e cos(n w t) dt) over the piece, e the strain increment since t0.
 
-        n = 1: the integrals carried by the collocation.  Other n: Gauss-Legendre with ``nodes``
-        points on every stored half step (the values by fresh steps, as everywhere).
+        n = 1 (and ``carried``): the integrals carried by the collocation.  Otherwise, in mp and
+        ``carried``, each stored half step spanning at most 0.09 s radians of sin(n w t) redone as one
+        collocation step with the n-th harmonic quadrature.  The rest (everything in float64 or
+        when not ``carried``, an independent quadrature): Gauss-Legendre with ``nodes`` points on
+        the stored half steps (the values by fresh steps, as everywhere; in the variable x of
+        t = t0 + x^2 when the piece is substituted).
         """
-        if n == 1:
+        if n == 1 and carried:
             return self.first_harmonic
         ctx = self.ctx
         ts = self._xs      # panels in the integration variable (t = t0 + x^2 under the substitution)
+        S = C = 0 * self.t0
+        if ctx.is_mp and carried:
+            # mp: a stored half step spanning <= 0.09 s radians of sin(n w t) is integrated by its
+            # own collocation step redone with the n-th harmonic quadrature (one Newton iteration
+            # from its stored stages) instead of fresh steps at Gauss nodes.  The s-point Gauss rule
+            # errs by ~(e a/(4 s))^(2 s) on sin over 2a radians: 10^(-dps) at 2a = 0.09 s, s = dps/3
+            rest = []
+            kf = n * float(self.load.w)
+            span_max = 0.09 * len(self.c)
+            for k in range(len(self._Ks)):
+                a0, b0 = ts[k], ts[k + 1]
+                if not b0 > a0:
+                    continue
+                if kf * float(self._tmap(b0) - self._tmap(a0)) > span_max:
+                    rest.append((a0, b0))
+                    continue
+                r = self._step(ctx.array([a0]), ctx.array([self._zs[k]]), ctx.array([b0 - a0]), True,
+                               self._Ks[k][None, :], harm_n=n)
+                if r is None:
+                    rest.append((a0, b0))
+                    continue
+                sa, ca, Isa, Ica = (x[0] for x in r[2])
+                S, C = S + self._Es[k] * sa + Isa, C + self._Es[k] * ca + Ica
+            S, C = self.d * S, self.d * C
+            pairs = rest
+        else:
+            pairs = list(zip(ts[:-1], ts[1:]))
         if ctx.is_mp:
             xs, ws = _legendre_nodes_mp(ctx.mp, nodes)
             xg = [(1 + x) / 2 for x in xs]
@@ -577,7 +651,7 @@ class SaturationPiece:
             xg, wg = (xg + 1) / 2, wg / 2
         pts, wts = [], []
         kf = n * float(self.load.w)
-        for a0, b0 in zip(ts[:-1], ts[1:]):
+        for a0, b0 in pairs:
             if not b0 > a0:
                 continue
             m = max(1, int(math.ceil(kf * float(self._tmap(b0) - self._tmap(a0)) / 3)))   # 3 radians of sin(n w t)
@@ -589,10 +663,10 @@ class SaturationPiece:
                     pts.append(self._tmap(xx))
                     wts.append((b - a) * w * (2 * xx if self._sub else 1))
         if not pts:
-            return 0 * self.t0, 0 * self.t0
+            return S, C
         tt = ctx.array(pts)
         _, _, e = self(tt)
         wt = np.array(wts, dtype=object if ctx.is_mp else float)
         k = n * self.load.w
         arg = tt * (self._w_arr * n if ctx.is_mp else k)
-        return np.dot(wt, e * ctx.sin(arg)), np.dot(wt, e * ctx.cos(arg))
+        return S + np.dot(wt, e * ctx.sin(arg)), C + np.dot(wt, e * ctx.cos(arg))
