@@ -181,3 +181,31 @@ def test_ratcheting_far_above_yield_approaches_viscous_flow():
     # sigma_m - sigma0 > mu U_Y: U stays at U_Y and the mean rate is (sigma_m - mu U_Y)/eta
     r = stress_ratchet(Material(1.0, 2.0, Heaviside(1.0)), 5.0, 1.0, 1.0)
     assert float(r.ratchet_rate) == pytest.approx((5.0 - 1.0) / 2.0, rel=1e-13)
+
+
+@pytest.mark.parametrize("yf, tol", [(PowerLaw(1, 2), 1e-12), (Sin2(1.0), 1e-12), (Heaviside(1.0), 1e-10)])
+def test_ratchet_harmonics_against_an_fft_of_the_evaluated_strain(yf, tol):
+    """All orders (sigma_m breaks the half-period symmetry) against a float64 FFT of 4096 samples of
+    eps(t) - (ratchet rate) t over a period (slower for the abrupt h: its strain rate has kinks)."""
+    from vep_exact.stress_laos import ratchet_harmonics, stress_ratchet
+
+    r = stress_ratchet(Material(1.0, 1.0, yf), 0.5, 2.0, 1.0)
+    n, Js, Jl = ratchet_harmonics(r, 4)
+    N = 4096
+    t = np.arange(N) * 2 * np.pi / N
+    e = np.asarray(r.evaluate(t)[2], float) - float(r.ratchet_rate) * t
+    F = np.fft.rfft(e) / N
+    assert np.max(np.abs(Js - (-F[1:5].imag))) < tol        # sigma0 = 2: J'_n = -2 Im F_n / sigma0
+    assert np.max(np.abs(Jl - (-F[1:5].real))) < tol
+    assert abs(Js[1]) > 1e-3 or abs(Jl[1]) > 1e-3                # the even orders are there
+
+
+def test_ratchet_harmonics_without_offset_match_the_symmetric_cycle():
+    """sigma_m = 0: the ratchet state is the symmetric cycle (its odd harmonics, no even ones)."""
+    from vep_exact.stress_laos import ratchet_harmonics, stress_harmonics, stress_ratchet
+
+    m = Material(1.0, 1.0, PowerLaw(1, 2))
+    n, Js, Jl = ratchet_harmonics(stress_ratchet(m, 0.0, 3.0, 1.0), 5)
+    h = stress_harmonics(m, 3.0, 1.0, nmax=5)
+    assert np.max(np.abs(Js[0::2] - h.storage)) < 1e-12 and np.max(np.abs(Jl[0::2] - h.loss)) < 1e-12
+    assert np.max(np.abs(Js[1::2])) < 1e-12 and np.max(np.abs(Jl[1::2])) < 1e-12

@@ -52,7 +52,7 @@ from .stress_history import StressOscillationResult, stress_oscillation
 
 __all__ = ["StressHarmonics", "stress_harmonics", "stress_laos_measures", "stress_lissajous",
            "dissipated_energy", "stress_amplitude_sweep", "StressTransient", "stress_transient",
-           "plot_stress_lissajous", "StressRatchet", "stress_ratchet"]
+           "plot_stress_lissajous", "StressRatchet", "stress_ratchet", "ratchet_harmonics"]
 
 
 def _result(obj, sigma0=None, omega=None, ctx=None, dps=None) -> StressOscillationResult:
@@ -458,6 +458,59 @@ def stress_ratchet(material, sigma_mean, sigma0, omega, ctx=None, dps=None) -> S
             sw.append((seg.t0, seg.kind))
     return StressRatchet(ctx.convert(sigma_mean), ctx.convert(sigma0), ctx.convert(omega), u, dE, dE / T,
                          tuple(sw), ctx, (segs, offsets))
+
+
+def ratchet_harmonics(ratchet, nmax=8):
+    """Harmonics of the strain of the ratcheting state, every order n = 1..nmax (no half-period symmetry).
+
+    The strain less its drift, eps(t) - (ratchet rate) t, is T-periodic under sigma_m + sigma0
+    sin(omega t); written sigma0 sum_n (J'_n sin(n omega t) - J''_n cos(n omega t)) + const,
+    J'_n = 2/(sigma0 T) int_0^T eps~ sin(n omega t) dt and J''_n = -2/(sigma0 T) int_0^T eps~ cos(n omega t) dt
+    (the first-harmonic compliances of the stress-controlled LAOS analysis, Lissajous-Bowditch
+    convention as in :func:`stress_harmonics`, with even orders since sigma_m breaks the symmetry).
+    The integrals come from each piece (closed forms on elastic pieces, the collocation's own steps
+    on plastic ones) plus the closed forms of the offsets and of int_0^T t sin(k t) dt = -T/k.
+    Returns (orders, J'_n, J''_n) as arrays.
+
+    >>> from vep_exact import Material, Heaviside
+    >>> r = stress_ratchet(Material(1.0, 1.0, Heaviside(1.0)), 0.3, 0.5, 1.0)   # below yield: Kelvin-Voigt
+    >>> n, Js, Jl = ratchet_harmonics(r, nmax=2)
+    >>> [round(float(x), 12) for x in Js], [round(float(x), 12) for x in Jl]
+    ([0.5, 0.0], [0.5, 0.0])
+    """
+    nmax = check_int("nmax", nmax)
+    if nmax < 1:
+        raise InvalidParameter(f"nmax={nmax!r} must be >= 1")
+    check_count("nmax", nmax, 1001)
+    ctx = ratchet.ctx
+    segs, offsets = ratchet._segs
+    w = ratchet.omega
+    T = 2 * ctx.pi / w
+    load = _segment_load(segs)
+    Js, Jl = [], []
+    for n in range(1, nmax + 1):
+        Is = Ic = 0 * T
+        for k, seg in enumerate(segs):
+            a, b = seg.t0, seg.t1
+            if not b > a:
+                continue
+            s_, c_ = seg.evaluate.harmonic(n)
+            Is = Is + s_ + offsets[k] * load._int_sin(n, a, b)
+            Ic = Ic + c_ + offsets[k] * load._int_cos(n, a, b)
+        Is = Is + ratchet.ratchet_rate * T / (n * w)      # minus rate * int_0^T t sin(n w t) dt = -T/(n w)
+        Js.append(2 * Is / (ratchet.sigma0 * T))
+        Jl.append(-2 * Ic / (ratchet.sigma0 * T))
+    dtype = object if ctx.is_mp else float
+    return np.arange(1, nmax + 1), np.array(Js, dtype=dtype), np.array(Jl, dtype=dtype)
+
+
+def _segment_load(segs):
+    """The SineStress the segments were computed under (every piece holds it)."""
+    for seg in segs:
+        load = getattr(seg.evaluate, "load", None)
+        if load is not None:
+            return load
+    raise InvalidParameter("the ratchet state holds no segments")
 
 
 def plot_stress_lissajous(result_or_material, filename, sigma0=None, omega=None, points=512):
