@@ -466,8 +466,9 @@ def ratchet_harmonics(ratchet, nmax=8):
     The strain less its drift, eps(t) - (ratchet rate) t, is T-periodic under sigma_m + sigma0
     sin(omega t); written sigma0 sum_n (J'_n sin(n omega t) - J''_n cos(n omega t)) + const,
     J'_n = 2/(sigma0 T) int_0^T eps~ sin(n omega t) dt and J''_n = -2/(sigma0 T) int_0^T eps~ cos(n omega t) dt
-    (the first-harmonic compliances of the stress-controlled LAOS analysis, Lissajous-Bowditch
-    convention as in :func:`~vep_exact.stress_laos.stress_harmonics`, with even orders since sigma_m breaks the symmetry).
+    (the compliances of the stress-controlled LAOS analysis, convention as in
+    :func:`~vep_exact.stress_laos.stress_harmonics`, with even orders since sigma_m breaks the
+    symmetry).
     The integrals come from each piece (closed forms on elastic pieces, the collocation's own steps
     on plastic ones) plus the closed forms of the offsets and of int_0^T t sin(k t) dt = -T/k.
     Returns (orders, J'_n, J''_n) as arrays.
