@@ -30,8 +30,6 @@ MODULES = [m for page, _, _, modules in _PAGES.GROUPS if page not in _PAGES.DOCS
 #: to get examples: the public names of the LAOS under imposed stress and of the certified moduli
 #: (temporary; remove a name here when its docstring has its example)
 PENDING = {
-    "stress_laos": {"StressHarmonics", "stress_lissajous", "dissipated_energy", "stress_amplitude_sweep",
-                    "StressTransient", "stress_transient", "plot_stress_lissajous", "StressRatchet"},
     # to get an example: its one call builds every section of the document (about 30 s from a cold start)
     "derivation_doc": {"document_equations"},
 }

@@ -108,6 +108,16 @@ class StressHarmonics:
     the series measures ``J_M``, ``J_L``, ``phi_M``, ``phi_L``, ``S_J``, ``T_phi``;
     ``J1_error``, ``J2_error``: the difference between J'_1, J''_1 of the cycle and the same
     integrals by Gauss-Legendre panels of the evaluated strain (an a-posteriori estimate).
+
+    Below yield (sigma0 < mu U_Y) the material is a Kelvin-Voigt solid: J' - i J'' = 1/(mu + i eta omega)
+    = 1/(2 + i), so J' = 2/5, J'' = 1/5 (and no higher harmonics):
+
+    >>> from vep_exact import Heaviside, Material
+    >>> h = stress_harmonics(Material(2.0, 1.0, Heaviside(1.0)), 1.0, 1.0, nmax=3)
+    >>> isinstance(h, StressHarmonics), round(float(h.storage[0]), 12), round(float(h.loss[0]), 12)
+    (True, 0.4, 0.2)
+    >>> bool(abs(h.ratio[1]) < 1e-12)                                   # J3/J1
+    True
     """
 
     n: np.ndarray
@@ -219,7 +229,19 @@ def stress_laos_measures(result_or_material, sigma0=None, omega=None, ctx=None, 
 
 
 def stress_lissajous(result_or_material, sigma0=None, omega=None, points=256, ctx=None, dps=None):
-    """(times, stress, strain, strain rate) of one period at ``points`` equally spaced times (strain centred)."""
+    """(times, stress, strain, strain rate) of one period at ``points`` equally spaced times (strain centred).
+
+    Examples
+    --------
+    Below yield (sigma0 < mu U_Y) the material is a Kelvin-Voigt solid: J' - i J'' = 1/(mu + i eta omega)
+    = 1/(2 + i), so J' = 2/5, J'' = 1/5: eps = sigma0 (J' sin - J'' cos) on the cycle.
+
+    >>> import numpy as np
+    >>> from vep_exact import Heaviside, Material
+    >>> t, stress, strain, rate = stress_lissajous(Material(2.0, 1.0, Heaviside(1.0)), 1.0, 1.0, points=8)
+    >>> bool(np.allclose(strain, 0.4 * np.sin(t) - 0.2 * np.cos(t), atol=1e-14))
+    True
+    """
     r = _result(result_or_material, sigma0, omega, ctx, dps)
     points = check_int("points", points)
     if points < 2:
@@ -233,13 +255,33 @@ def stress_lissajous(result_or_material, sigma0=None, omega=None, points=256, ct
 
 
 def dissipated_energy(result_or_material, sigma0=None, omega=None, ctx=None, dps=None):
-    """W = closed-integral of sigma d eps over one cycle = pi sigma0^2 J''_1 (J/m^3 for sigma in Pa)."""
+    """W = closed-integral of sigma d eps over one cycle = pi sigma0^2 J''_1 (J/m^3 for sigma in Pa).
+
+    Examples
+    --------
+    Kelvin-Voigt below yield: the energy per cycle is pi sigma0^2 J'' = pi/5:
+
+    >>> import math
+    >>> from vep_exact import Heaviside, Material
+    >>> bool(abs(dissipated_energy(Material(2.0, 1.0, Heaviside(1.0)), 1.0, 1.0) - math.pi / 5) < 1e-14)
+    True
+    """
     r = _result(result_or_material, sigma0, omega, ctx, dps)
     return r.ctx.pi * r.sigma0 * r.sigma0 * r.J2
 
 
 def stress_amplitude_sweep(material, sigma0s, omega, ctx=None, dps=None):
-    """J', J'' (and G', G'') of the periodic cycle for each stress amplitude: a dict of arrays."""
+    """J', J'' (and G', G'') of the periodic cycle for each stress amplitude: a dict of arrays.
+
+    Examples
+    --------
+    Below yield J' and J'' do not depend on sigma0 (Kelvin-Voigt, 2/5 and 1/5):
+
+    >>> from vep_exact import Heaviside, Material
+    >>> r = stress_amplitude_sweep(Material(2.0, 1.0, Heaviside(1.0)), [0.5, 1.0], 1.0)
+    >>> [round(float(x), 12) for x in r["J1"]], [round(float(x), 12) for x in r["J2"]]
+    ([0.4, 0.4], [0.2, 0.2])
+    """
     try:
         vals = list(sigma0s)
     except TypeError:
@@ -265,6 +307,15 @@ class StressTransient:
     ``U_periodic``: U(0) of the periodic cycle; ``strain_shift``: eps(t) - eps_centred(t) at the last
     half period, the strain offset the transient leaves (it tends to a constant as the cycle is reached).
     ``evaluate(times)`` gives (U, strain rate, strain) for 0 <= t <= the last half period.
+
+    Kelvin-Voigt from rest: U(t) = 0.4 sin t - 0.2 cos t + 0.2 exp(-2 t) (mu = 2, eta = 1, omega = 1),
+    so at t = T/2 = pi, U = 0.2 (1 + exp(-2 pi)):
+
+    >>> import math
+    >>> from vep_exact import Heaviside, Material
+    >>> tr = stress_transient(Material(2.0, 1.0, Heaviside(1.0)), 1.0, 1.0, cycles=2)
+    >>> bool(abs(tr.U_half[1] - 0.2 * (1 + math.exp(-2 * math.pi))) < 1e-14)
+    True
     """
 
     t_half: np.ndarray
@@ -301,6 +352,17 @@ def stress_transient(material, sigma0, omega, cycles=5, U_start=0, ctx=None, dps
 
     Since s(t + T/2) = -s(t), the half period k is the mirror image of the half period from
     (-1)^k U(k T/2) (:meth:`~vep_exact.families.base.YieldFunction.stress_oscillation_half`).
+
+    Examples
+    --------
+    Kelvin-Voigt from rest: U(t) = 0.4 sin t - 0.2 cos t + 0.2 exp(-2 t) (mu = 2, eta = 1, omega = 1),
+    so at t = T/2 = pi, U = 0.2 (1 + exp(-2 pi)):
+
+    >>> import math
+    >>> from vep_exact import Heaviside, Material
+    >>> tr = stress_transient(Material(2.0, 1.0, Heaviside(1.0)), 1.0, 1.0, cycles=2)
+    >>> bool(abs(tr.U_half[1] - 0.2 * (1 + math.exp(-2 * math.pi))) < 1e-14)
+    True
     """
     from .stress_segments import SineStress
 
@@ -345,6 +407,13 @@ class StressRatchet:
     (the mean strain rate, (sigma_m - mu <U>)/eta); ``switches``: regime changes in [0, T).
     ``evaluate(times)``: (U, strain rate, strain) at times t >= 0 along the periodic state, the
     strain counted from t = 0 (it grows by ``strain_per_cycle`` each period).
+
+    Below yield there is no ratchet: the strain per cycle is zero.
+
+    >>> from vep_exact import Heaviside, Material
+    >>> r = stress_ratchet(Material(1.0, 1.0, Heaviside(1.0)), 0.3, 0.5, 1.0)
+    >>> isinstance(r, StressRatchet), abs(float(r.strain_per_cycle)) < 1e-14
+    (True, True)
     """
 
     sigma_mean: object
@@ -515,7 +584,17 @@ def _segment_load(segs):
 
 
 def plot_stress_lissajous(result_or_material, filename, sigma0=None, omega=None, points=512):
-    """Elastic (strain vs stress) and viscous (rate vs stress) Lissajous curves to a figure file."""
+    """Elastic (strain vs stress) and viscous (rate vs stress) Lissajous curves to a figure file.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from vep_exact import Heaviside, Material
+    >>> path = os.path.join(tempfile.mkdtemp(), "lissajous.png")
+    >>> _ = plot_stress_lissajous(Material(2.0, 1.0, Heaviside(1.0)), path, 1.0, 1.0, points=64)
+    >>> os.path.getsize(path) > 0
+    True
+    """
     from .plotting import new_figure, save_figure_file
 
     t, s, e, r = stress_lissajous(result_or_material, sigma0, omega, points)
