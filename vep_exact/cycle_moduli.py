@@ -391,6 +391,18 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto", *, U0=No
         a :class:`vep_exact.certify.CertifiedModuliResult` (Heaviside, Linear, PowerLaw n = 2, Sin2; others
         refused in one line).
 
+    executor : concurrent.futures.Executor, optional
+        Runs the sweep in fixed chunks on this executor (processes, threads, a dask ``distributed``
+        client's executor); the output is the same, digit for digit, whatever runs it
+        (:mod:`vep_exact.parallel`).
+    progress : bool, optional
+        True: the sweep runs in chunks with a progress bar on standard error (:mod:`vep_exact.progress`,
+        needs tqdm; never on standard output).  The default shows none (``vep moduli`` shows one when
+        standard error is a terminal and the work takes more than about 2 s).
+    chunk : int, optional
+        Amplitudes per chunk of the chunked sweep (default ``parallel.CHUNK_MP`` at high precision,
+        ``parallel.CHUNK_FLOAT64`` in float64).
+
     Returns
     -------
     ModuliResult
