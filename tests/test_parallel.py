@@ -89,7 +89,7 @@ def test_generic_sweep_in_order():
 
 
 def test_local_dask_cluster_gives_the_serial_digits():
-    distributed = pytest.importorskip("distributed")   # the [test] extra installs it
+    import distributed   # the [test] extra installs it: a missing one fails the test, never skips it
     m = Material(1.0, 0.1, PowerLaw("1.0", "2.5"))
     serial = moduli(m, GAMMA_MP, dps=20, executor=SerialExecutor())
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:

@@ -55,7 +55,7 @@ def test_plot_path_that_is_a_directory_is_refused_and_nothing_written_beside_it(
 
 
 def test_cycle_plot_has_a_title_with_the_parameters(tmp_path, capsys, monkeypatch):
-    pytest.importorskip("matplotlib")
+    import matplotlib  # noqa: F401  (the [test] extra installs it: missing, the test fails)
     import vep_exact.plotting as P
 
     titles = []
@@ -126,7 +126,7 @@ def test_an_interrupted_atomic_write_leaves_the_old_file_and_no_temporary(tmp_pa
 
 
 def test_ctrl_c_during_paper_exits_130_with_one_line_and_no_partial_file(tmp_path, capsys, monkeypatch):
-    pytest.importorskip("matplotlib")
+    import matplotlib  # noqa: F401  (the [test] extra installs it: missing, the test fails)
     import vep_exact.plotting as P
 
     real = P.save_figure_file
@@ -304,7 +304,7 @@ def test_moduli_csv_is_read_back_by_fit_without_columns(tmp_path, capsys):
 
 
 def test_fit_all_plot_draws_every_candidate(tmp_path, capsys, monkeypatch):
-    pytest.importorskip("matplotlib")
+    import matplotlib  # noqa: F401  (the [test] extra installs it: missing, the test fails)
     import vep_exact.fitting.plot as FP
 
     drawn = []

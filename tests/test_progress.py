@@ -14,7 +14,7 @@ from vep_exact import progress as P
 
 
 def test_forced_bar_writes_to_stderr_only(capsys):
-    pytest.importorskip("tqdm")   # the [test] extra installs it
+    import tqdm  # noqa: F401  (the [test] extra installs it: missing, the test fails)
     m = Material(1.0, 0.1, PowerLaw(1.0, 2))
     r = moduli(m, np.logspace(-1, 1, 12), dps=15, progress=True)
     out, err = capsys.readouterr()
@@ -30,7 +30,7 @@ def test_off_and_auto_when_not_a_terminal(capsys):
 
 
 def test_automatic_bar_on_a_terminal_only_after_the_delay(monkeypatch):
-    pytest.importorskip("tqdm")
+    import tqdm  # noqa: F401
     buf = io.StringIO()
     buf.isatty = lambda: True
     monkeypatch.setattr(sys, "stderr", buf)
@@ -50,7 +50,7 @@ def test_bad_progress_value_and_missing_tqdm(monkeypatch):
 
 @pytest.mark.parametrize("fmt", ["--csv", "--json", None])
 def test_cli_stdout_unchanged_by_progress(fmt):
-    pytest.importorskip("tqdm")
+    import tqdm  # noqa: F401
     cmd = [sys.executable, "-m", "vep_exact", "moduli", "--yield", "power", "--U_Y", "1", "--n", "2",
            "--gamma", "0.1:10:9:log", "--dps", "20"] + ([fmt] if fmt else [])
     plain = subprocess.run(cmd + ["--no-progress"], capture_output=True, text=True, check=True)

@@ -42,7 +42,7 @@ def test_json_records_and_mp_digits(capsys):
 
 
 def test_laos_file_and_plot(tmp_path, capsys):
-    pytest.importorskip("matplotlib")
+    import matplotlib  # noqa: F401  (the [test] extra installs it: missing, the test fails)
     out_file, png = tmp_path / "cycle.laos", tmp_path / "liss.png"
     code, _, _ = run(capsys, "--sigma0", "3", "--omega", "1", "--points", "16", "--format", "laos",
                      "--out", str(out_file), "--plot", str(png))
