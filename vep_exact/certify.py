@@ -280,23 +280,31 @@ def _smooth_root(flint, fam, g):
     lo, hi = arb(-1), arb(0)
     while F(lo) < 0:
         lo = 2 * lo
+    return _bisect_then_newton(flint, F, F, dF, lo, hi, tries=20, what="U_m")
+
+
+def _bisect_then_newton(flint, F_sign, F, dF, lo, hi, *, tries, what):
+    """A ball proven to hold the root of the decreasing F in [lo, hi] (F(lo) > 0 > F(hi)): bisection on
+    midpoints by the sign of ``F_sign`` to the working precision, then an interval Newton step
+    m - F(m)/F'(X) contained in X = [m +- r], r grown by 16 up to ``tries`` times."""
+    arb = flint.arb
     m = (lo + hi) / 2
     for _ in range(flint.ctx.prec + 40):
         m = arb(((lo + hi) / 2).mid())
-        if F(m) > 0:
+        if F_sign(m) > 0:
             lo = m
         else:
             hi = m
         if float((hi - lo).mid()) <= 2.0 ** (-flint.ctx.prec + 6) * max(1.0, abs(float(m.mid()))):
             break
     r = arb(2) ** (-flint.ctx.prec + 8) * max(1.0, abs(float(m.mid())))
-    for _ in range(20):
+    for _ in range(tries):
         X = arb(m.mid(), r)
         N = m - F(m) / dF(X)
         if X.contains(N):
             return N
         r = r * 16
-    raise NoConvergence("certify: the interval Newton step for U_m did not contract")
+    raise NoConvergence(f"certify: the interval Newton step for {what} did not contract")
 
 
 def _log1p(z, analytic):

@@ -34,7 +34,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from .certify import (_ball, _endpoint, _family, _flint, _linear_root, _next_prec, _rational, _rel_width,
+from .certify import (_ball, _bisect_then_newton, _endpoint, _family, _flint, _linear_root, _next_prec, _rational, _rel_width,
                       _smooth_root, _Smooth, enclosure_strings)
 from .errors import InvalidParameter, NoConvergence
 
@@ -326,22 +326,7 @@ class _Creep:
             lo = 2 * lo - 1
         taum = arb(tau.mid())
         Fm = lambda z: self._T(z.exp())[0] - taum                    # noqa: E731
-        for _ in range(flint.ctx.prec + 40):
-            m = arb(((lo + hi) / 2).mid())
-            if Fm(m) > 0:
-                lo = m
-            else:
-                hi = m
-            if float((hi - lo).mid()) <= 2.0 ** (-flint.ctx.prec + 6) * max(1.0, abs(float(m.mid()))):
-                break
-        r = arb(2) ** (-flint.ctx.prec + 8) * max(1.0, abs(float(m.mid())))
-        for _ in range(40):
-            X = arb(m.mid(), r)
-            N = m - F(m) / dF(X)
-            if X.contains(N):
-                return N.exp()
-            r = r * 16
-        raise NoConvergence("certify: the interval Newton step for the creep time did not contract")
+        return _bisect_then_newton(flint, Fm, F, dF, lo, hi, tries=40, what="the creep time").exp()
 
 
 def certified_creep(material, sigma_app, times, dps=30) -> CertifiedCreepResult:
