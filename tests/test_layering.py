@@ -24,7 +24,7 @@ LAYERS = [
     ("outputs",),
     ("cache",),
     ("algorithms", "quadrature", "context", "quadrature_scalar"),
-    ("chebyshev", "circular_segment", "precision", "stress_segments", "symbolic_compile", "formula"),
+    ("chebyshev", "circular_segment", "precision", "measurement", "stress_segments", "symbolic_compile", "formula"),
     ("families",),
     ("material",),
     ("progress", "parallel", "segments", "stitch", "shear", "cycle", "heaviside_sweep", "moduli_scalar", "cycle_moduli",
