@@ -227,3 +227,20 @@ def test_errors_name_the_problem():
                                                 cond))
     with pytest.raises(InvalidParameter, match="does not oscillate"):
         strain_waveform_parts(mat, Measurement("waveform", dict(good, strain=0 * t), cond))
+
+
+def test_noisy_imposed_column_accepted_up_to_the_documented_fraction():
+    rng = np.random.default_rng(3)
+    t = np.linspace(0.0, 30.0, 600)
+    mat = Material(1.0, 0.1, Linear(1.0, 0.5))
+    for sd, ok in ((0.6 * SINUSOID_RTOL, True), (1.5 * SINUSOID_RTOL, False)):
+        eps = 2.0 * np.sin(t) + rng.normal(0.0, 2.0 * sd, t.size)   # rms residual ~ sd times the amplitude 2
+        m = Measurement("waveform", {"time": t, "strain": eps, "stress": 0 * t}, {"omega": 1.0})
+        if ok:
+            d = imposed_sinusoid(m)
+            assert abs(d.amplitude - 2.0) < 5 * 2.0 * sd * math.sqrt(2 / t.size)
+            assert abs(d.rms_residual / d.amplitude - sd) < 0.1 * sd
+            strain_waveform_parts(mat, m)
+        else:
+            with pytest.raises(InvalidParameter, match="not a sinusoid"):
+                strain_waveform_parts(mat, m)
