@@ -52,8 +52,8 @@ exactly, and the amplitude and phase given as strings in ``conditions`` keep
 their digits.  In float64 the rounding of the phase omega t + phi bounds the
 accuracy (a few ulp of |omega t + phi| times gamma).  Measured against the scipy
 ODE reference integrated from rest to the periodic state (every built-in
-family, tests/test_forward_waveform.py): U within 1.2e-11 and the stress within
-2.3e-11 relative under strain control, the strain within 1.6e-10 of its range
+family, tests/test_forward_waveform.py): U within 1.2e-11 and the stress within 8e-12
+relative under strain control, the strain within 1.6e-10 of its range
 under stress control (the reference's tolerance); mp at 30 digits agrees with
 float64 to the phase rounding and with the 30-digit cycle to 1e-27.
 """
