@@ -7,7 +7,7 @@ time in s, strain absolute (not percent), stress and moduli in Pa, rates in 1/s,
 pulsations in rad/s.  Strain is the model's scalar strain, the engineering
 shear strain gamma = 2 epsilon_12 that rheometers report (see the guide,
 "Scalar strain and tensor component"); a reader that converts a tensor
-component says so in :attr:`Measurement.notes`.
+component says so in the ``notes`` of the :class:`Measurement`.
 
 ========================  ==============================  =====================================================
 protocol                  required columns                meaning
