@@ -31,7 +31,7 @@ LAYERS = [
      "certify", "certify_scenes", "asymptotes", "amplitude_interpolant",
      "creep", "stress_history", "phase", "reference"),
     ("derivation_sections", "symbolic", "symbolic_custom", "moduli_symbolic", "derivation_latex", "derivation_doc"),
-    ("formatting", "plotting", "laos", "stress_laos", "waveform", "sweepio", "fitting", "paper"),
+    ("formatting", "plotting", "laos", "stress_laos", "waveform", "sweepio", "fitting", "paper", "instruments"),
     ("cli", "cli_parallel", "commands", "__main__"),
 ]
 

@@ -33,7 +33,7 @@ GROUPS = [
     ("data", "Data: sweeps, waveforms, number formatting",
      "Reading and writing amplitude sweeps and LAOS waveforms, and the printing of numbers at "
      "full precision.",
-     ["measurement", "sweepio", "waveform", "formatting"]),
+     ["measurement", "sweepio", "waveform", "instruments", "formatting"]),
     ("reference", "The independent numerical reference",
      "An ODE integration of the model (scipy or mpmath), independent of the closed forms; the "
      "tests hold every exact result against it.",
