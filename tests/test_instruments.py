@@ -7,6 +7,7 @@ its columns compared with the library's forward solution recomputed here from th
 
 from __future__ import annotations
 
+import importlib.util
 import io
 import math
 from pathlib import Path
@@ -95,6 +96,17 @@ def test_example_files_give_back_the_material_forward_values(name, protocol, che
         assert m.source.endswith(name)
 
 
+def test_the_example_files_are_what_the_generator_writes(tmp_path):
+    spec = importlib.util.spec_from_file_location("_make_examples", EXAMPLES / "make_examples.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    mod.main(tmp_path)
+    written = sorted(p.name for p in tmp_path.iterdir())
+    assert written == sorted(p.name for p in EXAMPLES.iterdir() if p.suffix in (".csv", ".txt")) and len(written) == 13
+    for name in written:
+        assert (tmp_path / name).read_bytes() == (EXAMPLES / name).read_bytes(), name
+
+
 def test_example_recovery_startup_and_stress_waveform():
     [m] = read_measurements(EXAMPLES / "recovery.csv")
     assert m.protocol == "recovery" and set(m["stress"]) == {0.0, 30.0}
@@ -141,6 +153,15 @@ def test_trios_decimal_commas_and_rheocompass_layout_variants(tmp_path):
           "Interval data:;Point No.;Time;Shear Strain;Shear Stress\n;;[min];[1];[Pa]\n;1;0;0;5\n;2;0,5;0,1;5\n")
     m = one(rc)
     assert m.protocol == "creep" and m["time"].tolist() == [0.0, 30.0] and m["strain"].tolist() == [0.0, 0.1]
+    bare = ("Project:\tTest\nInterval and data points:\t1\t3\nInterval data:\tTime\tShear Stress\tShear Strain\n"
+            "\t[s]\t[Pa]\t[%]\n1.0\t100\t1.0\n2.0\t100\t2.0\n3.0\t100\t3.0\n")      # no point numbers
+    m = one(bare)
+    assert m.protocol == "creep" and m["strain"].tolist() == [0.01, 0.02, 0.03] and m["time"].tolist() == [1, 2, 3]
+
+
+def test_semicolon_csv_with_decimal_commas():
+    m = one("Time [s];Shear strain [%];Shear stress [Pa]\n0;0;12,5\n0,5;1,25;12,5\n")
+    assert m.protocol == "creep" and m["time"].tolist() == [0.0, 0.5] and m["strain"].tolist() == [0.0, 0.0125]
 
 
 # ----------------------------------------------------------------------------------------------- library files
@@ -345,6 +366,17 @@ RC_BAD = [
 def test_malformed_rheocompass_files(tmp_path, text, message):
     with pytest.raises(InvalidParameter, match=r"r\.csv: " + message):
         read_measurements(write(tmp_path, "r.csv", RC_HEAD + text, "utf-16"))
+
+
+def test_a_malformed_step_of_a_file_of_several_steps_is_an_error_not_a_skip(tmp_path):
+    good = "[step]\nStep name\tFlow - 1\nVariables\tShear rate\tStress\n\t1/s\tPa\nData point\t1\t2\n"
+    bad = "[step]\nStep name\tFlow - 2\nVariables\tShear rate\tStress\n\t1/s\tPa\nData point\t1\tx\n"
+    with pytest.raises(InvalidParameter, match=r"line 10: 'x' in column 'Stress' is not a number"):
+        read_measurements(write(tmp_path, "t.txt", good + bad))
+    ms = read_measurements(write(tmp_path, "t.txt", good + good.replace("Flow - 1", "Flow - 2")), "flow")
+    assert [m.notes[0] for m in ms] == ["test 'Flow - 1'", "test 'Flow - 2'"]
+    with pytest.raises(InvalidParameter, match=r"line 3: a creep data set needs the columns time, strain, stress"):
+        read_measurements(write(tmp_path, "t.txt", good + good), "creep")
 
 
 def test_unreadable_files(tmp_path):

@@ -81,8 +81,11 @@ def stress_waveform_values():
     return t, STRESS_WAVE_SIGMA0 * np.sin(OMEGA * t), np.asarray(strain, float)
 
 
+OUT = [HERE]
+
+
 def _write(name, text, encoding="utf-8"):
-    (HERE / name).write_bytes(text.replace("\n", "\r\n").encode(encoding) if encoding == "utf-16"
+    (OUT[0] / name).write_bytes(text.replace("\n", "\r\n").encode(encoding) if encoding == "utf-16"
                               else text.encode(encoding))
 
 
@@ -179,7 +182,9 @@ def plain_files():
          [note, f"omega = {f17(OMEGA)}", "control = stress"])
 
 
-def main():
+def main(out=None):
+    """Write every example file into ``out`` (default: this folder)."""
+    OUT[0] = Path(out) if out is not None else HERE
     trios_files()
     rheocompass_files()
     plain_files()

@@ -14,10 +14,10 @@ format            recognised by
 ``sweep``         the library's sweep files (header ``strain,G',G''[,omega (rad/s)]`` as written by
                   :func:`vep_exact.sweepio.write_sweep`), read by :func:`vep_exact.sweepio.read_sweep`
 ``trios``         TA Instruments TRIOS "Export to LIMS" text (``[step]`` sections,
-                  :mod:`vep_exact.instruments.trios`)
+                  ``vep_exact.instruments.trios``)
 ``rheocompass``   Anton Paar RheoCompass CSV export (``Interval data:`` blocks,
-                  :mod:`vep_exact.instruments.rheocompass`)
-``plain``         any other text table (:mod:`vep_exact.instruments.plain`)
+                  ``vep_exact.instruments.rheocompass``)
+``plain``         any other text table (``vep_exact.instruments.plain``)
 ================  ===============================================================================
 
 Plain CSV contract (what the command line promises): one header line naming
@@ -35,13 +35,23 @@ the columns, an optional units line right after it, ``#`` comments; columns
 Names are matched case-insensitively with their common aliases (``shear
 strain``, ``Strain (%)``, ``Stress (Pa)``, ``shear rate``, ``Storage
 modulus``, ``Loss modulus``, ``Angular frequency``, ``Frequency`` (Hz),
-``Oscillation strain``, ...; :mod:`vep_exact.instruments.columns`), units
+``Oscillation strain``, ...; ``vep_exact.instruments.columns``), units
 read from the header or the units line and converted to SI (percent strain,
 mPa/kPa/MPa, ms/min/h, 1/s, mrad/s, Hz -> 2 pi rad/s).  The protocol is
-given or detected (:mod:`vep_exact.instruments.table`); every Measurement's
+given or detected (``vep_exact.instruments.table``); every Measurement's
 notes say how it was decided, which columns were read in which unit, and that
 the strain is the engineering shear strain gamma (``strain_convention="tensor"``
 reads a tensor component epsilon_12 and doubles it).
+
+Why readers of its own: the package index has no light reader of these
+exports.  hermes-rheo reads TRIOS text and RheoCompass CSV but needs piblin,
+pandas, scipy, matplotlib, openpyxl and mastercurves; aprheology (Anton Paar,
+a relaxation GUI) needs pandas, statsmodels and PySimpleGUI; HPRheoPlot
+(TA Instruments, plotting) needs pandas, scikit-learn and seaborn; tadatakit
+reads the TRIOS JSON export, not the LIMS text.  The layouts followed are
+those their readers and documentation describe (listed in the module
+docstrings of ``vep_exact.instruments.trios`` and
+``vep_exact.instruments.rheocompass``); no code of theirs is used.
 
 A malformed file raises one :class:`~vep_exact.errors.InvalidParameter`
 naming the file, the line and the problem.
@@ -66,7 +76,7 @@ from ..errors import InvalidParameter
 from ..measurement import PROTOCOLS, Measurement
 from .plain import read_plain_text
 from .rheocompass import is_rheocompass, read_rheocompass_text
-from .table import Table, to_measurement
+from .table import NoProtocol, Table, to_measurement
 from .text import read_text
 from .trios import is_trios, read_trios_text
 
@@ -171,7 +181,7 @@ def _measurements(fmt, text, source, protocol, opts):
     for t in tables:
         try:
             out.append(to_measurement(t, protocol, **opts))
-        except InvalidParameter as exc:
+        except NoProtocol as exc:
             # a step that is not a test of the model (a conditioning step, a temperature ramp) is skipped
             skipped.append(f"{t.step!r} (line {t.header_line})")
             first_error = first_error or exc

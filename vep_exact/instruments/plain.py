@@ -8,7 +8,8 @@ The layout (what ``vep fit`` promises for plain files):
   (the controlled signal of an oscillation) are read;
 * the first other line is the header (it must name the columns); its
   separator (comma, else semicolon, else tab, else runs of blanks) is the
-  file's; a name may carry its unit, ``Strain (%)`` or ``Stress [kPa]``;
+  file's; a name may carry its unit, ``Strain (%)`` or ``Stress [kPa]``
+  (in a file separated by blanks, names cannot hold blanks: ``Strain(%)``);
 * a line right after the header whose fields are all non-numeric, or all
   units (``1`` for a strain included) is the units line (``s,%,kPa``,
   ``s,1,Pa``); an empty field there means the default unit;

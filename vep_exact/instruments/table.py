@@ -5,7 +5,7 @@ into :class:`Table` objects (header names, units, the cells of each data row
 with its line number, conditions such as the pulsation, the name of the
 instrument step); :func:`to_measurement` does the rest, the same for all:
 
-1. each header is matched to a quantity (:mod:`vep_exact.instruments.columns`),
+1. each header is matched to a quantity (``vep_exact.instruments.columns``),
    its unit read from the header or the units row and converted to SI;
 2. the strain is the engineering shear strain gamma (the model's scalar
    strain); ``strain_convention="tensor"`` reads it as the tensor component
@@ -43,7 +43,7 @@ from ..measurement import PROTOCOLS, Measurement
 from .columns import quantity_of, split_unit, unit_factor
 from .text import Numbers
 
-__all__ = ["Table", "to_measurement", "detect_protocol", "STEP_HINTS"]
+__all__ = ["Table", "to_measurement", "detect_protocol", "STEP_HINTS", "NoProtocol"]
 
 #: words of an instrument step name -> protocol they announce (first match wins)
 STEP_HINTS = (("amplitude sweep", "sweep"), ("strain sweep", "sweep"), ("amplitude", "sweep"),
@@ -55,6 +55,19 @@ STEP_HINTS = (("amplitude sweep", "sweep"), ("strain sweep", "sweep"), ("amplitu
 
 _TOL = 1e-2
 _QUANTITIES = ("time", "strain", "amplitude", "tensor", "stress", "rate", "Gp", "Gpp", "omega", "frequency")
+
+
+class NoProtocol(InvalidParameter):
+    """The columns of a table hold no protocol of the model (or not the one asked for).
+
+    A file of several tables skips such a table (a conditioning step, a temperature ramp) and says
+    so in the notes; any other error of a table is an error of the file.
+
+    Examples
+    --------
+    >>> issubclass(NoProtocol, InvalidParameter)
+    True
+    """
 
 
 @dataclass
@@ -198,7 +211,7 @@ def detect_protocol(present, data, order, hint=None, control=None):
         return "startup", "stress, shear rate and " + ("time" if "time" in present else "strain")
     if {"stress", "rate"} <= present:
         return "flow", "shear rate and stress"
-    raise InvalidParameter("cannot tell the protocol from the columns (need e.g. time, strain, stress; "
+    raise NoProtocol("cannot tell the protocol from the columns (need e.g. time, strain, stress; "
                            "rate, stress; or strain amplitude, G', G'')")
 
 
@@ -291,7 +304,7 @@ def to_measurement(table, protocol=None, *, strain_unit=None, frequency_unit=Non
         try:
             protocol, reason = detect_protocol(present, data, order, table.step, table.control)
         except InvalidParameter as exc:
-            raise InvalidParameter(f"{where}: {exc} (columns: {', '.join(table.names)})") from None
+            raise type(exc)(f"{where}: {exc} (columns: {', '.join(table.names)})") from None
         notes.append(f"protocol {protocol} detected: {reason}")
     else:
         notes.append(f"protocol {protocol} given by the caller")
@@ -303,7 +316,7 @@ def to_measurement(table, protocol=None, *, strain_unit=None, frequency_unit=Non
     missing = [q for q in need if q not in data]
     if missing:
         label = {"strain": "strain amplitude" if protocol == "sweep" else "strain"}
-        raise InvalidParameter(f"{where}: a {protocol} data set needs the columns {', '.join(PROTOCOLS[protocol])}; "
+        raise NoProtocol(f"{where}: a {protocol} data set needs the columns {', '.join(PROTOCOLS[protocol])}; "
                                f"the header names no {' or '.join(label.get(q, q) for q in missing)} column "
                                f"(columns: {', '.join(table.names)})")
     out = {}
@@ -350,6 +363,10 @@ def to_measurement(table, protocol=None, *, strain_unit=None, frequency_unit=Non
         if key in out:
             out[key] = 2 * out[key]
     notes.append(conv)
+    if protocol == "creep":
+        spread = max(float(np.ptp(v)) for v in _per_test(out["stress"], _tests(out["time"])))
+        if spread > 0:
+            notes.append(f"the stress varies within a test by up to {spread:.3g} Pa (taken as measured)")
     if table.step:
         notes.insert(0, f"test {table.step!r}")
     return Measurement(protocol, out, conditions, src, np.asarray(table.lines, dtype=int), tuple(notes))
