@@ -9,16 +9,16 @@ before ``Time`` before ``Run time``, as TRIOS writes all three).
 Units (case matters where the prefix does: ``mPa`` is a millipascal and
 ``MPa`` a megapascal; ``mpa`` is refused as ambiguous):
 
-==============  =================================================================
-quantity        units read (factor to SI)
-==============  =================================================================
-strain          none, ``1``, ``-``, ``abs``, ``mm/mm`` (1); ``%`` (0.01)
-stress, G', G'' ``Pa``, ``mPa``, ``kPa``, ``MPa``, ``GPa``, ``hPa``
-time            ``s``, ``ms``, ``us``/``µs``, ``min``, ``h``
-rate            ``1/s``, ``s^-1``, ``/s``, ``1/min``, ``1/ms``
-omega           ``rad/s`` (default), ``mrad/s``, ``rad/min``, ``Hz``/``mHz``/``kHz`` (2 pi per cycle)
-frequency       ``Hz`` (default), ``mHz``, ``kHz``, ``1/s``; ``rad/s``, ``mrad/s``
-==============  =================================================================
+================  =================================================================
+quantity          units read (factor to SI)
+================  =================================================================
+strain            none, ``1``, ``-``, ``abs``, ``mm/mm`` (1); ``%`` (0.01)
+stress, G', G''   ``Pa``, ``mPa``, ``kPa``, ``MPa``, ``GPa``, ``hPa``
+time              ``s``, ``ms``, ``us``/``µs``, ``min``, ``h``
+rate              ``1/s``, ``s^-1``, ``/s``, ``1/min``, ``1/ms``
+omega             ``rad/s`` (default), ``mrad/s``, ``rad/min``, ``Hz``/``mHz``/``kHz`` (2 pi per cycle)
+frequency         ``Hz`` (default), ``mHz``, ``kHz``, ``1/s``; ``rad/s``, ``mrad/s``
+================  =================================================================
 """
 
 from __future__ import annotations
