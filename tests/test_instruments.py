@@ -250,6 +250,8 @@ def test_detection_of_each_protocol_and_its_reason():
     assert one("rate,stress\n1,2\n").protocol == "flow"
     m = one("time,stress,rate\n0,1,0.5\n1,2,0.5\n")
     assert m.protocol == "startup" and m.notes[0] == "protocol startup detected: stress, shear rate and time"
+    m = one("time,stress,rate\n0,1,0.5\n1,2,1\n2,3,2\n")
+    assert m.protocol == "flow" and "the rate changes within a test" in m.notes[0]
     m = one("strain,stress,rate\n0,1,0.5\n1,2,0.5\n")
     assert m.protocol == "startup" and m["time"].tolist() == [0.0, 2.0]
     assert "start-up time computed as strain / rate" in m.notes

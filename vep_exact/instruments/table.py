@@ -28,8 +28,8 @@ Protocol detection, in this order (``tol`` = 1 % of the largest value):
   (tests split where time decreases) is ``creep``; otherwise, with a shear
   rate constant within each test, ``startup``; a stress changing on at most a
   quarter of the rows, ``recovery``; with a rate, ``flow``; else ``recovery``;
-* time (or strain), stress, rate: ``startup`` (from a strain column, time =
-  strain / rate); rate and stress: ``flow``.
+* time (or strain), stress and a rate constant within each test: ``startup``
+  (from a strain column, time = strain / rate); rate and stress: ``flow``.
 """
 
 from __future__ import annotations
@@ -208,7 +208,11 @@ def detect_protocol(present, data, order, hint=None, control=None):
                                 f"within a test ({changes} changes, {nt})")
         return "flow", "shear rate and stress; neither the stress nor the rate is constant within a test"
     if {"stress", "rate"} <= present and present & {"time", "strain"}:
-        return "startup", "stress, shear rate and " + ("time" if "time" in present else "strain")
+        by = "time" if "time" in present else "strain"
+        starts = _tests(data["time"]) if by == "time" else [0]
+        if _constant(data["rate"], starts):
+            return "startup", f"stress, shear rate and {by}"
+        return "flow", f"shear rate and stress; the rate changes within a test (the {by} column is not used)"
     if {"stress", "rate"} <= present:
         return "flow", "shear rate and stress"
     raise NoProtocol("cannot tell the protocol from the columns (need e.g. time, strain, stress; "
@@ -281,7 +285,7 @@ def to_measurement(table, protocol=None, *, strain_unit=None, frequency_unit=Non
             strain_col = cols[q]
             break
     numbers = Numbers(src, table.delimiter)
-    data, how = {}, []
+    data, how = {}, {}
     wanted = {"time": cols.get("time"), "strain": strain_col, "stress": cols.get("stress"), "rate": cols.get("rate"),
               "Gp": cols.get("Gp"), "Gpp": cols.get("Gpp"), "omega": cols.get("omega", cols.get("frequency"))}
     for q, j in wanted.items():
@@ -295,9 +299,10 @@ def to_measurement(table, protocol=None, *, strain_unit=None, frequency_unit=Non
             override = 2 * np.pi if frequency_unit == "Hz" else 1.0
         data[q], f = _column(table, j, uq, units[j], numbers, override)
         unit = units[j] or ("Hz" if uq == "frequency" else "")
-        how.append(f"{table.names[j]!r}" + (f" [{unit}]" if unit else "") + f" as {q}"
-                   + (f" (x {f:.12g})" if f != 1 else "") + (" (unit given by the caller)" if override is not None
-                                                              else ""))
+        label = "gamma (strain amplitude)" if q == "strain" and sweep_like else q
+        how[q] = (f"{table.names[j]!r}" + (f" [{unit}]" if unit else "") + f" as {label}"
+                  + (f" (x {f:.12g})" if f != 1 else "")
+                  + (" (unit given by the caller)" if override is not None else ""))
     present = set(data)
     order = {q: wanted[q] for q in data}
     if protocol is None:
@@ -350,11 +355,12 @@ def to_measurement(table, protocol=None, *, strain_unit=None, frequency_unit=Non
         if "omega" not in conditions:
             raise InvalidParameter(f"{src}: a {protocol} needs its pulsation: a '# omega = ...' comment, an "
                                    f"angular frequency column or omega=...")
-    used = {wanted[q] for q in data if q in need or (q == "omega" and protocol != "flow")}
+    used = {wanted[q] for q in data if q in need or (q == "omega" and protocol in ("sweep", "waveform", "stress_waveform")
+                                                      and omega is None)}
     ignored = [n for j, n in enumerate(table.names) if j not in used and n.strip()]
     if ignored:
         notes.append("columns not used: " + ", ".join(repr(n) for n in ignored))
-    notes.append("read " + "; ".join(how))
+    notes.append("read " + "; ".join(how[q] for q in data if wanted[q] in used))
     conv = ("the strain column is the tensor component epsilon_12, doubled to gamma = 2 epsilon_12"
             if strain_convention == "tensor" else
             "strain read as the engineering shear strain gamma (the model's scalar strain, = 2 epsilon_12)")
