@@ -184,6 +184,8 @@ def test_library_laos_sweep_and_waveform_files_are_read_by_their_readers(tmp_pat
     assert m.protocol == "sweep" and m["gamma"].tolist() == [0.01, 0.1] and m["omega"].tolist() == [2.0, 2.0]
     with pytest.raises(InvalidParameter, match=r"s\.csv: a sweep file holds a sweep data set, not creep"):
         read_measurements(p, "creep")
+    [m] = read_measurements_text("strain,G',G''\n1,kPa,kPa\n0.01,1,2\n", omega=1.0)   # a units line: a plain table
+    assert m["Gp"].tolist() == [1000.0] and m["Gpp"].tolist() == [2000.0]
 
 
 # ----------------------------------------------------------------------------------------------- units

@@ -11,8 +11,9 @@ format            recognised by
                   :func:`vep_exact.waveform.read_laos`
 ``waveform_csv``  the library's waveform CSV (``# omega=`` comments, header ``t,strain,stress``),
                   read by :func:`vep_exact.waveform.read_waveform_csv`
-``sweep``         the library's sweep files (header ``strain,G',G''[,omega (rad/s)]`` as written by
-                  :func:`vep_exact.sweepio.write_sweep`), read by :func:`vep_exact.sweepio.read_sweep`
+``sweep``         the library's sweep files (header ``strain,G',G''[,omega (rad/s)]`` and no units
+                  line, as written by :func:`vep_exact.sweepio.write_sweep`), read by
+                  :func:`vep_exact.sweepio.read_sweep`
 ``trios``         TA Instruments TRIOS "Export to LIMS" text (``[step]`` sections,
                   ``vep_exact.instruments.trios``)
 ``rheocompass``   Anton Paar RheoCompass CSV export (``Interval data:`` blocks,
@@ -77,7 +78,7 @@ from ..measurement import PROTOCOLS, Measurement
 from .plain import read_plain_text
 from .rheocompass import is_rheocompass, read_rheocompass_text
 from .table import NoProtocol, Table, to_measurement
-from .text import read_text
+from .text import is_number, read_text
 from .trios import is_trios, read_trios_text
 
 __all__ = ["FORMATS", "read_measurements", "read_measurements_text", "detect_format", "Table"]
@@ -105,8 +106,8 @@ def detect_format(text):
     data = [ln for ln in body if not ln.startswith("#")]
     if data and data[0] == "t,strain,stress" and any(ln.startswith("# omega=") for ln in body):
         return "waveform_csv"
-    if data and _SWEEP_HEADER.match(data[0]):
-        return "sweep"
+    if len(data) > 1 and _SWEEP_HEADER.match(data[0]) and all(is_number(f) for f in data[1].split(",")):
+        return "sweep"                # as write_sweep writes it: no units line (a plain table may carry one)
     if is_trios(text):
         return "trios"
     if is_rheocompass(text):
