@@ -281,7 +281,7 @@ def test_a_given_protocol_is_checked_against_the_columns():
         one("# c\ntime,strain,torque\n0,0,1\n", "creep")
     with pytest.raises(InvalidParameter, match="no strain amplitude or Gpp column"):
         one("Gp,omega\n1,2\n", "sweep")
-    m = one("time,strain,stress\n0,0,5\n1,0.1,6\n", "creep")
+    m = one("time,strain,stress,rate\n0,0,5,n.a.\n1,0.1,6,\n", "creep")    # a column not asked for is not read
     assert m.protocol == "creep" and m.notes[0] == "protocol creep given by the caller"
     with pytest.raises(InvalidParameter, match="protocol='creeps' must be one of"):
         one("rate,stress\n1,2\n", "creeps")

@@ -288,6 +288,10 @@ def to_measurement(table, protocol=None, *, strain_unit=None, frequency_unit=Non
     data, how = {}, {}
     wanted = {"time": cols.get("time"), "strain": strain_col, "stress": cols.get("stress"), "rate": cols.get("rate"),
               "Gp": cols.get("Gp"), "Gpp": cols.get("Gpp"), "omega": cols.get("omega", cols.get("frequency"))}
+    if protocol is not None:          # a given protocol: only its columns are read (others may hold anything)
+        keep = set(PROTOCOLS[protocol]) | {"omega"} | ({"strain", "Gp", "Gpp"} if protocol == "sweep" else set())
+        keep |= {"strain"} if protocol == "startup" else set()
+        wanted = {q: j for q, j in wanted.items() if q in keep}
     for q, j in wanted.items():
         if j is None:
             continue
