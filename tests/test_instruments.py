@@ -383,6 +383,22 @@ def test_a_malformed_step_of_a_file_of_several_steps_is_an_error_not_a_skip(tmp_
         read_measurements(write(tmp_path, "t.txt", good + good), "creep")
 
 
+def test_encodings_windows_1252_and_utf16_without_byte_order_mark(tmp_path):
+    text = ("[step]\nStep name\tFlow - 1\nVariables\tShear rate\tStress\tTemperature\n\t1/s\tPa\t°C\n"
+            "Data point\t1\t2\t25\n")
+    for encoding in ("cp1252", "utf-16-le", "utf-8"):
+        [m] = read_measurements(write(tmp_path, f"t_{encoding}.txt", text, encoding))
+        assert m.protocol == "flow" and m["stress"].tolist() == [2.0]
+        assert "columns not used: 'Temperature'" in m.notes
+
+
+def test_bad_options():
+    for kw, msg in (({"strain_unit": "%"}, "strain_unit='%' must be"), ({"frequency_unit": "kHz"}, "frequency_unit="),
+                    ({"strain_convention": "half"}, "strain_convention='half'")):
+        with pytest.raises(InvalidParameter, match=msg):
+            one("rate,stress\n1,2\n", **kw)
+
+
 def test_unreadable_files(tmp_path):
     with pytest.raises(InvalidParameter, match="no such file"):
         read_measurements(tmp_path / "missing.csv")
