@@ -29,6 +29,10 @@ One module per step:
 :mod:`.covariance`  covariance by the delta method, stderr, AIC and BIC
 :mod:`.fit`         :func:`fit_sweep`, :class:`FitResult`, :func:`compare_yield_functions`
 :mod:`.plot`        :func:`plot_fit`
+:mod:`.protocols`   one forward model per protocol, through the unit material
+:mod:`.joint_problem` residuals and Jacobian of several data sets sharing one material
+:mod:`.starts`      crude starting values from each protocol's data
+:mod:`.joint`       :func:`fit_measurements`, :class:`ProtocolFit`
 ==================  =============================================================
 
 The solve uses scipy.optimize.least_squares directly, not lmfit.  lmfit's
@@ -46,6 +50,7 @@ from __future__ import annotations
 
 from .asymptotic import HEAVISIDE_COEFFICIENT, PRINTED_COEFFICIENT, asymptotic_coefficient
 from .fit import FitResult, compare_yield_functions, fit_sweep
+from .joint import ProtocolFit, fit_measurements
 from .model import model_moduli
 from .parameters import YIELD_PARAMETERS, make_yield_function
 from .plot import plot_fit
@@ -64,4 +69,6 @@ __all__ = [
     "model_moduli",
     "plot_fit",
     "YIELD_PARAMETERS",
+    "fit_measurements",
+    "ProtocolFit",
 ]

@@ -28,7 +28,8 @@ class Uncertainty:
         self.at_bound, self.aic, self.bic = at_bound, aic, bic
 
 
-def _at_bound(free, z, lo, hi):
+def at_bound(free, z, lo, hi):
+    """The free parameters whose internal coordinate sits on a bound."""
     return tuple(k for k, v, a, b in zip(free, z, lo, hi) if (np.isfinite(a) and abs(v - a) < 1e-9 * max(1, abs(a)))
                  or (np.isfinite(b) and abs(v - b) < 1e-9 * max(1, abs(b))))
 
@@ -42,6 +43,12 @@ def _natural_covariance(J, s2, p, free, coords):
         cov_int = np.linalg.inv(JTJ) * s2
     except np.linalg.LinAlgError:
         cov_int = np.full((k_free, k_free), np.inf)
+    return natural_covariance(cov_int, p, free, coords)
+
+
+def natural_covariance(cov_int, p, free, coords):
+    """The covariance of the internal coordinates mapped to natural units: T cov_int T^T (delta method)."""
+    k_free = len(free)
     T = np.diag([coords[k].derivative(p, k) for k in free])
     for i, k in enumerate(free):
         ref = coords[k].relative_to
@@ -60,11 +67,11 @@ def uncertainty(problem, z, J, p, r, W, names):
     if N <= k_free:
         raise InvalidParameter(f"{N} residuals with non-zero weight: too few for {k_free} free parameters")
     s2 = rss / (N - k_free)
-    at_bound = _at_bound(free, z, problem.lo, problem.hi)
+    at_bound_ = at_bound(free, z, problem.lo, problem.hi)
     cov = _natural_covariance(J, s2, p, free, problem.coords) if k_free else np.zeros((0, 0))
     stderr = {k: 0.0 for k in names}
     for i, k in enumerate(free):
         v = cov[i, i]
         stderr[k] = float(math.sqrt(v)) if np.isfinite(v) and v >= 0 else math.inf
     logterm = N * math.log(rss / N) if rss > 0 else -math.inf
-    return Uncertainty(rss, cov, stderr, at_bound, logterm + 2 * k_free, logterm + k_free * math.log(N))
+    return Uncertainty(rss, cov, stderr, at_bound_, logterm + 2 * k_free, logterm + k_free * math.log(N))

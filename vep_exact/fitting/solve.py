@@ -50,6 +50,8 @@ class Problem:
         self.m = len(sweep)
         self.lo = np.array([coords[k].lo for k in free], dtype=float)
         self.hi = np.array([coords[k].hi for k in free], dtype=float)
+        #: index ranges of resid: the G' rows, then the G'' rows (resid ravels the (2, m) array by rows)
+        self.blocks = [(0, self.m), (self.m, 2 * self.m)]
         self.failed_points = []
         self._cache = {}
 
