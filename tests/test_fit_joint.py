@@ -166,10 +166,11 @@ def _mp_jacobian(pb, kind, measurements, z, h=mpmath.mpf("1e-10")):
 
 def _small(family):
     # quadrature families (general n, sin^2) are the slow ones at 30 digits: one creep stress, fewer rows
+    # (their recovery columns are those of the creep segments, checked through the linear family)
     light = family in ("power_n", "sin2")
-    return [MAKERS["creep"](family, stresses=(30.0,) if light else (15.0, 30.0), n=4),
-            MAKERS["recovery"](family, tests=((20.0, 0.2),), n=3),
-            MAKERS["startup"](family, n=4), MAKERS["sweep"](family, n=3 if light else 4), MAKERS["flow"](family, n=6)]
+    return ([MAKERS["creep"](family, stresses=(30.0,) if light else (15.0, 30.0), n=4)]
+            + ([] if light else [MAKERS["recovery"](family, tests=((20.0, 0.2),), n=3)])
+            + [MAKERS["startup"](family, n=4), MAKERS["sweep"](family, n=2 if light else 4), MAKERS["flow"](family, n=6)])
 
 
 @pytest.mark.parametrize("family,offset", [("linear", 1.3), ("linear", 0.8), ("power_n", 1.2), ("sin2", 0.9)])

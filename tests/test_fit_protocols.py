@@ -191,3 +191,13 @@ def test_the_sweep_problem_of_fit_sweep_has_its_two_blocks():
 def test_bad_input_is_one_clear_invalid_parameter(call, match):
     with pytest.raises(InvalidParameter, match=match):
         call()
+
+
+def test_an_mp_context_evaluates_the_forward_models_at_its_digits():
+    from vep_exact.context import mp
+
+    meas = [MAKERS["startup"]("linear", n=6), MAKERS["creep"]("linear", n=6)]
+    f64 = fit_measurements(meas, "linear", start=truth("linear"))
+    f20 = fit_measurements(meas, "linear", start=truth("linear"), ctx=mp(20), max_nfev=5)
+    assert f20.params == pytest.approx(truth("linear"), rel=1e-9)
+    assert f20.params == pytest.approx(f64.params, rel=1e-9)

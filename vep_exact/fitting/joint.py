@@ -193,6 +193,18 @@ def _solve(pb, z0, user_start, max_nfev):
             best = sol
     if best is None:
         raise NoConvergence(f"the fit failed from every start: {failures[0]}")
+    for i, k in enumerate(pb.free):
+        # a parameter ending on a bound (n) is solved once more from its retry value, as fit_sweep does
+        again = pb.coords[k].retry(pb.p0[k])
+        if again is None or k in user_start or not (best.x[i] <= pb.lo[i] + 1e-6 or best.x[i] >= pb.hi[i] - 1e-6):
+            continue
+        zs = best.x.copy()
+        zs[i] = again
+        sol = least_squares(pb.resid, zs, jac=pb.jac, bounds=(pb.lo, pb.hi), method="trf", x_scale=1.0,
+                            max_nfev=max_nfev, xtol=1e-15, ftol=1e-15, gtol=1e-15)
+        nfev += int(sol.nfev)
+        if sol.cost < best.cost:
+            best = sol
     message = str(best.message)
     if failures:
         message += f" ({len(failures)} of {len(starts)} starts failed: {failures[0]})"

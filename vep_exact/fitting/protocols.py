@@ -186,7 +186,6 @@ class _Creep(ProtocolModel):
             r = creep(um, s / (mu * UY), self.t[idx] * a, ctx=ctx)
             strain[idx] = UY * np.asarray(r.strain, dtype=float)
             rate[idx] = UY * a * np.asarray(r.strain_rate, dtype=float)
-        self.rate = rate
         return [strain], {"eta": [-(self.t / eta) * rate]}
 
 
