@@ -117,11 +117,11 @@ def test_a_flow_curve_gives_the_yield_stress_and_eta_and_says_the_rest_is_not_id
     assert f.stderr["mu"] == np.inf and np.isfinite(f.stderr["eta"])
 
 
-def test_the_default_start_is_enough_for_a_heaviside_creep_and_a_sweep():
-    f = fit_measurements([MAKERS["creep"]("heaviside")], "heaviside")
-    assert f.params == pytest.approx(TRUE, rel=1e-8), f.message
-    f = fit_measurements([MAKERS["sweep"]("heaviside")], "heaviside")
-    assert f.params == pytest.approx(TRUE, rel=1e-8), f.message
+@pytest.mark.parametrize("family,protocol", [(f, p) for f in ("heaviside", "linear")
+                                              for p in ("sweep", "creep", "recovery", "startup")])
+def test_the_crude_start_is_enough(family, protocol):
+    f = fit_measurements([MAKERS[protocol](family)], kind_of(family))
+    assert f.params == pytest.approx(truth(family), rel=1e-8), f.message
 
 
 def test_the_uncertainties_of_noisy_creep_data_match_the_scatter_of_the_estimates():
