@@ -201,3 +201,23 @@ def test_the_jacobian_matches_central_differences_at_30_digits(family, offset):
     i = pb.free.index("eta")
     np.testing.assert_allclose(J[creep_rows, i], Jmp[creep_rows, i], rtol=1e-9,
                                atol=1e-12 * np.max(np.abs(Jmp[:, i])))
+
+
+def test_the_joint_covariance_matches_the_scatter_of_noisy_joint_fits():
+    """Creep (noise 1 % of its RMS strain) and a sweep (3 % log-normal noise) of different noise levels: the
+    per-data-set variances and the sandwich covariance against the spread of 20 seeded fits."""
+    rng = np.random.default_rng(3)
+    cr, sw = MAKERS["creep"]("heaviside"), MAKERS["sweep"]("heaviside", n=12)
+    rms = np.sqrt(np.mean(cr["strain"] ** 2))
+    est, errs, noise = [], [], []
+    for _ in range(20):
+        c = Measurement("creep", {**cr.columns, "strain": cr["strain"] + 0.01 * rms * rng.standard_normal(len(cr))})
+        s = Measurement("sweep", {"gamma": sw["gamma"], "Gp": sw["Gp"] * np.exp(0.03 * rng.standard_normal(12)),
+                                  "Gpp": sw["Gpp"] * np.exp(0.03 * rng.standard_normal(12))}, sw.conditions)
+        f = fit_measurements([c, s], start=TRUE)
+        est.append([f.params[k] for k in ("mu", "eta", "U_Y")])
+        errs.append([f.stderr[k] for k in ("mu", "eta", "U_Y")])
+        noise.append(f.noise)
+    spread, typical = np.std(est, axis=0, ddof=1), np.median(errs, axis=0)
+    assert np.all(typical > 0.55 * spread) and np.all(typical < 1.8 * spread), (typical, spread)
+    np.testing.assert_allclose(np.median(noise, axis=0), [0.01, 0.03], rtol=0.25)

@@ -37,7 +37,7 @@ import numpy as np
 from ..errors import InvalidParameter, NoConvergence
 from .covariance import natural_covariance
 from .fit import _fixed, _free
-from .joint_problem import JointProblem
+from .joint_problem import FAILURES, JointProblem
 from .parameters import (check_kind, coordinates, make_yield_function, natural_shape, parameter_names,
                          shape_keywords, unit_shape)
 
@@ -183,7 +183,7 @@ def _solve(pb, z0, user_start, max_nfev):
     for zs in starts:
         try:
             pb.raw_resid(zs)  # the start itself must be computable
-        except (NoConvergence, InvalidParameter, OverflowError, FloatingPointError) as exc:
+        except FAILURES as exc:
             failures.append(str(exc))
             continue
         sol = least_squares(pb.resid, zs, jac=pb.jac, bounds=(pb.lo, pb.hi), method="trf", x_scale=1.0,

@@ -32,7 +32,8 @@ __all__ = ["JointProblem", "H"]
 H = 1e-5
 #: the residual of a trial point where the model cannot be evaluated or the parameters are infeasible
 _REJECT = 1e3
-_FAIL = (NoConvergence, InvalidParameter, OverflowError, FloatingPointError, ZeroDivisionError, ValueError)
+#: the errors of a trial point where the model cannot be evaluated
+FAILURES = (NoConvergence, InvalidParameter, OverflowError, FloatingPointError, ZeroDivisionError, ValueError)
 
 
 class JointProblem:
@@ -179,7 +180,7 @@ class JointProblem:
             return np.full(self.size, _REJECT)
         try:
             return self.sqrt_weights() * self.raw_resid(z)
-        except _FAIL as exc:
+        except FAILURES as exc:
             self.failed_points.append(str(exc))
             return np.full(self.size, _REJECT)
 

@@ -45,7 +45,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import InvalidParameter, NoConvergence
+from ..errors import InvalidParameter
 from .parameters import make_yield_function
 
 __all__ = ["forward_model", "ProtocolModel", "OBSERVED"]
@@ -253,7 +253,6 @@ class _Waveform(ProtocolModel):
         super().__init__(measurement)
         if "omega" not in measurement.conditions:
             raise InvalidParameter(f"{measurement.source}: a waveform needs conditions['omega'] (rad/s)")
-        self.names = None
         self._parts = {}
 
     def evaluate(self, kind, p, unit, ctx=None):
@@ -305,9 +304,3 @@ def forward_model(measurement) -> ProtocolModel:
         raise InvalidParameter(f"{measurement!r} is not a Measurement")
     return _MODELS[measurement.protocol](measurement)
 
-
-def finite(values, what):
-    """NoConvergence unless every model value is finite."""
-    for v in values:
-        if not np.all(np.isfinite(v)):
-            raise NoConvergence(f"the {what} model is not finite at some row")
