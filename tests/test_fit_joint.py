@@ -221,3 +221,47 @@ def test_the_joint_covariance_matches_the_scatter_of_noisy_joint_fits():
     spread, typical = np.std(est, axis=0, ddof=1), np.median(errs, axis=0)
     assert np.all(typical > 0.55 * spread) and np.all(typical < 1.8 * spread), (typical, spread)
     np.testing.assert_allclose(np.median(noise, axis=0), [0.01, 0.03], rtol=0.25)
+
+
+def test_waveform_data_sets_go_through_the_forward_waveform_functions(monkeypatch):
+    """The plumbing of the two waveform protocols (lazy import, exact mu and eta columns, the cache of U), with
+    stand-in functions of the published names: U = U_Y tanh(strain/U_Y) for the strain-controlled one and the
+    Kelvin-Voigt strain of a sine stress for the stress-controlled one."""
+    import types
+
+    def parts(material, meas):
+        UY = material.U_Y
+        t, e = meas["time"], meas["strain"]
+        w = meas.conditions["omega"]
+        return UY * np.tanh(e / UY), 0.4 * w * np.cos(w * t)
+
+    def strain(material, meas):
+        lam = float(material.eta) / float(material.mu)
+        w, t = meas.conditions["omega"], meas["time"]
+        s0 = np.max(np.abs(meas["stress"])) / (float(material.mu) * material.U_Y)
+        return material.U_Y * s0 * (np.sin(w * t) - lam * w * np.cos(w * t)) / (1 + (lam * w) ** 2)
+
+    stub = types.ModuleType("vep_exact.fitting.forward_waveform")
+    stub.strain_waveform_parts, stub.stress_waveform_strain = parts, strain
+    monkeypatch.setitem(sys.modules, "vep_exact.fitting.forward_waveform", stub)
+    mat = Material(100.0, 5.0, make("heaviside", U_Y=0.1))
+    t = np.linspace(0.0, np.pi, 40)
+    e = 0.4 * np.sin(2.0 * t)
+    U, rate = parts(mat, Measurement("waveform", {"time": t, "strain": e, "stress": e}, {"omega": 2.0}))
+    wf = Measurement("waveform", {"time": t, "strain": e, "stress": 100.0 * U + 5.0 * rate}, {"omega": 2.0})
+    sig = 30.0 * np.sin(2.0 * t)
+    sw = Measurement("stress_waveform", {"time": t, "stress": sig, "strain": np.zeros(40)}, {"omega": 2.0})
+    sw = Measurement("stress_waveform", {"time": t, "stress": sig, "strain": strain(mat, sw)}, {"omega": 2.0})
+    f = fit_measurements([wf, sw], start=start_off(TRUE))
+    assert f.params == pytest.approx(TRUE, rel=1e-8), f.message
+    np.testing.assert_allclose(f.predict(wf)[0], wf["stress"], rtol=1e-9)
+    pb = f.problem
+    z = pb.to_internal({"mu": 130.0, "eta": 4.0, "U_Y": 0.12})
+    J = pb.jac(z)
+    for i in range(3):  # the exact columns (mu, eta) and the differences (U_Y) against central differences
+        h = 1e-6
+        zp, zm = z.copy(), z.copy()
+        zp[i] += h
+        zm[i] -= h
+        np.testing.assert_allclose(J[:, i], (pb.resid(zp) - pb.resid(zm)) / (2 * h), rtol=0,
+                                   atol=1e-7 * np.max(np.abs(J[:, i])))
