@@ -30,9 +30,11 @@ natural parameters it knows in closed form: mu and eta where the model is
 linear in them (sweep, startup, flow, waveform), and for creep from rest
 d strain/d eta = -(t/eta) d strain/dt exactly, from the model's own strain
 rate (strain depends on eta only through t mu/eta).  The other derivatives
-(U_Y, the shape, mu of creep and recovery) are left to finite differences
-(:mod:`.joint`); a recovery history has step times that scale with eta as
-well, so its eta derivative is a finite difference too.
+(U_Y, the shape, mu of creep and recovery, every parameter of a stress
+waveform) are left to finite differences (:mod:`.joint_problem`); a recovery
+history has step times that scale with eta as well, so its eta derivative is a
+finite difference too.  Under an imposed strain U depends on the strain path,
+U_Y and the shape only, so the strain waveform's U is cached on those.
 
 Conventions of the data: a recovery data set starts a new test where time
 decreases; each test starts from rest at t = 0, and a stress step starts at the
