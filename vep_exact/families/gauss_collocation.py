@@ -179,6 +179,10 @@ class SaturationPiece:
         self.eps = ctx.eps
         self.tol = _TOL if not ctx.is_mp else ctx.eps * 1e3
         self._zmax = math.log(float(self.Y))
+        # the strain error of a step is measured against the strain accumulated, but never against less
+        # than 1e-3 of the strain scale of the load (a piece that starts near the end of loading adds a
+        # strain below rounding, whose relative error cannot shrink with the step)
+        self._E_floor = 1e-3 * (abs(float(load.s0)) + abs(float(load.sm))) + 1e-300
         if ctx.is_mp:
             self._omh64 = yf.one_minus_h_near_saturation(FLOAT64)
             self._Y64, self._lam64 = float(self.Y), float(load.lam)
@@ -436,7 +440,7 @@ class SaturationPiece:
             z2 = bb[0]
             dE2 = a[1] + bb[1]
             ez = abs(ctx.to_float(full[0] - z2) if ctx.is_mp else full[0] - z2) / (1 + abs(float(z2)))
-            eE = abs(ctx.to_float(full[1] - dE2) if ctx.is_mp else full[1] - dE2) / max(abs(float(E + dE2)), 1e-300)
+            eE = abs(ctx.to_float(full[1] - dE2) if ctx.is_mp else full[1] - dE2) / max(abs(float(E + dE2)), self._E_floor)
             err = max(float(ez), float(eE)) / self.tol
             if err > 1:
                 h = h * max(0.2, 0.8 * err ** (-1.0 / (self.order + 1)))
