@@ -38,7 +38,7 @@ __all__ = ["main", "build_parser"]
 MAX_COUNT = 200_000
 
 #: sub-command modules under vep_exact.commands, in the order of ``vep --help``
-COMMAND_MODULES = ["shear", "moduli", "cycle", "creep", "stress_cycle", "waveform", "fit", "derive", "paper"]
+COMMAND_MODULES = ["shear", "moduli", "cycle", "creep", "stress_cycle", "couette", "waveform", "fit", "derive", "paper"]
 
 
 class _Parser(argparse.ArgumentParser):
