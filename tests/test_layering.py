@@ -31,7 +31,7 @@ LAYERS = [
      "certify", "certify_scenes", "asymptotes", "amplitude_interpolant",
      "creep", "stress_history", "couette", "phase", "reference"),
     ("derivation_sections", "symbolic", "symbolic_custom", "moduli_symbolic", "derivation_latex", "derivation_doc"),
-    ("formatting", "plotting", "laos", "stress_laos", "waveform", "sweepio", "fitting", "paper"),
+    ("formatting", "plotting", "laos", "stress_laos", "couette_oscillation", "waveform", "sweepio", "fitting", "paper"),
     ("cli", "cli_parallel", "commands", "__main__"),
 ]
 

@@ -381,11 +381,16 @@ def _nodes(ctx):
     return _mp_nodes(ctx, deg)
 
 
-def _panels(ctx, a, b, breaks, singular):
+def _panels(ctx, a, b, breaks, singular, floor=None, end_singular=()):
     """[a, b] cut at the breaks, each piece graded so that no panel is longer than its distance to the nearest
-    singular point outside it (a singular point at a panel end: geometric grading to the working precision)."""
-    pts = sorted({a, b, *[x for x in list(breaks) + list(singular) if a < x < b]})
-    floor = (b - a) * (ctx.convert(10) ** (-(ctx.dps + 3)) if ctx.is_mp else 2.0 ** -55)
+    singular point outside it.  A singular point at a panel end is a kink of an integrand analytic on either
+    side (no constraint), except those of ``end_singular``: geometric grading towards them down to ``floor``
+    times the length of [a, b] (by default the working precision)."""
+    pts = sorted({a, b, *[x for x in breaks if a < x < b]})
+    ends = list(end_singular)
+    if floor is None:
+        floor = ctx.convert(10) ** (-(ctx.dps + 3)) if ctx.is_mp else 2.0 ** -55
+    floor = (b - a) * floor
     out = []
     for lo, hi in zip(pts[:-1], pts[1:]):
         stack = [(lo, hi)]
@@ -397,20 +402,22 @@ def _panels(ctx, a, b, breaks, singular):
                 if l < p < h:
                     continue
                 dist = l - p if p <= l else p - h
+                if dist == 0 and not any(p == e for e in ends):
+                    continue
                 if best is None or dist < best:
                     best, side = dist, (-1 if p <= l else 1)
             if best is None or L <= best or L <= floor:
                 out.append((l, h))
-                continue
-            cut = max(best, L / 2 ** 10) if best > 0 else L / 2
-            if cut >= L:
-                out.append((l, h))
-            elif side < 0:
-                out.append((l, l + cut))
-                stack.append((l + cut, h))
+            elif best <= floor:        # a singular point at an end: halve towards it
+                m = l + L / 2
+                out.append((m, h) if side < 0 else (l, m))
+                stack.append((l, m) if side < 0 else (m, h))
+            elif side < 0:             # the panel next to it as long as its distance, the rest graded on
+                out.append((l, l + best))
+                stack.append((l + best, h))
             else:
-                out.append((h - cut, h))
-                stack.append((l, h - cut))
+                out.append((h - best, h))
+                stack.append((l, h - best))
     return out
 
 
