@@ -15,8 +15,8 @@ from scipy.integrate import simpson, solve_ivp
 
 from vep_exact import Heaviside, InvalidParameter, Linear, Material, PowerLaw
 from vep_exact.cli import main
-from vep_exact.couette import (CouetteCell, couette_creep, couette_history, couette_recovery, local_fields,
-                               steady_flow, velocity_profile)
+from vep_exact.couette import CouetteCell, steady_flow, velocity_profile
+from vep_exact.couette_creep import couette_creep, couette_history, couette_recovery, local_fields
 from vep_exact.creep import creep, long_time_rate
 from vep_exact.shear import flow_curve
 

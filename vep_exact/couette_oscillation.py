@@ -16,7 +16,7 @@ correction" compares them with the homogeneous moduli at the apparent stress amp
 (:func:`couette_correction`): with the representative convention the two agree to O((R2/R1 - 1)^2)
 (the mean of J over q against J at the mean q), with the inner-wall one to O(R2/R1 - 1).
 
-Quadrature: Gauss-Legendre panels in q (:mod:`vep_exact.couette`), split at the amplitudes where a radius
+Quadrature: Gauss-Legendre panels in q (:mod:`vep_exact.couette_creep`), split at the amplitudes where a radius
 starts to yield (the Kelvin-Voigt elastic strain amplitude sigma0/(mu sqrt(1 + (omega lambda)^2))
 reaching U_Y, or U_y), graded towards them (J_n - J_n,KV grows like the excess amplitude there, with a
 fractional-power correction); float64 down to panels of 1e-6 of the gap in q, mp to 10^(-dps/2.5).
@@ -24,13 +24,14 @@ fractional-power correction); float64 down to panels of 1e-6 of the gap in q, mp
 
 from __future__ import annotations
 
-import math
+import math  # noqa: F401 - the namespace of the examples
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .context import as_context
-from .couette import CouetteCell, _check_cell, _check_convention, _panels, _rule
+from .couette import CouetteCell, _check_cell, _check_convention
+from .couette_creep import _panels, _rule
 from .creep import _check_material
 from .errors import InvalidParameter, check_count, check_int, check_positive
 from .stress_history import stress_oscillation

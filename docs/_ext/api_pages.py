@@ -23,13 +23,14 @@ GROUPS = [
     ("scenes", "Scenes: imposed strain, oscillation, imposed stress",
      "Each scene of the paper as a closed form or an exact segment-stitching: shear from rest and "
      "strain histories, the periodic cycle and its moduli with their asymptotes, creep, recovery "
-     "and stress histories, and the phase diagram.",
+     "and stress histories, the phase diagram, and the Couette cell (a torque instead of a stress: every "
+     "radius its own stress-controlled point).",
      ["shear", "segments", "stitch", "cycle", "cycle_moduli", "asymptotes", "amplitude_interpolant",
-      "creep", "stress_segments", "stress_history", "phase"]),
+      "creep", "stress_segments", "stress_history", "phase", "couette", "couette_creep"]),
     ("analysis", "Analysis: LAOS, fits, figures",
      "Higher harmonics and LAOS measures of the exact cycle, fits of measured amplitude sweeps, "
      "and the figures of the paper.",
-     ["laos", "stress_laos", "fitting", "plotting", "paper"]),
+     ["laos", "stress_laos", "couette_oscillation", "fitting", "plotting", "paper"]),
     ("data", "Data: sweeps, waveforms, number formatting",
      "Reading and writing amplitude sweeps and LAOS waveforms, and the printing of numbers at "
      "full precision.",

@@ -48,7 +48,8 @@ def add_arguments(p):
 
 def run(args):
     from ..cli import _number, context_from_args, emit, material_from_args, parse_list_or_range
-    from ..couette import CouetteCell, couette_creep, couette_recovery, steady_flow
+    from ..couette import CouetteCell, steady_flow
+    from ..couette_creep import couette_creep, couette_recovery
     from ..errors import InvalidParameter
 
     material = material_from_args(args)
