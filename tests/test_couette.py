@@ -205,6 +205,24 @@ def test_two_step_history_against_per_radius_quadrature():
     assert float(r.torque[0]) == G1 and float(r.torque[2]) == G2
 
 
+@pytest.mark.parametrize("yf", [Linear(UY, 0.25), PowerLaw(UY, n=2)])
+def test_smooth_yield_function_creep_against_adaptive_quadrature(yf):
+    """A smooth h: theta(t) against scipy's adaptive quadrature in r of the per-radius creep strain."""
+    from scipy.integrate import quad
+
+    m = Material(MU, ETA, yf)
+    times = [0.5, 8.0]
+    r = couette_creep(m, CELL, GAMMA, times)
+    for k, t in enumerate(times):
+        f = lambda x: float(creep(m, GAMMA / (2 * math.pi * 0.05 * x * x), [t]).strain[0]) / x   # noqa: E731
+        want = quad(f, 0.01, 0.02, epsabs=0, epsrel=1e-12, limit=500)[0]
+        assert float(r.angle[k]) == pytest.approx(want, rel=1e-11)
+    if isinstance(yf, PowerLaw):                       # U_y = 0: plastic flow from the start everywhere
+        assert [float(x) for x in r.flowing_radius] == [0.02, 0.02]
+    else:                                              # the onset front U = U_y moves out
+        assert 0.01 < float(r.flowing_radius[0]) < 0.02
+
+
 def test_local_fields_are_the_homogeneous_creep_at_each_radius():
     U, e, rate = local_fields(ABRUPT, CELL, GAMMA, [0.01, 0.015], [0.5, 3.0])
     s = GAMMA / (2 * math.pi * 0.05 * 0.015 ** 2)
@@ -298,6 +316,13 @@ def test_cli_steady_and_creep(capsys):
     want = couette_creep(ABRUPT, CELL, GAMMA, [1.0])
     assert rec[1]["angle"] == pytest.approx(float(want.angle[0]), rel=1e-15)
     assert rec[0]["angle"] == 0.0
+    code, out, err = _cli(capsys, "couette", *CLI_MAT, "--creep-torque", repr(GAMMA), "--time", "3,9", "--t-load", "2",
+                          "--json")
+    assert code == 0, err
+    rec = json.loads(out)
+    want = couette_recovery(ABRUPT, CELL, GAMMA, 2.0, [3.0, 9.0])
+    assert [r["angle"] for r in rec] == pytest.approx([float(x) for x in want.angle], rel=1e-15)
+    assert [r["torque"] for r in rec] == [0.0, 0.0]
 
 
 @pytest.mark.parametrize("extra", [["--R2", "0.005"], ["--H", "0"], ["--torque", "1", "--creep-torque", "1"], [],

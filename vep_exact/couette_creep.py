@@ -104,7 +104,9 @@ class CouetteTransient:
 
     ``times`` (s), ``torque`` (N m, applied), ``angle`` theta (rad, from 0 at t = 0), ``rotation_rate`` Omega
     (rad/s), ``flowing_radius`` (m: the radius inside which the current step has brought the material to
-    plastic flow, its yield front; R1 when no radius has, R2 when all have), ``apparent_stress`` (Pa),
+    plastic flow, its yield front: where the yield time, |U| = U_Y, equals t for a yield function that
+    reaches U_Y in a finite time, the onset of plastic flow, |U| = U_y, otherwise; R1 when no radius has,
+    R2 when all have), ``apparent_stress`` (Pa),
     ``apparent_strain`` (1), ``apparent_rate`` (1/s) of the convention ``convention``.
 
     Examples
@@ -261,6 +263,9 @@ class _History:
 
 
 def _radius_of_q(cell, q, ctx):
+    q2, q1, _ = cell.q_bounds(ctx)
+    if q == q1 or q == q2:                  # the walls themselves, not their roundings
+        return ctx.convert(cell.R1 if q == q1 else cell.R2)
     return ctx.sqrt(1 / (2 * ctx.pi * ctx.convert(cell.H) * q))
 
 
