@@ -194,8 +194,9 @@ def couette_correction(material, ratios, amplitudes, omega, convention="inner", 
 
     Examples
     --------
-    Below yield (Kelvin-Voigt) there is no correction; above it the inner-wall convention overestimates
-    the softening of G' (the outer radii, at lower stress, are stiffer):
+    Below yield (Kelvin-Voigt) there is no correction; above it the apparent G' of the inner-wall
+    convention exceeds the homogeneous G' at the inner-wall stress: the outer radii, at lower stress, are
+    stiffer, and the instrument underestimates the softening:
 
     >>> from vep_exact import Heaviside, Material
     >>> recs = couette_correction(Material(1.0, 1.0, Heaviside(1.0)), [1.5], [0.5, 4.0], 1.0)
