@@ -223,6 +223,30 @@ def test_smooth_yield_function_creep_against_adaptive_quadrature(yf):
         assert 0.01 < float(r.flowing_radius[0]) < 0.02
 
 
+def test_step_down_history_against_per_radius_quadrature():
+    """A torque step down: radii where the new stress is above the yield stress keep flowing, the others relax
+    elastically (a kink fixed at sigma = mu U_Y); theta against scipy's adaptive quadrature split there."""
+    from scipy.integrate import quad
+
+    from vep_exact.stress_history import stress_history
+
+    G1, G2, t1 = 2 * GAMMA, 0.6 * GAMMA, 1.5
+    times = [2.0, 6.0]
+    r = couette_history(ABRUPT, CELL, [(0, G1), (t1, G2)], times)
+    H = 0.05
+    kink = math.sqrt(G2 / (2 * math.pi * H * 1.0))                 # sigma = 1 Pa under G2
+    front1 = math.sqrt(G1 * (1 - math.exp(-t1 / 1.5)) / (2 * math.pi * H))   # radii yielded in the first step
+    pts = sorted(p for p in (kink, front1) if 0.01 < p < 0.02)
+    for k, t in enumerate(times):
+        for which, got in ((0, r.angle[k]), (1, r.rotation_rate[k])):
+            def f(x):
+                s = 1 / (2 * math.pi * H * x * x)
+                res = stress_history(ABRUPT, [(0, G1 * s), (t1, G2 * s)], [t])
+                return float((res.strain if which == 0 else res.strain_rate)[0]) / x
+            want = quad(f, 0.01, 0.02, points=pts, epsabs=0, epsrel=1e-12, limit=400)[0]
+            assert float(got) == pytest.approx(want, rel=1e-10)
+
+
 def test_local_fields_are_the_homogeneous_creep_at_each_radius():
     U, e, rate = local_fields(ABRUPT, CELL, GAMMA, [0.01, 0.015], [0.5, 3.0])
     s = GAMMA / (2 * math.pi * 0.05 * 0.015 ** 2)

@@ -100,3 +100,23 @@ def test_bad_inputs():
         couette_correction(ABRUPT, [1.0], [1.0], 1.0)
     with pytest.raises(InvalidParameter, match="convention"):
         couette_oscillation(ABRUPT, cell, 1.0, 1.0, convention="mean")
+
+
+def test_mp_path():
+    """At 30 digits: the narrow-gap limit (representative convention, the O(gap^2) term ~ 5e-13 left) and the
+    float64 result of a moderate gap to float64 accuracy."""
+    import mpmath
+
+    cell = CouetteCell(1, "1.000001", 1)
+    s_app = 3
+    Ks = cell.stress_constant("representative", ctx=None)
+    r = couette_oscillation(ABRUPT, cell, s_app / float(Ks), 0.7, convention="representative", dps=30)
+    hom = stress_oscillation(ABRUPT, r.apparent_stress_amplitude, 0.7, dps=30)
+    assert isinstance(r.G1, mpmath.mpf) or type(r.G1).__name__ == "mpf"
+    assert abs(r.G1 / hom.G1 - 1) < 1e-11 and abs(r.G2 / hom.G2 - 1) < 1e-11
+    cell = CouetteCell(1, "1.01", 1)
+    G0 = 4 / float(cell.stress_constant())
+    mp_ = couette_oscillation(ABRUPT, cell, G0, 0.7, dps=30)
+    f64 = couette_oscillation(ABRUPT, cell, G0, 0.7)
+    assert float(mp_.G1) == pytest.approx(float(f64.G1), rel=1e-13)
+    assert float(mp_.G2) == pytest.approx(float(f64.G2), rel=1e-13)
