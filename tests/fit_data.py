@@ -104,3 +104,31 @@ def start_off(p, factor=3.0):
     for i, (k, v) in enumerate(p.items()):
         out[k] = v * factor if i % 2 == 0 else v / factor
     return out
+
+
+def waveform_data(family, gamma=0.25, omega=3.0, n=48, t0=0.37):
+    """A strain-controlled waveform in its periodic state, sampled over 1.5 cycles from an arbitrary clock
+    origin: the library's waveform at 30 digits (its own sampling grid, shifted by t0 on the data clock)."""
+    from vep_exact.waveform import waveform
+
+    w = waveform(material(family), repr(gamma), repr(omega), points_per_cycle=32, cycles=2, analysis=False, dps=DPS)
+    t, strain, stress = _f(w.t)[:n], _f(w.strain)[:n], _f(w.stress)[:n]
+    return Measurement("waveform", {"time": t + t0, "strain": strain, "stress": stress},
+                       {"omega": omega, "phase": repr(-omega * t0)})
+
+
+def stress_waveform_data(family, sigma0=14.0, omega=3.0, n=40):
+    """A stress-controlled waveform in its periodic state: the exact periodic stress oscillation at 30 digits."""
+    from vep_exact.context import mp
+    from vep_exact.stress_history import stress_oscillation
+
+    ctx = mp(DPS)
+    r = stress_oscillation(material(family), repr(sigma0), repr(omega), dps=DPS)
+    t = [ctx.mpf(3) * ctx.pi / (ctx.mpf(omega) * n) * k for k in range(n)]   # 1.5 periods
+    _, _, strain = r.evaluate(t)
+    stress = [ctx.mpf(sigma0) * ctx.sin(ctx.mpf(omega) * x) for x in t]
+    return Measurement("stress_waveform", {"time": _f(t), "stress": _f(stress), "strain": _f(strain) + 0.01},
+                       {"omega": omega})
+
+
+MAKERS.update({"waveform": waveform_data, "stress_waveform": stress_waveform_data})

@@ -197,3 +197,23 @@ def test_an_mp_context_evaluates_the_forward_models_at_its_digits():
     f20 = fit_measurements(meas, "linear", start=truth("linear"), ctx=mp(20), max_nfev=5)
     assert f20.params == pytest.approx(truth("linear"), rel=1e-9)
     assert f20.params == pytest.approx(f64.params, rel=1e-9)
+
+
+# ----------------------------------------------------------------------------- the waveform protocols
+# strain control: every family; stress control: abrupt yielding here (a smooth family's stress oscillation
+# costs 0.1-1 s per evaluation, so its fit takes a minute: measured in bench/bench_fit_protocols.py)
+WAVE_CASES = [(f, "waveform") for f in FAMILIES] + [("heaviside", "stress_waveform")]
+
+
+@pytest.mark.parametrize("family,protocol", WAVE_CASES)
+def test_waveforms_are_recovered_from_a_start_three_times_off(family, protocol):
+    """The start puts the yield threshold beyond the data (elastic everywhere, no gradient in U_Y for
+    abrupt yielding): the fit also starts from a threshold inside the data and keeps the better solution."""
+    meas = MAKERS[protocol](family)
+    p = truth(family)
+    fix = {"n": 2.0} if family == "power" else None
+    start = start_off({k: v for k, v in p.items() if not (fix and k in fix)})
+    f = fit_measurements([meas], kind_of(family), fix=fix, start=start)
+    for k, v in p.items():
+        assert f.params[k] == pytest.approx(v, rel=1e-8, abs=1e-12), (k, f.params, f.message)
+    assert f.not_identified == ()

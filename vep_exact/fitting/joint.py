@@ -211,6 +211,35 @@ def _solve(pb, z0, user_start, max_nfev):
     return best.x, pb.jac(best.x), bool(best.success), message, nfev
 
 
+def _below_the_data(ms, p0):
+    """A start with U_Y at half the data's largest strain (strain control) or yield stress at half the largest
+    stress (stress control), when the start ``p0`` puts the threshold beyond them; else None."""
+    strains, stresses = [], []
+    for m in ms:
+        c = m.columns
+        if m.protocol == "sweep":
+            strains.append(np.max(c["gamma"]))
+        elif m.protocol == "waveform":
+            strains.append((np.max(c["strain"]) - np.min(c["strain"])) / 2)
+        elif m.protocol == "startup":
+            strains.append(np.max(np.abs(c["rate"] * c["time"])))
+        elif m.protocol in ("creep", "recovery", "stress_waveform"):
+            stresses.append(np.max(np.abs(c["stress"])))
+    candidates = []
+    if strains and p0["U_Y"] > max(strains):
+        candidates.append(0.5 * max(strains))
+    if stresses and p0["mu"] * p0["U_Y"] > max(stresses):
+        candidates.append(0.5 * max(stresses) / p0["mu"])
+    if not candidates:
+        return None
+    p1 = dict(p0)
+    scale = min(candidates) / p0["U_Y"]
+    p1["U_Y"] = p0["U_Y"] * scale
+    if "U_y" in p1:
+        p1["U_y"] = p0["U_y"] * scale
+    return p1
+
+
 def _null_parameters(pb, J):
     """Free parameters moving along a null direction of J (columns scaled to unit norm)."""
     if J.shape[1] == 0:
@@ -354,6 +383,17 @@ def fit_measurements(measurements, yield_function="heaviside", *, fix=None, free
     pb = JointProblem(kind, models, p0, free, coords, weights, ctx)
     z0 = np.clip(pb.to_internal(p0), pb.lo, pb.hi)
     z, J, success, message, nfev = _solve(pb, z0, set(start), max_nfev)
+    p1 = _below_the_data(ms, p0) if "U_Y" in free else None
+    if p1 is not None:
+        # the start's yield threshold lies beyond every datum: there the model hardly depends on U_Y
+        # (not at all for abrupt yielding), so the fit is solved once more from a threshold inside the data
+        z1 = np.clip(pb.to_internal(p1), pb.lo, pb.hi)
+        try:
+            sol = _solve(pb, z1, set(start) - {"U_Y"}, max_nfev)
+        except NoConvergence:
+            sol = None
+        if sol is not None and float(np.sum(pb.resid(sol[0]) ** 2)) < float(np.sum(pb.resid(z) ** 2)):
+            z, J, success, message, nfev = sol[0], sol[1], sol[2], sol[3], nfev + sol[4]
     p = pb.to_params(z)
     not_identified = _null_parameters(pb, J)
     stderr, cov, noise, rss, aic, bic = _uncertainty(pb, z, J, p, names, not_identified)
