@@ -40,7 +40,28 @@ def _parameter_names():
 
 def add_arguments(p):
     names = ", ".join(_parameter_names())
-    p.add_argument("file", metavar="FILE", help="amplitude sweep: strain amplitude, G', G'' [, frequency]")
+    p.add_argument("files", metavar="FILE", nargs="+",
+                   help="data files: an amplitude sweep (strain amplitude, G', G'' [, frequency]) or, with "
+                        "--protocol or several files, data of any protocol (plain CSV, TRIOS LIMS text, "
+                        "RheoCompass CSV, .laos)")
+    p.add_argument("--protocol", action="append", default=[], metavar="P",
+                   help="protocol of each file, in order (one for all, or one per file; comma-separated or "
+                        "repeated): sweep, creep, recovery, startup, flow, waveform, stress_waveform, or auto "
+                        "(detected from the columns, the default)")
+    p.add_argument("--each", action="store_true",
+                   help="fit each file on its own (one record per file; side by side with --jobs) instead of "
+                        "one material to all of them")
+    p.add_argument("--interval", default="profile", choices=["profile", "covariance", "bootstrap"],
+                   help="confidence intervals: profile likelihood (default), covariance (delta method) or a "
+                        "residual bootstrap")
+    p.add_argument("--level", default="0.95", help="confidence level of the intervals (default 0.95)")
+    p.add_argument("--bootstrap", dest="n_boot", default="200", metavar="N",
+                   help="bootstrap replicates with --interval bootstrap (default 200)")
+    p.add_argument("--seed", default="0", help="seed of the bootstrap resampling (default 0)")
+    p.add_argument("--strain-convention", dest="strain_convention", default="engineering",
+                   choices=["engineering", "tensor"],
+                   help="strain columns hold the engineering shear strain gamma (default) or the tensor "
+                        "component epsilon_12 (doubled on reading)")
     p.add_argument("--yield", dest="yield_kind", default="heaviside", choices=_kinds() + ["all"],
                    help="yield function to fit (default heaviside; 'all' compares them by AIC/BIC)")
     p.add_argument("--fix", action="append", default=[], metavar="NAME=VALUE",
@@ -51,7 +72,8 @@ def add_arguments(p):
                    help="strain amplitude unit (default: percent if the header says %%, else absolute)")
     p.add_argument("--frequency-unit", dest="frequency_unit", default=None, choices=["rad/s", "Hz"],
                    help="frequency column unit (default: Hz if the header says Hz, else rad/s)")
-    p.add_argument("--omega", default="1", help="pulsation in rad/s when the file has no frequency column (default 1)")
+    p.add_argument("--omega", default=None,
+                   help="pulsation in rad/s when the file has no frequency column (default 1)")
     p.add_argument("--residuals", default="log", choices=["log", "relative"],
                    help="log(model/data) (default) or (model-data)/data")
     p.add_argument("--recipe-only", dest="recipe_only", action="store_true",
@@ -92,6 +114,9 @@ def run(args):
 
     from ..errors import InvalidParameter
 
+    args.omega_given = args.omega is not None
+    if args.omega is None:
+        args.omega = "1"
     try:
         omega = float(args.omega)
     except ValueError:
@@ -106,9 +131,99 @@ def run(args):
         check_output_file(args.plot, suffixes=FIGURE_FORMATS, what="--plot")
         require_matplotlib()
     try:
+        if _protocol_path(args):
+            return _run_protocols(args, omega, fix)
         return _run(args, omega, fix)
     except InvalidParameter as exc:
         raise InvalidParameter(_command_line_hint(str(exc))) from None
+
+
+def _protocol_path(args):
+    """True unless the command is the classic one: one amplitude-sweep file (or sweep-only options)."""
+    if args.protocol or len(args.files) > 1 or args.each:
+        return True
+    if args.columns is not None or args.recipe_only:
+        return False
+    from ..instruments import read_measurements
+
+    try:
+        ms = read_measurements(args.files[0], strain_unit=args.strain_unit, frequency_unit=args.frequency_unit,
+                               strain_convention=args.strain_convention)
+    except InvalidParameter:
+        return False   # the sweep reader says what is wrong with it
+    return not all(m.protocol == "sweep" for m in ms)
+
+
+def _numbers(args):
+    from ..errors import InvalidParameter, check_int, finite_float
+
+    level = finite_float(args.level, f"--level={args.level!r}")
+    if not 0 < level < 1:
+        raise InvalidParameter(f"--level={args.level!r} must be between 0 and 1")
+    try:
+        n_boot, seed = int(args.n_boot), int(args.seed)
+    except ValueError:
+        raise InvalidParameter(f"--bootstrap={args.n_boot!r} and --seed={args.seed!r} must be integers") from None
+    check_int("--bootstrap", n_boot, 10, 100000)
+    return level, n_boot, seed
+
+
+def _run_protocols(args, omega, fix):
+    """One material fitted to every file (or each file alone), with intervals (commands/fit_protocols.py)."""
+    from ..cli_parallel import executor_from_args
+    from ..errors import InvalidParameter
+    from ..formatting import write_json
+    from .fit_protocols import fit_files, read_files
+
+    if args.yield_kind == "all":
+        raise InvalidParameter("--yield all compares the yield functions on one amplitude sweep; with --protocol "
+                               "or several files give one yield function")
+    if args.recipe_only or args.columns is not None:
+        raise InvalidParameter("--recipe-only and --columns apply to one amplitude-sweep file only")
+    level, n_boot, seed = _numbers(args)
+    read = read_files(args.files, args.protocol, strain_unit=args.strain_unit, frequency_unit=args.frequency_unit,
+                      strain_convention=args.strain_convention,
+                      omega=omega if args.omega_given else None)
+    with executor_from_args(args) as ex:
+        out = fit_files(read, args.yield_kind, fix, args.interval, level, each=args.each, n_boot=n_boot, seed=seed,
+                        executor=ex, progress=args.progress)
+    if args.plot is not None:
+        from ..fitting.plot_measurements import plot_measurements
+
+        ms = [m for _, group in read for m in group]
+        models = [fit for fit, _ in out]
+        if args.each:
+            plot_measurements(ms, [_OneFile(models)], labels=[f"{args.yield_kind} fit"], path=args.plot)
+        else:
+            plot_measurements(ms, models, labels=[f"{args.yield_kind} fit"], path=args.plot)
+    records = [rec for _, rec in out]
+    if args.json:
+        write_json(records if args.each else records[0])
+        return 0
+    for (fit, rec), (name, _) in zip(out, read if args.each else [(", ".join(args.files), None)]):
+        print(f"{name}:")
+        print(fit.summary())
+        for k in fit.free:
+            lo, hi = rec[f"{k}_interval"]
+            shown = lambda v: "-inf" if v is None and lo is v else ("inf" if v is None else f"{v:.6g}")  # noqa: E731
+            print(f"  {k:>4} {int(round(level * 100))} % interval ({args.interval}): [{shown(lo)}, {shown(hi)}]"
+                  f"  {rec['identifiability'].get(k, '')}")
+        if not fit.success:
+            print(f"  warning: the optimiser did not converge ({fit.message})")
+    return 0
+
+
+class _OneFile:
+    """The prediction of the fit of the file a data set came from (``--each`` plots)."""
+
+    def __init__(self, fits):
+        self.fits = fits
+
+    def predict(self, measurement):
+        for f in self.fits:
+            if any(m is measurement for m in f.measurements):
+                return f.predict(measurement)
+        raise KeyError(measurement.source)
 
 
 def _command_line_hint(message):
@@ -125,7 +240,7 @@ def _run(args, omega, fix):
     from ..formatting import json_value, write_json
     from ..sweepio import read_sweep
 
-    sweep = read_sweep(args.file, columns=args.columns, strain_unit=args.strain_unit,
+    sweep = read_sweep(args.files[0], columns=args.columns, strain_unit=args.strain_unit,
                        frequency_unit=args.frequency_unit)
     kinds = _kinds() if args.yield_kind == "all" else [args.yield_kind]
 
@@ -173,8 +288,13 @@ def _run(args, omega, fix):
 
         plot_fits(fits, args.plot)
 
+    level, n_boot, seed = _numbers(args)
+
     def fit_json(f):
-        return {"yield": f.yield_kind, "params": f.params, "stderr": {k: json_value(v, None)
+        from .fit_protocols import interval_keys
+
+        return {"yield": f.yield_kind, **interval_keys(f, args.interval, level, n_boot=n_boot, seed=seed),
+                "params": f.params, "stderr": {k: json_value(v, None)
                                                                       for k, v in f.stderr.items()},
                 "free": list(f.free), "at_bound": list(f.at_bound), "rss": f.rss, "aic": f.aic, "bic": f.bic,
                 "points": int(f.gamma.size), "residuals": f.residual_kind, "success": f.success,
