@@ -76,7 +76,7 @@ def _intervals(fit, method, level, n_boot, seed, executor, progress):
     out = {k: [v, v] for k, v in p.items() if k not in fit.free}
     sentences = {}
     if method == "profile":
-        from ..fitting.identifiability import identifiability
+        from ..fitting import identifiability
 
         ident = identifiability(fit, level=level)
         for k in fit.free:
@@ -89,7 +89,7 @@ def _intervals(fit, method, level, n_boot, seed, executor, progress):
             sentences[f"{a},{b}"] = f"{a} and {b} are strongly correlated (rho = {rho:.3f})"
         return out, sentences
     if method == "bootstrap":
-        from ..fitting.bootstrap import bootstrap
+        from ..fitting import bootstrap
 
         b = bootstrap(fit, n=n_boot, seed=seed, level=level, executor=executor, progress=progress)
         for k, (lo, hi) in b.intervals().items():
