@@ -50,6 +50,12 @@ from .model import model_moduli
 from .parameters import YIELD_PARAMETERS, make_yield_function
 from .plot import plot_fit
 from .recipe import RecipeResult, recipe
+from .profile import ProfileResult, profile_likelihood
+from .identifiability import Identifiability, identifiability
+from .bootstrap import BootstrapResult, bootstrap
+from .posterior import PosteriorResult, posterior
+from .compare import Comparison, UnitFormula, compare_models, fit_candidate
+from .plot import plot_comparison
 
 __all__ = [
     "asymptotic_coefficient",
@@ -64,4 +70,17 @@ __all__ = [
     "model_moduli",
     "plot_fit",
     "YIELD_PARAMETERS",
+    "profile_likelihood",
+    "ProfileResult",
+    "identifiability",
+    "Identifiability",
+    "bootstrap",
+    "BootstrapResult",
+    "posterior",
+    "PosteriorResult",
+    "compare_models",
+    "Comparison",
+    "fit_candidate",
+    "UnitFormula",
+    "plot_comparison",
 ]

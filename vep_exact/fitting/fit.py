@@ -12,7 +12,7 @@ ranks yield functions by AIC.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -60,6 +60,10 @@ class FitResult:
     nfev : int
     at_bound : tuple of str
         Free parameters that ended on a bound (their uncertainty is not meaningful).
+    problem : Problem
+        The least-squares problem that was solved (:class:`~.solve.Problem`, internal coordinates).
+    z : ndarray
+        The optimum in the internal coordinates of ``problem`` (``problem.to_params(z)`` = params).
 
     Examples
     --------
@@ -96,6 +100,8 @@ class FitResult:
     message: str
     nfev: int
     at_bound: tuple = ()
+    problem: object = field(default=None, repr=False)
+    z: np.ndarray = field(default=None, repr=False)
 
     @property
     def n_data(self):
@@ -223,7 +229,8 @@ def fit_sweep(sweep, Gp=None, Gpp=None, *, omega=1.0, yield_function="heaviside"
     gp, gpp = pb.curves(p, f1, f2)
     params = {k: float(p[k]) for k in names}
     return FitResult(kind, params, u.stderr, free, u.covariance, sw.gamma, sw.Gp, sw.Gpp, w_om, gp, gpp,
-                     r.reshape(2, m), u.rss, u.aic, u.bic, residuals, rec, success, message, nfev, u.at_bound)
+                     r.reshape(2, m), u.rss, u.aic, u.bic, residuals, rec, success, message, nfev, u.at_bound,
+                     pb, np.asarray(z, dtype=float))
 
 
 def _fixed(fix, names, kind):

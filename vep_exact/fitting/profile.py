@@ -1,0 +1,353 @@
+"""Profile-likelihood confidence intervals of every free parameter of a fit.
+
+For the free parameter i, the internal coordinate z_i is held at a value t and every other
+coordinate is refitted (scipy.optimize.least_squares on the reduced vector, within the bounds
+lo/hi); with one unknown noise variance per block of residuals profiled out
+(:mod:`.likelihood`),
+
+    D_i(t) = min_{z_j, j != i} sum_b n_b log RSS_b(z) - min_z sum_b n_b log RSS_b(z).
+
+The interval at ``level`` is {t : D_i(t) <= chi2_1(level)} (Wilks: D_i is asymptotically chi-square
+with one degree of freedom), 3.84 for 95 %.  Each end is bracketed by steps of growing size from
+the optimum (starting at half the asymptotic standard error) and then root-found by Brent's
+method, each evaluation a refit warm-started from the nearest solution.  An end is
+
+* ``"found"``: D_i crosses the threshold there;
+* ``"bound"``: D_i stays below it up to the bound of the coordinate (eta = 0, U_y = 0, n = 200...),
+  the interval ends at the bound;
+* ``"limit"``: it stays below it up to the search limit, the natural value a factor ``search_factor``
+  (1e3) away from the optimum: no end;
+* ``"failed"``: a refit could not be evaluated.
+
+With several blocks the minimum over the others of sum_b n_b log RSS_b is found by iteratively
+reweighted least squares (weights n_b / RSS_b recomputed until they settle: at the fixed point the
+gradient of the weighted sum of squares is that of the log likelihood).  For a model linear in its
+parameters with one block, D_i(t) = n log(1 + (t - z_i)^2 / (C_ii RSS)) (C = (J^T J)^-1) exactly,
+so the interval is z_i +/- sqrt(C_ii RSS (exp(chi2/n) - 1)), which tends to the covariance
+interval z_i +/- sqrt(chi2 C_ii RSS/n) for large n.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import InvalidParameter, NoConvergence
+from .likelihood import Likelihood
+
+__all__ = ["ParameterProfile", "ProfileResult", "profile_likelihood", "chi2_threshold", "ml_refit"]
+
+_EVAL_ERRORS = (NoConvergence, InvalidParameter, OverflowError, FloatingPointError, ValueError)
+#: step multiples of the standard error tried in turn before the steps grow geometrically
+_STEPS = (0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.5, 8.0)
+
+
+def chi2_threshold(level):
+    """The chi-square quantile of one degree of freedom at ``level`` (3.841 for 0.95).
+
+    Examples
+    --------
+    >>> round(chi2_threshold(0.95), 4), round(chi2_threshold(0.6827), 3)
+    (3.8415, 1.0)
+    """
+    if not (isinstance(level, (int, float)) and 0 < level < 1):
+        raise InvalidParameter(f"level={level!r} must lie strictly between 0 and 1")
+    from scipy.stats import chi2
+
+    return float(chi2.ppf(level, 1))
+
+
+def problem_of(fit, z=None):
+    """(problem, z) of a fit result (its ``problem`` and ``z``) or of a problem and its optimum."""
+    if z is None:
+        pb, z = getattr(fit, "problem", None), getattr(fit, "z", None)
+        if pb is None or z is None:
+            raise InvalidParameter("give a fit result with .problem and .z, or a problem and its optimum z")
+        return pb, np.asarray(z, dtype=float)
+    return fit, np.asarray(z, dtype=float)
+
+
+def ml_refit(problem, like, z_start, fixed=None, max_nfev=100, iterations=6):
+    """The maximum-likelihood z (with z[i] = t held for ``fixed = (i, t)``) from ``z_start``.
+
+    Returns (z, -2 log L).  One block: one least-squares solve; several: iteratively reweighted.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> class Line:
+    ...     free, lo, hi = ("a", "b"), np.array([-np.inf] * 2), np.array([np.inf] * 2)
+    ...     x, y = np.arange(4.0), np.array([0.1, 0.9, 2.1, 2.9])
+    ...     def resid(self, z): return z[0] + z[1] * self.x - self.y
+    ...     def jac(self, z): return np.column_stack([np.ones(4), self.x])
+    >>> z, _ = ml_refit(Line(), Likelihood(Line(), [0, 1]), [0.0, 1.0], fixed=(1, 1.0))
+    >>> round(float(z[0]), 12), float(z[1])       # a = mean(y - x) with the slope held at 1
+    (0.0, 1.0)
+    """
+    from scipy.optimize import least_squares
+
+    pb = problem
+    k = len(pb.free)
+    z_start = np.asarray(z_start, dtype=float).copy()
+    if fixed is not None:
+        z_start[fixed[0]] = fixed[1]
+    others = np.array([j for j in range(k) if fixed is None or j != fixed[0]], dtype=int)
+    if others.size == 0:
+        return z_start, like(z_start)
+    lo, hi = np.asarray(pb.lo, dtype=float)[others], np.asarray(pb.hi, dtype=float)[others]
+
+    def full(x):
+        z = z_start.copy()
+        z[others] = x
+        return z
+
+    x = np.clip(z_start[others], lo, hi)
+    w = like.row_weights(pb.resid(full(x))) if len(like.blocks) > 1 else 1.0
+    best = None
+    for _ in range(iterations if len(like.blocks) > 1 else 1):
+        col = np.reshape(w, (-1, 1)) if np.ndim(w) else w
+
+        def fun(v, w=w):
+            return w * pb.resid(full(v))
+
+        def jac(v, col=col):
+            return col * np.asarray(pb.jac(full(v)), dtype=float)[:, others]
+
+        sol = least_squares(fun, x, jac=jac, bounds=(lo, hi), method="trf", max_nfev=max_nfev)
+        x = sol.x
+        val = like(full(x))
+        if best is None or val < best[1]:
+            best = (full(x), val)
+        if len(like.blocks) == 1:
+            break
+        w_new = like.row_weights(pb.resid(full(x)))
+        if np.max(np.abs(w_new / w - 1.0)) < 1e-7:
+            break
+        w = w_new
+    return best
+
+
+@dataclass
+class ParameterProfile:
+    """The profile likelihood of one parameter.
+
+    Attributes
+    ----------
+    name : str
+    value : float
+        The maximum-likelihood value (natural units).
+    lower, upper : float
+        The interval at ``level`` in natural units (where an end has status "limit", the farthest
+        value searched: the interval extends at least that far).
+    lower_status, upper_status : {"found", "bound", "limit", "failed"}
+    internal : (float, float)
+        The interval of the internal coordinate.
+    t, delta : ndarray
+        The internal values evaluated and D_i there (sorted by t), for plots.
+    level : float
+
+    Examples
+    --------
+    >>> p = ParameterProfile("a", 1.0, 0.5, 1.5, "found", "found", (0.5, 1.5), np.zeros(1), np.zeros(1), 0.95)
+    >>> p.status
+    'identified'
+    """
+
+    name: str
+    value: float
+    lower: float
+    upper: float
+    lower_status: str
+    upper_status: str
+    internal: tuple
+    t: np.ndarray = field(repr=False)
+    delta: np.ndarray = field(repr=False)
+    level: float = 0.95
+    notes: tuple = ()
+
+    @property
+    def status(self):
+        """"identified", "bounded below only", "bounded above only" or "not identified"."""
+        lo, hi = self.lower_status == "found", self.upper_status == "found"
+        if lo and hi:
+            return "identified"
+        if lo:
+            return "bounded below only"
+        if hi:
+            return "bounded above only"
+        return "not identified"
+
+
+@dataclass
+class ProfileResult:
+    """Profiles of the free parameters of a fit: ``profiles[name]``, ``intervals()``.
+
+    Examples
+    --------
+    >>> r = ProfileResult({}, 0.95, 3.84, 0.0, np.zeros(0))
+    >>> r.intervals()
+    {}
+    """
+
+    profiles: dict
+    level: float
+    threshold: float
+    minimum: float
+    z: np.ndarray = field(repr=False)
+
+    def intervals(self):
+        """{name: (lower, upper)} in natural units."""
+        return {k: (p.lower, p.upper) for k, p in self.profiles.items()}
+
+    def statuses(self):
+        """{name: identifiability status}."""
+        return {k: p.status for k, p in self.profiles.items()}
+
+    def __getitem__(self, name):
+        return self.profiles[name]
+
+
+def _natural(pb, z, i):
+    return float(pb.to_params(z)[pb.free[i]])
+
+
+class _Side:
+    """The search of one end of the interval of coordinate i (direction s = +1 or -1)."""
+
+    def __init__(self, pb, like, z0, d0, i, s, se, q, factor, max_nfev):
+        self.pb, self.like, self.z0, self.d0 = pb, like, z0, d0
+        self.i, self.s, self.se, self.q, self.factor, self.max_nfev = i, s, se, q, factor, max_nfev
+        self.points = {0.0: (z0.copy(), 0.0)}
+        self.v0 = _natural(pb, z0, i)
+
+    def evaluate(self, t):
+        """D_i at z_i = z0_i + t, warm-started from the nearest point already solved."""
+        if t in self.points:
+            return self.points[t][1]
+        near = min(self.points, key=lambda u: abs(u - t))
+        z, val = ml_refit(self.pb, self.like, self.points[near][0], (self.i, self.z0[self.i] + t), self.max_nfev)
+        d = val - self.d0
+        self.points[t] = (z, d)
+        return d
+
+    def beyond_limit(self, t):
+        v = _natural(self.pb, self.points[t][0], self.i)
+        if self.v0 != 0 and v / self.v0 > 0:
+            r = abs(v / self.v0)
+            return r > self.factor or r < 1.0 / self.factor
+        return abs(t) > self.factor * max(self.se, abs(self.z0[self.i]))
+
+    def run(self):
+        """(t_end, status)."""
+        from scipy.optimize import brentq
+
+        i, s = self.i, self.s
+        bound = (self.pb.hi if s > 0 else self.pb.lo)[i] - self.z0[i]
+        prev, k = 0.0, 0
+        while True:
+            c = _STEPS[k] if k < len(_STEPS) else _STEPS[-1] * 1.5 ** (k - len(_STEPS) + 1)
+            k += 1
+            t = s * c * self.se
+            at_bound = np.isfinite(bound) and abs(t) >= abs(bound)
+            if at_bound:
+                t = float(bound)
+            try:
+                d = self.evaluate(t)
+            except _EVAL_ERRORS:
+                return prev, "failed"
+            if not math.isfinite(d):
+                return prev, "failed"
+            if d > self.q:
+                try:
+                    root = brentq(lambda u: self.evaluate(u) - self.q, prev, t, xtol=1e-6 * self.se, rtol=1e-12,
+                                  maxiter=60)
+                except (_EVAL_ERRORS + (RuntimeError,)):
+                    return prev, "failed"
+                return float(root), "found"
+            prev = t
+            if at_bound:
+                return t, "bound"
+            if self.beyond_limit(t) or k > 200:
+                return t, "limit"
+
+
+def profile_likelihood(fit, z=None, *, level=0.95, names=None, search_factor=1e3, max_nfev=100):
+    """Profile-likelihood intervals of the free parameters of a fit (module docstring).
+
+    Parameters
+    ----------
+    fit : FitResult or problem
+        A result with ``problem`` and ``z`` (:func:`~.fit.fit_sweep`), or a problem, then give ``z``.
+    z : array, optional
+        The optimum of ``problem`` in its internal coordinates.
+    level : float
+        Confidence level (default 0.95: threshold chi2_1 = 3.841).
+    names : iterable of str, optional
+        The parameters to profile (default every free one).
+    search_factor : float
+        An end is searched up to the natural value a factor ``search_factor`` from the optimum.
+
+    Returns
+    -------
+    ProfileResult
+
+    Examples
+    --------
+    A straight line: the exact profile interval is a +/- sqrt(C_aa RSS (exp(chi2/n) - 1)).
+
+    >>> import numpy as np
+    >>> class Line:
+    ...     free, lo, hi = ("a", "b"), np.array([-np.inf] * 2), np.array([np.inf] * 2)
+    ...     x = np.arange(6.0); y = 1 + 2 * x + np.array([0.1, -0.2, 0.05, 0.1, -0.1, 0.03])
+    ...     def resid(self, z): return z[0] + z[1] * self.x - self.y
+    ...     def jac(self, z): return np.column_stack([np.ones(6), self.x])
+    ...     def to_params(self, z): return {"a": z[0], "b": z[1]}
+    >>> pb = Line(); A = pb.jac(None); zh = np.linalg.lstsq(A, pb.y, rcond=None)[0]
+    >>> res = profile_likelihood(pb, zh)
+    >>> rss = float(np.sum(pb.resid(zh) ** 2)); C = np.linalg.inv(A.T @ A)
+    >>> half = np.sqrt(C[0, 0] * rss * np.expm1(chi2_threshold(0.95) / 6))
+    >>> lo, hi = res.intervals()["a"]
+    >>> bool(abs(lo - (zh[0] - half)) < 1e-8 and abs(hi - (zh[0] + half)) < 1e-8), res["a"].status
+    (True, 'identified')
+    """
+    pb, z_hat = problem_of(fit, z)
+    if not (search_factor > 1):
+        raise InvalidParameter(f"search_factor={search_factor!r} must be > 1")
+    q = chi2_threshold(level)
+    like = Likelihood(pb, z_hat)
+    z0, d0 = ml_refit(pb, like, z_hat, None, max_nfev)
+    if d0 > like.value:
+        z0, d0 = z_hat, like.value
+    cov = Likelihood(pb, z0).covariance()
+    free = tuple(pb.free)
+    names = free if names is None else tuple(names)
+    out = {}
+    for name in names:
+        if name not in free:
+            raise InvalidParameter(f"cannot profile {name!r}: the free parameters are {', '.join(free)}")
+        i = free.index(name)
+        v = cov[i, i]
+        se = math.sqrt(v) if np.isfinite(v) and v > 0 else 0.1 * max(1.0, abs(z0[i]))
+        span = pb.hi[i] - pb.lo[i]
+        if np.isfinite(span):
+            se = min(se, 0.25 * span)
+        ends, pts, notes = {}, {}, []
+        for s in (-1, 1):
+            side = _Side(pb, like, z0, d0, i, s, se, q, search_factor, max_nfev)
+            t, status = side.run()
+            zt = side.points[t][0] if t in side.points else z0
+            ends[s] = (z0[i] + t, _natural(pb, zt, i), status)
+            pts.update(side.points)
+        ts = np.array(sorted(pts))
+        ds = np.array([pts[t][1] for t in ts])
+        if ds.min() < -1e-6:
+            notes.append(f"the profile of {name} went {-ds.min():.3g} below the optimum: the fit was not at the "
+                         "maximum likelihood")
+        (zl, nl, sl), (zu, nu, su) = ends[-1], ends[1]
+        if nl > nu:  # a decreasing natural value of the coordinate
+            nl, nu, sl, su = nu, nl, su, sl
+        out[name] = ParameterProfile(name, _natural(pb, z0, i), nl, nu, sl, su, (zl, zu), z0[i] + ts, ds, level,
+                                     tuple(notes))
+    return ProfileResult(out, level, q, d0, z0)
