@@ -27,7 +27,6 @@ interval is the percentile interval of the replicates, in natural units.  The dr
 from __future__ import annotations
 
 import copy
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
