@@ -295,3 +295,24 @@ def test_posterior_without_emcee_names_the_extra(monkeypatch):
     monkeypatch.setitem(sys.modules, "emcee", None)
     with pytest.raises(InvalidParameter, match=r"vep_exact\[bayes\]"):
         posterior(f, steps=20)
+
+
+def test_residuals_of_zero_weight_do_not_count():
+    from vep_exact.fitting.likelihood import Likelihood
+
+    g, gp, gpp = _noisy_sweep(m=12, seed=1)
+    w = np.ones(12)
+    w[[0, 5, 9]] = 0.0
+    f = fit_sweep(g, gp, gpp, weights=w)
+    like = Likelihood(f.problem, f.z)
+    assert like.counts.tolist() == [24 - 6]
+    assert like.value == pytest.approx(18 * math.log(f.rss), rel=1e-12)
+
+
+def test_bootstrap_coverage_with_one_percent_noise():
+    covered = {k: 0 for k in TRUTH}
+    for seed in range(10):
+        f = fit_sweep(*_noisy_sweep(m=16, seed=300 + seed))
+        for k, (lo, hi) in bootstrap(f, n=100, seed=seed).intervals().items():
+            covered[k] += lo < TRUTH[k] < hi
+    assert all(c >= 8 for c in covered.values()), covered

@@ -14,7 +14,7 @@ maximised over each s_b^2 (s_b^2 = RSS_b / n_b) is, up to a constant,
 the objective of the profile likelihood (:mod:`.profile`).  Integrating each s_b^2 out against a
 Jeffreys prior 1/s_b^2 instead gives -2 log p(data | z) = sum_b n_b log RSS_b(z) + const as
 well (:mod:`.posterior`).  n_b counts the residuals of the block that are not identically zero (a
-residual of zero weight carries no information).
+residual of zero weight carries no information): those non-zero at the optimum or at a point near it.
 
 The Fisher information in the internal coordinates is I = sum_b (n_b / RSS_b) J_b^T J_b (J_b the
 rows of the Jacobian in block b); its inverse is the asymptotic covariance, the step scale of the
@@ -45,7 +45,7 @@ class Likelihood:
     ----------
     blocks : list of (start, stop)
     counts : ndarray
-        n_b, residuals of each block that are not zero at the optimum.
+        n_b, residuals of each block that are not identically zero (non-zero at the optimum or near it).
     r_hat : ndarray
         The residuals at the optimum.
     value : float
@@ -78,10 +78,25 @@ class Likelihood:
         if covered[0][0] != 0 or covered[-1][1] != len(r) or any(
                 b0[1] != b1[0] for b0, b1 in zip(covered, covered[1:])) or any(a >= b for a, b in covered):
             raise InvalidParameter(f"blocks {self.blocks} do not cover the {len(r)} residuals once each")
-        self.counts = np.array([np.count_nonzero(r[a:b] != 0) for a, b in self.blocks], dtype=float)
+        live = (r != 0) | (self._perturbed() != 0)
+        self.counts = np.array([np.count_nonzero(live[a:b]) for a, b in self.blocks], dtype=float)
         if np.any(self.counts == 0):
             raise InvalidParameter("a block of residuals is zero at the optimum: its noise level cannot be estimated")
         self.value = self.of_residuals(r)
+
+    def _perturbed(self):
+        """The residuals at a point near the optimum (a residual zero at both is one of zero weight)."""
+        pb, z = self.problem, self.z_hat
+        lo = np.asarray(getattr(pb, "lo", np.full(z.size, -np.inf)), dtype=float)
+        hi = np.asarray(getattr(pb, "hi", np.full(z.size, np.inf)), dtype=float)
+        step = 1e-3 * (1.0 + np.abs(z))
+        z2 = np.where(z + step <= hi, z + step, z - step)
+        z2 = np.clip(z2, lo, hi)
+        try:
+            r2 = np.asarray(pb.resid(z2), dtype=float)
+        except Exception:  # noqa: BLE001 - a point that cannot be evaluated: count the non-zero residuals only
+            return np.zeros_like(self.r_hat)
+        return np.where(np.isfinite(r2), r2, 0.0)
 
     def rss(self, r):
         """RSS_b of each block of the residual vector r."""
