@@ -19,8 +19,8 @@ import pytest
 from vep_exact.errors import InvalidParameter
 from vep_exact.fitting import (bootstrap, fit_sweep, identifiability, model_moduli, posterior,
                                profile_likelihood)
-from vep_exact.fitting.bootstrap import _replicates
-from vep_exact.fitting.posterior import ChainTooShort
+from vep_exact.fitting.resampling import _replicates
+from vep_exact.fitting.bayes import ChainTooShort
 from vep_exact.fitting.profile import chi2_threshold
 
 TRUTH = {"mu": 1.7e3, "eta": 30.0, "U_Y": 0.045}
@@ -223,7 +223,7 @@ def test_a_sweep_below_the_plasticity_yield_identifies_neither_yield():
 def test_the_reason_of_a_sweep_short_of_the_large_amplitude_regime():
     from types import SimpleNamespace
 
-    from vep_exact.fitting.identifiability import sweep_reason
+    from vep_exact.fitting.identification import sweep_reason
 
     pb = SimpleNamespace(sw=SimpleNamespace(gamma=np.array([0.001, 0.09]), Gpp=np.ones(2)), w_om=np.ones(2))
     assert "do not reach the large-amplitude regime (largest gamma/U_Y = 2" in sweep_reason(pb, "U_Y", {"U_Y": 0.045})

@@ -60,7 +60,8 @@ GROUPS = [
       "families.linear", "families.power", "families.sin2", "families.custom", "families.power_strain",
       "families.creep_quadrature", "families.stress_ode", "families.custom_table", "families.gauss_collocation",
       "moduli_scalar", "heaviside_sweep", "quadrature_scalar", "cli_parallel", "fitting.solve",
-      "fitting.covariance"]),
+      "fitting.covariance", "fitting.likelihood", "fitting.profile", "fitting.identification", "fitting.resampling",
+      "fitting.bayes", "fitting.compare"]),
 ]
 
 #: pages whose modules are shown by their docstring alone (no table, no page per name)

@@ -51,9 +51,9 @@ from .parameters import YIELD_PARAMETERS, make_yield_function
 from .plot import plot_fit
 from .recipe import RecipeResult, recipe
 from .profile import ProfileResult, profile_likelihood
-from .identifiability import Identifiability, identifiability
-from .bootstrap import BootstrapResult, bootstrap
-from .posterior import PosteriorResult, posterior
+from .identification import Identifiability, identifiability
+from .resampling import BootstrapResult, bootstrap
+from .bayes import PosteriorResult, posterior
 from .compare import Comparison, UnitFormula, compare_models, fit_candidate
 from .plot import plot_comparison
 

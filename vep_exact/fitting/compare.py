@@ -20,8 +20,8 @@ A user formula is a :class:`~vep_exact.families.CustomYield`, or its text, in th
 h(U) of the yield function with U_Y = 1 (h reaches 1 at U = 1), which the fit rescales by its
 U_Y, h(U/U_Y).  Its sweep fit adjusts mu, eta and U_Y: the moduli depend on gamma/U_Y only
 (:func:`~.model.model_moduli`), those of the unit material (mu = 1, eta = 0, U_Y = 1) are
-computed at x = gamma/U_Y (:class:`UnitFormula`, through the ``model`` hook of
-:func:`~.model.unit_moduli`).
+computed at x = gamma/U_Y (:class:`UnitFormula`, through the ``model`` hook of the sweep fit,
+:func:`~.model.model_moduli`).
 """
 
 from __future__ import annotations
@@ -107,9 +107,9 @@ def _as_candidate(candidate):
 
 
 def fit_candidate(candidate, data, **options):
-    """The sweep fit of one candidate: a kind (:func:`~.fit.fit_sweep`) or a user formula at U_Y = 1.
+    """The sweep fit of one candidate: a kind of yield function or a user formula at U_Y = 1.
 
-    A formula is fitted as mu, eta and U_Y with the unit moduli of :class:`UnitFormula` (the
+    A kind is fitted by :func:`~.fit.fit_sweep`.  A formula is fitted as mu, eta and U_Y with the unit moduli of :class:`UnitFormula` (the
     result's ``yield_kind`` is then that of the fit's parametrisation, ``heaviside``: mu, eta, U_Y;
     ``result.problem.model`` holds the formula).  ``data`` is a Sweep or (gamma, Gp, Gpp).
 

@@ -13,7 +13,7 @@ maximised over each s_b^2 (s_b^2 = RSS_b / n_b) is, up to a constant,
 
 the objective of the profile likelihood (:mod:`.profile`).  Integrating each s_b^2 out against a
 Jeffreys prior 1/s_b^2 instead gives -2 log p(data | z) = sum_b n_b log RSS_b(z) + const as
-well (:mod:`.posterior`).  n_b counts the residuals of the block that are not identically zero (a
+well (:mod:`.bayes`).  n_b counts the residuals of the block that are not identically zero (a
 residual of zero weight carries no information): those non-zero at the optimum or at a point near it.
 
 The Fisher information in the internal coordinates is I = sum_b (n_b / RSS_b) J_b^T J_b (J_b the

@@ -337,6 +337,11 @@ def profile_likelihood(fit, z=None, *, level=0.95, names=None, search_factor=1e3
         for s in (-1, 1):
             side = _Side(pb, like, z0, d0, i, s, se, q, search_factor, max_nfev)
             t, status = side.run()
+            if t not in side.points:  # Brent's last estimate need not be a point it evaluated
+                try:
+                    side.evaluate(t)
+                except _EVAL_ERRORS:
+                    status = "failed"
             zt = side.points[t][0] if t in side.points else z0
             ends[s] = (z0[i] + t, _natural(pb, zt, i), status)
             pts.update(side.points)

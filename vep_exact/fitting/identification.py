@@ -140,7 +140,7 @@ class Identifiability:
     correlation_threshold: float = 0.9
 
     def correlated_pairs(self):
-        """[(a, b, rho)] with |rho| above the threshold."""
+        """[(a, b, rho)] with a correlation above the threshold in magnitude."""
         out = []
         for i, a in enumerate(self.names):
             for j in range(i + 1, len(self.names)):

@@ -7,8 +7,8 @@ s g(y*) = s g(model(z_hat)) - e* therefore have the residuals
 
     r*(z) = s (g(model(z)) - g(model(z_hat))) + e* = r(z) - r(z_hat) + e*,
 
-so the bootstrap refit minimises |r(z) - r(z_hat) + e*|^2 over z without building the data: the
-same code serves every problem with the interface of :class:`~.solve.Problem` (``resid``,
+so the bootstrap refit minimises the sum of squares of r(z) - r(z_hat) + e* over z without
+building the data: the same code serves every problem with the interface of :class:`~.solve.Problem` (``resid``,
 ``jac``, ``lo``, ``hi``, ``to_params``, ``blocks``).  The sweep fit's ``relative`` residuals
 (model - data)/data take the observed data as the fixed scale (its Jacobian does as well).
 
