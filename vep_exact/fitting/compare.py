@@ -109,9 +109,10 @@ def _as_candidate(candidate):
 def fit_candidate(candidate, data, **options):
     """The sweep fit of one candidate: a kind of yield function or a user formula at U_Y = 1.
 
-    A kind is fitted by :func:`~.fit.fit_sweep`.  A formula is fitted as mu, eta and U_Y with the unit moduli of :class:`UnitFormula` (the
-    result's ``yield_kind`` is then that of the fit's parametrisation, ``heaviside``: mu, eta, U_Y;
-    ``result.problem.model`` holds the formula).  ``data`` is a Sweep or (gamma, Gp, Gpp).
+    A kind is fitted by :func:`~.fit.fit_sweep`.  A formula is fitted as mu, eta and U_Y with the
+    unit moduli of :class:`UnitFormula` (the result's ``yield_kind`` is then that of the fit's
+    parametrisation, ``heaviside``: mu, eta, U_Y; ``result.problem.model`` holds the formula).
+    ``data`` is a Sweep or (gamma, Gp, Gpp).
 
     Examples
     --------

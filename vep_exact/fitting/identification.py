@@ -66,7 +66,8 @@ def profile_sentence(p: ParameterProfile, reason=None, factor=1e3):
         if reason is None:
             text += f"; the profile likelihood stays flat {reach(p.lower_status, p.lower)}"
     else:
-        text = f"{n} is not identified: the profile likelihood stays within the {pct} threshold from {_g(p.lower)} to {_g(p.upper)}"
+        text = (f"{n} is not identified: the profile likelihood stays within the {pct} threshold "
+                f"from {_g(p.lower)} to {_g(p.upper)}")
     if reason and st != "identified":
         text += f": {reason}"
     return text
