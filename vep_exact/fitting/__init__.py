@@ -55,6 +55,12 @@ from .model import model_moduli
 from .parameters import YIELD_PARAMETERS, make_yield_function
 from .plot import plot_fit
 from .recipe import RecipeResult, recipe
+from .profile import ProfileResult, profile_likelihood
+from .identification import Identifiability, identifiability
+from .resampling import BootstrapResult, bootstrap
+from .bayes import PosteriorResult, posterior
+from .compare import Comparison, UnitFormula, compare_models, fit_candidate
+from .plot import plot_comparison
 
 __all__ = [
     "asymptotic_coefficient",
@@ -71,4 +77,17 @@ __all__ = [
     "YIELD_PARAMETERS",
     "fit_measurements",
     "ProtocolFit",
+    "profile_likelihood",
+    "ProfileResult",
+    "identifiability",
+    "Identifiability",
+    "bootstrap",
+    "BootstrapResult",
+    "posterior",
+    "PosteriorResult",
+    "compare_models",
+    "Comparison",
+    "fit_candidate",
+    "UnitFormula",
+    "plot_comparison",
 ]
