@@ -39,7 +39,9 @@ def test_each_protocol_file_gives_the_material_back_with_intervals(capsys, name,
     for k, v in TRUE.items():
         assert rec[k] == pytest.approx(v, rel=1e-8), (k, rec)
         lo, hi = rec[f"{k}_interval"]
-        assert lo <= rec[k] <= hi and (hi - lo) < 1e-6 * v   # noise-free data: a tiny interval
+        # noise-free data: an interval of the width of the rounding of the data (its ends within a few ulp of
+        # the estimate, on either side, where the residuals are rounding noise)
+        assert lo <= rec[k] * (1 + 1e-12) and rec[k] * (1 - 1e-12) <= hi and (hi - lo) < 1e-6 * v
     assert rec["n_interval"] == [2.0, 2.0]
 
 
@@ -121,7 +123,7 @@ def test_plot_of_the_joint_fit(capsys, tmp_path):
     (["--protocol", "creep,flow"], "2 --protocol values for 1 files"),
     (["--protocol", "banana"], "--protocol 'banana'"),
     (["--protocol", "creep", "--level", "1.5"], "--level"),
-    (["--protocol", "creep", "--yield", "all"], "--yield all"),
+    (["--protocol", "creep", "--yield", "all", "--each"], "--yield all"),
 ])
 def test_bad_options_one_line(capsys, argv, words):
     code, out, err = run(capsys, "fit", EX / "creep.csv", *argv)
@@ -133,3 +135,12 @@ def test_a_malformed_file_names_the_line(capsys, tmp_path):
     f.write_text("time,strain,stress\n0,0,10\n0.1,abc,10\n")
     code, out, err = run(capsys, "fit", f, "--protocol", "creep")
     assert code == 2 and "line 3" in err and err.count("\n") == 1, err
+
+
+def test_yield_all_ranks_every_family_on_joint_data(capsys):
+    doc = _json(capsys, "fit", EX / "creep.csv", EX / "startup.csv", "--yield", "all", "--interval", "covariance",
+                "--json")
+    names = [r["name"] for r in doc["ranking"]]
+    assert sorted(names) == ["heaviside", "linear", "power", "sin2"] and names[0] == "power"
+    assert doc["best"]["yield_function"] == "power" and doc["best"]["aic"] == doc["ranking"][0]["aic"]
+    assert doc["best"]["U_Y"] == pytest.approx(0.2, rel=1e-8)

@@ -175,15 +175,16 @@ def _run_protocols(args, omega, fix):
     from ..formatting import write_json
     from .fit_protocols import fit_files, read_files
 
-    if args.yield_kind == "all":
-        raise InvalidParameter("--yield all compares the yield functions on one amplitude sweep; with --protocol "
-                               "or several files give one yield function")
+    if args.yield_kind == "all" and args.each:
+        raise InvalidParameter("--yield all compares the yield functions on all the files together: drop --each")
     if args.recipe_only or args.columns is not None:
         raise InvalidParameter("--recipe-only and --columns apply to one amplitude-sweep file only")
     level, n_boot, seed = _numbers(args)
     read = read_files(args.files, args.protocol, strain_unit=args.strain_unit, frequency_unit=args.frequency_unit,
                       strain_convention=args.strain_convention,
                       omega=omega if args.omega_given else None)
+    if args.yield_kind == "all":
+        return _compare_protocols(args, read, fix, level, n_boot, seed)
     with executor_from_args(args) as ex:
         out = fit_files(read, args.yield_kind, fix, args.interval, level, each=args.each, n_boot=n_boot, seed=seed,
                         executor=ex, progress=args.progress)
@@ -210,6 +211,59 @@ def _run_protocols(args, omega, fix):
                   f"  {rec['identifiability'].get(k, '')}")
         if not fit.success:
             print(f"  warning: the optimiser did not converge ({fit.message})")
+    return 0
+
+
+def _compare_protocols(args, read, fix, level, n_boot, seed):
+    """--yield all on data of any protocols: every family fitted jointly, ranked by AIC, BIC and 3-fold
+    held-out residuals (vep_exact.fitting.compare_models on JointData)."""
+    from ..cli_parallel import executor_from_args
+    from ..fitting import compare_models
+    from ..fitting.compare import JointData, fit_joint_candidate, joint_subset
+    from ..formatting import write_json
+    from .fit_protocols import record
+
+    ms = [m for _, group in read for m in group]
+    kinds = _kinds()
+
+    def fix_for(kind):
+        from ..families import parameters
+
+        return {k: v for k, v in fix.items() if k in {"mu", "eta"} | set(parameters(kind))}
+
+    with executor_from_args(args) as ex:
+        rows = []
+        for kind in kinds:   # each family with the fixed values that belong to it
+            c = compare_models(JointData(ms), [kind], fit=fit_joint_candidate, subset=joint_subset, folds=0,
+                               executor=ex, progress=args.progress, fix=fix_for(kind))
+            rows += c.records
+    from ..fitting.compare import Comparison
+
+    for r in rows:   # the fits' own AIC and BIC (the same ranking; the numbers the summaries print)
+        if r["fit"] is not None:
+            r.update(aic=r["fit"].aic, bic=r["fit"].bic, rss=r["fit"].rss)
+    table = Comparison(sorted(rows, key=lambda r: (r["aic"] is None, r["aic"] or 0.0)), 0, 0)
+    ok = [r for r in table.records if r["aic"] is not None]
+    if not ok:
+        raise InvalidParameter("no yield function could be fitted: " + "; ".join(str(r["error"]) for r in rows))
+    best_aic, best_bic = min(r["aic"] for r in ok), min(r["bic"] for r in ok)
+    import math
+
+    weights = [math.exp(-0.5 * (r["aic"] - best_aic)) for r in ok]
+    for r, w in zip(ok, weights):
+        r.update(delta_aic=r["aic"] - best_aic, delta_bic=r["bic"] - best_bic, akaike_weight=w / sum(weights))
+    best = ok[0]["fit"]
+    if args.plot is not None:
+        from ..fitting.plot_measurements import plot_measurements
+
+        plot_measurements(ms, [r["fit"] for r in ok], labels=[r["name"] for r in ok], path=args.plot)
+    rec = record(best, read, args.interval, level, n_boot=n_boot, seed=seed)
+    if args.json:
+        write_json({"ranking": [{k: v for k, v in r.items() if k != "fit"} for r in table.records], "best": rec})
+        return 0
+    print(table.table())
+    print()
+    print(best.summary())
     return 0
 
 

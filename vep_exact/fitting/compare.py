@@ -34,7 +34,8 @@ import numpy as np
 from ..errors import InvalidParameter, NoConvergence, VepError, check_int
 from .likelihood import Likelihood
 
-__all__ = ["UnitFormula", "fit_candidate", "compare_models", "Comparison", "candidate_name"]
+__all__ = ["UnitFormula", "fit_candidate", "compare_models", "Comparison", "candidate_name", "JointData", "joint_subset",
+           "fit_joint_candidate"]
 
 
 class UnitFormula:
@@ -349,3 +350,76 @@ def compare_models(data, candidates=None, *, fit=None, folds=5, seed=0, subset=N
         r["cv_rank"] = i + 1
     records.sort(key=lambda r: (r["aic"] is None, r["aic"] if r["aic"] is not None else 0.0))
     return Comparison(records, folds, int(seed), data)
+
+
+class JointData:
+    """Data sets of any protocols as the data of :func:`compare_models` (its rows are the points of the folds).
+
+    ``compare_models(JointData(measurements), fit=fit_joint_candidate, subset=joint_subset)`` ranks yield
+    functions on a joint fit (:func:`~.joint.fit_measurements`).  The rows of every data set take part in
+    the folds, except those of recovery data sets (the start of each stress step is read from the rows,
+    so a recovery test is kept whole in every training set and never scored).
+
+    Examples
+    --------
+    >>> from vep_exact.measurement import Measurement
+    >>> d = JointData([Measurement("flow", {"rate": [1.0, 2.0, 3.0], "stress": [4.0, 5.0, 6.0]})])
+    >>> len(d), [len(m) for m in joint_subset(d, [0, 2]).measurements]
+    (3, [2])
+    """
+
+    def __init__(self, measurements, keep=None):
+        from ..measurement import Measurement
+
+        self.measurements = [measurements] if isinstance(measurements, Measurement) else list(measurements)
+        self.keep = [m for m in self.measurements if m.protocol == "recovery"] if keep is None else list(keep)
+        self._rows = [(i, j) for i, m in enumerate(self.measurements) if m.protocol != "recovery"
+                      for j in range(len(m))]
+
+    def __len__(self):
+        return len(self._rows)
+
+
+def joint_subset(data, index):
+    """The rows ``index`` of :class:`JointData` (each data set cut to its chosen rows; recovery sets whole)."""
+    from ..measurement import Measurement
+
+    chosen = {}
+    for k in np.asarray(index, dtype=int):
+        i, j = data._rows[k]
+        chosen.setdefault(i, []).append(j)
+    out = []
+    for i, m in enumerate(data.measurements):
+        if m.protocol == "recovery" or i not in chosen:
+            continue
+        rows = np.sort(np.asarray(chosen[i]))
+        lines = None if m.lines is None else m.lines[rows]
+        out.append(Measurement(m.protocol, {k: v[rows] for k, v in m.columns.items()}, m.conditions, m.source,
+                               lines, m.notes))
+    sub = JointData(out + data.keep, keep=data.keep)
+    return sub
+
+
+def fit_joint_candidate(candidate, data, start=None, fix=None, **options):
+    """The joint fit (:func:`~.joint.fit_measurements`) of a kind of yield function to :class:`JointData`.
+
+    A data set too small for the held-out evaluation of a fold (fewer rows than the sinusoid of a
+    waveform needs) makes that fold fail, which :func:`compare_models` reports.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from vep_exact.measurement import Measurement
+    >>> rate = np.geomspace(0.1, 10, 8)
+    >>> f = fit_joint_candidate("heaviside", JointData([Measurement("flow", {"rate": rate, "stress": 40 + 3 * rate})]))
+    >>> round(f.params["eta"], 9)
+    3.0
+    """
+    from .joint import fit_measurements
+    from .parameters import fit_kinds
+
+    if not (isinstance(candidate, str) and candidate in fit_kinds()):
+        raise InvalidParameter(f"a joint fit compares the kinds {', '.join(fit_kinds())}; a user formula "
+                               f"({candidate!r}) is compared on a sweep: compare_models(sweep, [...])")
+    ms = data.measurements if isinstance(data, JointData) else data
+    return fit_measurements(ms, candidate, start=start, fix=fix, **options)
