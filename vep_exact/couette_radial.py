@@ -75,6 +75,7 @@ class KinkedQuadrature:
         self.n, self.order = int(n), int(order)
         self._C = {m: _lagrange_coefficients(m) for m in range(1, self.order + 1)}
         self._prep = {}
+        self._fixed = {}
         self._cell = {}   # (m, offset) -> weights of the cell [offset, offset + 1] in window units
         # interpolants in x = u - b through the nodes -(m-1)..0 (left of a kink) and 1..m (right of it)
         self._left_inv = {m: np.linalg.inv(np.vander(np.arange(-(m - 1), 1.0), m, increasing=True))
@@ -92,6 +93,15 @@ class KinkedQuadrature:
 
     def fixed_weights(self, runs):
         """Weight vector of the whole cells (between nodes of one run) of the partition ``runs``."""
+        key = tuple(runs)
+        w = self._fixed.get(key)
+        if w is None:
+            if len(self._fixed) > 4096:
+                self._fixed.clear()
+            w = self._fixed[key] = self._fixed_weights(runs)
+        return w
+
+    def _fixed_weights(self, runs):
         w = np.zeros(self.n)
         for a, b in runs:
             m = min(self.order, b - a + 1)

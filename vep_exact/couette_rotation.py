@@ -498,10 +498,11 @@ class CouetteRotationResult:
     nfev: int
     _prob: object = field(repr=False, default=None)
     _pieces: tuple = field(repr=False, default=())
+    _starts: np.ndarray = field(repr=False, default=None)
 
     def torque_at(self, t):
         """Gamma at any time(s) in the integrated span, from the dense output."""
-        G, _U, _rc = _evaluate(self._prob, self._pieces, np.atleast_1d(np.asarray(t, dtype=float)))
+        G, _U, _rc = _evaluate(self._prob, self._pieces, np.atleast_1d(np.asarray(t, dtype=float)), self._starts)
         return G if np.ndim(t) else float(G[0])
 
     def records(self):
@@ -511,8 +512,9 @@ class CouetteRotationResult:
                                             self.angle, self.flowing_radius)]
 
 
-def _evaluate(prob, pieces, t):
-    starts = np.array([p[0] for p in pieces])
+def _evaluate(prob, pieces, t, starts=None):
+    if starts is None:
+        starts = np.array([p[0] for p in pieces])
     lo, hi = pieces[0][0], pieces[-1][1]
     if np.any(t < lo - 1e-12 * max(hi, 1.0)) or np.any(t > hi * (1 + 1e-12) + 1e-300):
         raise InvalidParameter(f"t must lie in the integrated span [{lo!r}, {hi!r}]")
@@ -600,7 +602,7 @@ def couette_rotation(material, cell, rotation, times, *, nodes=33, order=8, rtol
     angle = np.array([rot.angle(x) for x in t_out])
     return CouetteRotationResult(t_out, G, G / (2 * math.pi * prob.H * prob.R1 ** 2), rate, angle, prob.r.copy(), U,
                                  rc, "ode", "DOP853", rtol, atol_U, int(nodes), int(order), n_ev, nfev,
-                                 prob, tuple(pieces))
+                                 prob, tuple(pieces), np.array([p[0] for p in pieces]))
 
 
 def node_convergence(material, cell, rotation, times, nodes=17, levels=3, **kw):
@@ -629,21 +631,23 @@ def node_convergence(material, cell, rotation, times, nodes=17, levels=3, **kw):
 def convergence_table(nodes=9, levels=4):
     """The measured table of docs/couette_rotation.md: relative change of Gamma(t) when the nodes double.
 
-    Cases: R2/R1 = 1.5, H = 1, mu = eta = U_Y = 1; start-up at Omega = 0.5 (Heaviside, Linear(U_y = 0.5),
-    PowerLaw n = 2) and Omega = 0.5 cos(t) (Heaviside), output at 8 times over [0, 4 pi].
+    R2/R1 = 1.5, H = 1, mu = eta = U_Y = 1, from rest; 12 output times over [0.5, 4 pi].
     """
     from collections import namedtuple
 
     from .families import Heaviside, Linear, PowerLaw
 
     cell = namedtuple("Cell", "R1 R2 H")(1.0, 1.5, 1.0)
-    times = np.linspace(0.5, 4 * math.pi, 8)
-    cases = [("Heaviside, Omega = 0.5", Heaviside(1.0), 0.5),
+    times = np.linspace(0.5, 4 * math.pi, 12)
+    steps = step_rotation([0.0, 3.0, 6.0], [0.1, 0.02, -0.1])
+    cases = [("Heaviside, Omega = 0.1", Heaviside(1.0), 0.1),
+             ("Heaviside, Omega = 0.1, 0.02, -0.1 (steps at t = 3, 6)", Heaviside(1.0), steps),
              ("Linear U_y = 0.5, Omega = 0.5", Linear(1.0, 0.5), 0.5),
              ("PowerLaw n = 2, Omega = 0.5", PowerLaw(1.0, 2), 0.5),
+             ("PowerLaw n = 2, Omega = 0.1, 0.02, -0.1 (steps)", PowerLaw(1.0, 2), steps),
              ("Heaviside, Omega = 0.5 cos t", Heaviside(1.0), oscillating_rotation(0.5, 1.0))]
-    lines = ["| case | " + " | ".join(f"{n} -> {2 * (n - 1) + 1}" for n in
-                                       [nodes * 0 + 2 ** k * (nodes - 1) + 1 for k in range(levels - 1)]) + " |",
+    ns = [(nodes - 1) * 2 ** k + 1 for k in range(levels)]
+    lines = ["| case | " + " | ".join(f"{a} -> {b}" for a, b in zip(ns[:-1], ns[1:])) + " |",
              "|---" * levels + "|"]
     for name, yf, rot in cases:
         rows = node_convergence(Material(1.0, 1.0, yf), cell, rot, times, nodes=nodes, levels=levels)
