@@ -207,7 +207,10 @@ def _meeting_point(cl, cr):
 
 
 def _meeting_point_of(D):
-    """x in [0, 1]: a root of D (coefficients in x), else of D', else of D'', else 0.5."""
+    """x in [0, 1]: a root of D (coefficients in x), else of D', else of D'', else 0.5.
+
+    A root just outside [0, 1] (within half a spacing: the kink sits at a node, and the interpolation
+    error moved the root across it) is taken at the node it is next to."""
     m = len(D)
     k = np.arange(m, dtype=float)
     for c in (D, D[1:] * k[1:], D[2:] * k[2:] * k[1:-1]):
@@ -221,4 +224,12 @@ def _meeting_point_of(D):
             return 1.0
         if (ga < 0) != (gb < 0):
             return _root01(c)
+        gl, gr = _horner(c, -0.5), _horner(c, 1.5)
+        left, right = (gl < 0) != (ga < 0), (gr < 0) != (gb < 0)
+        if left and right:
+            return 0.0 if abs(ga) < abs(gb) else 1.0
+        if left:
+            return 0.0
+        if right:
+            return 1.0
     return 0.5
