@@ -124,20 +124,20 @@ def test_abrupt_start_up_fed_its_own_torque_gives_back_the_rotation():
     assert 1.05 < rc[-1] < 1.4                                     # the front stays inside the gap
 
 
-@pytest.mark.parametrize("yf, rotation, t_end", [
-    (Heaviside(1.0), oscillating_rotation(0.5, 1.0), 2 * math.pi),
-    (PowerLaw(1.0, 2), step_rotation([0.0, 3.0, 6.0], [0.1, 0.02, -0.1]), 9.0),
-    (Linear(1.0, 0.5), 0.5, 4.0),
+@pytest.mark.parametrize("yf, rotation, t_end, nodes", [
+    (Heaviside(1.0), oscillating_rotation(0.5, 1.0), 2 * math.pi, 9),
+    (PowerLaw(1.0, 2), step_rotation([0.0, 3.0, 6.0], [0.1, 0.02, -0.1]), 9.0, 5),
+    (Linear(1.0, 0.5), 0.5, 4.0, 5),
 ], ids=["heaviside-oscillation", "power-steps", "linear-startup"])
-def test_every_radius_follows_its_own_stress_history(yf, rotation, t_end):
+def test_every_radius_follows_its_own_stress_history(yf, rotation, t_end, nodes):
     """At each node, the stress-controlled scipy reference under sigma = Gamma(t)/(2 pi H r^2) (the computed
     torque) gives back the node's U(t) and the strain rate (sigma - mu U)/eta behind Omega."""
     m = Material(1.0, 1.0, yf)
     t = np.linspace(0.0, t_end, 17)[1:]
-    res = couette_rotation(m, WIDE, rotation, t, nodes=5)
+    res = couette_rotation(m, WIDE, rotation, t, nodes=nodes)
     steps = rotation.starts[1:] if getattr(rotation, "kind", None) == "steps" else ()
     breaks = [0.0] + [s for s in steps if s < t_end] + [t_end]   # the reference restarts at the steps
-    for i in (0, 2, 4):
+    for i in (0, nodes // 2, nodes - 1):
         s_i = 1 / (2 * math.pi * WIDE.H * res.radii[i] ** 2)
         ref = stress_history_reference(m, breaks, lambda tt: res.torque_at(tt) * s_i, t_eval=t, rtol=1e-11)
         assert np.max(np.abs(ref.U - res.U[:, i])) <= 2e-8, i

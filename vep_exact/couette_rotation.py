@@ -64,10 +64,15 @@ Numerical method (``method="ode"``)
       just before; the dense output is also sampled inside each step for double
       crossings) and at the breakpoints of a piecewise-constant Omega.
 
-Convergence in the number of radial nodes
-    (max over the output times of |Gamma_N - Gamma_2N| / max|Gamma_2N|, order 8, rtol 1e-12;
-    ``python3 -c "from vep_exact.couette_rotation import convergence_table; print(convergence_table())"``):
-    see docs/couette_rotation.md for the table and its command.
+Convergence in the number of radial nodes (measured; docs/couette_rotation.md has the table, from
+``python3 -c "from vep_exact.couette_rotation import convergence_table; print(convergence_table())"``)
+    max over the output times of |Gamma_N - Gamma_2N| / max|Gamma_2N|: start-up (Heaviside with the
+    front in the gap, Linear, PowerLaw) and PowerLaw steps reach 3e-10 .. 1e-11 at 33 -> 65 nodes.
+    Limitation: reverse yielding through a region that has already flowed (an oscillation of the
+    Heaviside h, steps that reverse Omega) converges only slowly (5e-5 at 33 -> 65 for
+    Omega = 0.5 cos t): a thin band of radii with its own history holds one or two nodes, its
+    interpolant is of low order, and the torque jumps by the discretisation error when such a run
+    is born.
 
 Imposed rotations supported: :func:`constant_rotation` (start-up), :func:`step_rotation`
 (piecewise constant) and :func:`oscillating_rotation` (Omega0 cos(omega t), theta =
