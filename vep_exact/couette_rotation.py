@@ -240,6 +240,10 @@ class _Problem:
         self.K = -math.expm1(-2 * self.L) / (4 * math.pi * self.H * self.R1 ** 2)
         self.quad = KinkedQuadrature(nodes, order)
         self.Omega = rotation.rate
+        # steps of at most a tenth of lambda = eta/mu (and of 1/omega): the dense output, which carries the
+        # state to every event, is then as accurate as the step ends
+        lam = self.eta / self.mu
+        self.max_step = 0.1 * (min(lam, 1 / rotation.omega) if rotation.kind == "oscillation" else lam)
         self.set_runs([(0, nodes - 1)])
 
     def set_runs(self, runs):
@@ -403,7 +407,7 @@ def _integrate(prob, t_out, rtol, atol_U, max_restarts):
 
             G.terminal, G.direction = True, 1
             evs = [G] + [make_single(i) for i in fresh]
-            sol = solve_ivp(fun, (ta, tb), y, method="DOP853", rtol=rtol, atol=atol, events=evs,
+            sol = solve_ivp(fun, (ta, tb), y, method="DOP853", rtol=rtol, atol=atol, events=evs, max_step=prob.max_step,
                             dense_output=True)
             if sol.status < 0:
                 raise NoConvergence(f"solve_ivp failed at t={sol.t[-1]!r}: {sol.message}")
