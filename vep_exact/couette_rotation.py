@@ -52,7 +52,8 @@ Numerical method (``method="ode"``)
       flowing region (plastic or saturated nodes) next to the inner cylinder,
       located the same way.
     * Time: scipy ``solve_ivp`` with DOP853 (explicit, order 8, dense output of
-      order 7).  The system is not stiff on the time scales the histories set
+      order 7), steps of at most lambda/10 (lambda = eta/mu; and 1/(10 omega) for
+      an oscillation), since the dense output carries the state to every event.  The system is not stiff on the time scales the histories set
       (its rates are mu/eta times 1 - h, and the coupling through Gamma is of
       rank one), so an explicit high-order method reaches rtol = 1e-12 with
       few steps, and needs no Jacobian of the N-dimensional system (LSODA or
