@@ -638,10 +638,15 @@ def node_convergence(material, cell, rotation, times, nodes=17, levels=3, **kw):
     return out
 
 
-def convergence_table(nodes=9, levels=4):
+def convergence_table(nodes=9, levels=4, cases=None):
     """The measured table of docs/couette_rotation.md: relative change of Gamma(t) when the nodes double.
 
-    R2/R1 = 1.5, H = 1, mu = eta = U_Y = 1, from rest; 12 output times over [0.5, 4 pi].
+    R2/R1 = 1.5, H = 1, mu = eta = U_Y = 1, from rest; 12 output times over [0.5, 4 pi]; ``cases``: the
+    indices of the rows to compute (default all six, ~80 s).
+
+    >>> lines = convergence_table(nodes=17, levels=2, cases=[3]).splitlines()
+    >>> lines[0], lines[2].split("|")[1].strip(), float(lines[2].split("|")[2]) < 1e-8
+    ('| case | 17 -> 33 |', 'PowerLaw n = 2, Omega = 0.5', True)
     """
     from collections import namedtuple
 
@@ -650,16 +655,16 @@ def convergence_table(nodes=9, levels=4):
     cell = namedtuple("Cell", "R1 R2 H")(1.0, 1.5, 1.0)
     times = np.linspace(0.5, 4 * math.pi, 12)
     steps = step_rotation([0.0, 3.0, 6.0], [0.1, 0.02, -0.1])
-    cases = [("Heaviside, Omega = 0.1", Heaviside(1.0), 0.1),
-             ("Heaviside, Omega = 0.1, 0.02, -0.1 (steps at t = 3, 6)", Heaviside(1.0), steps),
-             ("Linear U_y = 0.5, Omega = 0.5", Linear(1.0, 0.5), 0.5),
-             ("PowerLaw n = 2, Omega = 0.5", PowerLaw(1.0, 2), 0.5),
-             ("PowerLaw n = 2, Omega = 0.1, 0.02, -0.1 (steps)", PowerLaw(1.0, 2), steps),
-             ("Heaviside, Omega = 0.5 cos t", Heaviside(1.0), oscillating_rotation(0.5, 1.0))]
+    all_cases = [("Heaviside, Omega = 0.1", Heaviside(1.0), 0.1),
+                 ("Heaviside, Omega = 0.1, 0.02, -0.1 (steps at t = 3, 6)", Heaviside(1.0), steps),
+                 ("Linear U_y = 0.5, Omega = 0.5", Linear(1.0, 0.5), 0.5),
+                 ("PowerLaw n = 2, Omega = 0.5", PowerLaw(1.0, 2), 0.5),
+                 ("PowerLaw n = 2, Omega = 0.1, 0.02, -0.1 (steps)", PowerLaw(1.0, 2), steps),
+                 ("Heaviside, Omega = 0.5 cos t", Heaviside(1.0), oscillating_rotation(0.5, 1.0))]
     ns = [(nodes - 1) * 2 ** k + 1 for k in range(levels)]
     lines = ["| case | " + " | ".join(f"{a} -> {b}" for a, b in zip(ns[:-1], ns[1:])) + " |",
              "|---" * levels + "|"]
-    for name, yf, rot in cases:
+    for name, yf, rot in (all_cases if cases is None else [all_cases[k] for k in cases]):
         rows = node_convergence(Material(1.0, 1.0, yf), cell, rot, times, nodes=nodes, levels=levels)
         lines.append(f"| {name} | " + " | ".join(f"{d:.1e}" for _n, d in rows) + " |")
     return "\n".join(lines)
