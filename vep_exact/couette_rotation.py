@@ -343,11 +343,23 @@ def _integrate(prob, t_out, rtol, atol_U, max_restarts):
     noise = 4 * atol_U
     pieces, n_events, nfev = [], 0, [0]
 
+    episode = {1: 0, -1: 0, "count": 0}
+
     def set_branch(i, mode, sign):
+        was_saturated = modes[i] == 3 and sig[i] and sig[i][-1][0] == "saturated"
         modes[i], signs[i] = _CODES[mode] if isinstance(mode, str) else mode, sign
         c = _branch_class(modes[i], signs[i])
         if c[0] == "saturated" and prob.clipped:
-            sig[i] = [c]                                   # U = +-U_Y exactly: the history is erased
+            # U = +-U_Y exactly: the history is erased, up to the saturation episode (the span of time in
+            # which some node is saturated with this sign): nodes that saturated in different episodes
+            # left them at different sweeps of the front
+            if not was_saturated:
+                others = (modes == 3) & (signs == signs[i])
+                others[i] = False
+                if not np.any(others):
+                    episode["count"] += 1
+                    episode[int(signs[i])] = episode["count"]
+            sig[i] = [c + (episode[int(signs[i])],)]
         elif not sig[i] or sig[i][-1] != c:
             sig[i].append(c)
 
