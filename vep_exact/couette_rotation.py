@@ -70,7 +70,7 @@ Convergence in the number of radial nodes (measured; docs/couette_rotation.md ha
     max over the output times of |Gamma_N - Gamma_2N| / max|Gamma_2N|: start-up (Heaviside with the
     front in the gap, Linear, PowerLaw) and PowerLaw steps reach 3e-10 .. 1e-11 at 33 -> 65 nodes.
     Limitation: reverse yielding through a region that has already flowed (an oscillation of the
-    Heaviside h, steps that reverse Omega) converges only slowly (5e-5 at 33 -> 65 for
+    Heaviside h, steps that reverse Omega) converges only slowly (6e-5 at 33 -> 65 for
     Omega = 0.5 cos t): a thin band of radii with its own history holds one or two nodes, its
     interpolant is of low order, and the torque jumps by the discretisation error when such a run
     is born.
