@@ -26,7 +26,7 @@ GROUPS = [
      "and stress histories, the phase diagram, and the Couette cell (a torque instead of a stress: every "
      "radius its own stress-controlled point).",
      ["shear", "segments", "stitch", "cycle", "cycle_moduli", "asymptotes", "amplitude_interpolant",
-      "creep", "stress_segments", "stress_history", "phase", "couette", "couette_creep"]),
+      "creep", "stress_segments", "stress_history", "phase", "couette", "couette_creep", "couette_rotation"]),
     ("analysis", "Analysis: LAOS, fits, figures",
      "Higher harmonics and LAOS measures of the exact cycle, fits of measured amplitude sweeps, "
      "and the figures of the paper.",
@@ -62,7 +62,8 @@ GROUPS = [
       "families.creep_quadrature", "families.stress_ode", "families.custom_table", "families.gauss_collocation",
       "moduli_scalar", "heaviside_sweep", "quadrature_scalar", "cli_parallel", "fitting.solve",
       "fitting.covariance", "fitting.likelihood", "fitting.profile", "fitting.identification", "fitting.resampling",
-      "fitting.bayes", "fitting.compare"]),
+      "fitting.bayes", "fitting.compare", "fitting.joint", "fitting.joint_problem", "fitting.protocols",
+      "fitting.starts", "fitting.forward_waveform", "fitting.plot_measurements", "couette_radial"]),
 ]
 
 #: pages whose modules are shown by their docstring alone (no table, no page per name)
