@@ -1,4 +1,4 @@
-"""Material parameters from an amplitude sweep: the paper's graphical recipe and a least-squares fit.
+"""Material parameters from measured data: the paper's graphical recipe and least-squares fits of every protocol.
 
 Paper section "Comparison with experiments on emulsions and foams": mu is read
 from the low-amplitude plateau of G', eta from the low-amplitude value (or the
@@ -19,21 +19,28 @@ text are built in (see docs/errata.md):
 
 One module per step:
 
-==================  =============================================================
-:mod:`.asymptotic`  the large-amplitude coefficient C (:func:`asymptotic_coefficient`)
-:mod:`.parameters`  kinds and parameter names (from the registry
-                    :mod:`vep_exact.families`), checks, internal coordinates
-:mod:`.recipe`      the paper's recipe (:func:`recipe`, :class:`RecipeResult`)
-:mod:`.model`       the exact moduli of a parameter set (:func:`model_moduli`)
-:mod:`.solve`       residuals, Jacobian, starts, scipy.optimize.least_squares
-:mod:`.covariance`  covariance by the delta method, stderr, AIC and BIC
-:mod:`.fit`         :func:`fit_sweep`, :class:`FitResult`, :func:`compare_yield_functions`
-:mod:`.plot`        :func:`plot_fit`
-:mod:`.protocols`   one forward model per protocol, through the unit material
-:mod:`.joint_problem` residuals and Jacobian of several data sets sharing one material
-:mod:`.starts`      crude starting values from each protocol's data
-:mod:`.joint`       :func:`fit_measurements`, :class:`ProtocolFit`
-==================  =============================================================
+=========================  ================================================================================
+:mod:`.asymptotic`         the large-amplitude coefficient C (:func:`asymptotic_coefficient`)
+:mod:`.parameters`         kinds and parameter names (from the registry :mod:`vep_exact.families`), checks, internal coordinates
+:mod:`.recipe`             the paper's recipe (:func:`recipe`, :class:`RecipeResult`)
+:mod:`.model`              the exact moduli of a parameter set (:func:`model_moduli`)
+:mod:`.solve`              residuals, Jacobian, starts, scipy.optimize.least_squares (sweeps)
+:mod:`.covariance`         covariance by the delta method, stderr, AIC and BIC
+:mod:`.fit`                :func:`fit_sweep`, :class:`FitResult`, :func:`compare_yield_functions`
+:mod:`.plot`               :func:`plot_fit`, :func:`plot_comparison`
+:mod:`.protocols`          one forward model per protocol, through the unit material
+:mod:`.forward_waveform`   the strain- and stress-controlled waveforms of a measurement
+:mod:`.starts`             crude starting values from each protocol's data
+:mod:`.joint_problem`      residuals, weights and Jacobian of several data sets sharing one material
+:mod:`.joint`              :func:`fit_measurements`, :class:`ProtocolFit`
+:mod:`.likelihood`         the likelihood with one unknown noise variance per block of residuals
+:mod:`.profile`            profile-likelihood intervals (:func:`profile_likelihood`)
+:mod:`.identification`     identifiability of each parameter (:func:`identifiability`)
+:mod:`.resampling`         residual-bootstrap intervals (:func:`bootstrap`)
+:mod:`.bayes`              the posterior by emcee (:func:`posterior`; optional extra ``bayes``)
+:mod:`.compare`            model comparison by AIC, BIC and held-out residuals (:func:`compare_models`)
+:mod:`.plot_measurements`  data sets of every protocol with the models' predictions overlaid
+=========================  ================================================================================
 
 The solve uses scipy.optimize.least_squares directly, not lmfit.  lmfit's
 Parameters would hold the bounds and the fixed/free flags, but not what makes
