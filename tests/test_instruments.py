@@ -410,3 +410,17 @@ def test_unreadable_files(tmp_path):
         read_measurements(p)
     with pytest.raises(InvalidParameter, match="format='xls' must be one of"):
         read_measurements_text("rate,stress\n1,2\n", format="xls")
+
+
+def test_the_librarys_own_moduli_csv_is_a_sweep():
+    """`vep moduli --csv` writes gamma, storage_modulus, loss_modulus, error_estimate, U_m: read as a sweep whose
+    columns equal those of the sweep reader."""
+    from vep_exact.sweepio import read_sweep
+
+    path = Path(__file__).resolve().parent.parent / "examples" / "sweep.csv"
+    [m] = read_measurements(path)
+    sw = read_sweep(path)
+    assert m.protocol == "sweep"
+    np.testing.assert_array_equal(m["gamma"], sw.gamma)
+    np.testing.assert_array_equal(m["Gp"], sw.Gp)
+    np.testing.assert_array_equal(m["Gpp"], sw.Gpp)

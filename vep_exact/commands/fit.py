@@ -144,6 +144,7 @@ def _protocol_path(args):
         return True
     if args.columns is not None or args.recipe_only:
         return False
+    from ..errors import InvalidParameter
     from ..instruments import read_measurements
 
     try:

@@ -39,9 +39,10 @@ NAMES = {
     "tensor": ("epsilon_12", "epsilon 12", "epsilon12", "eps_12", "eps12", "eps 12", "e12", "tensor strain"),
     "stress": ("stress", "shear stress", "sigma", "tau", "oscillation stress"),
     "rate": ("shear rate", "rate", "strain rate", "gamma_dot", "gammadot", "gamma dot", "shear rate (step)"),
-    "Gp": ("g'", "gp", "g prime", "gprime", "g_prime", "storage modulus", "storage", "g' storage modulus"),
+    "Gp": ("g'", "gp", "g prime", "gprime", "g_prime", "storage modulus", "storage", "g' storage modulus",
+           "storage_modulus"),
     "Gpp": ("g''", "gpp", 'g"', "g double prime", "g_double_prime", "gdoubleprime", "loss modulus", "loss",
-            "g'' loss modulus"),
+            "g'' loss modulus", "loss_modulus"),
     "omega": ("omega", "w", "angular frequency", "ang. frequency", "pulsation", "angular frequency (cmd)"),
     "frequency": ("frequency", "freq", "f", "oscillation frequency"),
 }
