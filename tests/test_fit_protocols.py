@@ -156,7 +156,7 @@ def test_records_predictions_and_the_problem_interface():
     np.testing.assert_allclose(f.predict(su)[0], startup(f.material(), 1.0, [0.0, 0.1, 0.5])[1], rtol=1e-12)
 
 
-def test_the_sweep_problem_of_fit_sweep_has_its_two_blocks():
+def test_the_sweep_problem_of_fit_sweep_has_one_block_as_its_covariance():
     from vep_exact.fitting import fit_sweep
     from vep_exact.fitting.parameters import coordinates
     from vep_exact.fitting.recipe import as_sweep
@@ -167,7 +167,7 @@ def test_the_sweep_problem_of_fit_sweep_has_its_two_blocks():
     names = ("mu", "eta", "U_Y")
     Gpp_only = np.vstack([np.zeros(12), np.ones(12)])  # weights: G'' rows only
     pb = Problem("heaviside", sw, np.full(12, 2.0), Gpp_only, dict(TRUE), names, coordinates(names, 5.0), "log", None)
-    assert pb.blocks == [(0, 12), (12, 24)]
+    assert pb.blocks == [(0, 24)]   # G' then G'' rows, one noise level (the covariance's s^2)
     r = pb.resid(pb.to_internal({"mu": 110.0, "eta": 5.0, "U_Y": 0.1}))
     assert np.all(r[:12] == 0) and np.any(r[12:] != 0)  # mu enters G'' above yield only
     assert fit_sweep(m["gamma"], m["Gp"], m["Gpp"], omega=2.0).params == pytest.approx(TRUE, rel=1e-8)

@@ -50,8 +50,10 @@ class Problem:
         self.m = len(sweep)
         self.lo = np.array([coords[k].lo for k in free], dtype=float)
         self.hi = np.array([coords[k].hi for k in free], dtype=float)
-        #: index ranges of resid: the G' rows, then the G'' rows (resid ravels the (2, m) array by rows)
-        self.blocks = [(0, self.m), (self.m, 2 * self.m)]
+        #: index ranges of resid with one noise level each: one block, G' and G'' together, the model of the
+        #: sweep fit's own covariance (s^2 = RSS/(N - p)), so that profiles and bootstrap agree with it (a joint
+        #: fit gives G' and G'' of a sweep a block each: :mod:`.joint_problem`)
+        self.blocks = [(0, 2 * self.m)]
         self.failed_points = []
         self._cache = {}
 
