@@ -28,7 +28,7 @@ LAYERS = [
     ("families",),
     ("material",),
     ("progress", "parallel", "segments", "stitch", "shear", "cycle", "heaviside_sweep", "moduli_scalar", "cycle_moduli",
-     "certify", "certify_scenes", "asymptotes", "amplitude_interpolant",
+     "certify_power", "certify", "certify_scenes", "asymptotes", "amplitude_interpolant",
      "creep", "stress_history", "phase", "reference"),
     ("derivation_sections", "symbolic", "symbolic_custom", "moduli_symbolic", "derivation_latex", "derivation_doc"),
     ("formatting", "plotting", "laos", "stress_laos", "waveform", "sweepio", "fitting", "paper"),

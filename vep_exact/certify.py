@@ -39,6 +39,7 @@ from fractions import Fraction
 
 import numpy as np
 
+from . import certify_power
 from .errors import InvalidParameter, NoConvergence
 from .precision import exact
 
@@ -333,12 +334,7 @@ def _smooth(flint, g, Y, kind):
     Lpm = fam.Lp(sm)
     p, q = Lpm / gb, Um / gb
     tol = arb(2) ** (-flint.ctx.prec)
-    if q < arb(1) / 2:     # the two terms cancel to O(q^{3/2}): 16 int_0^u v^2 sqrt(1 - v^2) dv, u = sqrt(q/2)
-        u = (q / 2).sqrt()
-        seg = gb * gb * 8 * acb.integral(lambda v, analytic: v * v * (1 - v * v).sqrt(analytic=analytic), 0, acb(u),
-                                         rel_tol=tol, abs_tol=tol * u ** 3 / 8).real
-    else:
-        seg = gb * gb / 2 * (2 * (q / 2).sqrt().asin() + (1 - p) * (p * q).sqrt())
+    seg = certify_power.elastic_segment(flint, gb, p, q, tol)
     smc, Umc, k = acb(sm), acb(Um), fam.k
     em = smc.exp()
     sin_km = (k * Yb * sm.exp()).sin()
@@ -390,9 +386,12 @@ def _family(yf):
         return "power2"
     if type(yf) is Sin2:
         return "sin2"
-    what = f"power law with n={yf.n!r}" if type(yf) is PowerLaw else f"{yf.kind} yield function"
-    raise InvalidParameter(f"certify: the {what} cannot be certified (certified: heaviside, linear, power n = 1 "
-                           "and 2, sin2); drop certify=True for its mp value with guard digits")
+    if type(yf) is PowerLaw:
+        if exact(yf.n) is None:
+            raise InvalidParameter(f"certify: n={yf.n!r} has no exact rational value")
+        return "power"
+    raise InvalidParameter(f"certify: the {yf.kind} yield function cannot be certified (certified: heaviside, "
+                           "linear, power, sin2); drop certify=True for its mp value with guard digits")
 
 
 def certified_moduli(material, gamma, omega=1, dps=30) -> CertifiedModuliResult:
@@ -424,6 +423,7 @@ def certified_moduli(material, gamma, omega=1, dps=30) -> CertifiedModuliResult:
         raise InvalidParameter(f"omega={omega!r} must be > 0")
     Y = _rational("U_Y", yf.U_Y)
     Uy = _rational("U_y", yf.U_y) if kind == "linear" else Y
+    n_exact = exact(yf.n) if kind == "power" else None
     _, shape = _gamma_array(gamma, out)               # validated as moduli validates it
     vals = [gamma] if isinstance(gamma, str) or np.ndim(gamma) == 0 else list(np.asarray(gamma, dtype=object).ravel())
     target = 10.0 ** -(dps - 1)
@@ -437,6 +437,8 @@ def certified_moduli(material, gamma, omega=1, dps=30) -> CertifiedModuliResult:
                     Um, g1, g2 = _heaviside(flint, g, Y)
                 elif kind == "linear":
                     Um, g1, g2 = _linear(flint, g, Y, Uy)
+                elif kind == "power":
+                    Um, g1, g2 = certify_power.moduli(flint, g, Y, n_exact)
                 else:
                     Um, g1, g2 = _smooth(flint, g, Y, kind)
                 G1 = _ball(flint, mu) * g1
