@@ -95,8 +95,7 @@ def test_arrays_keep_their_shape():
     assert [len(r) for r in res.records()] == [8, 8, 8]
 
 
-@pytest.mark.parametrize("yf", [PowerLaw(UY, 8), PowerLaw(UY, "2.5"),
-                                CustomYield("Min(1, (Abs(U)/0.05)**2)")], ids=lambda y: y.kind)
+@pytest.mark.parametrize("yf", [CustomYield("Min(1, (Abs(U)/0.05)**2)")], ids=lambda y: y.kind)
 def test_what_cannot_be_certified_is_refused_in_one_line(yf):
     with pytest.raises(InvalidParameter, match=r"cannot be certified") as e:  # one line, no unproven interval
         moduli(Material("1", "0", yf), "0.1", dps=30, certify=True)
@@ -120,6 +119,7 @@ def test_cli_json_has_the_enclosure_keys():
         lo, hi = rec[f"{key}_enclosure"]
         assert mpmath.mpf(lo) <= value <= mpmath.mpf(hi)
         assert abs(mpmath.mpf(rec[key]) - value) <= mpmath.mpf("1e-29") * value
-    err = subprocess.run([sys.executable, "-m", "vep_exact", "moduli", "--yield", "power", "--n", "3", "--U_Y", UY,
-                          "--gamma", "0.1", "--dps", "30", "--certify"], capture_output=True, text=True)
+    err = subprocess.run([sys.executable, "-m", "vep_exact", "moduli", "--yield", "custom", "--formula",
+                          "Min(1, (Abs(U)/0.05)**3)", "--gamma", "0.1", "--dps", "30", "--certify"],
+                         capture_output=True, text=True)
     assert err.returncode == 2 and len(err.stderr.strip().splitlines()) == 1 and "cannot be certified" in err.stderr

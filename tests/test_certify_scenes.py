@@ -81,7 +81,7 @@ def test_loading_and_amplitude_below_the_thresholds_are_exact():
 
 
 @pytest.mark.parametrize("call, message", [
-    (lambda: certified_loading(Material(1, 0, PowerLaw(1, "1.5")), "1", dps=D), "n='1.5' cannot be certified"),
+    (lambda: certified_loading(Material(1, 0, PowerLaw(1, PiMultiple(1))), "1", dps=D), "no exact rational"),
     (lambda: certified_cycle_amplitude(Material(1, 0, CustomYield("Min(1, (Abs(U)/0.05)**3)")), "1", dps=D),
      "cannot be certified"),
     (lambda: certified_creep(Material(1, 1, Sin2(1)), "2", ["1"], dps=D), "sin2 creep has no closed form"),

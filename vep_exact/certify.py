@@ -28,8 +28,11 @@ the target (cancellation costs precision, never correctness).  The inputs enter 
 The working precision starts at 3.33 d + 32 bits and is raised by the bits the measured widths miss the
 target by (a cancellation costs a fixed number of digits, which the first attempt measures).
 
-Anything else (the power law with n other than 2, a user formula, a parameter without an exact value) is
-refused in one line (:class:`~vep_exact.errors.InvalidParameter`), never answered with an unproven interval.
+The power law with any other exact rational n: :mod:`vep_exact.certify_power` (its strain
+U 2F1(1, 1/n; 1 + 1/n; (U/U_Y)^n) by Arb's rigorous hypergeometric function and the logarithmic
+z -> 1 - z series with a tail bound, G' in two variables that keep the integrands holomorphic).
+
+Anything else (a user formula, a parameter without an exact value) is refused in one line (:class:`~vep_exact.errors.InvalidParameter`), never answered with an unproven interval.
 """
 
 from __future__ import annotations

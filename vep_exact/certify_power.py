@@ -20,9 +20,11 @@ branch point of x^n at U = 0 is sent to infinity).  The root s_m: bisection at 6
 midpoints, then an interval Newton step that proves the unique root in its ball.  The plastic part of
 G' (eq. ``G'integral``), int_0^{U_m} sqrt(D (2 gamma - D)) dU with D = eps(U_m) - eps(U):
 
-* on U in [U_m/2, U_m] in s = s_m + t^2, as int 2 t^2 sqrt((D/t^2)(U_m + eps)) U_Y e^s dt, where D/t^2 is
-  enclosed by D'(ball) = U_Y e^s/w on a ball holding t = 0 (the mean value of D' over [0, t^2] lies in the
-  convex hull of D' on the ball), so that the square root has no branch point there;
+* on U in [U_m/2, U_m] in s = s_m + t^2 (t <= 1, then plain in s), as
+  int 2 t^2 sqrt((D/t^2)(U_m + eps)) U_Y e^s dt, where D/t^2 is enclosed by D'(ball) = U_Y e^s/w on a
+  ball holding t = 0 (the mean value of D' over [0, t^2] lies in the convex hull of D' on the ball), so
+  that the square root has no branch point there; w = e^s omega with omega = (1 - (1 - e^s)^n)/e^s enclosed
+  without a tiny/tiny quotient (:meth:`PowerLawArb.omega`);
 * on U in [U_Y e^{-y_T}, U_m/2] in y, as int sqrt(D (2 gamma - D)) U_Y e^{-y} dy, and the rest
   [0, U_Y e^{-y_T}] bounded by [0, gamma U_Y e^{-y_T}] (sqrt(gamma^2 - eps^2) <= gamma on the leg),
   y_T chosen so that this is below the tolerance;
@@ -286,7 +288,16 @@ def moduli(flint, g, Y, n):
         return 2 * x * (Dx * (Umc + eps)).sqrt(analytic=analytic) * es
 
     abs_tol = tol * seg / Yb
-    I1 = acb.integral(integrand_s, 0, (s1 - sm).sqrt(), rel_tol=tol, abs_tol=abs_tol)
+    if s1 - sm > 1:        # t^2 up to 1 only (s_m + t^2 would cancel at large t), the rest plain in s
+        I1 = acb.integral(integrand_s, 0, 1, rel_tol=tol, abs_tol=abs_tol)
+
+        def integrand_plain(s, analytic):
+            U, eps, om = p.state_s(s, analytic)
+            return ((Lpc - eps) * (Umc + eps)).sqrt(analytic=analytic) * s.exp()
+
+        I1 = I1 + acb.integral(integrand_plain, smc + 1, acb(s1), rel_tol=tol, abs_tol=abs_tol)
+    else:
+        I1 = acb.integral(integrand_s, 0, (s1 - sm).sqrt(), rel_tol=tol, abs_tol=abs_tol)
 
     # [U_Y e^{-y_T}, U_m/2] in y = -log x: z = e^{-n y} analytic
     y1 = -(lxm - arb(2).log())

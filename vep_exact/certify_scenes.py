@@ -4,12 +4,13 @@ The companion of :mod:`vep_exact.certify` (the moduli) for the other closed form
 number is an Arb ball (python-flint, optional) whose radius bounds every rounding, at a working precision
 raised (by the bits the measured widths miss the target by) until the relative width is at most
 10^-(d-1); the inputs enter as exact rationals (:func:`vep_exact.precision.exact`).  Certified here,
-for the Heaviside, Linear, PowerLaw n = 1 and n = 2 and Sin2 families (anything else is refused in one
-line):
+for the Heaviside, Linear, PowerLaw and Sin2 families (creep: not the power law with n other than 1 and 2
+nor Sin2, whose t(U) is a quadrature; anything else is refused in one line):
 
 * :func:`certified_loading`, U(eps) along the monotone leg from rest (Table I, eq. ``finite_Um``):
   min(eps, U_Y) (abrupt h); U_Y - a exp(-(eps - U_y)/a), a = U_Y - U_y, above U_y (linear h, the power
-  law n = 1 being U_y = 0); U_Y tanh(eps/U_Y) (n = 2); atan(k eps)/k, k = pi/(2 U_Y) (sin^2);
+  law n = 1 being U_y = 0); U_Y tanh(eps/U_Y) (n = 2); atan(k eps)/k, k = pi/(2 U_Y) (sin^2); for any
+  other n the root of eps(U) = U 2F1(1, 1/n; 1 + 1/n; (U/U_Y)^n) = eps (:mod:`vep_exact.certify_power`);
 * :func:`certified_creep`, creep from rest under a constant stress sigma (paper, section "Creep under
   constant applied stress", lambda dU/dt = (s - U)(1 - h(U)), s = sigma/mu): the elastic
   U = s (1 - e^{-t/lambda}); the onset time lambda log(s/(s - U_y)) and, for the abrupt h, the yield
@@ -36,10 +37,11 @@ import numpy as np
 
 from .certify import (_ball, _bisect_then_newton, _endpoint, _family, _flint, _linear_root, _next_prec, _rational, _rel_width,
                       _smooth_root, _Smooth, enclosure_strings)
+from . import certify_power
 from .errors import InvalidParameter, NoConvergence
 
-__all__ = ["certified_loading", "certified_creep", "certified_cycle_amplitude", "CertifiedValues",
-           "CertifiedCreepResult"]
+__all__ = ["certified_loading", "certified_creep", "certified_cycle_amplitude", "certified_cycle", "CertifiedValues",
+           "CertifiedCreepResult", "CertifiedCycle"]
 
 _INF = ("inf", "inf")
 
@@ -133,6 +135,13 @@ def _setup(material, dps):
     return flint, as_context(dps=dps), material, kind, Y, Uy
 
 
+def _n(material):
+    """The exponent of a power law as an exact rational (None for the other families)."""
+    from .precision import exact
+
+    return exact(getattr(material.yield_function, "n", None)) if hasattr(material.yield_function, "n") else None
+
+
 def _values(name, values):
     scalar = isinstance(values, str) or np.ndim(values) == 0
     vals = [values] if scalar else list(np.asarray(values, dtype=object).ravel())
@@ -142,11 +151,13 @@ def _values(name, values):
 
 
 # ----------------------------------------------------------------------------- loading from rest
-def _loading_ball(flint, kind, Y, Uy, e):
+def _loading_ball(flint, kind, Y, Uy, e, n=None):
     """U(e) >= 0 along the leg from rest at the exact rational strain e >= 0."""
     arb = flint.arb
     if kind == "heaviside" or e <= Uy and kind == "linear":
         return _ball(flint, min(e, Y) if kind == "heaviside" else e)
+    if kind == "power":
+        return certify_power.loading(flint, Y, n, e) if e > 0 else flint.arb(0)
     Yb = _ball(flint, Y)
     if kind == "linear":
         a = Y - Uy
@@ -171,14 +182,17 @@ def certified_loading(material, strain, dps=30) -> CertifiedValues:
     rows = []
     for q in qs:
         sgn = -1 if q < 0 else 1
-        rows.append(_certify(flint, dps, lambda: [sgn * _loading_ball(flint, kind, Y, Uy, abs(q))], "loading")[0])
+        rows.append(_certify(flint, dps, lambda: [sgn * _loading_ball(flint, kind, Y, Uy, abs(q), _n(material))],
+                             "loading")[0])
     return CertifiedValues(out.array([_mid(out, flint, b) for b, _ in rows]), [e for _, e in rows], out)
 
 
 # ----------------------------------------------------------------------------- the cycle amplitude
-def _amplitude_ball(flint, kind, Y, Uy, g):
+def _amplitude_ball(flint, kind, Y, Uy, g, n=None):
     if kind == "heaviside" or g <= Uy:
         return _ball(flint, min(g, Y))
+    if kind == "power":
+        return certify_power.amplitude(flint, Y, n, g)
     if kind == "linear":
         a = Y - Uy
         return _ball(flint, Y) - _ball(flint, a) * _linear_root(flint, Y + Uy - 2 * g, a).exp()
@@ -197,7 +211,7 @@ def certified_cycle_amplitude(material, gamma, dps=30) -> CertifiedValues:
     vals, qs = _values("gamma", gamma)
     if any(q <= 0 for q in qs):
         raise InvalidParameter(f"gamma={vals!r} must be > 0")
-    rows = [_certify(flint, dps, lambda: [_amplitude_ball(flint, kind, Y, Uy, q)], "cycle amplitude")[0]
+    rows = [_certify(flint, dps, lambda: [_amplitude_ball(flint, kind, Y, Uy, q, _n(material))], "cycle amplitude")[0]
             for q in qs]
     return CertifiedValues(out.array([_mid(out, flint, b) for b, _ in rows]), [e for _, e in rows], out)
 
@@ -338,9 +352,10 @@ def certified_creep(material, sigma_app, times, dps=30) -> CertifiedCreepResult:
     (('6.93147180559945309e-1', '6.93147180559945310e-1'), ('2.00000000000000000e+0', '2.00000000000000000e+0'))
     """
     flint, out, material, kind, Y, Uy = _setup(material, dps)
-    if kind == "sin2":
-        raise InvalidParameter("certify: sin2 creep has no closed form (its t(U) is a quadrature); certified creep: "
-                               "heaviside, linear, power n = 1 and 2; drop certify=True for its mp value")
+    if kind in ("sin2", "power"):
+        what = "sin2" if kind == "sin2" else f"power-law (n={material.yield_function.n!r})"
+        raise InvalidParameter(f"certify: {what} creep has no closed form (its t(U) is a quadrature); certified "
+                               "creep: heaviside, linear, power n = 1 and 2; drop certify=True for its mp value")
     mu, eta = _rational("mu", material.mu), _rational("eta", material.eta)
     if eta == 0:
         raise InvalidParameter("certify: creep with eta = 0 is a jump, not a certified curve; give eta > 0")
@@ -363,3 +378,90 @@ def certified_creep(material, sigma_app, times, dps=30) -> CertifiedCreepResult:
         out.array(vals), out.array([_mid(out, flint, b) for b, _ in rows]), [e for _, e in rows],
         num(yt), None if yt is None else yt[1], num(on), None if on is None else on[1],
         out.inf if ee is None else num(ee), _INF if ee is None else ee[1], out)
+
+
+# ----------------------------------------------------------------------------- the certify=True keywords
+def certify_dps(ctx, dps, **from_rest):
+    """The digits of a ``certify=True`` request (``dps``, or an mp context's), refused in one line without
+    them or away from rest (every keyword of ``from_rest``, U0 or rate, must be None or 0)."""
+    from .context import as_context
+
+    for name, value in from_rest.items():
+        if value is not None and _rational(name, value) != 0:
+            raise InvalidParameter(f"certify=True is certified from rest only (got {name}={value!r})")
+    c = as_context(ctx, dps)
+    if not c.is_mp:
+        raise InvalidParameter("certify=True needs dps (or an mp context): the enclosures are of dps digits")
+    return c.dps
+
+
+# ----------------------------------------------------------------------------- the periodic cycle
+@dataclass(frozen=True)
+class CertifiedCycle:
+    """Certified numbers of the periodic cycle under eps = gamma sin(omega t) from rest: ``U_m``,
+    ``storage`` (G'), ``loss`` (G''), the midpoints of their ``*_enclosure`` (lower, upper) decimal strings
+    (:func:`vep_exact.certify.certified_moduli`), and ``switch_strains`` / ``switch_times`` with
+    ``switch_strain_enclosures`` / ``switch_time_enclosures``: the joints of the up-leg and the down-leg,
+    in order, in [-T/4, 3T/4): U = 0 at -gamma + U_m, plastic onset U = U_y at -gamma + U_m + U_y (where
+    0 < U_y < U_m), the reversal at gamma (t = T/4), and their mirrors gamma - U_m, gamma - U_m - U_y on the
+    way down (t = (pi - asin(eps/gamma))/omega).  Below the threshold (gamma <= U_y) the cycle is elastic: the
+    U = 0 joints and the reversal only.
+
+    Examples
+    --------
+    >>> from vep_exact import Heaviside, Material
+    >>> c = certified_cycle(Material(1, 0, Heaviside(1)), 2, dps=16)
+    >>> c.switch_strain_enclosures[:3]                          # U = 0 at -1, U = U_Y at 0, reversal at 2
+    [('-1.00000000000000000e+0', '-1.00000000000000000e+0'), ('0', '0'), ('2.00000000000000000e+0', '2.00000000000000000e+0')]
+    """
+
+    gamma: object
+    omega: object
+    U_m: object
+    U_m_enclosure: tuple
+    storage: object
+    storage_enclosure: tuple
+    loss: object
+    loss_enclosure: tuple
+    switch_strains: np.ndarray
+    switch_strain_enclosures: list
+    switch_times: np.ndarray
+    switch_time_enclosures: list
+    ctx: object
+
+
+def certified_cycle(material, gamma, omega=1, dps=30) -> CertifiedCycle:
+    """Certified U_m, G', G'' and the switch strains and times of the periodic cycle (eq. (C); see
+    :class:`CertifiedCycle`).  The joints are exact given U_m: strains -gamma + U_m (+ U_y) and their
+    mirrors, times asin(eps/gamma)/omega on the up-leg, (pi - asin(eps/gamma))/omega on the down-leg."""
+    from .certify import certified_moduli
+
+    flint, out, material, kind, Y, Uy = _setup(material, dps)
+    g = _rational("gamma", gamma)
+    om = _rational("omega", omega)
+    if g <= 0 or om <= 0:
+        raise InvalidParameter(f"gamma={gamma!r} and omega={omega!r} must be > 0")
+    mod = certified_moduli(material, gamma, omega, dps)
+    n = _n(material)
+    onset = g > Uy                                   # the plastic onset U = U_y is a joint of its own
+
+    def joints():
+        gb, omb = _ball(flint, g), _ball(flint, om)
+        if kind == "heaviside" or g <= Uy:           # U_m = min(gamma, U_Y) rational: the joints exactly
+            Um = min(g, Y)
+            up = [_ball(flint, Um - g)] + ([_ball(flint, Um - g + Uy)] if onset else [])
+        else:
+            Um = _amplitude_ball(flint, kind, Y, Uy, g, n)
+            up = [Um - gb] + ([Um - gb + _ball(flint, Uy)] if onset and Uy > 0 else [])   # U = 0, U = U_y
+        strains = up + [gb] + [-e for e in up]
+        times = [(e / gb).asin() / omb for e in up] + [flint.arb.pi() / (2 * omb)]
+        times += [(flint.arb.pi() - (-e / gb).asin()) / omb for e in up]
+        return strains + times
+
+    rows = _certify(flint, dps, joints, "cycle joints")
+    half = len(rows) // 2
+    s_rows, t_rows = rows[:half], rows[half:]
+    return CertifiedCycle(out.convert(gamma), out.convert(omega), mod.U_m, tuple(mod.U_m_enclosure), mod.storage,
+                          tuple(mod.storage_enclosure), mod.loss, tuple(mod.loss_enclosure),
+                          out.array([_mid(out, flint, b) for b, _ in s_rows]), [e for _, e in s_rows],
+                          out.array([_mid(out, flint, b) for b, _ in t_rows]), [e for _, e in t_rows], out)

@@ -329,7 +329,7 @@ def _eta_eff(ctx, sigma, rate):
     return ctx.convert(sigma) / rate
 
 
-def creep(material: Material, sigma_app, times, U0=0, ctx=None, dps=None) -> CreepResult:
+def creep(material: Material, sigma_app, times, U0=0, ctx=None, dps=None, *, certify=False) -> CreepResult:
     """Creep under the constant stress ``sigma_app`` applied at t = 0 from the state U0.
 
     Implements the paper's section "Creep under constant applied stress":
@@ -343,6 +343,8 @@ def creep(material: Material, sigma_app, times, U0=0, ctx=None, dps=None) -> Cre
     times : array of times >= 0 (s), non-decreasing
     U0 : elastic strain at t = 0 (default 0)
     ctx, dps : number context (default float64) or digits of an mp context
+    certify : True (with dps, from rest): a :class:`vep_exact.certify_scenes.CertifiedCreepResult` instead,
+        Arb enclosures of U(t), the yield and onset times and eta_eff
 
     Returns
     -------
@@ -358,6 +360,10 @@ def creep(material: Material, sigma_app, times, U0=0, ctx=None, dps=None) -> Cre
     (1.0, 2.0)
     """
     _check_material(material)
+    if certify:
+        from .certify_scenes import certified_creep, certify_dps
+
+        return certified_creep(material, sigma_app, times, certify_dps(ctx, dps, U0=U0))
     ctx = as_context(ctx, dps)
     sigma = _check_stress("sigma_app", sigma_app)
     check_real("U0", U0)

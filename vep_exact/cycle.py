@@ -428,12 +428,14 @@ def _prepared_state(material, g, U0, ctx):
     return sign * (thr - g), ("exact" if yf.abrupt else "algebraic"), U0
 
 
-def periodic_cycle(material, gamma, omega=1, ctx=None, dps=None, *, U0=None) -> PeriodicCycle:
+def periodic_cycle(material, gamma, omega=1, ctx=None, dps=None, *, U0=None, certify=False) -> PeriodicCycle:
     """The exact periodic cycle of eps = gamma sin(omega t) (fixed point of the half-cycle map, eq. (C)).
 
     ``U0``: the elastic strain the sample starts from at t = 0 (default: rest).  Below the threshold the
     cycle depends on it (an elastic cycle around ``U_mean``, mean stress ``mean_stress``); ``approach`` says
     whether it is reached exactly, geometrically (ratio ``rate``) or only algebraically (:func:`_prepared_state`).
+    ``certify=True`` (with ``dps``, from rest): a :class:`vep_exact.certify_scenes.CertifiedCycle` instead, the
+    Arb enclosures of U_m, G', G'' and the switch strains and times.
 
     >>> from vep_exact import Material, Heaviside
     >>> c = periodic_cycle(Material(1, 0, Heaviside(1.0)), 2.0)
@@ -442,6 +444,10 @@ def periodic_cycle(material, gamma, omega=1, ctx=None, dps=None, *, U0=None) -> 
     """
     from .stitch import strain_history
 
+    if certify:
+        from .certify_scenes import certified_cycle, certify_dps
+
+        return certified_cycle(material, gamma, omega, certify_dps(ctx, dps, U0=U0))
     material = _material(material)
     ctx = as_context(ctx, dps)
     g, shape = _gamma_array(gamma, ctx)

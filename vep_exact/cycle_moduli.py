@@ -388,7 +388,7 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto", *, U0=No
 
     certify : bool
         True: certified enclosures with Arb balls (python-flint, the ``certify`` extra) at ``dps`` digits,
-        a :class:`vep_exact.certify.CertifiedModuliResult` (Heaviside, Linear, PowerLaw n = 2, Sin2; others
+        a :class:`vep_exact.certify.CertifiedModuliResult` (Heaviside, Linear, PowerLaw, Sin2; others
         refused in one line).
 
     executor : concurrent.futures.Executor, optional

@@ -128,8 +128,11 @@ def elastic_strain(material, strain, U0=0.0, ctx=None, *, dps=None):
     return leg(material, U0, strain, ctx, dps=dps)
 
 
-def imposed_shear(material: Material, strain, U0=0.0, rate=0.0, ctx=None, *, dps=None) -> ShearResult:
+def imposed_shear(material: Material, strain, U0=0.0, rate=0.0, ctx=None, *, dps=None, certify=False) -> ShearResult:
     """Elastic strain and stress along monotone legs from (0, U0) to each strain value.
+
+    ``certify=True`` (with ``dps``; from rest, rate 0): a :class:`vep_exact.certify_scenes.CertifiedValues`
+    instead, the Arb enclosures of U at each strain (the stress is mu U).
 
     ``rate`` >= 0 is the magnitude of the strain rate along the leg (1/s); the
     viscous stress eta*rate takes the sign of the leg.  rate = 0 is the
@@ -150,6 +153,10 @@ def imposed_shear(material: Material, strain, U0=0.0, rate=0.0, ctx=None, *, dps
     """
     if not isinstance(material, Material):
         raise InvalidParameter(f"material={material!r} must be a Material")
+    if certify:
+        from .certify_scenes import certified_loading, certify_dps
+
+        return certified_loading(material, strain, certify_dps(ctx, dps, U0=U0, rate=rate))
     ctx = as_context(ctx, dps)
     check_positive("rate", rate, allow_zero=True)
     eps = np.atleast_1d(_finite_array("strain", strain, ctx))

@@ -43,6 +43,9 @@ def add_arguments(p):
     p.add_argument("--U0", default=None, metavar="NUMBER",
                    help="elastic strain the sample is prepared in, at t = 0 where eps = 0 (default: rest)")
     p.add_argument("--plot", default=None, metavar="FILE", help="write the Lissajous curves to FILE.png, .pdf or .svg (matplotlib)")
+    p.add_argument("--certify", action="store_true",
+                   help="certified Arb enclosures (needs --dps N, from rest): one record of U_m, the moduli and the "
+                        "switch strains and times, each with its <name>_enclosure [lower, upper]")
     add_output_options(p)
 
 
@@ -70,6 +73,8 @@ def run(args):
         check_output_file(args.plot, suffixes=FIGURE_FORMATS, what="--plot")
         require_matplotlib()
     U0 = None if args.U0 is None else _number("U0", args.U0)
+    if args.certify:
+        return _certified(periodic_cycle(material, args.gamma, omega=args.omega, ctx=ctx, U0=U0, certify=True), args, ctx)
     c = periodic_cycle(material, gamma, omega=omega, ctx=ctx, U0=U0)
     emit(c.records(args.points), args, ctx, columns=["t", "strain", "U", "stress"], units=UNITS)
     if args.plot is not None:
@@ -88,4 +93,28 @@ def run(args):
     write_comments(notes, sys.stdout, sep=" = ")
     laos = "  ".join(f"{k} = {f(v)}" for k, v in laos_measures(c).items())
     write_comments([("LAOS (exact)", laos)], sys.stdout, sep=": ")
+    return 0
+
+
+def _certified(c, args, ctx):
+    """--certify: one record, the midpoints in the plain keys (U_m, storage_modulus, loss_modulus,
+    switch_strain_k, switch_time_k) and [lower, upper] decimal strings in <name>_enclosure (JSON); the table
+    and CSV print each enclosure as "lower..upper"."""
+    from ..cli import digits_from_args, emit, output_format
+    from ..formatting import json_value, write_json
+
+    pairs = [("U_m", c.U_m, c.U_m_enclosure), ("storage_modulus", c.storage, c.storage_enclosure),
+             ("loss_modulus", c.loss, c.loss_enclosure)]
+    pairs += [(f"switch_strain_{k}", v, e) for k, (v, e) in enumerate(zip(c.switch_strains, c.switch_strain_enclosures), 1)]
+    pairs += [(f"switch_time_{k}", v, e) for k, (v, e) in enumerate(zip(c.switch_times, c.switch_time_enclosures), 1)]
+    if output_format(args) == "json":
+        rec = {"gamma": json_value(c.gamma, ctx, digits_from_args(args))}
+        for k, v, e in pairs:
+            rec[k], rec[f"{k}_enclosure"] = json_value(v, ctx, digits_from_args(args)), list(e)
+        write_json([rec])
+        return 0
+    rec = {"gamma": c.gamma}
+    for k, v, e in pairs:
+        rec[k], rec[f"{k}_enclosure"] = v, "..".join(e)
+    emit([rec], args, ctx, columns=list(rec))
     return 0
