@@ -131,15 +131,14 @@ def test_power_law_creep_is_refused_in_one_line():
 
 
 @settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.integers(3, 900), st.integers(-600, 800))
-def test_random_exponent_and_amplitude(k, j):
-    """n = k/100 in [0.03, 9] (1 and 2 excepted: their closed forms), gamma = U_Y 10^(j/100) in
+@given(st.integers(3, 900), st.integers(100, 999), st.integers(-6, 7))
+def test_random_exponent_and_amplitude(k, mant, e):
+    """n = k/100 in [0.03, 9] (1 and 2 excepted: their closed forms), gamma = U_Y (mant/100) 10^e in
     [1e-6, 1e8] U_Y: G', G'' and U_m against the mp route at 60 digits."""
     if k in (100, 200):
         k += 1
     n = str(Decimal(k) / 100)
-    g = str(Decimal(UY) * Decimal(10) ** (Decimal(j) / 100))
-    g = str(Decimal(g).quantize(Decimal(10) ** -40))
+    g = str(Decimal(UY) * Decimal(mant) / 100 * Decimal(10) ** e)
     m = Material("1", "0.1", PowerLaw(UY, n))
     c = moduli(m, g, dps=D, certify=True)
     r = moduli(m, g, dps=2 * D)

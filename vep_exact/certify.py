@@ -102,6 +102,14 @@ class CertifiedModuliResult:
 
 
 # ----------------------------------------------------------------------------- exact inputs and outputs
+def _material(material):
+    from .material import Material
+
+    if not isinstance(material, Material):
+        raise InvalidParameter(f"material={material!r} must be a Material")
+    return material
+
+
 def _rational(name, value):
     q = exact(value)
     if q is None:
@@ -414,8 +422,6 @@ def certified_moduli(material, gamma, omega=1, dps=30) -> CertifiedModuliResult:
     (True, True)
     """
     from .context import as_context
-    from .cycle import _gamma_array, _material
-
     flint = _flint()
     material = _material(material)
     out = as_context(dps=dps)
@@ -427,8 +433,14 @@ def certified_moduli(material, gamma, omega=1, dps=30) -> CertifiedModuliResult:
     Y = _rational("U_Y", yf.U_Y)
     Uy = _rational("U_y", yf.U_y) if kind == "linear" else Y
     n_exact = exact(yf.n) if kind == "power" else None
-    _, shape = _gamma_array(gamma, out)               # validated as moduli validates it
-    vals = [gamma] if isinstance(gamma, str) or np.ndim(gamma) == 0 else list(np.asarray(gamma, dtype=object).ravel())
+    scalar = isinstance(gamma, str) or np.ndim(gamma) == 0
+    shape = () if scalar else np.shape(gamma)
+    vals = [gamma] if scalar else list(np.asarray(gamma, dtype=object).ravel())
+    if not vals:
+        raise InvalidParameter("gamma must hold at least one amplitude")
+    for v in vals:
+        if _rational("gamma", v) <= 0:
+            raise InvalidParameter(f"gamma={v!r} must be > 0 (a strain amplitude)")
     target = 10.0 ** -(dps - 1)
     rows = []
     for v in vals:

@@ -48,8 +48,9 @@ class PowerLawArb:
     >>> import flint
     >>> from fractions import Fraction
     >>> p = PowerLawArb(flint, Fraction(1), Fraction(3))
-    >>> x = flint.arb("0.5")                      # eps(1/2) = sum_k 2^-(3k+1)/(3k+1), U_Y = 1
-    >>> p.strain_x(x).overlaps(flint.arb("0.5081417368650886"))
+    >>> import mpmath                             # eps(1/2) = int_0^(1/2) dv/(1 - v^3), U_Y = 1
+    >>> ref = mpmath.quad(lambda v: 1 / (1 - v ** 3), [0, 0.5])
+    >>> bool(p.strain_x(flint.arb("0.5")).overlaps(flint.arb(str(ref), 1e-15)))
     True
     """
 

@@ -22,7 +22,11 @@ nor Sin2, whose t(U) is a quadrature; anything else is refused in one line):
   inverted by interval Newton in z = log(A - U); eta_eff = eta sigma/(sigma - mu U_Y) above yield,
   inf where the flow stops (paper, eq. for eta_eff);
 * :func:`certified_cycle_amplitude`, U_m of the periodic cycle (eq. (C)), the root proven by interval
-  Newton (:mod:`vep_exact.certify`'s).
+  Newton (:mod:`vep_exact.certify`'s);
+* :func:`certified_cycle`, the periodic cycle's U_m, G', G'' and its switch strains and times
+  (:class:`CertifiedCycle`), behind ``periodic_cycle(..., certify=True)``; ``imposed_shear(...,
+  certify=True)`` is :func:`certified_loading` and ``creep(..., certify=True)`` :func:`certified_creep`
+  (:func:`certify_dps` refuses a request away from rest or without digits).
 
 An enclosure is a (lower, upper) pair of decimal strings of d + 2 digits rounded outwards; a number known
 exactly to be infinite (eta_eff below yield) is ("inf", "inf").
@@ -35,7 +39,8 @@ from fractions import Fraction
 
 import numpy as np
 
-from .certify import (_ball, _bisect_then_newton, _endpoint, _family, _flint, _linear_root, _next_prec, _rational, _rel_width,
+from .certify import (_ball, _bisect_then_newton, _endpoint, _family, _flint, _linear_root, _material, _next_prec, _rational,
+                      _rel_width,
                       _smooth_root, _Smooth, enclosure_strings)
 from . import certify_power
 from .errors import InvalidParameter, NoConvergence
@@ -122,8 +127,6 @@ def _mid(out, flint, b):
 
 def _setup(material, dps):
     from .context import as_context
-    from .cycle import _material
-
     flint = _flint()
     if dps is None:
         raise InvalidParameter("certify=True needs dps (the enclosures are of dps digits)")

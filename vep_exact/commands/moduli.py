@@ -32,7 +32,7 @@ def add_arguments(p):
                         "in log amplitude, else every amplitude exactly; direct: every amplitude exactly")
     p.add_argument("--certify", action="store_true",
                    help="certified enclosures with Arb balls (needs --dps and python-flint; heaviside, linear, "
-                        "power n = 2, sin2): "
+                        "power, sin2): "
                         "--json adds <name>_enclosure = [lower, upper] for storage_modulus, loss_modulus and U_m")
     add_output_options(p)
     from ..cli_parallel import add_parallel_options
