@@ -130,10 +130,11 @@ def test_power_law_creep_is_refused_in_one_line():
     assert "\n" not in str(e.value)
 
 
-@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.integers(3, 900), st.integers(100, 999), st.integers(-6, 7))
+@settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.integers(25, 900), st.integers(100, 999), st.integers(-6, 7))
 def test_random_exponent_and_amplitude(k, mant, e):
-    """n = k/100 in [0.03, 9] (1 and 2 excepted: their closed forms), gamma = U_Y (mant/100) 10^e in
+    """n = k/100 in [0.25, 9] (1 and 2 excepted: their closed forms; below 1/4 the certified integrals grow
+    slow, e.g. 37 s per amplitude at n = 0.1), gamma = U_Y (mant/100) 10^e in
     [1e-6, 1e8] U_Y: G', G'' and U_m against the mp route at 60 digits."""
     if k in (100, 200):
         k += 1

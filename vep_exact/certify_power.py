@@ -31,6 +31,10 @@ G' (eq. ``G'integral``), int_0^{U_m} sqrt(D (2 gamma - D)) dU with D = eps(U_m) 
 
 each by Arb's rigorous ``acb.integral`` on an integrand that reports itself non-analytic wherever a
 logarithm or square root meets its branch cut.
+
+Cost (measured at 30 digits on a shared 2-core machine): U_m and U(eps) take milliseconds; G', G'' take
+1 to 10 s per amplitude for n >= 1/4 (most of it in Arb's 2F1 inside the two integrals) and grow as n
+decreases (37 s at n = 0.1), where h = x^n stays close to 1 over many decades of U.
 """
 
 from __future__ import annotations
