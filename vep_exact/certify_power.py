@@ -24,7 +24,8 @@ G' (eq. ``G'integral``), int_0^{U_m} sqrt(D (2 gamma - D)) dU with D = eps(U_m) 
   int 2 t^2 sqrt((D/t^2)(U_m + eps)) U_Y e^s dt, where D/t^2 is enclosed by D'(ball) = U_Y e^s/w on a
   ball holding t = 0 (the mean value of D' over [0, t^2] lies in the convex hull of D' on the ball), so
   that the square root has no branch point there; w = e^s omega with omega = (1 - (1 - e^s)^n)/e^s enclosed
-  without a tiny/tiny quotient (:meth:`PowerLawArb.omega`);
+  without a tiny/tiny quotient (:meth:`PowerLawArb.omega`); where s_m + 1 < -L, the part s < -L is bounded
+  by [0, gamma e^-L] instead (the integrand is at most gamma e^s), L chosen below the tolerance;
 * on U in [U_Y e^{-y_T}, U_m/2] in y, as int sqrt(D (2 gamma - D)) U_Y e^{-y} dy, and the rest
   [0, U_Y e^{-y_T}] bounded by [0, gamma U_Y e^{-y_T}] (sqrt(gamma^2 - eps^2) <= gamma on the leg),
   y_T chosen so that this is below the tolerance;
@@ -293,20 +294,26 @@ def moduli(flint, g, Y, n):
         return 2 * x * (Dx * (Umc + eps)).sqrt(analytic=analytic) * es
 
     abs_tol = tol * seg / Yb
+    # below s = -L the integrand sqrt(gamma^2 - eps^2) e^s <= gamma e^s adds at most gamma e^-L <= tol seg/U_Y
+    L = math.ceil(float((-(tol * seg / (gb * Yb)).log()).mid()) + 2)
     if s1 - sm > 1:        # t^2 up to 1 only (s_m + t^2 would cancel at large t), the rest plain in s
-        I1 = acb.integral(integrand_s, 0, 1, rel_tol=tol, abs_tol=abs_tol)
 
         def integrand_plain(s, analytic):
             U, eps, om = p.state_s(s, analytic)
             return ((Lpc - eps) * (Umc + eps)).sqrt(analytic=analytic) * s.exp()
 
-        I1 = I1 + acb.integral(integrand_plain, smc + 1, acb(s1), rel_tol=tol, abs_tol=abs_tol)
+        if sm + 1 < -L and s1 > -L:                 # [s_m, -L] bounded, not integrated
+            I1 = acb(arb(0).union(gb * (-arb(L)).exp()))
+            I1 = I1 + acb.integral(integrand_plain, -L, acb(s1), rel_tol=tol, abs_tol=abs_tol)
+        else:
+            I1 = acb.integral(integrand_s, 0, 1, rel_tol=tol, abs_tol=abs_tol)
+            I1 = I1 + acb.integral(integrand_plain, smc + 1, acb(s1), rel_tol=tol, abs_tol=abs_tol)
     else:
         I1 = acb.integral(integrand_s, 0, (s1 - sm).sqrt(), rel_tol=tol, abs_tol=abs_tol)
 
     # [U_Y e^{-y_T}, U_m/2] in y = -log x: z = e^{-n y} analytic
     y1 = -(lxm - arb(2).log())
-    yT = math.ceil(max(float(y1.mid()) + 1, float((-(tol * seg / (gb * Yb)).log()).mid()) + 2))
+    yT = max(math.ceil(float(y1.mid()) + 1), L)
 
     def integrand_y(y, analytic):
         x = (-y).exp()
