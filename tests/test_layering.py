@@ -28,7 +28,7 @@ LAYERS = [
     ("families",),
     ("material",),
     ("progress", "parallel", "segments", "stitch", "shear", "cycle", "heaviside_sweep", "moduli_scalar", "cycle_moduli",
-     "certify", "certify_scenes", "asymptotes", "amplitude_interpolant",
+     "certify_power", "certify", "certify_scenes", "asymptotes", "amplitude_interpolant",
      "creep", "stress_history", "couette", "couette_creep", "couette_rotation", "phase", "reference"),
     ("derivation_sections", "symbolic", "symbolic_custom", "moduli_symbolic", "derivation_latex", "derivation_doc"),
     ("formatting", "plotting", "laos", "stress_laos", "couette_oscillation", "waveform", "sweepio", "fitting", "paper",

@@ -28,8 +28,11 @@ the target (cancellation costs precision, never correctness).  The inputs enter 
 The working precision starts at 3.33 d + 32 bits and is raised by the bits the measured widths miss the
 target by (a cancellation costs a fixed number of digits, which the first attempt measures).
 
-Anything else (the power law with n other than 2, a user formula, a parameter without an exact value) is
-refused in one line (:class:`~vep_exact.errors.InvalidParameter`), never answered with an unproven interval.
+The power law with any other exact rational n: :mod:`vep_exact.certify_power` (its strain
+U 2F1(1, 1/n; 1 + 1/n; (U/U_Y)^n) by Arb's rigorous hypergeometric function and the logarithmic
+z -> 1 - z series with a tail bound, G' in two variables that keep the integrands holomorphic).
+
+Anything else (a user formula, a parameter without an exact value) is refused in one line (:class:`~vep_exact.errors.InvalidParameter`), never answered with an unproven interval.
 """
 
 from __future__ import annotations
@@ -39,6 +42,7 @@ from fractions import Fraction
 
 import numpy as np
 
+from . import certify_power
 from .errors import InvalidParameter, NoConvergence
 from .precision import exact
 
@@ -98,6 +102,14 @@ class CertifiedModuliResult:
 
 
 # ----------------------------------------------------------------------------- exact inputs and outputs
+def _material(material):
+    from .material import Material
+
+    if not isinstance(material, Material):
+        raise InvalidParameter(f"material={material!r} must be a Material")
+    return material
+
+
 def _rational(name, value):
     q = exact(value)
     if q is None:
@@ -333,12 +345,7 @@ def _smooth(flint, g, Y, kind):
     Lpm = fam.Lp(sm)
     p, q = Lpm / gb, Um / gb
     tol = arb(2) ** (-flint.ctx.prec)
-    if q < arb(1) / 2:     # the two terms cancel to O(q^{3/2}): 16 int_0^u v^2 sqrt(1 - v^2) dv, u = sqrt(q/2)
-        u = (q / 2).sqrt()
-        seg = gb * gb * 8 * acb.integral(lambda v, analytic: v * v * (1 - v * v).sqrt(analytic=analytic), 0, acb(u),
-                                         rel_tol=tol, abs_tol=tol * u ** 3 / 8).real
-    else:
-        seg = gb * gb / 2 * (2 * (q / 2).sqrt().asin() + (1 - p) * (p * q).sqrt())
+    seg = certify_power.elastic_segment(flint, gb, p, q, tol)
     smc, Umc, k = acb(sm), acb(Um), fam.k
     em = smc.exp()
     sin_km = (k * Yb * sm.exp()).sin()
@@ -390,9 +397,12 @@ def _family(yf):
         return "power2"
     if type(yf) is Sin2:
         return "sin2"
-    what = f"power law with n={yf.n!r}" if type(yf) is PowerLaw else f"{yf.kind} yield function"
-    raise InvalidParameter(f"certify: the {what} cannot be certified (certified: heaviside, linear, power n = 1 "
-                           "and 2, sin2); drop certify=True for its mp value with guard digits")
+    if type(yf) is PowerLaw:
+        if exact(yf.n) is None:
+            raise InvalidParameter(f"certify: n={yf.n!r} has no exact rational value")
+        return "power"
+    raise InvalidParameter(f"certify: the {yf.kind} yield function cannot be certified (certified: heaviside, "
+                           "linear, power, sin2); drop certify=True for its mp value with guard digits")
 
 
 def certified_moduli(material, gamma, omega=1, dps=30) -> CertifiedModuliResult:
@@ -412,8 +422,6 @@ def certified_moduli(material, gamma, omega=1, dps=30) -> CertifiedModuliResult:
     (True, True)
     """
     from .context import as_context
-    from .cycle import _gamma_array, _material
-
     flint = _flint()
     material = _material(material)
     out = as_context(dps=dps)
@@ -424,8 +432,15 @@ def certified_moduli(material, gamma, omega=1, dps=30) -> CertifiedModuliResult:
         raise InvalidParameter(f"omega={omega!r} must be > 0")
     Y = _rational("U_Y", yf.U_Y)
     Uy = _rational("U_y", yf.U_y) if kind == "linear" else Y
-    _, shape = _gamma_array(gamma, out)               # validated as moduli validates it
-    vals = [gamma] if isinstance(gamma, str) or np.ndim(gamma) == 0 else list(np.asarray(gamma, dtype=object).ravel())
+    n_exact = exact(yf.n) if kind == "power" else None
+    scalar = isinstance(gamma, str) or np.ndim(gamma) == 0
+    shape = () if scalar else np.shape(gamma)
+    vals = [gamma] if scalar else list(np.asarray(gamma, dtype=object).ravel())
+    if not vals:
+        raise InvalidParameter("gamma must hold at least one amplitude")
+    for v in vals:
+        if _rational("gamma", v) <= 0:
+            raise InvalidParameter(f"gamma={v!r} must be > 0 (a strain amplitude)")
     target = 10.0 ** -(dps - 1)
     rows = []
     for v in vals:
@@ -437,6 +452,8 @@ def certified_moduli(material, gamma, omega=1, dps=30) -> CertifiedModuliResult:
                     Um, g1, g2 = _heaviside(flint, g, Y)
                 elif kind == "linear":
                     Um, g1, g2 = _linear(flint, g, Y, Uy)
+                elif kind == "power":
+                    Um, g1, g2 = certify_power.moduli(flint, g, Y, n_exact)
                 else:
                     Um, g1, g2 = _smooth(flint, g, Y, kind)
                 G1 = _ball(flint, mu) * g1
