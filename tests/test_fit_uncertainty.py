@@ -214,7 +214,9 @@ def test_a_sweep_below_the_plasticity_yield_identifies_neither_yield():
     f = fit_sweep(g, gp, gpp, yield_function="linear", start={"U_Y": 0.1, "U_y": 0.05})
     ident = identifiability(f, names=("U_Y", "U_y"))
     assert ident.status == {"U_Y": "bounded below only", "U_y": "not identified"}
-    assert ident.profile["U_y"].lower_status == "bound" and ident.profile["U_y"].upper_status == "bound"
+    # U_y is profiled in its natural value (U_Y refitted through the ratio): flat to the search limits
+    assert ident.profile["U_y"].lower_status in ("bound", "limit") and ident.profile["U_y"].upper_status in (
+        "bound", "limit")
     assert ident.profile.intervals()["U_Y"][0] <= g.max() / 0.98 * (1 + 1e-6)
     for k in ("U_Y", "U_y"):
         assert "the sweep stops below the yield strain" in ident.sentences[k]
@@ -316,3 +318,29 @@ def test_bootstrap_coverage_with_one_percent_noise():
         for k, (lo, hi) in bootstrap(f, n=100, seed=seed).intervals().items():
             covered[k] += lo < TRUTH[k] < hi
     assert all(c >= 8 for c in covered.values()), covered
+
+
+def test_the_profile_of_a_ratio_parameter_holds_its_natural_value():
+    """U_y is fitted as the ratio U_y/U_Y; its profile must hold U_y itself (U_Y refitted), not the ratio.
+    Independent check: at each end of the U_y interval, the fit with U_y held there (U_Y and the rest free,
+    by Nelder-Mead on the natural parameters) raises -2 log L by chi2_1(0.95)."""
+    from scipy.optimize import minimize
+
+    from vep_exact.fitting.likelihood import Likelihood
+    from vep_exact.fitting.profile import chi2_threshold
+
+    g, gp, gpp = _noisy_sweep("linear", m=40, seed=2, U_y=0.3 * 0.045)
+    f = fit_sweep(g, gp, gpp, yield_function="linear")
+    prof = profile_likelihood(f, names=("U_y",))
+    pb = f.problem
+    like = Likelihood(pb, f.z)
+    best = like(f.z)
+    for end in prof.intervals()["U_y"]:
+        def m2(x, end=end):
+            p = {"mu": math.exp(x[0]), "eta": f.params["eta"] * (1 + x[1]), "U_Y": math.exp(x[2]), "U_y": end}
+            if not p["U_y"] < 0.98 * p["U_Y"]:
+                return 1e9
+            return like(pb.to_internal(p))
+        x0 = [math.log(f.params["mu"]), 0.0, math.log(f.params["U_Y"])]
+        r = minimize(m2, x0, method="Nelder-Mead", options={"xatol": 1e-10, "fatol": 1e-10, "maxiter": 4000})
+        assert r.fun - best == pytest.approx(chi2_threshold(0.95), abs=0.05)

@@ -213,6 +213,83 @@ def _natural(pb, z, i):
     return float(pb.to_params(z)[pb.free[i]])
 
 
+class _NaturalOfRatio:
+    """The problem in coordinates where the natural value of a ratio parameter can be held fixed.
+
+    A ratio coordinate z_i = U_y/U_Y held fixed while U_Y is refitted profiles the ratio, not U_y.  Here
+    z'_i = log U_y and the slot j of the reference (U_Y) holds the ratio r = U_y/U_Y, within the ratio's
+    bounds (its lower bound raised to 1e-9, where U_Y = U_y/r stays finite); then U_Y = U_y/r, and every
+    other coordinate is unchanged.  A box-bounded change of variables: holding z'_i fixed holds U_y, and
+    every (U_y, r) maps to a feasible point.  Jacobian by the chain rule.
+    """
+
+    def __init__(self, pb, i, j):
+        self.pb, self.i, self.j = pb, i, j
+        self.free = pb.free
+        self.lo = np.array(pb.lo, dtype=float)
+        self.hi = np.array(pb.hi, dtype=float)
+        self.lo[i], self.hi[i] = -np.inf, np.inf
+        self.lo[j], self.hi[j] = max(float(pb.lo[i]), 1e-9), float(pb.hi[i])
+        self.blocks = getattr(pb, "blocks", None)
+        self._names = (pb.free[i], pb.free[j])
+
+    def _natural_params(self, zp):
+        """The natural parameters at z'."""
+        z = np.array(zp, dtype=float)
+        z[self.i] = 0.5 * (self.pb.lo[self.i] + self.pb.hi[self.i])   # a feasible placeholder ratio
+        uy_name, UY_name = self._names
+        z[self.j] = self.pb.to_internal({**self.pb.to_params(z), UY_name: 1.0})[self.j]
+        p = dict(self.pb.to_params(z))
+        p[uy_name] = math.exp(zp[self.i])
+        p[UY_name] = p[uy_name] / zp[self.j]
+        return p
+
+    def inner(self, zp):
+        p = self._natural_params(zp)
+        z = np.array(zp, dtype=float)
+        z[self.i] = zp[self.j]                                    # the ratio
+        z[self.j] = self.pb.to_internal(p)[self.j]                # U_Y's own coordinate
+        return z
+
+    def outer(self, z):
+        p = self.pb.to_params(z)
+        zp = np.array(z, dtype=float)
+        zp[self.i] = math.log(float(p[self._names[0]]))
+        zp[self.j] = z[self.i]
+        return zp
+
+    def resid(self, zp):
+        return self.pb.resid(self.inner(zp))
+
+    def jac(self, zp):
+        z = self.inner(zp)
+        J = np.asarray(self.pb.jac(z), dtype=float)
+        p = self.pb.to_params(z)
+        UY_name = self._names[1]
+        dUY_dzj = self.pb.coords[UY_name].derivative(p, UY_name)  # d U_Y / d z_j
+        UY, r = float(p[UY_name]), float(zp[self.j])
+        M = np.eye(len(self.free))
+        M[self.i, self.i], M[self.i, self.j] = 0.0, 1.0           # z_i = r
+        M[self.j, self.i] = UY / dUY_dzj                          # z_j(U_Y = U_y/r): d/dlog U_y
+        M[self.j, self.j] = -UY / r / dUY_dzj                     # and d/dr
+        return J @ M
+
+    def to_params(self, zp):
+        return self.pb.to_params(self.inner(zp))
+
+    def to_internal(self, p):
+        return self.outer(self.pb.to_internal(p))
+
+
+def _ratio_of(pb, i):
+    """The index of the free parameter coordinate i is a ratio to, when it is one and that one is free."""
+    coords = getattr(pb, "coords", None)
+    if not coords:
+        return None
+    ref = getattr(coords.get(pb.free[i]), "relative_to", None)
+    return pb.free.index(ref) if ref in pb.free else None
+
+
 class _Side:
     """The search of one end of the interval of coordinate i (direction s = +1 or -1)."""
 
@@ -328,31 +405,45 @@ def profile_likelihood(fit, z=None, *, level=0.95, names=None, search_factor=1e3
         if name not in free:
             raise InvalidParameter(f"cannot profile {name!r}: the free parameters are {', '.join(free)}")
         i = free.index(name)
-        v = cov[i, i]
-        se = math.sqrt(v) if np.isfinite(v) and v > 0 else 0.1 * max(1.0, abs(z0[i]))
-        span = pb.hi[i] - pb.lo[i]
-        if np.isfinite(span):
-            se = min(se, 0.25 * span)
-        ends, pts, notes = {}, {}, []
-        for s in (-1, 1):
-            side = _Side(pb, like, z0, d0, i, s, se, q, search_factor, max_nfev)
-            t, status = side.run()
-            if t not in side.points:  # Brent's last estimate need not be a point it evaluated
-                try:
-                    side.evaluate(t)
-                except _EVAL_ERRORS:
-                    status = "failed"
-            zt = side.points[t][0] if t in side.points else z0
-            ends[s] = (z0[i] + t, _natural(pb, zt, i), status)
-            pts.update(side.points)
-        ts = np.array(sorted(pts))
-        ds = np.array([pts[t][1] for t in ts])
-        if ds.min() < -1e-6:
-            notes.append(f"the profile of {name} went {-ds.min():.3g} below the optimum: the fit was not at the "
-                         "maximum likelihood")
-        (zl, nl, sl), (zu, nu, su) = ends[-1], ends[1]
-        if nl > nu:  # a decreasing natural value of the coordinate
-            nl, nu, sl, su = nu, nl, su, sl
-        out[name] = ParameterProfile(name, _natural(pb, z0, i), nl, nu, sl, su, (zl, zu), z0[i] + ts, ds, level,
-                                     tuple(notes))
+        pb_i, like_i, z0_i, d0_i, cov_i = pb, like, z0, d0, cov
+        j = _ratio_of(pb, i)
+        if j is not None and _natural(pb, z0, i) > 0:
+            # a ratio coordinate (U_y/U_Y): profile the natural value, not the ratio
+            pb_i = _NaturalOfRatio(pb, i, j)
+            z0_i = pb_i.outer(z0)
+            like_i = Likelihood(pb_i, z0_i)
+            d0_i = like_i.value
+            cov_i = like_i.covariance()
+        out[name] = _profile_one(pb_i, like_i, z0_i, d0_i, cov_i, i, name, q, search_factor, max_nfev, level)
     return ProfileResult(out, level, q, d0, z0)
+
+
+def _profile_one(pb, like, z0, d0, cov, i, name, q, search_factor, max_nfev, level):
+    """The profile of coordinate i of pb from its optimum z0 (-2 log L = d0 there)."""
+    v = cov[i, i]
+    se = math.sqrt(v) if np.isfinite(v) and v > 0 else 0.1 * max(1.0, abs(z0[i]))
+    span = pb.hi[i] - pb.lo[i]
+    if np.isfinite(span):
+        se = min(se, 0.25 * span)
+    ends, pts, notes = {}, {}, []
+    for s in (-1, 1):
+        side = _Side(pb, like, z0, d0, i, s, se, q, search_factor, max_nfev)
+        t, status = side.run()
+        if t not in side.points:  # Brent's last estimate need not be a point it evaluated
+            try:
+                side.evaluate(t)
+            except _EVAL_ERRORS:
+                status = "failed"
+        zt = side.points[t][0] if t in side.points else z0
+        ends[s] = (z0[i] + t, _natural(pb, zt, i), status)
+        pts.update(side.points)
+    ts = np.array(sorted(pts))
+    ds = np.array([pts[t][1] for t in ts])
+    if ds.min() < -1e-6:
+        notes.append(f"the profile of {name} went {-ds.min():.3g} below the optimum: the fit was not at the "
+                     "maximum likelihood")
+    (zl, nl, sl), (zu, nu, su) = ends[-1], ends[1]
+    if nl > nu:  # a decreasing natural value of the coordinate
+        nl, nu, sl, su = nu, nl, su, sl
+    return ParameterProfile(name, _natural(pb, z0, i), nl, nu, sl, su, (zl, zu), z0[i] + ts, ds, level,
+                            tuple(notes))
