@@ -417,6 +417,11 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto", *, U0=No
     >>> round(float(r.loss[1]), 12) == round(1 / 3.141592653589793, 12)
     True
     """
+    if (ctx is None and dps is None and U0 is None and executor is None and not progress and chunk is None
+            and not certify):   # float64 (no digits to check): one amplitude, long Heaviside sweeps
+        fast = _scalar.fast_moduli(material, gamma, omega, None, None, method)
+        if fast is not None:
+            return _fast_result(fast)
     if certify:
         if U0 is not None or executor is not None:
             raise InvalidParameter("certify=True takes neither U0 nor executor")
@@ -431,7 +436,7 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto", *, U0=No
 
         fn = moduli if U0 is None else partial(moduli, U0=U0)
         return parallel.moduli_sweep(fn, material, gamma, omega, ctx, dps, method, executor, progress, chunk)
-    fast = None if U0 is not None else _scalar.fast_moduli(material, gamma, omega, ctx, dps, method)
+    fast = None if U0 is not None or ctx is None else _scalar.fast_moduli(material, gamma, omega, ctx, dps, method)
     if fast is not None:   # one float64 amplitude, long float64 Heaviside sweeps
         return ModuliResult(*fast)
     material = _material(material)
@@ -490,6 +495,17 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto", *, U0=No
     numbers = ("gamma", "omega", "storage", "loss", "U_m") + tuple(
         f for f in ("mean_stress", "saturation_gap", "log_saturation_gap") if getattr(result, f) is not None)
     return _precision.rounded_result(result, out, numbers, _ROUNDING)
+
+
+def _fast_result(fields):
+    """ModuliResult(*fields) without the frozen dataclass's 14 checked attribute writes (one amplitude: a
+    measurable part of the call)."""
+    r = object.__new__(ModuliResult)
+    r.__dict__.update(zip(_RESULT_FIELDS, fields))
+    return r
+
+
+_RESULT_FIELDS = tuple(ModuliResult.__dataclass_fields__)
 
 
 def _gap(yu, gu, sm, k, ctx):

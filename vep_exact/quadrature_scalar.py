@@ -17,7 +17,8 @@ import numpy as np
 from .context import FLOAT64
 from .quadrature import _edges
 
-__all__ = ["nodes", "general_panels", "general_nodes", "general_sums", "left_nodes", "general_quad", "pieces_horner"]
+__all__ = ["nodes", "affine_layout", "general_panels", "general_nodes", "general_sums", "left_nodes", "general_quad",
+           "pieces_horner"]
 
 EPS = float(np.finfo(float).eps)
 
@@ -62,6 +63,48 @@ def nodes(sm, Sstar):
     if j >= 0:
         S[j] = sm + wd[j] * _X_SING
     return S, wd_a, j
+
+
+_AFFINE = {}
+
+
+def affine_layout(sm, Sstar):
+    """The panels of :func:`nodes` as (h, A, B, W): nodes S = A + h B (flat), and the fine and coarse
+    weights times the panel widths W[:, 0] + h W[:, 2], W[:, 1] + h W[:, 3], with h = -s_m/2 (s_m > -S*)
+    or S*.  Every panel edge is a fixed edge of quadrature._edges or an integer multiple of h, so one layout
+    serves every amplitude of the same panel count: kept per (panel count, s_m > -S*).
+
+    >>> h, A, B, W = affine_layout(-3.0, 40.0)
+    >>> S, wd, j = nodes(-3.0, 40.0)
+    >>> bool(np.allclose(A + h * B, S.ravel(), rtol=0, atol=1e-15))
+    True
+    >>> bool(np.isclose((W[:, 0] + h * W[:, 2]).sum(), 3.0, rtol=1e-14))   # the fine rule integrates 1 over [s_m, 0]
+    True
+    """
+    has_sing = sm > -Sstar
+    h = -sm / 2 if has_sing else Sstar
+    m = bisect.bisect_left(_EDGES, h) + 1
+    hit = _AFFINE.get((m, has_sing))
+    if hit is None:
+        hit = _AFFINE[(m, has_sing)] = _affine(m, has_sing)
+    return (h,) + hit
+
+
+def _affine(m, has_sing):
+    """(A, B, W) of :func:`affine_layout` for m edges [e_0 .. e_(m-2), h] on each side."""
+    ed = [(e, 0.0) for e in _EDGES[:m - 1]] + [(0.0, 1.0)]          # edge = c0 + c1 h
+    pans = [((-ed[i + 1][0], -ed[i + 1][1]), (ed[i + 1][0] - ed[i][0], ed[i + 1][1] - ed[i][1]), False)
+            for i in range(m - 1)]
+    if has_sing:   # s_m = -2 h: the edges s_m + e_i, the t^2 substitution on the first panel
+        pans += [((ed[i][0], ed[i][1] - 2.0), (ed[i + 1][0] - ed[i][0], ed[i + 1][1] - ed[i][1]), i == 0)
+                 for i in range(m - 1)]
+    A, B, W = [], [], []
+    for (l0, l1), (w0, w1), sg in pans:
+        x, Wq = (_X_SING, _W_SING2) if sg else (_X_REG, _W_REG2)
+        A.append(w0 * x + l0)
+        B.append(w1 * x + l1)
+        W.append(np.hstack([w0 * Wq, w1 * Wq]))
+    return np.concatenate(A), np.concatenate(B), np.ascontiguousarray(np.vstack(W))
 
 
 def general_panels(sm, Sstar, n, pts, half=None, right=True, left=True):
