@@ -103,6 +103,13 @@ def test_local_dask_cluster_gives_the_serial_digits():
             on_cluster = subprocess.run(cmd + ["--scheduler", cluster.scheduler_address], capture_output=True,
                                         text=True, check=True).stdout
             assert one == on_cluster and one.count("\n") == 12
+            # several stresses of vep creep on the same scheduler: the serial digits
+            cmd = [sys.executable, "-m", "vep_exact", "creep", "--yield", "power", "--U_Y", "1", "--n", "2.5",
+                   "--mu", "1", "--eta", "1", "--stress", "1.5,3", "--time", "0:4:3", "--dps", "20", "--csv"]
+            one = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
+            on_cluster = subprocess.run(cmd + ["--scheduler", cluster.scheduler_address], capture_output=True,
+                                        text=True, check=True).stdout
+            assert one == on_cluster and one.count("\n") == 2 + 6 + 4
 
 
 def test_cli_jobs_output_identical():
@@ -146,3 +153,35 @@ def test_fits_side_by_side_equal_the_serial_fits():
     assert [r["kind"] for r in serial] == [r["kind"] for r in par]
     assert [r["aic"] for r in serial] == [r["aic"] for r in par]
     assert [r["fit"].params for r in serial] == [r["fit"].params for r in par]
+
+
+def _cli(*args):
+    return subprocess.run([sys.executable, "-m", "vep_exact", *args], capture_output=True, text=True)
+
+
+def test_cli_creep_cycle_waveform_several_values_jobs_identical(tmp_path):
+    """vep creep (several --stress), vep cycle and vep waveform (several --gamma): --jobs 2 prints (writes) what
+    --jobs 1 does, and each value's part is the single-value run's."""
+    mat = ["--yield", "linear", "--U_Y", "1", "--U_y", "0.5", "--mu", "1", "--eta", "0.5", "--dps", "20"]
+    creep = ["creep", *mat, "--stress", "0.7,1.5", "--time", "0:3:4", "--csv"]
+    one, two = _cli(*creep, "--jobs", "1"), _cli(*creep, "--jobs", "2")
+    assert one.returncode == 0 and one.stdout == two.stdout
+    single = _cli("creep", *mat, "--stress", "1.5", "--time", "0:3:4", "--csv").stdout
+    rows = [r for r in one.stdout.splitlines() if r.startswith("1.5,")]
+    assert [r.split(",", 1)[1] for r in rows] == [r for r in single.splitlines()[2:6]]
+    cycle = ["cycle", *mat, "--gamma", "0.7,1.8", "--points", "8"]
+    one, two = _cli(*cycle, "--jobs", "1"), _cli(*cycle, "--jobs", "2")
+    assert one.returncode == 0 and one.stdout == two.stdout and one.stdout.count("# gamma = ") == 2
+    single = _cli("cycle", *mat, "--gamma", "1.8", "--points", "8", "--csv").stdout.splitlines()[2:]
+    several = _cli(*cycle, "--csv").stdout.splitlines()[2:]
+    assert [r.split(",", 1)[1] for r in several if r.startswith("1.8,")] == single
+    wave = ["waveform", *mat, "--gamma", "0.7,1.8", "--points-per-cycle", "16", "--cycles", "1"]
+    assert _cli(*wave, "--out", str(tmp_path / "a_{gamma}.csv"), "--jobs", "1").returncode == 0
+    assert _cli(*wave, "--out", str(tmp_path / "b_{gamma}.csv"), "--jobs", "2").returncode == 0
+    assert _cli("waveform", *mat, "--gamma", "1.8", "--points-per-cycle", "16", "--cycles", "1",
+                "--out", str(tmp_path / "one.csv")).returncode == 0
+    for g in ("0.7", "1.8"):
+        assert (tmp_path / f"a_{g}.csv").read_text() == (tmp_path / f"b_{g}.csv").read_text()
+    assert (tmp_path / "a_1.8.csv").read_text() == (tmp_path / "one.csv").read_text()
+    bad = _cli(*wave)   # several amplitudes need a file name with {gamma}
+    assert bad.returncode == 2 and bad.stderr.startswith("vep: error:") and bad.stdout == ""

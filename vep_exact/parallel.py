@@ -30,7 +30,7 @@ from .errors import InvalidParameter
 from .progress import progress_bar
 
 __all__ = ["SerialExecutor", "chunks", "map_chunks", "sweep", "moduli_sweep", "periodic_cycles", "creeps",
-           "CHUNK_MP", "CHUNK_FLOAT64"]
+           "waveforms", "CHUNK_MP", "CHUNK_FLOAT64"]
 
 #: amplitudes per chunk at high precision
 CHUNK_MP = 4
@@ -171,10 +171,16 @@ class _Packed:
         self.cls, self.fields = cls, fields
 
 
-def _cycle_one(gamma, material, omega, ctx, dps):
+def _cycle_one(gamma, material, omega, ctx, dps, U0=None):
     from .cycle import periodic_cycle
 
-    return periodic_cycle(material, gamma, omega, ctx=ctx, dps=dps)
+    return periodic_cycle(material, gamma, omega, ctx=ctx, dps=dps, U0=U0)
+
+
+def _waveform_one(gamma, material, omega, points_per_cycle, cycles, kwargs):
+    from .waveform import waveform
+
+    return waveform(material, gamma, omega, points_per_cycle, cycles, **kwargs)
 
 
 def _creep_one(sigma, material, times, U0, ctx, dps):
@@ -183,9 +189,9 @@ def _creep_one(sigma, material, times, U0, ctx, dps):
     return creep(material, sigma, times, U0=U0, ctx=ctx, dps=dps)
 
 
-def periodic_cycles(material, gammas, omega=1, ctx=None, dps=None, *, executor=None, progress=None):
-    """[:func:`vep_exact.cycle.periodic_cycle` (material, gamma, omega) for gamma in gammas], in order, on
-    ``executor`` (one task per amplitude).
+def periodic_cycles(material, gammas, omega=1, ctx=None, dps=None, *, U0=None, executor=None, progress=None):
+    """[:func:`vep_exact.cycle.periodic_cycle` (material, gamma, omega, U0=U0) for gamma in gammas], in order,
+    on ``executor`` (one task per amplitude).
 
     Examples
     --------
@@ -198,8 +204,26 @@ def periodic_cycles(material, gammas, omega=1, ctx=None, dps=None, *, executor=N
     >>> [float(c.U_m) for c in cycles] == [float(periodic_cycle(m, g).U_m) for g in (0.5, 2.0)]
     True
     """
-    return sweep(_cycle_one, gammas, material, omega, ctx, dps, executor=executor, progress=progress,
+    return sweep(_cycle_one, gammas, material, omega, ctx, dps, U0, executor=executor, progress=progress,
                  desc="cycles", unit="cycle")
+
+
+def waveforms(material, gammas, omega=1, points_per_cycle=1024, cycles=2, *, executor=None, progress=None,
+              **kwargs):
+    """[:func:`vep_exact.waveform.waveform` (material, gamma, omega, points_per_cycle, cycles, **kwargs) for gamma
+    in gammas], in order, on ``executor`` (one task per amplitude; ``kwargs``: n_harmonics, analysis, ctx, dps, U0).
+
+    Examples
+    --------
+    >>> from vep_exact import Linear, Material
+    >>> from vep_exact.waveform import waveform
+    >>> m = Material(1.0, 0.5, Linear(1.0, 0.3))
+    >>> ws = waveforms(m, [0.5, 2.0], points_per_cycle=16, cycles=1, analysis=False)
+    >>> [list(w.stress) == list(waveform(m, g, 1, 16, 1, analysis=False).stress) for w, g in zip(ws, (0.5, 2.0))]
+    [True, True]
+    """
+    return sweep(_waveform_one, gammas, material, omega, points_per_cycle, cycles, kwargs, executor=executor,
+                 progress=progress, desc="waveforms", unit="waveform")
 
 
 def creeps(material, stresses, times, U0=0, ctx=None, dps=None, *, executor=None, progress=None):

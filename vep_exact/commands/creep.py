@@ -38,13 +38,18 @@ def add_arguments(p):
     from ..cli import add_material_options, add_output_options
 
     add_material_options(p)
-    p.add_argument("--stress", required=True, help="applied stress sigma in Pa")
+    p.add_argument("--stress", required=True,
+                   help="applied stress sigma in Pa; several, comma-separated: one creep each, printed one after the "
+                        "other with a stress column (side by side with --jobs)")
     p.add_argument("--time", required=True, help="LIST_OR_RANGE of times in s (>= 0, non-decreasing)")
     p.add_argument("--U0", default="0", help="elastic strain at t = 0 (default 0)")
     p.add_argument("--certify", action="store_true",
                    help="certified enclosures with Arb balls (needs --dps and python-flint; from rest; heaviside, "
                         "linear, power n = 1 and 2): yield_time_enclosure, eta_eff_enclosure, U_enclosure")
     add_output_options(p)
+    from ..cli_parallel import add_parallel_options
+
+    add_parallel_options(p)
 
 
 def run(args):
@@ -56,9 +61,16 @@ def run(args):
 
     material = material_from_args(args)
     ctx = context_from_args(args)
+    stresses = [t.strip() for t in args.stress.split(",")]
     if args.certify:
+        if len(stresses) > 1:
+            from ..errors import InvalidParameter
+
+            raise InvalidParameter(f"--certify takes one --stress, not {len(stresses)}")
         return _certified(material, args, ctx)
     times = parse_list_or_range("time", args.time, ctx)
+    if len(stresses) > 1:
+        return _several(material, [_number("stress", t) for t in stresses], times, args, ctx)
     res = creep(material, _number("stress", args.stress), times, U0=_number("U0", args.U0), ctx=ctx)
     cols = ["time", "U", "strain_rate", "strain"]
     digits = digits_from_args(args)
@@ -73,6 +85,41 @@ def run(args):
     yt = "none" if res.yield_time is None else format_number(res.yield_time, ctx, digits)
     write_comments([("yield_time", yt), ("effective_viscosity", format_number(res.effective_viscosity, ctx, digits))],
                    sys.stdout, prefix="# " if args.csv else "")
+    return 0
+
+
+def _several(material, stresses, times, args, ctx):
+    """Several --stress values: the creeps on the executor of --jobs / --scheduler (vep_exact.parallel.creeps,
+    the same digits whatever runs them), the records of each after those of the one before, with a stress column;
+    the table and CSV end with the yield time and effective viscosity of each stress."""
+    import sys
+
+    from ..cli import _number, digits_from_args, emit, parse_list_or_range
+    from ..cli_parallel import executor_from_args
+    from ..formatting import format_number, write_comments
+    from ..parallel import creeps
+
+    with executor_from_args(args) as ex:
+        results = creeps(material, stresses, times, U0=_number("U0", args.U0), ctx=ctx, executor=ex,
+                         progress=args.progress)
+    shown = parse_list_or_range("stress", ",".join(stresses), ctx)   # the column: numbers of the context
+    units = {**UNITS, "stress": "Pa"}
+    if args.json or args.json_units:
+        recs = [{"stress": s, **r, "yield_time": res.yield_time, "onset_time": res.onset_time,
+                 "long_time_rate": res.long_time_rate, "effective_viscosity": res.effective_viscosity}
+                for s, res in zip(shown, results) for r in res.records()]
+        emit(recs, args, ctx, units={**units, "yield_time": "s", "onset_time": "s", "long_time_rate": "1/s",
+                                     "effective_viscosity": "Pa s"})
+        return 0
+    emit([{"stress": s, **r} for s, res in zip(shown, results) for r in res.records()], args, ctx,
+         columns=["stress", "time", "U", "strain_rate", "strain"], units=units)
+    digits = digits_from_args(args)
+    notes = []
+    for text, res in zip(stresses, results):
+        yt = "none" if res.yield_time is None else format_number(res.yield_time, ctx, digits)
+        notes += [(f"yield_time (stress {text})", yt),
+                  (f"effective_viscosity (stress {text})", format_number(res.effective_viscosity, ctx, digits))]
+    write_comments(notes, sys.stdout, prefix="# " if args.csv else "")
     return 0
 
 

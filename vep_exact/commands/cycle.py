@@ -36,7 +36,8 @@ def add_arguments(p):
     from ..cli import _int_arg, add_material_options, add_output_options
 
     add_material_options(p)
-    p.add_argument("--gamma", required=True, help="strain amplitude (> 0)")
+    p.add_argument("--gamma", required=True,
+                   help="strain amplitude (> 0); several, comma-separated: one cycle each (side by side with --jobs)")
     p.add_argument("--omega", default="1", help="pulsation in rad/s (> 0, default 1)")
     p.add_argument("--points", type=_int_arg("points"), default=32, help="samples per period (default 32)")
     p.add_argument("--harmonics", type=_int_arg("harmonics"), default=9, help="highest odd harmonic (default 9)")
@@ -44,6 +45,9 @@ def add_arguments(p):
                    help="elastic strain the sample is prepared in, at t = 0 where eps = 0 (default: rest)")
     p.add_argument("--plot", default=None, metavar="FILE", help="write the Lissajous curves to FILE.png, .pdf or .svg (matplotlib)")
     add_output_options(p)
+    from ..cli_parallel import add_parallel_options
+
+    add_parallel_options(p)
 
 
 def run(args):
@@ -60,7 +64,7 @@ def run(args):
 
     material = material_from_args(args)
     ctx = context_from_args(args)
-    gamma = _number("gamma", args.gamma)
+    gamma = args.gamma if "," in args.gamma else _number("gamma", args.gamma)
     omega = _number("omega", args.omega)
     if not 2 <= args.points <= MAX_POINTS:
         raise InvalidParameter(f"--points={args.points} must be between 2 and {MAX_POINTS}")
@@ -70,6 +74,8 @@ def run(args):
         check_output_file(args.plot, suffixes=FIGURE_FORMATS, what="--plot")
         require_matplotlib()
     U0 = None if args.U0 is None else _number("U0", args.U0)
+    if "," in args.gamma:
+        return _several(material, args, ctx, omega, U0)
     c = periodic_cycle(material, gamma, omega=omega, ctx=ctx, U0=U0)
     emit(c.records(args.points), args, ctx, columns=["t", "strain", "U", "stress"], units=UNITS)
     if args.plot is not None:
@@ -88,4 +94,34 @@ def run(args):
     write_comments(notes, sys.stdout, sep=" = ")
     laos = "  ".join(f"{k} = {f(v)}" for k, v in laos_measures(c).items())
     write_comments([("LAOS (exact)", laos)], sys.stdout, sep=": ")
+    return 0
+
+
+def _several(material, args, ctx, omega, U0):
+    """Several --gamma values: the cycles and their moduli on the executor of --jobs / --scheduler
+    (vep_exact.parallel, the same digits whatever runs them), the samples of each after those of the one
+    before with a gamma column; the table ends with U_m, G' and G'' of each amplitude."""
+    import sys
+
+    from ..cli import _number, emit
+    from ..cli_parallel import executor_from_args
+    from ..cycle_moduli import moduli
+    from ..errors import InvalidParameter
+    from ..formatting import format_number, write_comments
+    from ..parallel import periodic_cycles
+
+    if args.plot is not None:
+        raise InvalidParameter("--plot takes one --gamma")
+    texts = [_number("gamma", t.strip()) for t in args.gamma.split(",")]
+    with executor_from_args(args) as ex:
+        cycles = periodic_cycles(material, texts, omega, ctx=ctx, U0=U0, executor=ex, progress=args.progress)
+        r = None if args.json or args.json_units or args.csv else moduli(
+            material, [c.gamma for c in cycles], omega=omega, ctx=ctx, executor=ex, progress=args.progress)
+    emit([{"gamma": c.gamma, **rec} for c in cycles for rec in c.records(args.points)], args, ctx,
+         columns=["gamma", "t", "strain", "U", "stress"], units={"gamma": "1", **UNITS})
+    if r is not None:
+        f = lambda x: format_number(x, ctx)  # noqa: E731
+        write_comments([(f"gamma = {t}", f"U_m = {f(c.U_m)}  G' = {f(r.storage[i])}  G'' = {f(r.loss[i])}  "
+                         f"(error estimate {format_number(r.error_estimate[i], ctx, 3)})")
+                        for i, (t, c) in enumerate(zip(texts, cycles))], sys.stdout, sep=": ")
     return 0

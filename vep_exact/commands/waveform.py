@@ -24,7 +24,9 @@ def add_arguments(p):
     from ..cli import _int_arg, add_material_options
 
     add_material_options(p)
-    p.add_argument("--gamma", required=True, help="strain amplitude (dimensionless, > 0)")
+    p.add_argument("--gamma", required=True,
+                   help="strain amplitude (dimensionless, > 0); several, comma-separated: one file each, --out "
+                        "naming them with {gamma} (the amplitude as typed), side by side with --jobs")
     p.add_argument("--omega", default="1", help="pulsation in rad/s (default 1)")
     p.add_argument("--points-per-cycle", dest="points_per_cycle", type=_int_arg("points-per-cycle"), default=1024,
                    help="samples per period, even (default 1024), at t_j = (j + 1/2) T/N: none on a strain zero crossing")
@@ -39,6 +41,9 @@ def add_arguments(p):
     p.add_argument("--format", default="csv", choices=["csv", "laos"], help="output format (default csv)")
     p.add_argument("--out", default=None, metavar="FILE", help="output file, its suffix that of --format (.csv or .laos; default: standard output)")
     p.add_argument("--dps", type=_int_arg("dps"), default=None, help="decimal digits (mp context); default float64")
+    from ..cli_parallel import add_parallel_options
+
+    add_parallel_options(p)
 
 
 def run(args):
@@ -49,6 +54,8 @@ def run(args):
 
     from ..outputs import atomic_file, check_output_file
 
+    if "," in args.gamma:
+        return _several(args)
     if args.out is not None:  # before the computation: a bad path costs nothing
         check_output_file(args.out, suffixes=(args.format,), what="--out")
     material = material_from_args(args)
@@ -62,5 +69,36 @@ def run(args):
         w.write(sys.stdout, args.format)
     else:
         with atomic_file(args.out, "w") as fh:   # no truncated file on a full disk or Ctrl-C
+            w.write(fh, args.format)
+    return 0
+
+
+def _several(args):
+    """Several --gamma values: the waveforms on the executor of --jobs / --scheduler (vep_exact.parallel.waveforms,
+    the same digits whatever runs them), each written to --out with {gamma} replaced by its amplitude as typed."""
+    from ..cli import _number, context_from_args, material_from_args
+    from ..cli_parallel import executor_from_args
+    from ..errors import InvalidParameter
+    from ..outputs import atomic_file, check_output_file
+    from ..parallel import waveforms
+
+    texts = [_number("gamma", t.strip()) for t in args.gamma.split(",")]
+    if args.out is None or "{gamma}" not in args.out:
+        raise InvalidParameter("several --gamma values need --out naming each file with {gamma} "
+                               "(e.g. --out 'sweep_{gamma}.csv')")
+    paths = [args.out.replace("{gamma}", t) for t in texts]
+    if len(set(paths)) < len(paths):
+        raise InvalidParameter(f"--gamma={args.gamma!r} names one file twice")
+    for path in paths:   # before the computation: a bad path costs nothing
+        check_output_file(path, suffixes=(args.format,), what="--out")
+    material = material_from_args(args)
+    ctx = context_from_args(args)
+    U0 = None if args.U0 is None else _number("U0", args.U0)
+    with executor_from_args(args) as ex:
+        ws = waveforms(material, texts, _number("omega", args.omega), args.points_per_cycle, args.cycles,
+                       executor=ex, progress=args.progress, n_harmonics=args.harmonics,
+                       analysis=not args.no_analysis, ctx=ctx, U0=U0)
+    for path, w in zip(paths, ws):
+        with atomic_file(path, "w") as fh:   # no truncated file on a full disk or Ctrl-C
             w.write(fh, args.format)
     return 0
