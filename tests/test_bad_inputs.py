@@ -339,7 +339,9 @@ CLI_ROWS = [
     ("moduli-gamma-nan", ["moduli", *MAT, "--gamma", "nan"]),
     ("moduli-omega-zero", ["moduli", *MAT, "--gamma", "0.5", "--omega", "0"]),
     ("cycle-gamma-zero", ["cycle", *MAT, "--gamma", "0"]),
-    ("cycle-gamma-list", ["cycle", *MAT, "--gamma", "0.1,0.2"]),
+    ("cycle-gamma-list-zero", ["cycle", *MAT, "--gamma", "0.1,0"]),   # several amplitudes, one of them bad
+    ("creep-stress-list-word", ["creep", *MAT, "--stress", "1.5,big", "--time", "0:1:3"]),
+    ("waveform-gamma-list-no-out", ["waveform", *MAT, "--gamma", "0.1,0.2"]),
     # waveform
     ("waveform-gamma-zero", ["waveform", *MAT, "--gamma", "0"]),
     ("waveform-gamma-word", ["waveform", *MAT, "--gamma", "big"]),

@@ -30,7 +30,7 @@ from .errors import InvalidParameter
 from .progress import progress_bar
 
 __all__ = ["SerialExecutor", "chunks", "map_chunks", "sweep", "moduli_sweep", "periodic_cycles", "creeps",
-           "waveforms", "CHUNK_MP", "CHUNK_FLOAT64"]
+           "CHUNK_MP", "CHUNK_FLOAT64"]
 
 #: amplitudes per chunk at high precision
 CHUNK_MP = 4
@@ -177,12 +177,6 @@ def _cycle_one(gamma, material, omega, ctx, dps, U0=None):
     return periodic_cycle(material, gamma, omega, ctx=ctx, dps=dps, U0=U0)
 
 
-def _waveform_one(gamma, material, omega, points_per_cycle, cycles, kwargs):
-    from .waveform import waveform
-
-    return waveform(material, gamma, omega, points_per_cycle, cycles, **kwargs)
-
-
 def _creep_one(sigma, material, times, U0, ctx, dps):
     from .creep import creep
 
@@ -206,24 +200,6 @@ def periodic_cycles(material, gammas, omega=1, ctx=None, dps=None, *, U0=None, e
     """
     return sweep(_cycle_one, gammas, material, omega, ctx, dps, U0, executor=executor, progress=progress,
                  desc="cycles", unit="cycle")
-
-
-def waveforms(material, gammas, omega=1, points_per_cycle=1024, cycles=2, *, executor=None, progress=None,
-              **kwargs):
-    """[:func:`vep_exact.waveform.waveform` (material, gamma, omega, points_per_cycle, cycles, **kwargs) for gamma
-    in gammas], in order, on ``executor`` (one task per amplitude; ``kwargs``: n_harmonics, analysis, ctx, dps, U0).
-
-    Examples
-    --------
-    >>> from vep_exact import Linear, Material
-    >>> from vep_exact.waveform import waveform
-    >>> m = Material(1.0, 0.5, Linear(1.0, 0.3))
-    >>> ws = waveforms(m, [0.5, 2.0], points_per_cycle=16, cycles=1, analysis=False)
-    >>> [list(w.stress) == list(waveform(m, g, 1, 16, 1, analysis=False).stress) for w, g in zip(ws, (0.5, 2.0))]
-    [True, True]
-    """
-    return sweep(_waveform_one, gammas, material, omega, points_per_cycle, cycles, kwargs, executor=executor,
-                 progress=progress, desc="waveforms", unit="waveform")
 
 
 def creeps(material, stresses, times, U0=0, ctx=None, dps=None, *, executor=None, progress=None):

@@ -50,7 +50,7 @@ import numpy as np
 from .errors import InvalidParameter
 from .formatting import format_value
 
-__all__ = ["Waveform", "waveform", "fft_harmonics", "read_laos", "read_waveform_csv"]
+__all__ = ["Waveform", "waveform", "waveforms", "fft_harmonics", "read_laos", "read_waveform_csv"]
 
 
 @dataclass(frozen=True)
@@ -355,6 +355,30 @@ def _laos_analysis(cyc, nh):
 
 
 # ---------------------------------------------------------------------------- checking tools
+def _waveform_one(gamma, material, omega, points_per_cycle, cycles, kwargs):
+    return waveform(material, gamma, omega, points_per_cycle, cycles, **kwargs)
+
+
+def waveforms(material, gammas, omega=1, points_per_cycle=1024, cycles=2, *, executor=None, progress=None,
+              **kwargs):
+    """[:func:`waveform` (material, gamma, omega, points_per_cycle, cycles, **kwargs) for gamma in gammas], in
+    order, one task per amplitude on ``executor`` (:func:`vep_exact.parallel.sweep`: the same digits whatever
+    runs them); ``kwargs``: n_harmonics, analysis, ctx, dps, U0.
+
+    Examples
+    --------
+    >>> from vep_exact import Linear, Material
+    >>> m = Material(1.0, 0.5, Linear(1.0, 0.3))
+    >>> ws = waveforms(m, [0.5, 2.0], points_per_cycle=16, cycles=1, analysis=False)
+    >>> [list(w.stress) == list(waveform(m, g, 1, 16, 1, analysis=False).stress) for w, g in zip(ws, (0.5, 2.0))]
+    [True, True]
+    """
+    from .parallel import sweep
+
+    return sweep(_waveform_one, gammas, material, omega, points_per_cycle, cycles, kwargs, executor=executor,
+                 progress=progress, desc="waveforms", unit="waveform")
+
+
 def fft_harmonics(t, stress, omega, gamma, n_max=15):
     """Odd harmonics of sampled stress by a plain numpy FFT (what a LAOS tool does).
 

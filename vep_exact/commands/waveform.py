@@ -74,13 +74,13 @@ def run(args):
 
 
 def _several(args):
-    """Several --gamma values: the waveforms on the executor of --jobs / --scheduler (vep_exact.parallel.waveforms,
+    """Several --gamma values: the waveforms on the executor of --jobs / --scheduler (vep_exact.waveform.waveforms,
     the same digits whatever runs them), each written to --out with {gamma} replaced by its amplitude as typed."""
     from ..cli import _number, context_from_args, material_from_args
     from ..cli_parallel import executor_from_args
     from ..errors import InvalidParameter
     from ..outputs import atomic_file, check_output_file
-    from ..parallel import waveforms
+    from ..waveform import waveforms
 
     texts = [_number("gamma", t.strip()) for t in args.gamma.split(",")]
     if args.out is None or "{gamma}" not in args.out:
