@@ -26,7 +26,7 @@ import numpy as np
 
 from .errors import NoConvergence
 
-__all__ = ["findroot", "expand_bracket", "series_sum", "SERIES_STOP"]
+__all__ = ["findroot", "expand_bracket", "regula_falsi", "series_sum", "SERIES_STOP"]
 
 #: a series stops when |term| <= SERIES_STOP * eps * |partial sum|
 SERIES_STOP = 0.125
@@ -115,6 +115,45 @@ def findroot(ctx, f, lo, hi, *, df=None, x0=None, increasing=True, tol=None, max
         if np.all((quiet >= 2) | root):
             return x
     raise NoConvergence(f"{what} did not converge in {maxiter} iterations")
+
+
+def regula_falsi(ctx, f, lo, hi, f_lo, f_hi, *, xtol, ftol, increasing=True, maxiter=400):
+    """A root of the monotone scalar f in [lo, hi] (f_lo = f(lo), f_hi = f(hi) of opposite signs) by the
+    Illinois regula falsi: no derivative, one value of f per step (for an f whose every value is costly).
+
+    The secant point of the bracket (its midpoint where that falls outside or f_lo = f_hi); an end kept
+    twice in a row has its value halved (Illinois), so that the bracket shrinks from both sides.  Stops at
+    the first point u with f(u) = 0, |f(u)| <= ``ftol`` or a bracket narrower than ``xtol`` before it, and
+    returns u (lo itself when lo = hi; the last point after ``maxiter`` steps).
+
+    >>> from vep_exact.context import FLOAT64
+    >>> u = regula_falsi(FLOAT64, lambda x: x ** 3 - 2, 0.0, 2.0, -2.0, 6.0, xtol=1e-15, ftol=1e-15)
+    >>> abs(u - 2 ** (1 / 3)) < 1e-14
+    True
+    """
+    sign = 1 if increasing else -1
+    u, side = lo, 0
+    for _ in range(0 if lo == hi else maxiter):
+        if f_hi == f_lo:
+            u = (lo + hi) / 2
+        else:
+            u = hi - f_hi * (hi - lo) / (f_hi - f_lo)
+            if not (lo < u < hi):
+                u = (lo + hi) / 2
+        fu = f(u)
+        if fu == 0 or hi - lo <= xtol or ctx.fabs(fu) <= ftol:
+            break
+        if sign * fu < 0:
+            lo, f_lo = u, fu
+            if side == -1:
+                f_hi = f_hi / 2
+            side = -1
+        else:
+            hi, f_hi = u, fu
+            if side == 1:
+                f_lo = f_lo / 2
+            side = 1
+    return u
 
 
 def series_sum(ctx, first, ratio, *, nmax=100000, what="series"):

@@ -103,6 +103,10 @@ class _Algorithms:
         """Widen a bracket until f changes sign: :func:`vep_exact.algorithms.expand_bracket`."""
         return _algorithms.expand_bracket(self, f, fixed, moving, **options)
 
+    def regula_falsi(self, f, lo, hi, f_lo, f_hi, **options):
+        """A root of a costly monotone scalar f without derivative: :func:`vep_exact.algorithms.regula_falsi`."""
+        return _algorithms.regula_falsi(self, f, lo, hi, f_lo, f_hi, **options)
+
     def series_sum(self, first, ratio, **options):
         """Sum of a series by term ratios, one stopping rule: :func:`vep_exact.algorithms.series_sum`."""
         return _algorithms.series_sum(self, first, ratio, **options)

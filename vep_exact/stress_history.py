@@ -437,31 +437,8 @@ def stress_oscillation(material, sigma0, omega, ctx=None, dps=None) -> StressOsc
         lo, hi, Flo, Fhi = _mp_periodic_state(material, sigma0, omega, yf, ctx, bound, tol, half, end_U)
     else:
         Flo, Fhi = end_U(half(lo)) + lo, end_U(half(hi)) + hi
-    side = 0
-    u = lo
     # Illinois regula falsi, not ctx.findroot: F has no derivative and every value costs a half period
-    for _ in range(0 if lo == hi else 400):
-        if Fhi == Flo:
-            u = (lo + hi) / 2
-        else:
-            u = hi - Fhi * (hi - lo) / (Fhi - Flo)
-            if not (lo < u < hi):
-                u = (lo + hi) / 2
-        Fu = end_U(half(u)) + u
-        if Fu == 0 or hi - lo <= tol * bound:
-            break
-        if Fu < 0:
-            lo, Flo = u, Fu
-            if side == -1:
-                Fhi = Fhi / 2
-            side = -1
-        else:
-            hi, Fhi = u, Fu
-            if side == 1:
-                Flo = Flo / 2
-            side = 1
-        if ctx.fabs(Fu) <= tol * bound / 8:
-            break
+    u = ctx.regula_falsi(lambda v: end_U(half(v)) + v, lo, hi, Flo, Fhi, xtol=tol * bound, ftol=tol * bound / 8)
     segs = half(u)
     offsets = [0 * T2]
     for seg in segs[:-1]:

@@ -497,25 +497,8 @@ def stress_ratchet(material, sigma_mean, sigma0, omega, ctx=None, dps=None) -> S
 
     lo, hi = -bound, bound
     Flo, Fhi = F(lo), F(hi)
-    u, side = lo, 0
     tol = 16 * ctx.eps
-    for _ in range(400):
-        u = (lo + hi) / 2 if Fhi == Flo else hi - Fhi * (hi - lo) / (Fhi - Flo)
-        if not (lo < u < hi):
-            u = (lo + hi) / 2
-        Fu = F(u)
-        if Fu == 0 or hi - lo <= tol * bound or ctx.fabs(Fu) <= tol * bound / 8:
-            break
-        if Fu > 0:
-            lo, Flo = u, Fu
-            if side == -1:
-                Fhi = Fhi / 2
-            side = -1
-        else:
-            hi, Fhi = u, Fu
-            if side == 1:
-                Flo = Flo / 2
-            side = 1
+    u = ctx.regula_falsi(F, lo, hi, Flo, Fhi, xtol=tol * bound, ftol=tol * bound / 8, increasing=False)
     segs = full(u)
     offsets = [0 * T]
     for seg in segs:
