@@ -59,8 +59,8 @@ GROUPS = [
      ["algorithms", "quadrature", "circular_segment", "outputs", "families.base", "families.heaviside",
       "families.linear", "families.power", "families.sin2", "families.custom", "families.power_strain",
       "families.creep_quadrature", "families.stress_ode", "families.custom_table", "families.gauss_collocation",
-      "moduli_scalar", "heaviside_sweep", "quadrature_scalar", "cli_parallel", "fitting.solve",
-      "fitting.covariance"]),
+      "moduli_scalar", "scalar_families", "scalar_power", "heaviside_sweep", "quadrature_scalar", "cli_parallel",
+      "fitting.solve", "fitting.covariance"]),
 ]
 
 #: pages whose modules are shown by their docstring alone (no table, no page per name)
