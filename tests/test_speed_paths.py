@@ -191,7 +191,7 @@ def test_heaviside_sweep_shapes_and_refusals():
 # ------------------------------------------------------------------ a grid per family against mpmath, relative
 GRID_FAMILIES = [Linear(1.0, 0.5), Linear(2.5, 0.0), PowerLaw(1.0, 1), PowerLaw(0.7, 2), Sin2(1.0), Sin2(3.0),
                  PowerLaw(1.0, 2.5), PowerLaw(0.2, 0.3)]
-GRID_RATIOS = [0.02, 0.3, 0.6, 0.9, 1.05, 1.4, 2.0, 3.0, 7.0, 20.0, 100.0, 1e3, 1e5, 1e8]
+GRID_RATIOS = [1e-290, 1e-200, 1e-120, 0.02, 0.3, 0.6, 0.9, 1.05, 1.4, 2.0, 3.0, 7.0, 20.0, 100.0, 1e3, 1e5, 1e8]
 
 
 @pytest.mark.parametrize("yf", GRID_FAMILIES, ids=repr)
@@ -200,6 +200,8 @@ def test_fast_path_within_4e_15_of_mpmath(yf):
     from the elastic range through the knee to deep saturation (mu = 2, eta = 0.3, omega = 1.5)."""
     m = _material(yf)
     for r in GRID_RATIOS:
+        if r < 1e-3 and float(getattr(yf, "U_y", 0)) != 0:
+            continue   # elastic there, and the array path's small-ratio band (no small-amplitude law with U_y > 0)
         g = r * float(yf.U_Y)
         f = _fast(m, g, 1.5)
         ref = moduli(m, repr(g), omega=1.5, dps=30)

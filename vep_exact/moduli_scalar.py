@@ -105,7 +105,7 @@ def _solve_sm(fam, c):
             step = f / d
             xn = x - step
             st = abs(step)
-            if st <= 2 * EPS * abs(xn) or (st < 0.01 * prev and st ** 3 <= EPS / 16 * prev * prev * abs(xn)):
+            if st <= 2 * EPS * abs(xn) or (st < 0.01 * prev and (st / prev) ** 2 * st <= EPS / 16 * abs(xn)):
                 # converged, even where rounding puts the last step just outside the bracket; or, in the quadratic
                 # regime (next step ~ step^2 / prev^2 * step), the next step is below eps/16 of s_m
                 return xn

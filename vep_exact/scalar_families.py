@@ -19,6 +19,8 @@ import numpy as np
 __all__ = ["LinearFloat", "Power2Float", "Sin2Float"]
 
 EPS = float(np.finfo(float).eps)
+#: below gamma = _TINY U_Y the factors D and E of the integrand are scaled by 1/gamma before their product
+_TINY = 1e-100
 
 
 class LinearFloat:
@@ -147,11 +149,16 @@ class Power2Float(LinearFloat):
         np.log1p(xm, out=xm)
         xm -= S
         xm += 2 * Um / Y                  # 2 E/U_Y > 0
+        scale = Y * Y / (2 * g)
+        if g < _TINY * Y:                 # D, E ~ gamma: each divided by gamma first, or their product underflows
+            f *= 1 / g
+            xm *= 1 / g
+            scale = Y * Y / 2
         f *= xm
         np.maximum(f, 0.0, out=f)         # D >= 0 (rounding near s_m)
         np.sqrt(f, out=f)
         f *= w
-        return f, Y * Y / (2 * g)
+        return f, scale
 
     def G2(self, sm):
         # (U_Y^2/2) [-log(1 - z) - z], z = x_m^2
@@ -245,12 +252,16 @@ class Sin2Float(LinearFloat):
         d *= kw
         np.sin(d, out=d)                      # -sin(k dw)
         d /= skw                              # -k sin(k w_m) D
+        scale = Y / (k * math.sqrt(math.sin(k * (Y * math.exp(sm)))) * g)
+        if g < _TINY * Y:                     # D, E ~ gamma: each divided by gamma first, or their product underflows
+            d *= 1 / g
+            t *= 1 / g
+            scale *= g
         d *= t                                # k^2 sin(k w_m) D E
         np.maximum(d, 0.0, out=d)
         np.sqrt(d, out=d)
         d *= e
-        swm = math.sin(k * (Y * math.exp(sm)))
-        return d, Y / (k * math.sqrt(swm) * g)
+        return d, scale
 
     def G2(self, sm):
         k = self.k
