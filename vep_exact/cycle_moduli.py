@@ -48,7 +48,7 @@ import numpy as np
 
 from . import precision as _precision
 from .circular_segment import segment_angle, x_minus_sin
-from .context import as_context, mp as _mp_context
+from .context import as_context
 from .cycle import _cycle_state, _gamma_array, _material, _omega, _scale_back, _unit_scale
 from .errors import InvalidParameter
 from . import moduli_scalar as _scalar
@@ -363,7 +363,7 @@ def _small_amplitude_law_rows(law, rows, gu, g1, g2, e1, e2, Um):
 
 
 def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto", *, U0=None, certify=False, executor=None,
-           progress=None, chunk=None, _work_dps=None) -> ModuliResult:
+           progress=None, chunk=None) -> ModuliResult:
     """Storage and loss moduli G'(gamma, omega), G''(gamma, omega) of the periodic cycle (eq. ``G''integral``).
 
     Parameters
@@ -442,10 +442,7 @@ def moduli(material, gamma, omega=1, ctx=None, dps=None, method="auto", *, U0=No
     material = _material(material)
     # mp: computed with guard digits from the conditioning, then rounded once (vep_exact.precision)
     out = as_context(ctx, dps)
-    # _work_dps: the working digits of a whole chunked sweep (parallel.moduli_sweep), so that every chunk computes
-    # at the same precision (one set of per-precision tables per worker, and the digits of the unchunked call)
-    ctx = _precision.working_context(out, material.yield_function, gamma) if _work_dps is None or not out.is_mp \
-        else _mp_context(_work_dps)
+    ctx = _precision.working_context(out, material.yield_function, gamma)
     g, shape = _gamma_array(gamma, ctx)
     om = _omega(omega, ctx)
     mu, eta = material.params(ctx)

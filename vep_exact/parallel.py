@@ -261,12 +261,12 @@ _MP_FIELDS = ("gamma", "omega", "storage", "loss", "U_m", "mean_stress", "satura
 _OPTIONAL_FIELDS = ("mean_stress", "approach", "saturation_gap", "log_saturation_gap")
 
 
-def _moduli_chunk(fn, material, gamma, omega, ctx, method, work_dps=None):
+def _moduli_chunk(fn, material, gamma, omega, ctx, method):
     import dataclasses
 
     if not ctx.is_mp:
         return fn(material, gamma, omega=omega, ctx=ctx, method=method)
-    r = fn(material, _unpack(gamma, ctx), omega=_unpack(omega, ctx), ctx=ctx, method=method, _work_dps=work_dps)
+    r = fn(material, _unpack(gamma, ctx), omega=_unpack(omega, ctx), ctx=ctx, method=method)
     return dataclasses.replace(r, **{f: _pack(getattr(r, f)) for f in _MP_FIELDS})
 
 
@@ -309,17 +309,9 @@ def moduli_sweep(fn, material, gamma, omega=1, ctx=None, dps=None, method="auto"
     size = chunk if chunk is not None else (CHUNK_MP if ctx.is_mp else CHUNK_FLOAT64)
     parts = chunks(len(g), size)
     om = _pack(omega) if ctx.is_mp else omega
-    # mp: every chunk at the working digits of the whole sweep (precision.working_context of all amplitudes):
-    # the digits of the unchunked call, and one set of per-precision tables in each worker
-    work = None
-    if ctx.is_mp:
-        from .precision import working_context
-
-        work = working_context(ctx, material.yield_function, flat).dps
-    tasks = [(fn, material, (_pack(list(flat[a:b])) if ctx.is_mp else flat[a:b]), om, ctx, method, work)
-             for a, b in parts]
+    tasks = [(fn, material, (_pack(list(flat[a:b])) if ctx.is_mp else flat[a:b]), om, ctx, method) for a, b in parts]
     if scalar and not ctx.is_mp:   # one float64 amplitude: the plain call's (one-amplitude) path, the same digits
-        tasks[0] = (fn, material, gamma[0], om, ctx, method, work)
+        tasks[0] = (fn, material, gamma[0], om, ctx, method)
     res = map_chunks(_moduli_chunk, tasks, executor, progress, desc="moduli", weights=[b - a for a, b in parts])
     if ctx.is_mp:
         import dataclasses
