@@ -171,10 +171,10 @@ class _Packed:
         self.cls, self.fields = cls, fields
 
 
-def _cycle_one(gamma, material, omega, ctx, dps):
+def _cycle_one(gamma, material, omega, ctx, dps, U0=None):
     from .cycle import periodic_cycle
 
-    return periodic_cycle(material, gamma, omega, ctx=ctx, dps=dps)
+    return periodic_cycle(material, gamma, omega, ctx=ctx, dps=dps, U0=U0)
 
 
 def _creep_one(sigma, material, times, U0, ctx, dps):
@@ -183,9 +183,9 @@ def _creep_one(sigma, material, times, U0, ctx, dps):
     return creep(material, sigma, times, U0=U0, ctx=ctx, dps=dps)
 
 
-def periodic_cycles(material, gammas, omega=1, ctx=None, dps=None, *, executor=None, progress=None):
-    """[:func:`vep_exact.cycle.periodic_cycle` (material, gamma, omega) for gamma in gammas], in order, on
-    ``executor`` (one task per amplitude).
+def periodic_cycles(material, gammas, omega=1, ctx=None, dps=None, *, U0=None, executor=None, progress=None):
+    """[:func:`vep_exact.cycle.periodic_cycle` (material, gamma, omega, U0=U0) for gamma in gammas], in order,
+    on ``executor`` (one task per amplitude).
 
     Examples
     --------
@@ -198,7 +198,7 @@ def periodic_cycles(material, gammas, omega=1, ctx=None, dps=None, *, executor=N
     >>> [float(c.U_m) for c in cycles] == [float(periodic_cycle(m, g).U_m) for g in (0.5, 2.0)]
     True
     """
-    return sweep(_cycle_one, gammas, material, omega, ctx, dps, executor=executor, progress=progress,
+    return sweep(_cycle_one, gammas, material, omega, ctx, dps, U0, executor=executor, progress=progress,
                  desc="cycles", unit="cycle")
 
 
@@ -310,6 +310,8 @@ def moduli_sweep(fn, material, gamma, omega=1, ctx=None, dps=None, method="auto"
     parts = chunks(len(g), size)
     om = _pack(omega) if ctx.is_mp else omega
     tasks = [(fn, material, (_pack(list(flat[a:b])) if ctx.is_mp else flat[a:b]), om, ctx, method) for a, b in parts]
+    if scalar and not ctx.is_mp:   # one float64 amplitude: the plain call's (one-amplitude) path, the same digits
+        tasks[0] = (fn, material, gamma[0], om, ctx, method)
     res = map_chunks(_moduli_chunk, tasks, executor, progress, desc="moduli", weights=[b - a for a, b in parts])
     if ctx.is_mp:
         import dataclasses

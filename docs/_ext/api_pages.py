@@ -60,10 +60,11 @@ GROUPS = [
      ["algorithms", "quadrature", "circular_segment", "outputs", "families.base", "families.heaviside",
       "families.linear", "families.power", "families.sin2", "families.custom", "families.power_strain",
       "families.creep_quadrature", "families.stress_ode", "families.custom_table", "families.gauss_collocation",
-      "moduli_scalar", "heaviside_sweep", "quadrature_scalar", "cli_parallel", "fitting.solve",
-      "fitting.covariance", "fitting.likelihood", "fitting.profile", "fitting.identification", "fitting.resampling",
-      "fitting.bayes", "fitting.compare", "fitting.joint", "fitting.joint_problem", "fitting.protocols",
-      "fitting.starts", "fitting.forward_waveform", "fitting.plot_measurements", "couette_radial"]),
+      "moduli_scalar", "scalar_families", "scalar_power", "heaviside_sweep", "quadrature_scalar", "cli_parallel",
+      "fitting.solve", "fitting.covariance", "fitting.likelihood", "fitting.profile", "fitting.identification",
+      "fitting.resampling", "fitting.bayes", "fitting.compare", "fitting.joint", "fitting.joint_problem",
+      "fitting.protocols", "fitting.starts", "fitting.forward_waveform", "fitting.plot_measurements",
+      "couette_radial"]),
 ]
 
 #: pages whose modules are shown by their docstring alone (no table, no page per name)
