@@ -35,7 +35,7 @@ from vep_exact.material import Material  # noqa: E402
 from vep_exact.measurement import Measurement  # noqa: E402
 
 TRUE = {"mu": 100.0, "eta": 5.0, "U_Y": 0.1}
-CASES = [("heaviside", {}), ("linear", {"U_y": 0.03})]
+CASES = [("heaviside", {}), ("linear", {"U_y": 0.03}), ("power", {"n": 2.0}), ("sin2", {})]
 OMEGA = 2.0
 
 
@@ -72,6 +72,28 @@ def run():
     return rows
 
 
+def run_stress_waveforms():
+    """Each family fitted to one stress-controlled waveform alone (tests/fit_data.py: sigma0 = 14 Pa, omega = 3
+    rad/s, 40 samples over 1.5 periods, 30-digit data), from a start 3x off, the power law with n fixed at 2:
+    the slow protocol (a collocation integration of the periodic oscillation per trial point)."""
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests"))
+    from fit_data import MAKERS, kind_of, start_off, truth
+
+    rows = []
+    for family in ("heaviside", "linear", "power", "sin2"):
+        m = MAKERS["stress_waveform"](family)
+        p = truth(family)
+        fix = {"n": 2.0} if family == "power" else None
+        start = start_off({k: v for k, v in p.items() if not (fix and k in fix)})
+        t0 = time.perf_counter()
+        f = fit_measurements([m], kind_of(family), fix=fix, start=start)
+        wall = time.perf_counter() - t0
+        err = max(abs(f.params[k] / v - 1) for k, v in p.items())
+        rows.append({"kind": family, "data": "stress_waveform", "wall_s": wall, "nfev": f.nfev, "params": f.params,
+                     "max_rel_error": err, "success": f.success})
+    return rows
+
+
 def table(rows):
     lines = ["| yield function | data sets | wall time (s) | nfev | recovered parameters | max relative error |",
              "|---|---|---|---|---|---|"]
@@ -84,9 +106,13 @@ def table(rows):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--no-write", action="store_true", help="print only, do not write docs/fitting_benchmark.md")
+    ap.add_argument("--quick", action="store_true", help="the joint fits only, not the stress-controlled waveforms")
     args = ap.parse_args(argv)
     rows = run()
     text = table(rows)
+    if not args.quick:
+        text += ("\n\nOne stress-controlled waveform alone (the slow protocol; see ``run_stress_waveforms``):\n\n"
+                 + table(run_stress_waveforms()))
     print(text)
     if not args.no_write:
         load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")

@@ -56,8 +56,8 @@ def read_files(files, protocols=(), *, strain_unit=None, frequency_unit=None, st
     >>> path = os.path.join(tempfile.mkdtemp(), "flow.csv")
     >>> with open(path, "w") as fh:
     ...     _ = fh.write("rate,stress\\n0.1,40.3\\n1,43\\n10,70\\n")
-    >>> [(name, [m.protocol for m in ms])] = read_files([path])
-    >>> os.path.basename(name), ms[0]["stress"].tolist()
+    >>> [(name, ms)] = read_files([path])
+    >>> os.path.basename(name), [m.protocol for m in ms], ms[0]["stress"].tolist()
     ('flow.csv', ['flow'], [40.3, 43.0, 70.0])
     """
     from ..instruments import read_measurements
