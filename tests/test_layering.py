@@ -24,7 +24,7 @@ LAYERS = [
     ("outputs",),
     ("cache",),
     ("algorithms", "quadrature", "context", "quadrature_scalar"),
-    ("chebyshev", "circular_segment", "couette_radial", "precision", "measurement", "stress_segments", "symbolic_compile", "formula"),
+    ("chebyshev", "circular_segment", "couette_radial", "moduli_records", "precision", "measurement", "stress_segments", "symbolic_compile", "formula"),
     ("families",),
     ("material",),
     ("progress", "parallel", "segments", "stitch", "shear", "cycle", "heaviside_sweep", "scalar_families", "scalar_power",

@@ -87,10 +87,9 @@ class CertifiedModuliResult:
     U_m_enclosure: object = None
 
     def records(self):
-        out = [{"gamma": g, "storage_modulus": s, "loss_modulus": l, "error_estimate": e, "U_m": u}
-               for g, s, l, e, u in zip(np.atleast_1d(self.gamma), np.atleast_1d(self.storage),
-                                        np.atleast_1d(self.loss), np.atleast_1d(self.error_estimate),
-                                        np.atleast_1d(self.U_m))]
+        from .moduli_records import moduli_records
+
+        out = moduli_records(self.gamma, self.storage, self.loss, self.error_estimate, self.U_m)
         encl = (np.atleast_1d(np.asarray(self.storage_enclosure, dtype=object).reshape(-1, 2)),
                 np.atleast_1d(np.asarray(self.loss_enclosure, dtype=object).reshape(-1, 2)),
                 np.atleast_1d(np.asarray(self.U_m_enclosure, dtype=object).reshape(-1, 2)))

@@ -218,10 +218,9 @@ class ModuliResult:
     log_saturation_gap: object = None
 
     def records(self):
-        recs = [{"gamma": g, "storage_modulus": s, "loss_modulus": l, "error_estimate": e, "U_m": u}
-                for g, s, l, e, u in zip(np.atleast_1d(self.gamma), np.atleast_1d(self.storage),
-                                         np.atleast_1d(self.loss), np.atleast_1d(self.error_estimate),
-                                         np.atleast_1d(self.U_m))]
+        from .moduli_records import moduli_records
+
+        recs = moduli_records(self.gamma, self.storage, self.loss, self.error_estimate, self.U_m)
         if self.mean_stress is not None:   # a prepared state: its mean stress and approach per cycle
             for r, m, a in zip(recs, np.atleast_1d(self.mean_stress), np.atleast_1d(self.approach)):
                 r.update({"mean_stress": m, "approach": a})
