@@ -70,10 +70,19 @@ def _noisy_sweep(kind="heaviside", m=20, sigma=0.01, seed=0, top=100.0, **shape)
 def test_profile_of_a_linear_model_is_the_closed_form(n):
     pb = _line(n, seed=n)
     zh = np.linalg.lstsq(pb.A, pb.y, rcond=None)[0]
-    res = profile_likelihood(pb, zh)
+    res = profile_likelihood(pb, zh, calibration="chi2")
     rss = float(np.sum(pb.resid(zh) ** 2))
     C = np.linalg.inv(pb.A.T @ pb.A)
     q = chi2_threshold(0.95)
+    # the default small-sample calibration: exactly the Student-t interval
+    from scipy.stats import t as student
+
+    t_res = profile_likelihood(pb, zh)
+    for i, k in enumerate(pb.free):
+        dof = n - len(pb.free)
+        half = student.ppf(0.975, dof) * math.sqrt(C[i, i] * rss / dof)
+        lo, hi = t_res.intervals()[k]
+        assert abs(lo - (zh[i] - half)) < 1e-7 * half and abs(hi - (zh[i] + half)) < 1e-7 * half
     for i, k in enumerate(pb.free):
         half = math.sqrt(C[i, i] * rss * math.expm1(q / n))
         lo, hi = res.intervals()[k]
@@ -97,7 +106,8 @@ def test_profile_with_two_blocks_is_the_closed_form_of_each_block():
     pb = Linear(A, y, blocks=[(0, n0), (n0, n0 + n1)])
     zh = np.linalg.lstsq(A, y, rcond=None)[0]
     res = profile_likelihood(pb, zh)
-    q = chi2_threshold(0.95)
+    q = res.threshold
+    assert q == pytest.approx(80 * math.log1p(__import__("scipy.stats").stats.f.ppf(0.95, 1, 78) / 78), rel=1e-12)
     for i, (a, b) in enumerate(pb.blocks):
         Ab = A[a:b, i]
         rss = float(np.sum((Ab * zh[i] - y[a:b]) ** 2))
@@ -190,7 +200,7 @@ def test_profile_with_blocks_of_the_sweep_reaches_the_threshold_at_its_ends():
                 return m2logL(z)
             x0 = np.delete(f.z, i)
             d = minimize(reduced, x0, method="Nelder-Mead", options={"xatol": 1e-10, "fatol": 1e-12}).fun - best
-            assert d == pytest.approx(chi2_threshold(0.95), abs=2e-3), (k, end, d)
+            assert d == pytest.approx(res.threshold, abs=2e-3), (k, end, d)
 
 
 def test_a_sweep_below_the_yield_strain_bounds_U_Y_below_only():
@@ -331,7 +341,7 @@ def test_the_profile_of_a_ratio_parameter_holds_its_natural_value():
 
     g, gp, gpp = _noisy_sweep("linear", m=40, seed=2, U_y=0.3 * 0.045)
     f = fit_sweep(g, gp, gpp, yield_function="linear")
-    prof = profile_likelihood(f, names=("U_y",))
+    prof = profile_likelihood(f, names=("U_y",), calibration="chi2")
     pb = f.problem
     like = Likelihood(pb, f.z)
     best = like(f.z)

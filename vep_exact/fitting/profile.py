@@ -7,8 +7,14 @@ lo/hi); with one unknown noise variance per block of residuals profiled out
 
     D_i(t) = min_{z_j, j != i} sum_b n_b log RSS_b(z) - min_z sum_b n_b log RSS_b(z).
 
-The interval at ``level`` is {t : D_i(t) <= chi2_1(level)} (Wilks: D_i is asymptotically chi-square
-with one degree of freedom), 3.84 for 95 %.  Each end is bracketed by steps of growing size from
+The interval at ``level`` is {t : D_i(t) <= q}.  With ``calibration="chi2"``, q = chi2_1(level) (Wilks:
+D_i is asymptotically chi-square with one degree of freedom), 3.84 for 95 %.  The default
+``calibration="F"`` uses the small-sample threshold q = N log(1 + F_{1,N-p}(level)/(N - p)) (N residuals
+of non-zero weight, p free parameters), which tends to chi2_1(level) for large N and makes the interval
+of a model linear in its parameters with one block exactly the Student-t interval
+z_i +/- t_{N-p} s sqrt(C_ii), s^2 = RSS/(N - p): the ML variance RSS/N of the plain chi-square
+threshold makes intervals too short at a few tens of points (about 90 % coverage for a nominal 95 %
+at 24 amplitudes of a sweep).  Each end is bracketed by steps of growing size from
 the optimum (starting at half the asymptotic standard error) and then root-found by Brent's
 method, each evaluation a refit warm-started from the nearest solution.  An end is
 
@@ -37,11 +43,28 @@ import numpy as np
 from ..errors import InvalidParameter, NoConvergence
 from .likelihood import Likelihood
 
-__all__ = ["ParameterProfile", "ProfileResult", "profile_likelihood", "chi2_threshold", "ml_refit"]
+__all__ = ["ParameterProfile", "ProfileResult", "profile_likelihood", "chi2_threshold", "f_threshold", "ml_refit"]
 
 _EVAL_ERRORS = (NoConvergence, InvalidParameter, OverflowError, FloatingPointError, ValueError)
 #: step multiples of the standard error tried in turn before the steps grow geometrically
 _STEPS = (0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.5, 8.0)
+
+
+def f_threshold(level, n, p):
+    """The small-sample threshold N log(1 + F_{1,N-p}(level)/(N - p)) of D_i (module docstring).
+
+    Examples
+    --------
+    >>> round(f_threshold(0.95, 48, 3), 4), round(f_threshold(0.95, 10**6, 3), 4)   # -> chi2_1 = 3.8415
+    (4.143, 3.8415)
+    """
+    if not (isinstance(level, (int, float)) and 0 < level < 1):
+        raise InvalidParameter(f"level={level!r} must lie strictly between 0 and 1")
+    if not n > p:
+        raise InvalidParameter(f"{n} residuals for {p} free parameters: no degrees of freedom left")
+    from scipy.stats import f as fdist
+
+    return float(n * math.log1p(fdist.ppf(level, 1, n - p) / (n - p)))
 
 
 def chi2_threshold(level):
@@ -350,7 +373,7 @@ class _Side:
                 return t, "limit"
 
 
-def profile_likelihood(fit, z=None, *, level=0.95, names=None, search_factor=1e3, max_nfev=100):
+def profile_likelihood(fit, z=None, *, level=0.95, names=None, search_factor=1e3, max_nfev=100, calibration="F"):
     """Profile-likelihood intervals of the free parameters of a fit (module docstring).
 
     Parameters
@@ -360,11 +383,14 @@ def profile_likelihood(fit, z=None, *, level=0.95, names=None, search_factor=1e3
     z : array, optional
         The optimum of ``problem`` in its internal coordinates.
     level : float
-        Confidence level (default 0.95: threshold chi2_1 = 3.841).
+        Confidence level (default 0.95).
     names : iterable of str, optional
         The parameters to profile (default every free one).
     search_factor : float
         An end is searched up to the natural value a factor ``search_factor`` from the optimum.
+    calibration : {"F", "chi2"}
+        The threshold of the profile (module docstring): the small-sample F form (default) or the
+        asymptotic chi-square quantile.
 
     Returns
     -------
@@ -372,7 +398,8 @@ def profile_likelihood(fit, z=None, *, level=0.95, names=None, search_factor=1e3
 
     Examples
     --------
-    A straight line: the exact profile interval is a +/- sqrt(C_aa RSS (exp(chi2/n) - 1)).
+    A straight line: the profile interval is the Student-t interval a +/- t_{n-2} s sqrt(C_aa), and with
+    ``calibration="chi2"`` a +/- sqrt(C_aa RSS (exp(chi2/n) - 1)).
 
     >>> import numpy as np
     >>> class Line:
@@ -382,8 +409,13 @@ def profile_likelihood(fit, z=None, *, level=0.95, names=None, search_factor=1e3
     ...     def jac(self, z): return np.column_stack([np.ones(6), self.x])
     ...     def to_params(self, z): return {"a": z[0], "b": z[1]}
     >>> pb = Line(); A = pb.jac(None); zh = np.linalg.lstsq(A, pb.y, rcond=None)[0]
-    >>> res = profile_likelihood(pb, zh)
+    >>> from scipy.stats import t
     >>> rss = float(np.sum(pb.resid(zh) ** 2)); C = np.linalg.inv(A.T @ A)
+    >>> lo, hi = profile_likelihood(pb, zh).intervals()["a"]
+    >>> half = t.ppf(0.975, 4) * np.sqrt(rss / 4 * C[0, 0])
+    >>> bool(abs(lo - (zh[0] - half)) < 1e-8 and abs(hi - (zh[0] + half)) < 1e-8)
+    True
+    >>> res = profile_likelihood(pb, zh, calibration="chi2")
     >>> half = np.sqrt(C[0, 0] * rss * np.expm1(chi2_threshold(0.95) / 6))
     >>> lo, hi = res.intervals()["a"]
     >>> bool(abs(lo - (zh[0] - half)) < 1e-8 and abs(hi - (zh[0] + half)) < 1e-8), res["a"].status
@@ -392,8 +424,13 @@ def profile_likelihood(fit, z=None, *, level=0.95, names=None, search_factor=1e3
     pb, z_hat = problem_of(fit, z)
     if not (search_factor > 1):
         raise InvalidParameter(f"search_factor={search_factor!r} must be > 1")
-    q = chi2_threshold(level)
     like = Likelihood(pb, z_hat)
+    if calibration == "F":
+        q = f_threshold(level, int(like.counts.sum()), len(pb.free))
+    elif calibration == "chi2":
+        q = chi2_threshold(level)
+    else:
+        raise InvalidParameter(f"calibration={calibration!r} must be 'F' or 'chi2'")
     z0, d0 = ml_refit(pb, like, z_hat, None, max_nfev)
     if d0 > like.value:
         z0, d0 = z_hat, like.value
