@@ -62,57 +62,106 @@ class PowerLawArb:
     def __init__(self, flint, Y, n):
         self.flint = flint
         self.Y = _ball(flint, Y)
+        self.nq = n
+        self._wm = {}
         self.n = _ball(flint, n)
         self.b1 = 1 / self.n                       # eps: 2F1(1, 1/n; 1 + 1/n)
         self.b2 = 1 + 2 / self.n                   # loss: 2F1(1, 1 + 2/n; 2 + 2/n)
-        self._psi = {}
 
     # ---- 2F1(1, b; 1 + b; z)
-    def _series(self, b):
-        """The coefficients c_k d_k, k < K, of the logarithmic series at the working precision, K the first
-        index where c_K |d_K| 64^-K <= 2^-(prec + 12) with rho/64 < 1/2; and (c_K |d_K|, rho_K)."""
+    def _series(self, tag, b):
+        """The coefficients c_k d_k of the logarithmic series at the working precision, k < K, K the first index
+        >= 2 b + 2 with c_K |d_K| 2^-K <= 2^-(prec + 12) (enough for every |w| <= 1/2), and log2 |c_k d_k| as
+        floats (to choose the truncation per w).  Cached per (n, b, precision): they do not depend on gamma."""
         arb = self.flint.arb
-        key = (id(b), self.flint.ctx.prec)
-        if key not in self._psi:
+        prec = self.flint.ctx.prec
+        key = (self.nq, tag, prec)
+        if key not in _LOG_SERIES:
             c, d = arb(1), arb(1).digamma() - b.digamma()           # c_0 = 1, d_0 = psi(1) - psi(b)
-            eps = arb(2) ** (-self.flint.ctx.prec - 12)
-            coeffs = []
-            for k in range(10 * self.flint.ctx.prec + 100):
-                rho = ((k + b) / (k + 1)).upper()                    # c_{j+1}/c_j <= rho for every j >= k
-                if not rho > 1:
-                    rho = arb(1)
-                if k > 0 and rho < 32 and abs(c * d) * arb(64) ** -k < eps:
+            bf = float(b.mid())
+            coeffs, logs = [], []
+            for k in range(20 * prec + 100):
+                cd = c * d
+                lg = math.log2(abs(float(cd.mid())) + 2.0 ** -(prec + 40))
+                if k > 2 * bf + 2 and lg - k < -(prec + 12):
                     break
-                coeffs.append(c * d)
+                coeffs.append(cd)
+                logs.append(lg)
                 c = c * (k + b) / (k + 1)
                 d = d + 1 / arb(k + 1) - 1 / (k + b)
-            self._psi[key] = coeffs, abs(c * d), rho
-        return self._psi[key]
+            _LOG_SERIES[key] = coeffs, logs
+        return _LOG_SERIES[key]
 
-    def F(self, b, z, w, zmb, nl, analytic=False, lw=None):
+    def _log_series(self, tag, b, w, W):
+        """sum_{k<K} c_k d_k w^k + a ball of radius c_K |d_K| W^K/(1 - rho W) (|w| <= W <= 1/2), K the first index
+        >= 2 b + 2 where the float estimate of the tail is below 2^-(prec + 12); c_{k+1}/c_k = (k + b)/(k + 1)
+        <= rho = max(1, (K + b)/(K + 1)) for k >= K and |d_k| decreases, so the tail is bounded."""
+        arb = self.flint.arb
+        coeffs, logs = self._series(tag, b)
+        prec = self.flint.ctx.prec
+        q = math.ceil(4 * math.log2(max(float(W.mid()), 2.0 ** -(prec + 40))))     # log2 W rounded up to 1/4
+        key = (self.nq, tag, prec, q)
+        K = _LOG_K.get(key)
+        if K is None:
+            K = len(coeffs) - 1
+            for k in range(math.ceil(2 * float(b.mid()) + 2), len(coeffs)):
+                if logs[k] + k * q / 4 < -(prec + 12):
+                    K = k
+                    break
+            _LOG_K[key] = K
+        total = _horner(self.flint, coeffs, K, w)
+        rho = (K + b) / (K + 1)
+        if not rho > 1:
+            rho = arb(1)
+        tail = abs(coeffs[K]) * W ** K / (1 - rho * W)
+        return total + _radius(self.flint, total, tail)
+
+    def _z_series(self, b, z, Z):
+        """sum_{k<K} b z^k/(b + k) + a ball of radius Z^K/(1 - Z) (|z| <= Z < 1; b/(b + k) <= 1)."""
+        prec = self.flint.ctx.prec
+        K = max(1, math.ceil((prec + 12) / -math.log2(max(float(Z.mid()), 2.0 ** -(prec + 40)))))
+        key = (self.nq, float(b.mid()), prec)
+        coeffs = _Z_SERIES.get(key)
+        if coeffs is None or len(coeffs) < K:
+            coeffs = _Z_SERIES[key] = [b / (b + k) for k in range(max(K, 16))]
+        total = _horner(self.flint, coeffs, K, z)
+        return total + _radius(self.flint, total, Z ** K / (1 - Z))
+
+    def _wmax(self, tag, b):
+        """The largest |w| given to the logarithmic series: 1/2, or 1 - 2^(-4/b) for b > 4, where its two terms
+        -log(w) z^-b and the sum cancel by up to |z|^-b (at most 2^4 so); the z-series takes |z| <= 1 - wmax."""
+        key = (tag, self.flint.ctx.prec)
+        if key not in self._wm:
+            bf = float(b.mid())
+            self._wm[key] = self.flint.arb(0.5 if bf <= 4 else 1 - 2.0 ** (-4 / bf))
+        return self._wm[key]
+
+    def F(self, b, z, w, zmb, nl, analytic=False, lw=None, tag=None):
         """2F1(1, b; 1 + b; z) with z = exp(nl), w = 1 - z given without cancellation (and log w, if given),
-        zmb = z^-b as exp(-b nl); indeterminate on a complex ball where that is not the principal power
+        zmb = z^-b as exp(-b nl): for 1/16 <= |z| <= 1 - wmax its Taylor series in z, for |w| <= wmax (:meth:`_wmax`)
+        the logarithmic series in w,
+        else Arb's ``hypgeom_2f1``; indeterminate on a complex ball of radius >= 2^-10 off both series at b > 4, and where z^-b is not the principal power
         (|Im nl| >= 1) or where ``analytic`` asks for holomorphy and z may touch the cut [1, inf)."""
         flint = self.flint
+        tag = tag if tag is not None else ("b1" if b is self.b1 else "b2")
         cplx = isinstance(w, flint.acb)
         if cplx and not abs(nl.imag) < 1:
             return flint.acb("nan")
+        wmax = self._wmax(tag, b)
+        Z = abs(z).upper()
+        if Z <= 1 - wmax and not Z < flint.arb(1) / 16:             # below 1/16 Arb's own series is as fast
+            return self._z_series(b, z, Z)
         W = abs(w).upper()
-        if not W <= flint.arb(1) / 64:
-            if cplx and analytic and not z.real < 1:
-                return flint.acb("nan")
+        if not W <= wmax:
+            if cplx and (analytic and not z.real < 1 or wmax < 0.5 and not z.rad() < _WIDE):
+                return flint.acb("nan")      # b > 4 on a wide ball: subdivided by the caller, not Arb's slow bound
             one = z.__class__(1)
             return z.hypgeom_2f1(one, b, one + b, abc=True)      # c - a - b = 0 exactly
         if lw is None:
             lw = w.log(analytic=analytic) if cplx else w.log()
         if not lw.is_finite():
             return lw
-        coeffs, cK, rho = self._series(b)
-        total = w * 0
-        for a in reversed(coeffs):                                   # Horner
-            total = total * w + a
-        tail = cK * W ** len(coeffs) / (1 - rho * W)
-        return b * (-lw * zmb + total + _radius(flint, total, tail))
+        return b * (-lw * zmb + self._log_series(tag, b, w, W))
 
     # ---- eps and the loss integral from x, log x
     def _zw(self, logx):
@@ -147,17 +196,37 @@ class PowerLawArb:
         return (-s.exp()).log1p() if s < -1 else (-s.expm1()).log()
 
     def omega(self, u, lx):
-        """omega = w/u = (1 - (1 - u)^n)/u at u = e^s, lx = log(1 - u): for |u| <= 2^-(prec + 10) the
-        hull n (1 - B)^(n - 1) over the disc B of radius |u| about 0 (omega is the mean of
-        n (1 - v)^(n - 1) over [0, u], a convex set of B), no tiny/tiny quotient; else -expm1(n lx)/u."""
+        """omega = w/u = (1 - (1 - u)^n)/u at u = e^s, lx = log(1 - u): for |u| <= 1/4 its binomial series
+        sum_k a_k u^k, a_k = (-1)^k C(n, k + 1), truncated at K >= n + 1 with the tail a ball of radius
+        |a_K| |u|^K/(1 - |u|) (|a_{k+1}/a_k| = |n - k - 1|/(k + 2) <= 1 for k >= K): no tiny/tiny quotient and
+        no dependency between u and 1 - (1 - u)^n on a wide complex ball; else -expm1(n lx)/u."""
         flint = self.flint
         R = abs(u).upper()
-        if R <= flint.arb(2) ** (-flint.ctx.prec - 10):
-            B = flint.arb(0, R)
-            if isinstance(u, flint.acb):
-                B = flint.acb(B, B)
-            return self.n * ((self.n - 1) * (-B).log1p()).exp()
-        return -(self.n * lx).expm1() / u
+        if not R <= flint.arb(1) / 4:
+            return -(self.n * lx).expm1() / u
+        prec = flint.ctx.prec
+        key = (self.nq, "omega", prec)
+        if key not in _LOG_SERIES:
+            a, coeffs, logs = self.n, [], []
+            for k in range(prec + 40 + 2 * math.ceil(float(self.nq))):
+                coeffs.append(a)
+                logs.append(math.log2(abs(float(a.mid())) + 2.0 ** -(prec + 60)))
+                a = -a * (self.n - k - 1) / (k + 2)
+            _LOG_SERIES[key] = coeffs, logs
+        coeffs, logs = _LOG_SERIES[key]
+        lR = max(float(R.mid()), 2.0 ** -(prec + 40))
+        q = math.ceil(4 * math.log2(lR))
+        kkey = key + (q,)
+        K = _LOG_K.get(kkey)
+        if K is None:
+            K = len(coeffs) - 1
+            for k in range(math.ceil(float(self.nq)) + 1, len(coeffs)):
+                if logs[k] + k * q / 4 < -(prec + 12):
+                    K = k
+                    break
+            _LOG_K[kkey] = K
+        total = _horner(flint, coeffs, K, u)
+        return total + _radius(flint, total, abs(coeffs[K]) * R ** K / (1 - R))
 
     def state_s(self, s, analytic=False):
         """(U, eps(U), omega = (1 - h)/e^s) at s."""
@@ -184,6 +253,23 @@ def elastic_segment(flint, gb, p, q, tol):
         return gb * gb * 8 * acb.integral(lambda v, analytic: v * v * (1 - v * v).sqrt(analytic=analytic), 0, acb(u),
                                           rel_tol=tol, abs_tol=tol * u ** 3 / 8).real
     return gb * gb / 2 * (2 * (q / 2).sqrt().asin() + (1 - p) * (p * q).sqrt())
+
+
+_LOG_SERIES, _Z_SERIES, _LOG_K, _POLY = {}, {}, {}, {}
+_WIDE = 2.0 ** -10          # coefficients per (n, b, precision), independent of gamma and U_Y
+
+
+def _horner(flint, coeffs, K, z):
+    """sum_{k<K} coeffs[k] z^k: Horner in Python for short sums, Arb's polynomial evaluation (C) for long ones."""
+    if K > 24:
+        key = (id(coeffs), K)
+        if key not in _POLY:
+            _POLY[key] = coeffs, flint.arb_poly(coeffs[:K])         # (coeffs kept alive: the id stays theirs)
+        return _POLY[key][1](z)
+    total = z * 0
+    for a in reversed(coeffs[:K]):
+        total = total * z + a
+    return total
 
 
 def _ball(flint, q):
@@ -265,8 +351,55 @@ def amplitude(flint, Y, n, g):
     return p.Y * (-amplitude_root(flint, p, _ball(flint, g)).expm1())
 
 
+def lower_leg(flint, p, xm, lxm, Lpm, Um, tol, abs_tol):
+    """int_0^{x_1} phi(eps(U_Y x)) dx, x_1 = x_m/2, phi(e) = sqrt((Lp_m - e)(U_m + e)) (eq. ``G'integral`` with
+    2 gamma - D = U_m + eps), as the elementary int_0^{x_1} phi(U_Y x) dx (in x, no 2F1) plus the difference
+    int (phi(eps) - phi(U_Y x)) x dy in y = -log x on [y_1, y_c], plus the ball [-B, B] for the difference on
+    x < x_c = e^-y_c: |phi(eps) - phi(U)| <= M (eps - U), M = max |phi'| over e in [0, eps(x_1)], and
+    eps - U = U sum_{k>=1} z^k/(1 + k n) <= U z/(1 - z), so B = M U_Y x_c^(n+2)/((n + 2)(1 - z_c)).  The difference
+    is O(x^(n+2)): y_c is ~ 1/(n + 2) of the range a plain integral in y would need down to its tolerance."""
+    arb, acb = flint.arb, flint.acb
+    Yb, n = p.Y, p.n
+    Lpc, Umc = acb(Lpm), acb(Um)
+    x1 = xm / 2
+    y1 = -(lxm - arb(2).log())
+
+    def phi(e, analytic=False):
+        return ((Lpc - e) * (Umc + e)).sqrt(analytic=analytic)
+
+    elem = acb.integral(lambda x, analytic: phi(Yb * x, analytic), 0, acb(x1), rel_tol=tol, abs_tol=abs_tol).real
+    e1 = p.strain(x1, lxm - arb(2).log()).upper()
+    E = arb(0).union(e1)                                             # phi > 0 on it: e1 < Lp_m
+    M = abs((Lpm - Um - 2 * E) / (2 * ((Lpm - E) * (Um + E)).sqrt())).upper()
+    # y_c from floats (any y_c >= y_1 is rigorous: B is bounded in Arb below)
+    nf = float(n.mid())
+    want = float((abs_tol * (n + 2) / (M * Yb)).mid()) / 4
+    yc = max(float(y1.mid()), -math.log(want) / (nf + 2)) if want < 1 else float(y1.mid())
+    yc = arb(yc) if yc > float(y1.mid()) else y1
+    xc = (-yc).exp().upper()
+    zc = (n * arb(xc).log()).exp().upper()
+    B = M * Yb * xc ** (n + 2) / ((n + 2) * (1 - zc))
+
+    def integrand_y(y, analytic):
+        x = (-y).exp()
+        eps = p.strain(x, -y, analytic)
+        return (phi(eps, analytic) - phi(Yb * x, analytic)) * x
+
+    diff = acb.integral(integrand_y, acb(y1), acb(yc), rel_tol=tol, abs_tol=abs_tol).real if yc > y1 else arb(0)
+    return elem + diff + arb(0, B.upper())
+
+
 def moduli(flint, g, Y, n):
-    """(U_m, G'/mu, G''_ep/mu) balls of h = (U/U_Y)^n at the exact rational amplitude g (module docstring)."""
+    """(U_m, G'/mu, G''_ep/mu) balls of h = (U/U_Y)^n at the exact rational amplitude g (module docstring), at
+    log2(gamma/U_Y) bits above the caller's precision where gamma > U_Y (D = Lp_m - eps near U_m loses them:
+    Lp_m ~ 2 gamma), with the quadrature tolerance of the caller's precision."""
+    prec = flint.ctx.prec
+    extra = max(0, math.ceil(math.log2(float(g / Y)))) if g > Y else 0
+    with flint.ctx.workprec(prec + extra):
+        return _moduli(flint, g, Y, n, flint.arb(2) ** (-prec + 16))
+
+
+def _moduli(flint, g, Y, n, tol):
     arb, acb = flint.arb, flint.acb
     p = PowerLawArb(flint, Y, n)
     gb, Yb = _ball(flint, g), p.Y
@@ -275,7 +408,6 @@ def moduli(flint, g, Y, n):
     lxm = p.logx_s(sm)
     Um = Yb * xm
     Lpm = p.strain(xm, lxm)
-    tol = arb(2) ** (-flint.ctx.prec)
     seg = elastic_segment(flint, gb, Lpm / gb, Um / gb, tol)
     smc, Umc, Lpc, two_g = acb(sm), acb(Um), acb(Lpm), acb(2 * gb)
 
@@ -311,19 +443,7 @@ def moduli(flint, g, Y, n):
     else:
         I1 = acb.integral(integrand_s, 0, (s1 - sm).sqrt(), rel_tol=tol, abs_tol=abs_tol)
 
-    # [U_Y e^{-y_T}, U_m/2] in y = -log x: z = e^{-n y} analytic
-    y1 = -(lxm - arb(2).log())
-    yT = max(math.ceil(float(y1.mid()) + 1), L)
-
-    def integrand_y(y, analytic):
-        x = (-y).exp()
-        eps = p.strain(x, -y, analytic)
-        D = Lpc - eps
-        return (D * (two_g - D)).sqrt(analytic=analytic) * x
-
-    I2 = acb.integral(integrand_y, acb(y1), yT, rel_tol=tol, abs_tol=abs_tol)
-    tail = gb * (-arb(yT)).exp()                              # int_0^{U_Y e^-yT} sqrt(.) dU / U_Y
-    I = I1.real + I2.real + arb(0).union(tail)
+    I = I1.real + lower_leg(flint, p, xm, lxm, Lpm, Um, tol, abs_tol)
     g1 = 2 * (seg + Yb * I) / (arb.pi() * gb * gb)
     g2 = 2 * p.loss(xm, lxm) / (arb.pi() * gb * gb)
     return Um, g1, g2
