@@ -145,3 +145,73 @@ def test_random_exponent_and_amplitude(k, mant, e):
     r = moduli(m, g, dps=2 * D)
     for enc, ref in ((c.storage_enclosure, r.storage), (c.loss_enclosure, r.loss), (c.U_m_enclosure, r.U_m)):
         _inside(enc, ref, slack=mpmath.mpf(10) ** -(2 * D - 12))
+
+
+@pytest.mark.parametrize("n", ["0.01", "0.1", "0.5", "2.5", "3", "8"])
+def test_series_branches_overlap_arbs_hypergeometric_function(n):
+    """The z-series and the logarithmic w-series of 2F1(1, b; 1 + b; z) (b = 1/n and 1 + 2/n) overlap Arb's own
+    acb.hypgeom_2f1 (the route used before them everywhere) on a grid of z in both ranges, real and on narrow
+    complex balls, and are at least as narrow as a few units of the precision."""
+    with flint.ctx.workprec(120):
+        p = PowerLawArb(flint, Fraction(1), Fraction(n))
+        grid = ["0.07", "0.2", "0.45", "0.6", "0.75", "0.87", "0.93", "0.99", "0.999999"]
+        for tag, b in (("b1", p.b1), ("b2", p.b2)):
+            for zs in grid:
+                for im in (None, "1e-3", "-0.02"):
+                    z = flint.acb(flint.arb(zs), flint.arb(im)) if im else flint.arb(zs)
+                    w = 1 - z
+                    nl = z.log()
+                    f = p.F(b, z, w, (-b * nl).exp(), nl, tag=tag)
+                    one = z.__class__(1)
+                    ref = z.hypgeom_2f1(one, b, one + b, abc=True)
+                    assert f.overlaps(ref), (n, tag, zs, im, f, ref)
+                    if im is None:
+                        assert f.rad() <= 2.0 ** -90 * abs(ref.mid()), (n, tag, zs, f)
+
+
+@pytest.mark.parametrize("n", ["0.1", "0.5", "3", "8", "40"])
+def test_omega_series_overlaps_the_quotient(n):
+    """omega = (1 - (1 - u)^n)/u by its binomial series (|u| <= 1/4) overlaps the quotient -expm1(n log1p(-u))/u
+    (its form before, valid wherever the quotient is narrow), on real and complex u, and is narrow on a wide
+    complex ball where the quotient is indeterminate."""
+    with flint.ctx.workprec(120):
+        p = PowerLawArb(flint, Fraction(1), Fraction(n))
+        for us in ["1e-30", "1e-6", "0.01", "0.1", "0.24"]:
+            for im in (None, "0.003"):
+                u = flint.acb(flint.arb(us), flint.arb(im)) if im else flint.arb(us)
+                lx = (-u).log1p()
+                ref = -(p.n * lx).expm1() / u
+                om = p.omega(u, lx)
+                assert om.overlaps(ref) and om.rad() <= 2.0 ** -100 * abs(ref.mid()), (n, us, im, om, ref)
+        s = flint.acb(flint.arb(-10, 2), flint.arb(0, 2))              # e^s over a disc of radius ~ e^-8
+        assert p.omega(s.exp(), p.logx_s(s, True)).is_finite()
+
+
+@pytest.mark.parametrize("n,ratio", [("0.5", "3"), ("3", "0.9"), ("3", "1e4"), ("8", "2"), ("0.1", "40")])
+def test_lower_leg_overlaps_the_plain_integral_in_y(n, ratio):
+    """int_0^{U_m/2} sqrt(D (2 gamma - D)) dU as the elementary part + the difference + its bound (lower_leg)
+    overlaps the plain integral in y down to the tolerance with the bound [0, gamma e^-y_T] below (the route
+    before it), both at 150 bits."""
+    from vep_exact.certify_power import amplitude_root, lower_leg
+
+    with flint.ctx.workprec(150):
+        Y = Fraction(1, 20)
+        p = PowerLawArb(flint, Y, Fraction(n))
+        gb = flint.arb(flint.fmpq(*(Fraction(ratio) * Y).as_integer_ratio()))
+        sm = amplitude_root(flint, p, gb)
+        xm, lxm = -sm.expm1(), p.logx_s(sm)
+        Um, Lpm = p.Y * xm, p.strain(xm, lxm)
+        tol = flint.arb(2) ** -140
+        new = lower_leg(flint, p, xm, lxm, Lpm, Um, tol, tol * Um)
+        Lpc, Umc = flint.acb(Lpm), flint.acb(Um)
+        y1, yT = -(lxm - flint.arb(2).log()), 110
+
+        def plain(y, analytic):
+            x = (-y).exp()
+            eps = p.strain(x, -y, analytic)
+            return ((Lpc - eps) * (Umc + eps)).sqrt(analytic=analytic) * x
+
+        old = flint.acb.integral(plain, flint.acb(y1), yT, rel_tol=tol, abs_tol=tol * Um).real
+        old = old + flint.arb(0).union(gb * flint.arb(-yT).exp())
+        assert new.overlaps(old), (new, old)
+        assert new.rad() <= 2.0 ** -120 * new.mid() and old.rad() <= 2.0 ** -120 * old.mid(), (new, old)

@@ -7,12 +7,18 @@ integral of eq. ``G''integral`` int_0^U V h/(1 - h) dV = U^2 sum_{k>=1} z^k/(2 +
 = U^2 z/(2 + n) 2F1(1, 1 + 2/n; 2 + 2/n; z) (term by term from the geometric series of 1/(1 - h)).
 Both are F_b(z) = 2F1(1, b; 1 + b; z) = sum_k b z^k/(b + k), evaluated
 
-* for |1 - z| > 1/4 by Arb's rigorous ``acb.hypgeom_2f1``;
-* for w = 1 - z, |w| <= 1/4 (U near U_Y, where z itself has lost the digits of w) by the logarithmic
+* for 1/16 <= |z| <= 1 - w_max by that series, truncated where its tail bound |z|^K/(1 - |z|) (b/(b + k) <= 1)
+  reaches the precision;
+* for w = 1 - z, |w| <= w_max (U near U_Y, where z itself has lost the digits of w) by the logarithmic
   case c = a + b of the z -> 1 - z transformation (DLMF 15.8.10 with a = 1):
   F_b = b [-log(w) z^-b + sum_k c_k d_k w^k], c_k = (b)_k/k!, d_k = psi(k + 1) - psi(k + b), with the
   rigorous tail bound c_K |d_K| |w|^K/(1 - rho |w|), rho = max(1, (K + b)/(K + 1)) (c_k grows by at most
-  rho per term, |d_k| decreases), w = -expm1(n log x) formed without cancellation.
+  rho per term, |d_k| decreases), K >= 2 b + 2 chosen per |w|, w = -expm1(n log x) formed without
+  cancellation; w_max = 1/2, or 1 - 2^(-2/b) for b > 2 (the two terms cancel by up to |z|^-b);
+* elsewhere by Arb's rigorous ``acb.hypgeom_2f1`` (on real points and narrow balls; a wide complex ball off
+  both series is reported indeterminate at b > 2, where Arb's bound is slow, and subdivided by the caller).
+
+The series coefficients are cached per (n, precision): they depend on neither gamma nor U_Y.
 
 The states are written in s = log(1 - x) (U = U_Y (1 - e^s), eq. (C) F(s) = U + eps(U) - 2 gamma = 0,
 dF/ds = -U_Y e^s (1 + 1/w)) near U_Y and in y = -log x near U = 0, where z = e^{-n y} is analytic (the
@@ -26,16 +32,19 @@ G' (eq. ``G'integral``), int_0^{U_m} sqrt(D (2 gamma - D)) dU with D = eps(U_m) 
   that the square root has no branch point there; w = e^s omega with omega = (1 - (1 - e^s)^n)/e^s enclosed
   without a tiny/tiny quotient (:meth:`PowerLawArb.omega`); where s_m + 1 < -L, the part s < -L is bounded
   by [0, gamma e^-L] instead (the integrand is at most gamma e^s), L chosen below the tolerance;
-* on U in [U_Y e^{-y_T}, U_m/2] in y, as int sqrt(D (2 gamma - D)) U_Y e^{-y} dy, and the rest
-  [0, U_Y e^{-y_T}] bounded by [0, gamma U_Y e^{-y_T}] (sqrt(gamma^2 - eps^2) <= gamma on the leg),
-  y_T chosen so that this is below the tolerance;
+* on U in [0, U_m/2] as :func:`lower_leg`: the elementary int phi(U) dU of phi(e) = sqrt((Lp_m - e)(U_m + e))
+  in U (no 2F1), plus the difference phi(eps) - phi(U) = O(x^(n+2)) in y = -log x down to y_c ~ L/(n + 2),
+  plus a rigorous bound beyond;
 
 each by Arb's rigorous ``acb.integral`` on an integrand that reports itself non-analytic wherever a
 logarithm or square root meets its branch cut.
 
-Cost (measured at 30 digits on a shared 2-core machine): U_m and U(eps) take milliseconds; G', G'' take
-1 to 10 s per amplitude for n >= 1/4 (most of it in Arb's 2F1 inside the two integrals) and grow as n
-decreases (37 s at n = 0.1), where h = x^n stays close to 1 over many decades of U.
+omega = (1 - (1 - e^s)^n)/e^s is its binomial series for |e^s| <= 1/4 (:meth:`PowerLawArb.omega`), so that
+the integrands stay enclosed on the wide complex balls of the quadrature's error bounds.  Where gamma > U_Y
+the work runs log2(gamma/U_Y) bits above the caller's precision (D = Lp_m - eps loses them near U_m).
+
+Cost (CPU seconds per amplitude, bench/bench_certify_power.py): at 30 digits 0.02-0.15 s for n in
+[0.5, 8], up to ~0.4 s at n = 0.1; at 100 digits 0.3-1.3 s for n in [0.5, 8], 2-3.5 s at n = 0.1.
 """
 
 from __future__ import annotations
@@ -63,6 +72,7 @@ class PowerLawArb:
         self.flint = flint
         self.Y = _ball(flint, Y)
         self.nq = n
+        self.nk = f"{n.numerator}/{n.denominator}"          # the cache key of n (a str hashes once, a Fraction each time)
         self._wm = {}
         self.n = _ball(flint, n)
         self.b1 = 1 / self.n                       # eps: 2F1(1, 1/n; 1 + 1/n)
@@ -75,7 +85,7 @@ class PowerLawArb:
         floats (to choose the truncation per w).  Cached per (n, b, precision): they do not depend on gamma."""
         arb = self.flint.arb
         prec = self.flint.ctx.prec
-        key = (self.nq, tag, prec)
+        key = (self.nk, tag, prec)
         if key not in _LOG_SERIES:
             c, d = arb(1), arb(1).digamma() - b.digamma()           # c_0 = 1, d_0 = psi(1) - psi(b)
             bf = float(b.mid())
@@ -100,7 +110,7 @@ class PowerLawArb:
         coeffs, logs = self._series(tag, b)
         prec = self.flint.ctx.prec
         q = math.ceil(4 * math.log2(max(float(W.mid()), 2.0 ** -(prec + 40))))     # log2 W rounded up to 1/4
-        key = (self.nq, tag, prec, q)
+        key = (self.nk, tag, prec, q)
         K = _LOG_K.get(key)
         if K is None:
             K = len(coeffs) - 1
@@ -116,11 +126,11 @@ class PowerLawArb:
         tail = abs(coeffs[K]) * W ** K / (1 - rho * W)
         return total + _radius(self.flint, total, tail)
 
-    def _z_series(self, b, z, Z):
+    def _z_series(self, tag, b, z, Z):
         """sum_{k<K} b z^k/(b + k) + a ball of radius Z^K/(1 - Z) (|z| <= Z < 1; b/(b + k) <= 1)."""
         prec = self.flint.ctx.prec
         K = max(1, math.ceil((prec + 12) / -math.log2(max(float(Z.mid()), 2.0 ** -(prec + 40)))))
-        key = (self.nq, float(b.mid()), prec)
+        key = (self.nk, tag, prec)
         coeffs = _Z_SERIES.get(key)
         if coeffs is None or len(coeffs) < K:
             coeffs = _Z_SERIES[key] = [b / (b + k) for k in range(max(K, 16))]
@@ -128,19 +138,19 @@ class PowerLawArb:
         return total + _radius(self.flint, total, Z ** K / (1 - Z))
 
     def _wmax(self, tag, b):
-        """The largest |w| given to the logarithmic series: 1/2, or 1 - 2^(-4/b) for b > 4, where its two terms
-        -log(w) z^-b and the sum cancel by up to |z|^-b (at most 2^4 so); the z-series takes |z| <= 1 - wmax."""
+        """The largest |w| given to the logarithmic series: 1/2, or 1 - 2^(-2/b) for b > 2, where its two terms
+        -log(w) z^-b and the sum cancel by up to |z|^-b (at most 2^2 so); the z-series takes |z| <= 1 - wmax."""
         key = (tag, self.flint.ctx.prec)
         if key not in self._wm:
             bf = float(b.mid())
-            self._wm[key] = self.flint.arb(0.5 if bf <= 4 else 1 - 2.0 ** (-4 / bf))
+            self._wm[key] = self.flint.arb(0.5 if bf <= 2 else 1 - 2.0 ** (-2 / bf))
         return self._wm[key]
 
     def F(self, b, z, w, zmb, nl, analytic=False, lw=None, tag=None):
         """2F1(1, b; 1 + b; z) with z = exp(nl), w = 1 - z given without cancellation (and log w, if given),
         zmb = z^-b as exp(-b nl): for 1/16 <= |z| <= 1 - wmax its Taylor series in z, for |w| <= wmax (:meth:`_wmax`)
         the logarithmic series in w,
-        else Arb's ``hypgeom_2f1``; indeterminate on a complex ball of radius >= 2^-10 off both series at b > 4, and where z^-b is not the principal power
+        else Arb's ``hypgeom_2f1``; indeterminate on a complex ball of radius >= 2^-10 off both series at b > 2, and where z^-b is not the principal power
         (|Im nl| >= 1) or where ``analytic`` asks for holomorphy and z may touch the cut [1, inf)."""
         flint = self.flint
         tag = tag if tag is not None else ("b1" if b is self.b1 else "b2")
@@ -150,11 +160,11 @@ class PowerLawArb:
         wmax = self._wmax(tag, b)
         Z = abs(z).upper()
         if Z <= 1 - wmax and not Z < flint.arb(1) / 16:             # below 1/16 Arb's own series is as fast
-            return self._z_series(b, z, Z)
+            return self._z_series(tag, b, z, Z)
         W = abs(w).upper()
         if not W <= wmax:
             if cplx and (analytic and not z.real < 1 or wmax < 0.5 and not z.rad() < _WIDE):
-                return flint.acb("nan")      # b > 4 on a wide ball: subdivided by the caller, not Arb's slow bound
+                return flint.acb("nan")      # b > 2 on a wide ball: subdivided by the caller, not Arb's slow bound
             one = z.__class__(1)
             return z.hypgeom_2f1(one, b, one + b, abc=True)      # c - a - b = 0 exactly
         if lw is None:
@@ -205,7 +215,7 @@ class PowerLawArb:
         if not R <= flint.arb(1) / 4:
             return -(self.n * lx).expm1() / u
         prec = flint.ctx.prec
-        key = (self.nq, "omega", prec)
+        key = (self.nk, "omega", prec)
         if key not in _LOG_SERIES:
             a, coeffs, logs = self.n, [], []
             for k in range(prec + 40 + 2 * math.ceil(float(self.nq))):
