@@ -215,3 +215,29 @@ def test_lower_leg_overlaps_the_plain_integral_in_y(n, ratio):
         old = old + flint.arb(0).union(gb * flint.arb(-yT).exp())
         assert new.overlaps(old), (new, old)
         assert new.rad() <= 2.0 ** -120 * new.mid() and old.rad() <= 2.0 ** -120 * old.mid(), (new, old)
+
+
+@pytest.mark.parametrize("n", ["0.1", "0.5", "3", "8"])
+def test_centred_form_on_wide_balls_holds_the_point_values(n):
+    """eps on a wide complex ball (the centred form of state_s and strain_y) holds eps at points of the ball
+    evaluated directly (narrow balls, the route before it), and is as wide as the values spread over the ball
+    (a few times), not the inflated enclosure of the direct evaluation."""
+    import itertools
+
+    with flint.ctx.workprec(120):
+        p = PowerLawArb(flint, Fraction(1), Fraction(n))
+        for (re, r), f in itertools.product([("-0.4", "0.05"), ("-3", "0.2"), ("-20", "1")], ("s", "y")):
+            c, rad = flint.arb(re) if f == "s" else -flint.arb(re), flint.arb(r)
+            if f == "y":                          # |Im n y| < 1: z^-b the principal power (F's domain)
+                rad = min(rad, flint.arb(1) / (4 * p.n))
+            ball = flint.acb(flint.arb(c, rad), flint.arb(0, rad))
+            whole = p.state_s(ball, True)[1] if f == "s" else p.strain_y(ball, True)
+            assert whole.is_finite(), (n, re, f, whole)
+            vals = []
+            for dx, dy in itertools.product(["-0.9", "0", "0.7"], ["-0.8", "0", "0.6"]):
+                pt = flint.acb(c + rad * flint.arb(dx), rad * flint.arb(dy))
+                val = p._state_s(pt, True)[1] if f == "s" else p.strain((-pt).exp(), -pt, True)
+                assert val.is_finite() and whole.overlaps(val), (n, re, f, dx, dy, whole, val)
+                vals.append(val)
+            spread = max(abs(v - vals[4]).upper() for v in vals)          # vals[4]: the centre
+            assert whole.rad() <= 4 * spread, (n, re, f, whole, spread)

@@ -150,7 +150,8 @@ class PowerLawArb:
         """2F1(1, b; 1 + b; z) with z = exp(nl), w = 1 - z given without cancellation (and log w, if given),
         zmb = z^-b as exp(-b nl): for 1/16 <= |z| <= 1 - wmax its Taylor series in z, for |w| <= wmax (:meth:`_wmax`)
         the logarithmic series in w,
-        else Arb's ``hypgeom_2f1``; indeterminate on a complex ball of radius >= 2^-10 off both series at b > 2, and where z^-b is not the principal power
+        else Arb's ``hypgeom_2f1``, but at b > 2 a complex ball of radius >= 2^-10 by the logarithmic series up to
+        |w| <= 1/2 and indeterminate beyond; indeterminate too where z^-b is not the principal power
         (|Im nl| >= 1) or where ``analytic`` asks for holomorphy and z may touch the cut [1, inf)."""
         flint = self.flint
         tag = tag if tag is not None else ("b1" if b is self.b1 else "b2")
@@ -163,10 +164,16 @@ class PowerLawArb:
             return self._z_series(tag, b, z, Z)
         W = abs(w).upper()
         if not W <= wmax:
-            if cplx and (analytic and not z.real < 1 or wmax < 0.5 and not z.rad() < _WIDE):
-                return flint.acb("nan")      # b > 2 on a wide ball: subdivided by the caller, not Arb's slow bound
-            one = z.__class__(1)
-            return z.hypgeom_2f1(one, b, one + b, abc=True)      # c - a - b = 0 exactly
+            if cplx and wmax < 0.5 and not z.rad() < _WIDE:
+                # b > 2 on a wide ball: not Arb's slow bound, but the log-series up to |w| <= 1/2 (its radius
+                # inflated by the cancellation, at most |z|^-b, still finite), else subdivided by the caller
+                if not W <= flint.arb(1) / 2:
+                    return flint.acb("nan")
+            else:
+                if cplx and analytic and not z.real < 1:
+                    return flint.acb("nan")
+                one = z.__class__(1)
+                return z.hypgeom_2f1(one, b, one + b, abc=True)      # c - a - b = 0 exactly
         if lw is None:
             lw = w.log(analytic=analytic) if cplx else w.log()
         if not lw.is_finite():
@@ -239,7 +246,27 @@ class PowerLawArb:
         return total + _radius(flint, total, abs(coeffs[K]) * R ** K / (1 - R))
 
     def state_s(self, s, analytic=False):
-        """(U, eps(U), omega = (1 - h)/e^s) at s."""
+        """(U, eps(U), omega = (1 - h)/e^s) at s; on a wide complex ball S about a real point s_0, eps in the
+        centred form eps(s_0) + eps'(S) (S - s_0), eps'(s) = -U_Y/omega(s) (:func:`_centred`)."""
+        c = _centred(self.flint, s)
+        if c is not None:
+            s0, ds = c
+            e0 = self._state_s(s0, analytic)[1]
+            u = s.exp()
+            om = self.omega(u, self.logx_s(s, analytic))
+            return self.Y * (-s.expm1()), e0 - self.Y / om * ds, om
+        return self._state_s(s, analytic)
+
+    def strain_y(self, y, analytic=False):
+        """eps at U = U_Y e^-y; on a wide complex ball Y about a real y_0 the centred form
+        eps(y_0) + eps'(Y) (Y - y_0), eps'(y) = -U_Y e^-y/(1 - e^(-n y))."""
+        c = _centred(self.flint, y)
+        if c is not None:
+            y0, dy = c
+            return self.strain((-y0).exp(), -y0, analytic) - self.Y * (-y).exp() / (-(-self.n * y).expm1()) * dy
+        return self.strain((-y).exp(), -y, analytic)
+
+    def _state_s(self, s, analytic=False):
         u = s.exp()
         x = -s.expm1()
         lx = self.logx_s(s, analytic)
@@ -266,7 +293,8 @@ def elastic_segment(flint, gb, p, q, tol):
 
 
 _LOG_SERIES, _Z_SERIES, _LOG_K, _POLY = {}, {}, {}, {}
-_WIDE = 2.0 ** -10          # coefficients per (n, b, precision), independent of gamma and U_Y
+_WIDE = 2.0 ** -10
+_CENTRE = 2.0 ** -20          # coefficients per (n, b, precision), independent of gamma and U_Y
 
 
 def _horner(flint, coeffs, K, z):
@@ -280,6 +308,20 @@ def _horner(flint, coeffs, K, z):
     for a in reversed(coeffs[:K]):
         total = total * z + a
     return total
+
+
+def _centred(flint, s):
+    """(s_0, S - s_0) for a complex ball S of radius > 2^-20 that holds the real point s_0 = Re mid(S), else None.
+    A function f holomorphic on the convex S with f' enclosed by f'(S) there satisfies
+    f(s) - f(s_0) = (s - s_0) int_0^1 f'(s_0 + t (s - s_0)) dt in f'(S) (S - s_0) (a convex box), and is the
+    continuation of its values on the real points of S: the centred form, which keeps the width
+    |f'| rad(S) where the direct evaluation of eps loses the dependency between the terms of its series."""
+    if not isinstance(s, flint.acb) or not s.rad() > _CENTRE:
+        return None
+    if not s.imag.contains(0):
+        return None
+    s0 = flint.acb(flint.arb(s.real.mid()))
+    return s0, s - s0
 
 
 def _ball(flint, q):
@@ -392,7 +434,7 @@ def lower_leg(flint, p, xm, lxm, Lpm, Um, tol, abs_tol):
 
     def integrand_y(y, analytic):
         x = (-y).exp()
-        eps = p.strain(x, -y, analytic)
+        eps = p.strain_y(y, analytic)
         return (phi(eps, analytic) - phi(Yb * x, analytic)) * x
 
     diff = acb.integral(integrand_y, acb(y1), acb(yc), rel_tol=tol, abs_tol=abs_tol).real if yc > y1 else arb(0)
