@@ -49,7 +49,8 @@ def main(argv=None):
                 t0, w0 = time.process_time(), time.perf_counter()
                 c = moduli(m, g, dps=dps, certify=True)
                 cpu, wall = time.process_time() - t0, time.perf_counter() - w0
-                widest = max([widest] + [rel_width(e) for e in (c.storage_enclosure, c.loss_enclosure, c.U_m_enclosure)])
+                encs = (c.storage_enclosure, c.loss_enclosure, c.U_m_enclosure)
+                widest = max([widest] + [rel_width(e) for e in encs])
                 cells.append(f"{cpu:5.3f} ({wall:5.3f})")
             print(f"| {dps:3d} | {n:4s} | " + " | ".join(cells) + f" | {widest:.1e} |", flush=True)
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")

@@ -46,6 +46,18 @@ def test_moduli_contain_the_mp_route_at_twice_the_digits(n, ratio):
         _inside(enc, ref, slack=mpmath.mpf(10) ** -(2 * D - 12))
 
 
+@pytest.mark.parametrize("ratio", ["1e-6", "3", "1e8"])
+def test_small_exponent_moduli_contain_the_mp_route(ratio):
+    """n = 0.1 (h = x^n near 1 over many decades, b = 1/n = 10: the series with the cancellation limit and the
+    centred form on wide balls): G', G'', U_m at 30 digits against the mp route at 60 digits."""
+    g = str(Decimal(ratio) * Decimal(UY))
+    m = Material("1.7e3", "30", PowerLaw(UY, "0.1"))
+    c = moduli(m, g, omega="2", dps=D, certify=True)
+    r = moduli(m, g, omega="2", dps=2 * D)
+    for enc, ref in ((c.storage_enclosure, r.storage), (c.loss_enclosure, r.loss), (c.U_m_enclosure, r.U_m)):
+        _inside(enc, ref, slack=mpmath.mpf(10) ** -(2 * D - 12))
+
+
 @pytest.mark.parametrize("n", ["1.5", "7.3"])
 def test_moduli_at_100_digits(n):
     m = Material("1", "0", PowerLaw(UY, n))
@@ -131,10 +143,9 @@ def test_power_law_creep_is_refused_in_one_line():
 
 
 @settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.integers(25, 900), st.integers(100, 999), st.integers(-6, 7))
+@given(st.integers(10, 900), st.integers(100, 999), st.integers(-6, 7))
 def test_random_exponent_and_amplitude(k, mant, e):
-    """n = k/100 in [0.25, 9] (1 and 2 excepted: their closed forms; below 1/4 the certified integrals grow
-    slow, e.g. 37 s per amplitude at n = 0.1), gamma = U_Y (mant/100) 10^e in
+    """n = k/100 in [0.1, 9] (1 and 2 excepted: their closed forms), gamma = U_Y (mant/100) 10^e in
     [1e-6, 1e8] U_Y: G', G'' and U_m against the mp route at 60 digits."""
     if k in (100, 200):
         k += 1

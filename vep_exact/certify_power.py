@@ -39,12 +39,14 @@ G' (eq. ``G'integral``), int_0^{U_m} sqrt(D (2 gamma - D)) dU with D = eps(U_m) 
 each by Arb's rigorous ``acb.integral`` on an integrand that reports itself non-analytic wherever a
 logarithm or square root meets its branch cut.
 
-omega = (1 - (1 - e^s)^n)/e^s is its binomial series for |e^s| <= 1/4 (:meth:`PowerLawArb.omega`), so that
-the integrands stay enclosed on the wide complex balls of the quadrature's error bounds.  Where gamma > U_Y
-the work runs log2(gamma/U_Y) bits above the caller's precision (D = Lp_m - eps loses them near U_m).
+On the wide complex balls of the quadrature's error bounds the integrands stay narrow: omega =
+(1 - (1 - e^s)^n)/e^s is its binomial series for |e^s| <= 1/4 (:meth:`PowerLawArb.omega`), and eps is the
+centred form eps(s_0) + eps'(S)(S - s_0) with the elementary eps' (:func:`_centred`), not the direct
+evaluation, whose terms -log(w) z^-b and the w-series lose their dependency.  Where gamma > U_Y the work
+runs log2(gamma/U_Y) bits above the caller's precision (D = Lp_m - eps loses them near U_m).
 
-Cost (CPU seconds per amplitude, bench/bench_certify_power.py): at 30 digits 0.02-0.15 s for n in
-[0.5, 8], up to ~0.4 s at n = 0.1; at 100 digits 0.3-1.3 s for n in [0.5, 8], 2-3.5 s at n = 0.1.
+Cost (CPU seconds per amplitude, bench/bench_certify_power.py, n in {0.1, 0.5, 2.5, 3, 8}, gamma/U_Y in
+[1e-6, 1e8]): about 0.02-0.12 s at 30 digits and 0.1-0.8 s at 100 digits.
 """
 
 from __future__ import annotations
@@ -72,7 +74,7 @@ class PowerLawArb:
         self.flint = flint
         self.Y = _ball(flint, Y)
         self.nq = n
-        self.nk = f"{n.numerator}/{n.denominator}"          # the cache key of n (a str hashes once, a Fraction each time)
+        self.nk = f"{n.numerator}/{n.denominator}"      # the cache key of n (a str hashes once, a Fraction every time)
         self._wm = {}
         self.n = _ball(flint, n)
         self.b1 = 1 / self.n                       # eps: 2F1(1, 1/n; 1 + 1/n)
