@@ -46,6 +46,18 @@ def test_moduli_contain_the_mp_route_at_twice_the_digits(n, ratio):
         _inside(enc, ref, slack=mpmath.mpf(10) ** -(2 * D - 12))
 
 
+@pytest.mark.parametrize("ratio", ["1e-6", "3", "1e8"])
+def test_small_exponent_moduli_contain_the_mp_route(ratio):
+    """n = 0.1 (h = x^n near 1 over many decades, b = 1/n = 10: the series with the cancellation limit and the
+    centred form on wide balls): G', G'', U_m at 30 digits against the mp route at 60 digits."""
+    g = str(Decimal(ratio) * Decimal(UY))
+    m = Material("1.7e3", "30", PowerLaw(UY, "0.1"))
+    c = moduli(m, g, omega="2", dps=D, certify=True)
+    r = moduli(m, g, omega="2", dps=2 * D)
+    for enc, ref in ((c.storage_enclosure, r.storage), (c.loss_enclosure, r.loss), (c.U_m_enclosure, r.U_m)):
+        _inside(enc, ref, slack=mpmath.mpf(10) ** -(2 * D - 12))
+
+
 @pytest.mark.parametrize("n", ["1.5", "7.3"])
 def test_moduli_at_100_digits(n):
     m = Material("1", "0", PowerLaw(UY, n))
@@ -131,10 +143,9 @@ def test_power_law_creep_is_refused_in_one_line():
 
 
 @settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.integers(25, 900), st.integers(100, 999), st.integers(-6, 7))
+@given(st.integers(10, 900), st.integers(100, 999), st.integers(-6, 7))
 def test_random_exponent_and_amplitude(k, mant, e):
-    """n = k/100 in [0.25, 9] (1 and 2 excepted: their closed forms; below 1/4 the certified integrals grow
-    slow, e.g. 37 s per amplitude at n = 0.1), gamma = U_Y (mant/100) 10^e in
+    """n = k/100 in [0.1, 9] (1 and 2 excepted: their closed forms), gamma = U_Y (mant/100) 10^e in
     [1e-6, 1e8] U_Y: G', G'' and U_m against the mp route at 60 digits."""
     if k in (100, 200):
         k += 1
@@ -145,3 +156,99 @@ def test_random_exponent_and_amplitude(k, mant, e):
     r = moduli(m, g, dps=2 * D)
     for enc, ref in ((c.storage_enclosure, r.storage), (c.loss_enclosure, r.loss), (c.U_m_enclosure, r.U_m)):
         _inside(enc, ref, slack=mpmath.mpf(10) ** -(2 * D - 12))
+
+
+@pytest.mark.parametrize("n", ["0.01", "0.1", "0.5", "2.5", "3", "8"])
+def test_series_branches_overlap_arbs_hypergeometric_function(n):
+    """The z-series and the logarithmic w-series of 2F1(1, b; 1 + b; z) (b = 1/n and 1 + 2/n) overlap Arb's own
+    acb.hypgeom_2f1 (the route used before them everywhere) on a grid of z in both ranges, real and on narrow
+    complex balls, and are at least as narrow as a few units of the precision."""
+    with flint.ctx.workprec(120):
+        p = PowerLawArb(flint, Fraction(1), Fraction(n))
+        grid = ["0.07", "0.2", "0.45", "0.6", "0.75", "0.87", "0.93", "0.99", "0.999999"]
+        for tag, b in (("b1", p.b1), ("b2", p.b2)):
+            for zs in grid:
+                for im in (None, "1e-3", "-0.02"):
+                    z = flint.acb(flint.arb(zs), flint.arb(im)) if im else flint.arb(zs)
+                    w = 1 - z
+                    nl = z.log()
+                    f = p.F(b, z, w, (-b * nl).exp(), nl, tag=tag)
+                    one = z.__class__(1)
+                    ref = z.hypgeom_2f1(one, b, one + b, abc=True)
+                    assert f.overlaps(ref), (n, tag, zs, im, f, ref)
+                    if im is None:
+                        assert f.rad() <= 2.0 ** -90 * abs(ref.mid()), (n, tag, zs, f)
+
+
+@pytest.mark.parametrize("n", ["0.1", "0.5", "3", "8", "40"])
+def test_omega_series_overlaps_the_quotient(n):
+    """omega = (1 - (1 - u)^n)/u by its binomial series (|u| <= 1/4) overlaps the quotient -expm1(n log1p(-u))/u
+    (its form before, valid wherever the quotient is narrow), on real and complex u, and is narrow on a wide
+    complex ball where the quotient is indeterminate."""
+    with flint.ctx.workprec(120):
+        p = PowerLawArb(flint, Fraction(1), Fraction(n))
+        for us in ["1e-30", "1e-6", "0.01", "0.1", "0.24"]:
+            for im in (None, "0.003"):
+                u = flint.acb(flint.arb(us), flint.arb(im)) if im else flint.arb(us)
+                lx = (-u).log1p()
+                ref = -(p.n * lx).expm1() / u
+                om = p.omega(u, lx)
+                assert om.overlaps(ref) and om.rad() <= 2.0 ** -100 * abs(ref.mid()), (n, us, im, om, ref)
+        s = flint.acb(flint.arb(-10, 2), flint.arb(0, 2))              # e^s over a disc of radius ~ e^-8
+        assert p.omega(s.exp(), p.logx_s(s, True)).is_finite()
+
+
+@pytest.mark.parametrize("n,ratio", [("0.5", "3"), ("3", "0.9"), ("3", "1e4"), ("8", "2"), ("0.1", "40")])
+def test_lower_leg_overlaps_the_plain_integral_in_y(n, ratio):
+    """int_0^{U_m/2} sqrt(D (2 gamma - D)) dU as the elementary part + the difference + its bound (lower_leg)
+    overlaps the plain integral in y down to the tolerance with the bound [0, gamma e^-y_T] below (the route
+    before it), both at 150 bits."""
+    from vep_exact.certify_power import amplitude_root, lower_leg
+
+    with flint.ctx.workprec(150):
+        Y = Fraction(1, 20)
+        p = PowerLawArb(flint, Y, Fraction(n))
+        gb = flint.arb(flint.fmpq(*(Fraction(ratio) * Y).as_integer_ratio()))
+        sm = amplitude_root(flint, p, gb)
+        xm, lxm = -sm.expm1(), p.logx_s(sm)
+        Um, Lpm = p.Y * xm, p.strain(xm, lxm)
+        tol = flint.arb(2) ** -140
+        new = lower_leg(flint, p, xm, lxm, Lpm, Um, tol, tol * Um)
+        Lpc, Umc = flint.acb(Lpm), flint.acb(Um)
+        y1, yT = -(lxm - flint.arb(2).log()), 110
+
+        def plain(y, analytic):
+            x = (-y).exp()
+            eps = p.strain(x, -y, analytic)
+            return ((Lpc - eps) * (Umc + eps)).sqrt(analytic=analytic) * x
+
+        old = flint.acb.integral(plain, flint.acb(y1), yT, rel_tol=tol, abs_tol=tol * Um).real
+        old = old + flint.arb(0).union(gb * flint.arb(-yT).exp())
+        assert new.overlaps(old), (new, old)
+        assert new.rad() <= 2.0 ** -120 * new.mid() and old.rad() <= 2.0 ** -120 * old.mid(), (new, old)
+
+
+@pytest.mark.parametrize("n", ["0.1", "0.5", "3", "8"])
+def test_centred_form_on_wide_balls_holds_the_point_values(n):
+    """eps on a wide complex ball (the centred form of state_s and strain_y) holds eps at points of the ball
+    evaluated directly (narrow balls, the route before it), and is as wide as the values spread over the ball
+    (a few times), not the inflated enclosure of the direct evaluation."""
+    import itertools
+
+    with flint.ctx.workprec(120):
+        p = PowerLawArb(flint, Fraction(1), Fraction(n))
+        for (re, r), f in itertools.product([("-0.4", "0.05"), ("-3", "0.2"), ("-20", "1")], ("s", "y")):
+            c, rad = flint.arb(re) if f == "s" else -flint.arb(re), flint.arb(r)
+            if f == "y":                          # |Im n y| < 1: z^-b the principal power (F's domain)
+                rad = min(rad, flint.arb(1) / (4 * p.n))
+            ball = flint.acb(flint.arb(c, rad), flint.arb(0, rad))
+            whole = p.state_s(ball, True)[1] if f == "s" else p.strain_y(ball, True)
+            assert whole.is_finite(), (n, re, f, whole)
+            vals = []
+            for dx, dy in itertools.product(["-0.9", "0", "0.7"], ["-0.8", "0", "0.6"]):
+                pt = flint.acb(c + rad * flint.arb(dx), rad * flint.arb(dy))
+                val = p._state_s(pt, True)[1] if f == "s" else p.strain((-pt).exp(), -pt, True)
+                assert val.is_finite() and whole.overlaps(val), (n, re, f, dx, dy, whole, val)
+                vals.append(val)
+            spread = max(abs(v - vals[4]).upper() for v in vals)          # vals[4]: the centre
+            assert whole.rad() <= 4 * spread, (n, re, f, whole, spread)
