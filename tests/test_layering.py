@@ -29,7 +29,7 @@ LAYERS = [
     ("material",),
     ("progress", "parallel", "segments", "stitch", "shear", "cycle", "heaviside_sweep", "moduli_scalar", "cycle_moduli",
      "certify_power", "certify", "certify_scenes", "asymptotes", "amplitude_interpolant",
-     "creep", "stress_history", "couette", "couette_creep", "couette_rotation_history", "couette_rotation", "phase", "reference"),
+     "creep", "stress_history", "couette", "couette_creep", "couette_rotation", "phase", "reference"),
     ("derivation_sections", "symbolic", "symbolic_custom", "moduli_symbolic", "derivation_latex", "derivation_doc"),
     ("formatting", "plotting", "laos", "stress_laos", "couette_oscillation", "waveform", "sweepio", "fitting", "paper",
      "instruments"),

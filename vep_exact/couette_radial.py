@@ -25,13 +25,11 @@ On a run of m nodes the error is O(h^min(order, m)): no loss of order at kinks.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from .errors import InvalidParameter
 
-__all__ = ["KinkedQuadrature", "GradedMesh"]
+__all__ = ["KinkedQuadrature"]
 
 
 def _lagrange_coefficients(m):
@@ -235,70 +233,3 @@ def _meeting_point_of(D):
         if right:
             return 1.0
     return 0.5
-
-
-class GradedMesh:
-    """Nodes across the gap, equally spaced in a mesh variable xi that is refined about given radii.
-
-    rho = ln(r/R1) in [0, L].  Without ``clusters`` xi = rho and the ``nodes`` are equally spaced.  With
-    clusters c_k (in rho), xi(rho) = rho + sum_k a w [atan((rho - c_k)/w) + atan(c_k/w)], an analytic
-    map whose node density is (1 + a) times the base one at each c_k, over a width w; the nodes are
-    equally spaced in xi with the base spacing L/(nodes - 1) (so more nodes), both walls included.  An
-    integral in rho is int f (d rho/d xi) d xi, and f (d rho/d xi) is as smooth in xi as f in rho,
-    so :class:`KinkedQuadrature` applies on the xi nodes unchanged.
-
-    >>> m = GradedMesh(1.0, 5)
-    >>> m.n, m.rho.tolist(), m.mapped
-    (5, [0.0, 0.25, 0.5, 0.75, 1.0], False)
-    >>> g = GradedMesh(1.0, 5, clusters=[0.5], density=15, width=0.01)
-    >>> float(g.rho[0]), float(g.rho[-1]), g.n > 5, round(float(g.rho_of(g.xi_of(0.3))), 14)
-    (0.0, 1.0, True, 0.3)
-    """
-
-    def __init__(self, L, nodes, clusters=(), density=15.0, width=None):
-        self.L = float(L)
-        h0 = self.L / (nodes - 1)
-        self.c = np.array(sorted(float(c) for c in clusters if 0.0 < c < self.L), dtype=float)
-        self.a = float(density)
-        self.w = float(width) if width is not None else 2.0 * h0
-        self.mapped = bool(len(self.c))
-        if not self.mapped:
-            self.n, self.h = int(nodes), h0
-            self.rho = np.arange(self.n) * h0
-            self.rho[-1] = self.L
-            self.jac = np.ones(self.n)
-            return
-        Xi = self.xi_of(self.L)
-        self.n = int(math.ceil(Xi / h0 - 1e-9)) + 1
-        self.h = Xi / (self.n - 1)
-        self.rho = self.rho_of(np.arange(self.n) * self.h)
-        self.rho[0], self.rho[-1] = 0.0, self.L
-        self.jac = 1.0 / self.dxi(self.rho)
-
-    def xi_of(self, rho):
-        rho = np.asarray(rho, dtype=float)
-        if not self.mapped:
-            return rho
-        z = (rho[..., None] - self.c) / self.w
-        return rho + self.a * self.w * np.sum(np.arctan(z) + np.arctan(self.c / self.w), axis=-1)
-
-    def dxi(self, rho):
-        z = (np.asarray(rho, dtype=float)[..., None] - self.c) / self.w
-        return 1.0 + self.a * np.sum(1.0 / (1.0 + z * z), axis=-1)
-
-    def rho_of(self, xi):
-        """The inverse map (xi is increasing): bisection to a narrow bracket, then Newton steps."""
-        xi = np.asarray(xi, dtype=float)
-        if not self.mapped:
-            return xi
-        lo = np.zeros_like(xi)
-        hi = np.full_like(xi, self.L)
-        for _ in range(40):
-            mid = 0.5 * (lo + hi)
-            below = self.xi_of(mid) < xi
-            lo = np.where(below, mid, lo)
-            hi = np.where(below, hi, mid)
-        x = 0.5 * (lo + hi)
-        for _ in range(3):
-            x = np.clip(x - (self.xi_of(x) - xi) / self.dxi(x), lo, hi)
-        return x

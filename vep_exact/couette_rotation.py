@@ -88,10 +88,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .context import FLOAT64
-from .couette_radial import GradedMesh, KinkedQuadrature
-from .couette_rotation_history import (RotationHistory, _rotation, check_cell, constant_rotation,  # noqa: F401
-                                       oscillating_rotation, step_rotation)
-from .errors import InvalidParameter, NoConvergence
+from .couette_radial import KinkedQuadrature
+from .errors import InvalidParameter, NoConvergence, check_positive, check_real
 from .material import Material
 from .reference.checks import check_times, check_tol
 from .reference.events import MAX_STALLED_RESTARTS, after_event, classify, event_value, events_of
@@ -104,11 +102,127 @@ _NAMES = {v: k for k, v in _CODES.items()}
 _TINY = 1e-300
 
 
+# ----------------------------------------------------------------------------- inputs
+def check_cell(cell):
+    """(R1, R2, H) as floats from any object with those attributes; R2 > R1 > 0, H > 0.
+
+    >>> from collections import namedtuple
+    >>> check_cell(namedtuple("Cell", "R1 R2 H")(1.0, 1.5, 2.0))
+    (1.0, 1.5, 2.0)
+    """
+    try:
+        R1, R2, H = cell.R1, cell.R2, cell.H
+    except AttributeError:
+        raise InvalidParameter(f"cell={cell!r} must have the attributes R1, R2, H (radii and height, m)") from None
+    R1 = check_positive("R1", R1)
+    R2 = check_real("R2", R2)
+    H = check_positive("H", H)
+    if not R2 > R1:
+        raise InvalidParameter(f"R2={R2!r} must be > R1={R1!r} (outer radius beyond the inner one)")
+    return R1, R2, H
+
+
+@dataclass(frozen=True)
+class RotationHistory:
+    """An imposed rotation rate Omega(t) of the inner cylinder (rad/s) of a supported kind.
+
+    ``kind`` is "constant", "steps" or "oscillation"; build it with :func:`constant_rotation`,
+    :func:`step_rotation` or :func:`oscillating_rotation`.
+
+    >>> r = oscillating_rotation(2.0, 0.5)
+    >>> r.kind, r.rate(0.0), round(r.angle(math.pi), 12)     # theta = (Omega0/omega) sin(omega t)
+    ('oscillation', 2.0, 4.0)
+    """
+
+    kind: str
+    amplitude: float = 0.0
+    omega: float = 0.0
+    starts: tuple = ()
+    rates: tuple = ()
+
+    def rate(self, t):
+        """Omega(t), right-continuous at the steps."""
+        if self.kind == "constant":
+            return self.amplitude
+        if self.kind == "oscillation":
+            return self.amplitude * math.cos(self.omega * t)
+        k = int(np.searchsorted(self.starts, t, side="right")) - 1
+        return self.rates[k] if k >= 0 else 0.0
+
+    def angle(self, t):
+        """theta(t) = int_0^t Omega dt'."""
+        if self.kind == "constant":
+            return self.amplitude * t
+        if self.kind == "oscillation":
+            return self.amplitude / self.omega * math.sin(self.omega * t)
+        th = 0.0
+        for k, (a, w) in enumerate(zip(self.starts, self.rates)):
+            b = self.starts[k + 1] if k + 1 < len(self.starts) else math.inf
+            if t > a:
+                th += w * (min(t, b) - a)
+        return th
+
+    def breakpoints(self, t0, t1):
+        """Times in (t0, t1) where Omega jumps."""
+        return [s for s in self.starts if t0 < s < t1]
+
+    def scale(self):
+        """Largest |Omega|."""
+        return max([abs(self.amplitude)] + [abs(w) for w in self.rates])
+
+
+def constant_rotation(Omega):
+    """Omega(t) = Omega for t >= 0 (start-up from rest).
+
+    >>> constant_rotation(0.3).rate(5.0)
+    0.3
+    """
+    return RotationHistory("constant", check_real("Omega", Omega))
+
+
+def step_rotation(starts, rates):
+    """Piecewise-constant Omega(t) = rates[k] on [starts[k], starts[k+1]); starts[0] = 0.
+
+    >>> r = step_rotation([0.0, 2.0], [1.0, -1.0])
+    >>> r.rate(1.0), r.rate(2.0), r.angle(3.0)
+    (1.0, -1.0, 1.0)
+    """
+    s = check_times("starts", starts, min_len=1)
+    if s[0] != 0:
+        raise InvalidParameter(f"starts[0]={float(s[0])!r} must be 0 (the rotation starts at t = 0)")
+    w = [check_real(f"rates[{k}]", v) for k, v in enumerate(np.atleast_1d(rates))] \
+        if not isinstance(rates, str) else None
+    if w is None or len(w) != len(s):
+        raise InvalidParameter(f"rates must hold one rate per start ({len(s)})")
+    return RotationHistory("steps", starts=tuple(float(x) for x in s), rates=tuple(w))
+
+
+def oscillating_rotation(Omega0, omega):
+    """Omega(t) = Omega0 cos(omega t), so that theta(t) = (Omega0/omega) sin(omega t).
+
+    >>> oscillating_rotation(1.0, 2.0).omega
+    2.0
+    """
+    a = check_real("Omega0", Omega0)
+    w = check_positive("omega", omega)
+    return RotationHistory("oscillation", a, w)
+
+
+def _rotation(rotation):
+    if isinstance(rotation, RotationHistory):
+        return rotation
+    if isinstance(rotation, (int, float, np.floating, np.integer)) and not isinstance(rotation, bool):
+        return constant_rotation(rotation)
+    raise InvalidParameter(
+        f"rotation={rotation!r} is not a supported imposed rotation: give a number (constant rate), "
+        "constant_rotation(Omega), step_rotation(starts, rates) or oscillating_rotation(Omega0, omega)")
+
+
 # ----------------------------------------------------------------------------- the discretised problem
 class _Problem:
     """Radial nodes, the torque of the U field, and the vectorised right-hand side and events."""
 
-    def __init__(self, material, cell, rotation, nodes, order, clusters=()):
+    def __init__(self, material, cell, rotation, nodes, order):
         self.R1, self.R2, self.H = cell
         yf = material.yield_function
         self.yf = yf
@@ -116,12 +230,10 @@ class _Problem:
         self.Uy, self.UY = float(yf.U_y_in(FLOAT64)), float(yf.U_Y_in(FLOAT64))
         self.clipped = bool(yf.clipped)
         self.rot = rotation
+        self.n = nodes
         self.L = math.log1p((self.R2 - self.R1) / self.R1)        # ln(R2/R1), without cancellation
-        self.map = GradedMesh(self.L, nodes, clusters)
-        nodes = self.n = self.map.n
-        self.h = self.map.h                                          # spacing in the mesh variable xi
-        self.rho = self.map.rho
-        self.jac = self.map.jac                                      # d rho / d xi at the nodes
+        self.h = self.L / (nodes - 1)
+        self.rho = np.arange(nodes) * self.h
         self.r = self.R1 * np.exp(self.rho)
         self.r[-1] = self.R2
         self.s = 1.0 / (2 * math.pi * self.H * self.r ** 2)         # sigma_i = Gamma s_i
@@ -139,12 +251,10 @@ class _Problem:
         self.runs = runs
         self.fixed = self.quad.fixed_weights(runs)
 
-    def integral(self, U, kinks=False):
-        """int U / r dr = int U (d rho / d xi) d xi (and the kink locations in rho if ``kinks``)."""
-        v, ks = self.quad.integrate(U * self.jac if self.map.mapped else U, self.runs, self.fixed)
-        if not kinks:
-            return v * self.h
-        return v * self.h, [self.map.rho_of(k * self.h) for k in ks]
+    def integral(self, U):
+        """(int U / r dr, kink locations in rho)."""
+        v, kinks = self.quad.integrate(U, self.runs, self.fixed)
+        return v * self.h, [k * self.h for k in kinks]
 
     def segment(self, ta, tb):
         """Omega on the piece of history [ta, tb]: a step's own value up to its end (not the next one's)."""
@@ -156,7 +266,7 @@ class _Problem:
         return self.Omega
 
     def torque(self, t, U):
-        I = self.integral(U)
+        I, _ = self.integral(U)
         return (self.eta * self.Omega(t) + self.mu * I) / self.K
 
     def rates(self, t, U):
@@ -439,56 +549,11 @@ def _evaluate(prob, pieces, t, starts=None):
         prob.set_runs(runs)
         for j in np.nonzero(idx == k)[0]:
             Uj = np.asarray(dense(min(max(t[j], ta), tb)), dtype=float)[:prob.n]
-            I, kinks = prob.integral(Uj, kinks=True)
+            I, kinks = prob.integral(Uj)
             G[j] = (prob.eta * Om(t[j]) + prob.mu * I) / prob.K
             U[j] = Uj
             rc[j] = _flowing_radius(prob, runs, modes, kinks)
     return G, U, rc
-
-
-def _reaches(prob, pieces):
-    """rho = ln(r/R1) of every radius where the flowing region at the inner cylinder stopped growing
-    and receded (a local maximum of r_c(t) inside the gap): the kinks a later front may sweep through."""
-    from scipy.optimize import minimize_scalar
-
-    marks = []                                     # (outermost flowing node or -1, its sign) per piece
-    for ta, tb, _d, runs, modes, signs, _Om in pieces:
-        if modes[0] < 2:
-            marks.append((-1, 0))
-            continue
-        j = runs[0][1]
-        for a, b in runs:
-            if modes[a] < 2:
-                break
-            j = b
-        marks.append((j, int(signs[0])))
-    out, k = [], 0
-    while k < len(pieces):
-        if marks[k][0] < 0:
-            k += 1
-            continue
-        e = k
-        while e + 1 < len(pieces) and marks[e + 1][0] >= 0 and marks[e + 1][1] == marks[k][1]:
-            e += 1
-        jmax = max(m[0] for m in marks[k:e + 1])
-        if e + 1 < len(pieces) and jmax < prob.n - 1:
-            top = [q for q in range(k, e + 1) if marks[q][0] == jmax]
-            ta, tb = pieces[max(top[0] - 1, k)][0], pieces[min(top[-1] + 1, e)][1]
-
-            def neg_rc(t):
-                return -float(_evaluate(prob, pieces, np.array([t]))[2][0])
-
-            ts = np.linspace(ta, tb, 33)
-            vals = [neg_rc(x) for x in ts]
-            i = int(np.argmin(vals))
-            lo, hi = ts[max(i - 1, 0)], ts[min(i + 1, len(ts) - 1)]
-            best = minimize_scalar(neg_rc, bounds=(lo, hi), method="bounded",
-                                   options={"xatol": 1e-12 * max(1.0, hi)})
-            rc = max(-best.fun, -vals[i])
-            if prob.R1 < rc < prob.R2:
-                out.append(math.log(rc / prob.R1))
-        k = e + 1
-    return out
 
 
 def _flowing_radius(prob, runs, modes, kinks):
@@ -501,7 +566,7 @@ def _flowing_radius(prob, runs, modes, kinks):
 
 
 def couette_rotation(material, cell, rotation, times, *, nodes=33, order=8, rtol=1e-12, atol=None,
-                     max_events=200_000, refine=0):
+                     max_events=200_000):
     """The Couette cell from rest under an imposed rotation Omega(t) of the inner cylinder (numerical).
 
     Integrates the radial ODE system of the module docstring: U at ``nodes`` radii, the torque
@@ -554,16 +619,6 @@ def couette_rotation(material, cell, rotation, times, *, nodes=33, order=8, rtol
     prob = _Problem(material, geo, rot, int(nodes), int(order))
     atol_U = atol if atol is not None else rtol * prob.UY
     pieces, n_ev, nfev = _integrate(prob, t_out, rtol, atol_U, max_events)
-    clusters, passes = [], 1
-    while refine and passes <= refine:
-        found = _reaches(prob, pieces)
-        if len(found) == len(clusters) and (not found or np.max(np.abs(np.subtract(found, clusters)))
-                                             <= 1e-3 * prob.map.h / (1 + prob.map.a)):
-            break
-        clusters = found
-        prob = _Problem(material, geo, rot, int(nodes), int(order), clusters)
-        pieces, n_ev, nfev = _integrate(prob, t_out, rtol, atol_U, max_events)
-        passes += 1
     G, U, rc = _evaluate(prob, pieces, t_out)
     rate = np.array([rot.rate(x) for x in t_out])
     angle = np.array([rot.angle(x) for x in t_out])
@@ -595,7 +650,7 @@ def node_convergence(material, cell, rotation, times, nodes=17, levels=3, **kw):
     return out
 
 
-def convergence_table(nodes=9, levels=4, cases=None, refine=0):
+def convergence_table(nodes=9, levels=4, cases=None):
     """The measured table of docs/couette_rotation.md: relative change of Gamma(t) when the nodes double.
 
     R2/R1 = 1.5, H = 1, mu = eta = U_Y = 1, from rest; 12 output times over [0.5, 4 pi]; ``cases``: the
@@ -622,6 +677,6 @@ def convergence_table(nodes=9, levels=4, cases=None, refine=0):
     lines = ["| case | " + " | ".join(f"{a} -> {b}" for a, b in zip(ns[:-1], ns[1:])) + " |",
              "|---" * levels + "|"]
     for name, yf, rot in (all_cases if cases is None else [all_cases[k] for k in cases]):
-        rows = node_convergence(Material(1.0, 1.0, yf), cell, rot, times, nodes=nodes, levels=levels, refine=refine)
+        rows = node_convergence(Material(1.0, 1.0, yf), cell, rot, times, nodes=nodes, levels=levels)
         lines.append(f"| {name} | " + " | ".join(f"{d:.1e}" for _n, d in rows) + " |")
     return "\n".join(lines)
