@@ -1,6 +1,7 @@
 """The Couette cell under an imposed rotation (numerical path), held against independent routes.
 
-* self-consistency: doubling the radial nodes changes Gamma(t) by <= 1e-8 relative;
+* self-consistency: doubling the radial nodes changes Gamma(t) by <= 1e-8 relative (8e-8 for the
+  oscillation of the abrupt yield function, which converges slowly);
 * narrow gap (R2/R1 = 1 + delta): the homogeneous exact start-up (vep_exact.shear.startup at the
   rate Omega / ln(R2/R1)) and the exact periodic cycle (vep_exact.cycle.periodic_cycle at the strain
   amplitude Omega0 / (omega ln(R2/R1))), within tolerances set by delta;
@@ -36,13 +37,25 @@ WIDE = Cell(1.0, 1.5, 1.0)
 @pytest.mark.parametrize("yf, rotation, times, nodes", [
     (Heaviside(1.0), 0.1, np.linspace(0.5, 12.0, 12), 17),                                    # front in the gap
     (Heaviside(1.0), step_rotation([0.0, 3.0, 6.0], [0.1, 0.02, -0.1]), np.linspace(0.5, 9.0, 12), 17),
+    (Heaviside(1.0), step_rotation([0.0, 3.0, 6.0], [0.1, 0.02, -0.1]), np.linspace(0.5, 4 * math.pi, 12), 65),
     (PowerLaw(1.0, 2), 0.5, np.linspace(0.5, 6.0, 12), 17),
     (Linear(1.0, 0.5), 0.5, np.linspace(0.5, 6.0, 12), 33),
-], ids=["heaviside-startup", "heaviside-steps", "power-startup", "linear-startup"])
+], ids=["heaviside-startup", "heaviside-steps", "heaviside-steps-reverse-flow", "power-startup",
+       "linear-startup"])
 def test_doubling_the_nodes_changes_the_torque_by_at_most_1e_8(yf, rotation, times, nodes):
     rows = node_convergence(Material(1.0, 1.0, yf), WIDE, rotation, times, nodes=nodes, levels=2)
     assert rows[0][0] == nodes
     assert rows[0][1] <= 1e-8, rows
+
+
+def test_the_oscillation_converges_in_the_nodes_at_the_measured_rate():
+    """Omega = 0.5 cos t, Heaviside: reverse yielding through radii that flowed forwards leaves thin bands of
+    their own history (one or two nodes), so the convergence is slow (over [0.5, 4 pi]: 6.2e-5, 1.2e-7, 1.3e-8 at
+    33 -> 65 -> 129 -> 257).  Held over the first period (the first reverse sweep through the radius where the
+    forward front stopped, t ~ 3.9): 3.2e-7 at 33 -> 65, 3.9e-8 at 65 -> 129."""
+    rows = node_convergence(Material(1.0, 1.0, Heaviside(1.0)), WIDE, oscillating_rotation(0.5, 1.0),
+                            np.linspace(0.5, 2 * math.pi, 12), nodes=65, levels=2)
+    assert rows[0][1] <= 8e-8, rows
 
 
 def test_the_result_says_it_is_numerical():

@@ -66,14 +66,16 @@ Numerical method (``method="ode"``)
       crossings) and at the breakpoints of a piecewise-constant Omega.
 
 Convergence in the number of radial nodes (measured; docs/couette_rotation.md has the table, from
-``python3 -c "from vep_exact.couette_rotation import convergence_table; print(convergence_table())"``)
-    max over the output times of |Gamma_N - Gamma_2N| / max|Gamma_2N|: start-up (Heaviside with the
-    front in the gap, Linear, PowerLaw) and PowerLaw steps reach 3e-10 .. 1e-11 at 33 -> 65 nodes.
-    Limitation: reverse yielding through a region that has already flowed (an oscillation of the
-    Heaviside h, steps that reverse Omega) converges only slowly (6e-5 at 33 -> 65 for
-    Omega = 0.5 cos t): a thin band of radii with its own history holds one or two nodes, its
-    interpolant is of low order, and the torque jumps by the discretisation error when such a run
-    is born.
+``python3 -c "from vep_exact.couette_rotation import convergence_table; print(convergence_table(levels=6))"``)
+    max over 12 output times of |Gamma_N - Gamma_2N| / max|Gamma_2N|: start-up (Heaviside with the
+    front in the gap, Linear, PowerLaw) and PowerLaw steps reach 3e-10 .. 1e-11 at 33 -> 65 nodes;
+    Heaviside steps that reverse Omega (reverse flow from the inner wall) 4e-11 at 65 -> 129.
+    Limitation: reverse yielding that sweeps through the radius where an earlier front stopped (an
+    oscillation of the Heaviside h) converges slowly, 6.2e-5, 1.2e-7, 1.3e-8, 3.2e-9 at 33 -> 65
+    -> 129 -> 257 -> 513 for Omega = 0.5 cos t (1e-8 only from 257 nodes on): a thin band of radii
+    with its own history holds one or two nodes as the front reaches it, its interpolant is of low
+    order (spikes of Gamma of order h^2 at the crossing), and the torque jumps by the
+    discretisation error when such a run is born.
 
 Imposed rotations supported: :func:`constant_rotation` (start-up), :func:`step_rotation`
 (piecewise constant) and :func:`oscillating_rotation` (Omega0 cos(omega t), theta =
@@ -654,7 +656,8 @@ def convergence_table(nodes=9, levels=4, cases=None):
     """The measured table of docs/couette_rotation.md: relative change of Gamma(t) when the nodes double.
 
     R2/R1 = 1.5, H = 1, mu = eta = U_Y = 1, from rest; 12 output times over [0.5, 4 pi]; ``cases``: the
-    indices of the rows to compute (default all six, ~80 s).
+    indices of the rows to compute (default all six: ~80 s at ``levels=4``, ~3 min at ``levels=6``, the table
+    of the docs).
 
     >>> lines = convergence_table(nodes=17, levels=2, cases=[3]).splitlines()
     >>> lines[0], lines[2].split("|")[1].strip(), float(lines[2].split("|")[2]) < 1e-8
