@@ -12,6 +12,8 @@ TRUTH_DPS digits, quoted to 50 digits) and its run time:
 
 * the float64 exact path;
 * the mp exact path at 15, 30, 50, 100 digits;
+* the certified path (``certify=True``: Arb balls of python-flint) at 15, 30, 50, 100 digits for the
+  moduli scenes of the certifiable families, the error of the enclosures' midpoints;
 * the numerical reference (vep_exact.reference: scipy solve_ivp with events)
   with RK45, DOP853, Radau, LSODA at rtol 1e-6, 1e-9, 1e-12, each under a
   wall-clock limit (``time_limit``) so that a stalled integrator is reported
@@ -72,6 +74,20 @@ class Scene:
 
         r = creep(self.material, self.params["sigma"], list(self.params["times"]), ctx=ctx)
         return list(r.U) + list(r.strain)
+
+    def certified(self, dps):
+        """Midpoints of the certified enclosures (moduli scenes of a certifiable family), None otherwise."""
+        if self.kind != "moduli":
+            return None
+        from vep_exact.cycle_moduli import moduli
+        from vep_exact.errors import InvalidParameter
+
+        try:
+            r = moduli(self.material, [repr(g) for g in self.params["gamma"]], repr(self.params["omega"]), dps=dps,
+                       certify=True)
+        except InvalidParameter:
+            return None
+        return list(r.storage) + list(r.loss)
 
     def reference(self, method, rtol):
         from vep_exact import reference as ref
@@ -161,6 +177,7 @@ def run_performance(quick=False):
             rows.append(dict(scene=sc.name, method="exact mp", setting=f"{d} digits", error=rel_err_mp(vals, truth),
                              time=t, status="ok"))
             print(rows[-1], flush=True)
+        rows += certified_rows(sc, truth, quick)
         for meth in (METHODS[-1:] if quick else METHODS):
             for rtol in (RTOLS[:2] if quick else RTOLS):
                 t0 = time.perf_counter()
@@ -268,7 +285,8 @@ def plot(rows, path):
     nrow = math.ceil(len(names) / ncol)
     fig, axes = plt.subplots(nrow, ncol, figsize=(4.6 * ncol, 3.7 * nrow), squeeze=False)
     styles = {"exact float64": ("o", "C0"), "exact mp": ("s", "C1"), "reference RK45": ("^", "C2"),
-              "reference DOP853": ("v", "C3"), "reference Radau": ("D", "C4"), "reference LSODA": ("P", "C5")}
+              "reference DOP853": ("v", "C3"), "reference Radau": ("D", "C4"), "reference LSODA": ("P", "C5"),
+              "certified": ("*", "C6")}
     floor = 1e-110
     for ax, name in zip(axes.ravel(), names):
         for meth, (mk, col) in styles.items():
@@ -277,7 +295,7 @@ def plot(rows, path):
             if ok:
                 ax.plot([r["time"] for r in ok], [max(r["error"], floor) for r in ok], marker=mk, color=col,
                         label=meth, lw=1.2, ms=5)
-                if meth == "exact mp":
+                if meth in ("exact mp", "certified"):
                     for r in ok:
                         ax.annotate(r["setting"].split()[0], (r["time"], max(r["error"], floor)), fontsize=6,
                                     xytext=(3, 3), textcoords="offset points", color=col)
@@ -545,6 +563,63 @@ ACCURACY_NOTES = [
 ]
 
 
+#: digits of the certified path (python-flint's Arb balls; moduli scenes)
+CERTIFIED_DPS = (15, 30, 50, 100)
+
+
+def certified_rows(sc, truth, quick=False):
+    """The certified path's rows of a scene: error of the enclosures' midpoints and run time per digits."""
+    rows = []
+    if sc.kind != "moduli" or importlib.util.find_spec("flint") is None:
+        return rows
+    for d in (CERTIFIED_DPS[:2] if quick else CERTIFIED_DPS):
+        t0 = time.perf_counter()
+        vals = sc.certified(d)
+        t = time.perf_counter() - t0
+        if vals is None:
+            break
+        rows.append(dict(scene=sc.name, method="certified", setting=f"{d} digits", error=rel_err_mp(vals, truth),
+                         time=t, status="ok"))
+        print(rows[-1], flush=True)
+    return rows
+
+
+def add_certified_to_page(path, fig_path):
+    """Measure the certified rows of every scene and put them into the table of the page (replacing earlier
+    certified rows), then redraw the diagrams from the table."""
+    rows = [r for r in rows_from_page(path) if r["method"] != "certified"]
+    new = []
+    for sc in scenes():
+        if sc.kind == "moduli":
+            new += certified_rows(sc, sc.exact(mp(TRUTH_DPS)))
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
+    lines = text.split("\n")
+    out, done = [], False
+    for ln in lines:
+        cells = [c.strip() for c in ln.strip().strip("|").split("|")]
+        if ln.startswith("| ") and len(cells) == 6 and cells[1] == "certified":
+            continue
+        out.append(ln)
+    # after the last row of each scene's reference block, the certified rows of that scene
+    final = []
+    for i, ln in enumerate(out):
+        final.append(ln)
+        cells = [c.strip() for c in ln.strip().strip("|").split("|")]
+        nxt = out[i + 1] if i + 1 < len(out) else ""
+        ncells = [c.strip() for c in nxt.strip().strip("|").split("|")]
+        if ln.startswith("| ") and len(cells) == 6 and cells[1] == "exact mp" and not (
+                nxt.startswith("| ") and len(ncells) == 6 and ncells[1] == "exact mp"):
+            for r in new:
+                if r["scene"] == cells[0]:
+                    final.append(f"| {r['scene']} | certified | {r['setting']} | {_fmt_err(r['error'])} | "
+                                 f"{_fmt_t(r['time'])} | {r['status']} |")
+    with open(path, "w", encoding="utf-8") as f:
+        f.write("\n".join(final))
+    plot(rows + new, fig_path)
+    return new
+
+
 def rows_from_page(path):
     """The measurement rows of the table of an existing docs/performance.md (times back in seconds)."""
     units = {"µs": 1e-6, "ms": 1e-3, "s": 1.0}
@@ -598,8 +673,14 @@ def main(argv=None):
                    help="draw the work-precision diagrams from the table of docs/performance.md, add the speed "
                         "section (bench_speed.py; small sizes with --quick-speed) and rewrite the page: no new run "
                         "of the scenes")
+    p.add_argument("--add-certified", dest="add_certified", action="store_true",
+                   help="measure the certified path of the moduli scenes and put its rows into the table of "
+                        "docs/performance.md (replacing earlier ones), then redraw the diagrams: no other run")
     args = p.parse_args(argv)
     docs = os.path.join(ROOT, "docs")
+    if args.add_certified:
+        add_certified_to_page(os.path.join(docs, "performance.md"), os.path.join(docs, "figures", "work_precision.png"))
+        return 0
     if args.redraw:
         from bench_speed import measure
 
