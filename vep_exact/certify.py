@@ -21,7 +21,9 @@ the target (cancellation costs precision, never correctness).  The inputs enter 
   resp. cot(k U_Y e^s)/k (k = pi/(2 U_Y)); s_m by bisection on Arb balls, then interval Newton; the plastic
   G' by ``acb.integral`` of 2 t^2 sqrt((D/t^2)(U_m + Lp(s))) e^s, s = s_m + t^2, D = Lp(s_m) - Lp(s)
   written without its cancellation (and D/t^2 enclosed by D' on a ball holding t = 0, so that the square
-  root has no branch point there); the elastic segment from q = U_m/gamma (eq. (C): 2 gamma - Lp_m = U_m);
+  root has no branch point there; Sin2: D and Lp as products of sinc factors, :func:`_sin2_factors`, and beyond
+  t = 1 in x = s - s_m with e^{x/2} outside the root, so that no factor e^x loses its dependency on the
+  quadrature's wide complex balls); the elastic segment from q = U_m/gamma (eq. (C): 2 gamma - Lp_m = U_m);
   G''_ep in closed form (U_Y^2 [-x^2/2 - log(1 - x^2)/2], resp. U tan(kU)/k + log cos(kU)/k^2 - U^2/2
   at U_m), by its integral int_0^{U_m} U h/(1 - h) dU below U_m = U_Y/2 where the closed form cancels.
 
@@ -326,6 +328,38 @@ def _log1p(z, analytic):
     return z.log1p()
 
 
+def _expm1_over(flint, x):
+    """expm1(x)/x of an acb ball: the quotient away from 0; on a ball holding 0 the ball 1 +- (e^r - 1 - r)/r,
+    r >= |x| on the ball (|sum_{j>=1} x^j/(j + 1)!| <= sum r^j/(j + 1)!)."""
+    if not x.contains(0):
+        return x.expm1() / x
+    r = flint.arb(x.abs_upper())
+    if r == 0:
+        return x * 0 + 1
+    b = (r.exp() - 1 - r) / r
+    return x * 0 + flint.acb(flint.arb(1, b.upper()), flint.arb(0, b.upper()))
+
+
+def _sin2_factors(flint, x, es, c, sinc_c, k, Yb, Umc, scaled=False):
+    """(A, B) with A B = Dx (U_m + Lp(s)) e^{2s} for h = sin^2(k U) in s = s_m + x (k = pi/(2 U_Y)).
+
+    With y = k U_Y e^s = c e^x (c = k U_Y e^{s_m}), D = (cot c - cot y)/k = sin(y - c)/(k sin c sin y) and
+    y - c = c expm1(x), sin z = z sinc z, e^{s_m}/(k c) = 1/(k^2 U_Y):
+    A = D e^s/x = (expm1(x)/x) sinc(c expm1 x)/(k^2 U_Y sinc(c) sinc(y)),
+    B = U_m e^s + e^s Lp = U_m e^s + cos(y)/(k^2 U_Y sinc(y)).  Unlike sin(c expm1 x)/(x sin y) and cot(y)/k,
+    whose factors e^x grow together and lose their dependency on a wide complex ball (the ball of A B then
+    holds 0 and the square root is indeterminate), A and B are products of factors that each stay near 1 or
+    vary as e^x alone.  ``scaled``: x e^{-x} A = -expm1(-x) sinc(c expm1 x)/(k^2 U_Y sinc(c) sinc(y)) instead
+    of A (near 1 wherever Re x >= 1).
+    """
+    y = c * x.exp()
+    sy = y.sinc()
+    e1 = -(-x).expm1() if scaled else _expm1_over(flint, x)
+    A = e1 * (c * x.expm1()).sinc() / (k * k * Yb * sinc_c * sy)
+    B = Umc * es + y.cos() / (k * k * Yb * sy)
+    return A, B
+
+
 def _smooth(flint, g, Y, kind):
     """(U_m, G'/mu, G''_ep/mu) balls for the power law n = 2 and Sin2 (U_y = 0).
 
@@ -347,9 +381,9 @@ def _smooth(flint, g, Y, kind):
     seg = certify_power.elastic_segment(flint, gb, p, q, tol)
     smc, Umc, k = acb(sm), acb(Um), fam.k
     em = smc.exp()
-    sin_km = (k * Yb * sm.exp()).sin()
 
     c = k * Yb * em                                          # sin2: k U_Y e^{s_m}
+    sinc_c = c.sinc()
 
     def integrand(t, analytic):
         x = t * t
@@ -361,15 +395,23 @@ def _smooth(flint, g, Y, kind):
             Fx = es / (2 - es) if x.contains(0) else _log1p(em * x.expm1() / (2 - es), analytic) / x
             Dx = Yb / 2 * (Fx + 1)
             Lp = Yb / 2 * ((2 - es).log(analytic=analytic) - s)
-        else:                         # D = sin(c expm1(x))/(k sin(k w_m) sin(k w)), (sin(c expm1(x)))' = c e^x cos(..)
-            kw = k * Yb * es
-            num = c * x.exp() * (c * x.expm1()).cos() if x.contains(0) else (c * x.expm1()).sin() / x
-            Dx = num / (k * sin_km * kw.sin())
-            Lp = kw.cot() / k                                # analytic at U = 0 (k w = pi/2), unlike 1/tan
+        else:                         # the factors e^x of D and of 1/Lp cancelled by hand (see _sin2_factors)
+            A, B = _sin2_factors(flint, x, es, c, sinc_c, k, Yb, Umc)
+            return 2 * x * (A * B).sqrt(analytic=analytic)
         # 2 t sqrt(D (2 gamma - D)) e^s = 2 t^2 sqrt(Dx (U_m + Lp(s))) e^s: no branch point at t = 0
         return 2 * x * (Dx * (Umc + Lp)).sqrt(analytic=analytic) * es
 
-    I = acb.integral(integrand, 0, (-sm).sqrt(), rel_tol=tol, abs_tol=tol * seg / Yb)    # seg, I > 0
+    if kind == "sin2" and sm < -2:
+        # beyond t = 1 in x = s - s_m itself (2 t^2 sqrt(AB) dt = sqrt(x AB) dx = e^{x/2} sqrt(x e^{-x} A B) dx):
+        # the growth e^{x/2} outside the square root, whose argument stays near a constant on wide balls
+        def in_x(x, analytic):
+            A, B = _sin2_factors(flint, x, (smc + x).exp(), c, sinc_c, k, Yb, Umc, scaled=True)
+            return (x / 2).exp() * (A * B).sqrt(analytic=analytic)
+
+        I = (acb.integral(integrand, 0, 1, rel_tol=tol, abs_tol=tol * seg / Yb)
+             + acb.integral(in_x, 1, -sm, rel_tol=tol, abs_tol=tol * seg / Yb))
+    else:
+        I = acb.integral(integrand, 0, (-sm).sqrt(), rel_tol=tol, abs_tol=tol * seg / Yb)    # seg, I > 0
     g1 = 2 * (seg + Yb * I.real) / (arb.pi() * gb * gb)
     if Um < Yb / 2:
         def h_loss(U, analytic):                             # U h/(1 - h)
