@@ -21,10 +21,11 @@ omega function).  The moduli of the cycle are :mod:`vep_exact.cycle_moduli`.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import precision as _precision
 from .context import as_context
 from .errors import InvalidParameter, NoConvergence, check_positive
 
@@ -317,6 +318,15 @@ class PeriodicCycle:
     approach: str = "geometric"
     #: the elastic strain the sample was prepared in (at t = 0, where eps = 0)
     U0: object = 0
+    #: mp: (working context, gamma, omega, U_m, U_mean) with the guard digits of
+    #: :func:`vep_exact.precision.working_context`; the samples are computed from them and rounded once
+    work: object = field(default=None, repr=False, compare=False)
+
+    def _at_work(self):
+        """(context, gamma, omega, U_m, U_mean) the closed forms are evaluated with."""
+        if self.work is None:
+            return self.ctx, self.gamma, self.omega, self.U_m, self.U_mean
+        return self.work
 
     @property
     def mean_stress(self):
@@ -328,12 +338,13 @@ class PeriodicCycle:
         """The contraction factor -(1 - h(U_m)) of the half-cycle map where the approach is geometric, else None."""
         if self.approach != "geometric":
             return None
-        return -saturation(self.material, self.gamma, self.ctx)["one_minus_h"]
+        return -self.saturation["one_minus_h"]
 
     @property
     def saturation(self):
         """U_Y - U_m, its log, 1 - h(U_m) and its log, without cancellation (:func:`saturation`)."""
-        return saturation(self.material, self.gamma, self.ctx)
+        ctx, gamma = self._at_work()[:2]
+        return {k: _precision.rounded(self.ctx, v) for k, v in saturation(self.material, gamma, ctx).items()}
 
     @property
     def saturation_gap(self):
@@ -347,17 +358,21 @@ class PeriodicCycle:
 
     @property
     def period(self):
-        return 2 * self.ctx.pi / self.omega
+        ctx, _, om, _, _ = self._at_work()
+        return _precision.rounded(self.ctx, 2 * ctx.pi / om)
 
     def U_up(self, eps):
         """U on the up-leg at strain(s) eps in [-gamma, gamma] (closed forms)."""
-        ctx = self.ctx
+        return _precision.rounded(self.ctx, self._U_up(eps))
+
+    def _U_up(self, eps):
+        ctx, gamma, _, Um, _ = self._at_work()
         yf = self.material.yield_function
         eps = ctx.array(eps)
         Uy = yf.U_y_in(ctx)
-        e1 = -self.gamma + self.U_m + Uy   # end of the elastic part
-        el = np.asarray(eps <= e1, dtype=bool) | bool(self.gamma <= Uy)
-        Ue = eps + self.gamma - self.U_m
+        e1 = -gamma + Um + Uy   # end of the elastic part
+        el = np.asarray(eps <= e1, dtype=bool) | bool(gamma <= Uy)
+        Ue = eps + gamma - Um
         delta = ctx.where(el, 0 * eps, eps - e1)
         # the array on the left of every mp operation: mpf * ndarray first tries (and fails) to convert the
         # array through its repr, which costs more than the arithmetic
@@ -366,32 +381,35 @@ class PeriodicCycle:
 
     def sample(self, t):
         """(t, strain, U, stress) at times t (s): U(t + T/2) = -U(t), period T = 2 pi/omega."""
-        ctx = self.ctx
+        return tuple(_precision.rounded(self.ctx, v) for v in self._sample(t))
+
+    def _sample(self, t):
+        ctx, gamma, omega, _, U_mean = self._at_work()
         t = ctx.array(t)
         tf = np.asarray(ctx.to_float(t), dtype=float)
         if tf.size and not np.all(np.isfinite(tf)):
             bad = float(tf[~np.isfinite(tf)].ravel()[0])
             raise InvalidParameter(f"t={bad!r} must be finite (a time in s)")
         mu, eta = self.material.params(ctx)
-        th = t * self.omega   # the array on the left (see U_up)
-        eps = ctx.sin(th) * self.gamma
-        rate = ctx.cos(th) * (self.gamma * self.omega)
+        th = t * omega   # the array on the left (see U_up)
+        eps = ctx.sin(th) * gamma
+        rate = ctx.cos(th) * (gamma * omega)
         # phase reduced to [-pi/2, 3pi/2): up-leg on [-pi/2, pi/2]
         two_pi = 2 * ctx.pi
         ph = th + ctx.pi / 2
         k = np.floor(np.asarray(ctx.to_float(ph / two_pi), dtype=float))
         ph = ph - ctx.array(k) * two_pi if ctx.is_mp else ph - k * two_pi  # mp: k as mpf, not float
         up = np.asarray(ph <= ctx.pi, dtype=bool)
-        Uu = self.U_up(ctx.where(up, eps, -eps))   # once: the down-leg is the up-leg reflected
+        Uu = self._U_up(ctx.where(up, eps, -eps))   # once: the down-leg is the up-leg reflected
         U = ctx.where(up, Uu, -Uu)
-        if bool(self.U_mean != 0):   # an elastic cycle around a prepared mean strain
-            U = U + self.U_mean
+        if bool(U_mean != 0):   # an elastic cycle around a prepared mean strain
+            U = U + U_mean
         stress = U * mu + rate * eta
         return t, eps, U, stress
 
     def records(self, points=64):
-        ctx = self.ctx
-        T = self.period
+        ctx, _, om, _, _ = self._at_work()
+        T = 2 * ctx.pi / om
         # mp: the sample times at the working precision; float64: one vectorised arange
         t = ctx.array([T * k / points for k in range(points)]) if ctx.is_mp else np.arange(points) * float(T) / points
         t, e, U, s = self.sample(t)
@@ -428,6 +446,22 @@ def _prepared_state(material, g, U0, ctx):
     return sign * (thr - g), ("exact" if yf.abrupt else "algebraic"), U0
 
 
+def _near_onset(out, work, yf, gamma):
+    """The working context of the cycle: ``work`` plus, for a smooth h with U_y > 0, the conditioning digits
+    of gamma against U_y once more.  h vanishes linearly at U_y, so gamma - U_m (the first joint, U = 0 at
+    eps = U_m - gamma) is of second order in gamma - U_y: at gamma = U_y (1 + 1e-12) it is 1e-24 of U_y and
+    cancels twice the digits of gamma - U_y."""
+    if not out.is_mp or yf.abrupt or getattr(yf, "dps_limit", lambda: None)() is not None:
+        return work
+    from .context import MAX_WORK_DPS, mp
+
+    try:
+        extra = _precision.conditioning_digits([gamma], [getattr(yf, "U_y", None)])
+    except (TypeError, ValueError, ArithmeticError):
+        extra = 0
+    return mp(min(work.dps + extra, MAX_WORK_DPS)) if extra else work
+
+
 def periodic_cycle(material, gamma, omega=1, ctx=None, dps=None, *, U0=None, certify=False) -> PeriodicCycle:
     """The exact periodic cycle of eps = gamma sin(omega t) (fixed point of the half-cycle map, eq. (C)).
 
@@ -449,7 +483,11 @@ def periodic_cycle(material, gamma, omega=1, ctx=None, dps=None, *, U0=None, cer
 
         return certified_cycle(material, gamma, omega, certify_dps(ctx, dps, U0=U0))
     material = _material(material)
-    ctx = as_context(ctx, dps)
+    out = as_context(ctx, dps)
+    # mp: computed with guard digits from the conditioning of gamma against U_y, U_Y (gamma read at them),
+    # then rounded once (vep_exact.precision)
+    ctx = _precision.working_context(out, material.yield_function, gamma)
+    ctx = _near_onset(out, ctx, material.yield_function, gamma)
     g, shape = _gamma_array(gamma, ctx)
     if shape != ():
         raise InvalidParameter("periodic_cycle takes one amplitude gamma")
@@ -465,7 +503,11 @@ def periodic_cycle(material, gamma, omega=1, ctx=None, dps=None, *, U0=None, cer
         strains.append(e)
         times.append(base / om if seg.direction > 0 else (ctx.pi - base) / om)
     U_mean, approach, U0 = _prepared_state(material, g, U0, ctx)
-    return PeriodicCycle(material, g, om, Um, path, tuple(times), tuple(strains), ctx, U_mean, approach, U0)
+    if not out.is_mp:
+        return PeriodicCycle(material, g, om, Um, path, tuple(times), tuple(strains), ctx, U_mean, approach, U0)
+    r = lambda x: _precision.rounded(out, x)   # noqa: E731
+    return PeriodicCycle(material, r(g), r(om), r(Um), path, tuple(r(x) for x in times), tuple(r(x) for x in strains),
+                         out, r(U_mean), approach, r(U0), work=(ctx, g, om, Um, U_mean))
 
 
 def transient_cycles(material, gamma, n_half_cycles=20, ctx=None, *, dps=None, U0=0):
