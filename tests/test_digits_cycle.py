@@ -64,3 +64,19 @@ def test_prepared_cycle_is_rounded_once():
     assert _err(c30.U_mean, c60.U_mean, c60.U_mean) <= TOL
     for a, b in zip(c30.records(5), c60.records(5)):
         assert _err(a["U"], b["U"], c60.gamma) <= TOL
+
+
+@pytest.mark.parametrize("name", FAMILIES)
+def test_loading_from_rest_to_the_last_digit_near_the_thresholds(name):
+    """Loading from rest is well conditioned at strains within 1e-12 of U_Y (and of U_y): U(eps) and the
+    stress at 30 digits agree with 60 digits without extra guard digits."""
+    from vep_exact.shear import imposed_shear, leg
+
+    m = Material("1", "0.1", FAMILIES[name])
+    ratios = ["0.999999999999", "1.000000000001", "3", "1e5"] + (
+        ["0.499999999999", "0.500000000001"] if name == "linear" else [])
+    strains = [str(Decimal(r) * Decimal(UY)) for r in ratios]
+    a, b = imposed_shear(m, strains, rate="0.1", dps=30), imposed_shear(m, strains, rate="0.1", dps=60)
+    la, lb = leg(FAMILIES[name], "0", strains, dps=30), leg(FAMILIES[name], "0", strains, dps=60)
+    for x, y, s, t, p, q in zip(a.U, b.U, a.stress, b.stress, la, lb):
+        assert _err(x, y, y) <= TOL and _err(s, t, t) <= TOL and _err(p, q, q) <= TOL
