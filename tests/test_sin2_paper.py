@@ -50,7 +50,13 @@ def test_cli_yield_sin2_paper(capsys):
     import json
 
     rec = json.loads(out)[0]
-    assert rec["storage_modulus"] == float(ref.storage) and rec["loss_modulus"] == float(ref.loss)
+    # --a 0.1 is read exactly (U_Y = pi/20), the API's float 0.1 is 0.1 + 5.6e-18: the same moduli within
+    # float64's stated accuracy, and the command's within its error estimate of the 40-digit value at a = 1/10
+    assert rec["storage_modulus"] == pytest.approx(float(ref.storage), rel=1e-15)
+    assert rec["loss_modulus"] == pytest.approx(float(ref.loss), rel=1e-15)
+    exact = moduli(Material(1, 0, Sin2.from_paper("0.1")), "0.001", dps=40)
+    for key, v in (("storage_modulus", exact.storage), ("loss_modulus", exact.loss)):
+        assert abs(rec[key] - float(v)) <= max(rec["error_estimate"], 4e-16 * abs(float(v))), key
     assert abs(rec["storage_modulus"] - (1 - 0.01 ** 2 / 8)) < 1e-9
 
 

@@ -30,7 +30,7 @@ the target (cancellation costs precision, never correctness).  The inputs enter 
 The working precision starts at 3.33 d + 32 bits and is raised by the bits the measured widths miss the
 target by (a cancellation costs a fixed number of digits, which the first attempt measures).
 
-The power law with any other exact rational n: :mod:`vep_exact.certify_power` (its strain
+The power law with any other exact rational n: ``vep_exact.certify_power`` (its strain
 U 2F1(1, 1/n; 1 + 1/n; (U/U_Y)^n) by Arb's rigorous hypergeometric function and the logarithmic
 z -> 1 - z series with a tail bound, G' in two variables that keep the integrands holomorphic).
 

@@ -10,7 +10,7 @@ nor Sin2, whose t(U) is a quadrature; anything else is refused in one line):
 * :func:`certified_loading`, U(eps) along the monotone leg from rest (Table I, eq. ``finite_Um``):
   min(eps, U_Y) (abrupt h); U_Y - a exp(-(eps - U_y)/a), a = U_Y - U_y, above U_y (linear h, the power
   law n = 1 being U_y = 0); U_Y tanh(eps/U_Y) (n = 2); atan(k eps)/k, k = pi/(2 U_Y) (sin^2); for any
-  other n the root of eps(U) = U 2F1(1, 1/n; 1 + 1/n; (U/U_Y)^n) = eps (:mod:`vep_exact.certify_power`);
+  other n the root of eps(U) = U 2F1(1, 1/n; 1 + 1/n; (U/U_Y)^n) = eps (``vep_exact.certify_power``);
 * :func:`certified_creep`, creep from rest under a constant stress sigma (paper, section "Creep under
   constant applied stress", lambda dU/dt = (s - U)(1 - h(U)), s = sigma/mu): the elastic
   U = s (1 - e^{-t/lambda}); the onset time lambda log(s/(s - U_y)) and, for the abrupt h, the yield
@@ -436,7 +436,17 @@ class CertifiedCycle:
 def certified_cycle(material, gamma, omega=1, dps=30) -> CertifiedCycle:
     """Certified U_m, G', G'' and the switch strains and times of the periodic cycle (eq. (C); see
     :class:`CertifiedCycle`).  The joints are exact given U_m: strains -gamma + U_m (+ U_y) and their
-    mirrors, times asin(eps/gamma)/omega on the up-leg, (pi - asin(eps/gamma))/omega on the down-leg."""
+    mirrors, times asin(eps/gamma)/omega on the up-leg, (pi - asin(eps/gamma))/omega on the down-leg.
+
+    Examples
+    --------
+    Abrupt yielding at gamma = 2 U_Y: U_m = U_Y, G' = mu/2 exactly enough to show (x - sin x)/(2 pi), x = pi:
+
+    >>> from vep_exact import Material, Heaviside
+    >>> c = certified_cycle(Material(1, 0, Heaviside("0.5")), "1", dps=16)
+    >>> c.U_m_enclosure, c.storage_enclosure
+    (('5.00000000000000000e-1', '5.00000000000000000e-1'), ('5.00000000000000000e-1', '5.00000000000000000e-1'))
+    """
     from .certify import certified_moduli
 
     flint, out, material, kind, Y, Uy = _setup(material, dps)

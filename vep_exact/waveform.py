@@ -361,7 +361,7 @@ def _waveform_one(gamma, material, omega, points_per_cycle, cycles, kwargs):
 
 def waveforms(material, gammas, omega=1, points_per_cycle=1024, cycles=2, *, executor=None, progress=None,
               **kwargs):
-    """[:func:`waveform` (material, gamma, omega, points_per_cycle, cycles, **kwargs) for gamma in gammas], in
+    """[:func:`waveform` (material, gamma, omega, points_per_cycle, cycles, ``**kwargs``) for gamma in gammas], in
     order, one task per amplitude on ``executor`` (:func:`vep_exact.parallel.sweep`: the same digits whatever
     runs them); ``kwargs``: n_harmonics, analysis, ctx, dps, U0.
 

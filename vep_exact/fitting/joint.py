@@ -24,7 +24,7 @@ model of the same data).
 
 Identifiability.  A parameter on which no data set depends (the shape parameters of a flow
 curve) or that moves along a null direction of the Jacobian (mu and U_Y of a flow curve, where
-only mu U_Y counts) is reported in :attr:`ProtocolFit.not_identified`, with a note.
+only mu U_Y counts) is reported in ``ProtocolFit.not_identified``, with a note.
 """
 
 from __future__ import annotations
