@@ -28,7 +28,7 @@ LAYERS = [
     ("families",),
     ("material",),
     ("progress", "parallel", "segments", "stitch", "shear", "cycle", "heaviside_sweep", "moduli_scalar", "cycle_moduli",
-     "certify_power", "certify", "certify_scenes", "asymptotes", "amplitude_interpolant",
+     "certify_power", "certify_custom", "certify", "certify_scenes", "asymptotes", "amplitude_interpolant",
      "creep", "stress_history", "couette", "couette_creep", "couette_rotation", "phase", "reference"),
     ("derivation_sections", "symbolic", "symbolic_custom", "moduli_symbolic", "derivation_latex", "derivation_doc"),
     ("formatting", "plotting", "laos", "stress_laos", "couette_oscillation", "waveform", "sweepio", "fitting", "paper",
@@ -38,7 +38,7 @@ LAYERS = [
 
 #: modules allowed to import sympy: the symbolic side (derivations, compilation, the parser of user formulas)
 SYMPY_OK = {"symbolic_compile", "symbolic", "symbolic_custom", "moduli_symbolic", "derivation_latex", "derivation_doc",
-            "formula"}
+            "formula", "certify_custom"}
 
 
 def _modules():

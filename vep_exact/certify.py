@@ -32,7 +32,11 @@ The power law with any other exact rational n: :mod:`vep_exact.certify_power` (i
 U 2F1(1, 1/n; 1 + 1/n; (U/U_Y)^n) by Arb's rigorous hypergeometric function and the logarithmic
 z -> 1 - z series with a tail bound, G' in two variables that keep the integrands holomorphic).
 
-Anything else (a user formula, a parameter without an exact value) is refused in one line (:class:`~vep_exact.errors.InvalidParameter`), never answered with an unproven interval.
+A user formula (:class:`~vep_exact.families.CustomYield`): :mod:`vep_exact.certify_custom` (its sympy
+expression walked onto Arb functions, the strain an integral, G' a double integral with rigorous inner
+values, each branch of Min/Max/Piecewise/Abs/Heaviside proven on [0, U_m]; U_y = 0 and clipped h only).
+
+Anything else (a formula with no Arb counterpart, a parameter without an exact value) is refused in one line (:class:`~vep_exact.errors.InvalidParameter`), never answered with an unproven interval.
 """
 
 from __future__ import annotations
@@ -42,7 +46,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from . import certify_power
+from . import certify_custom, certify_power
 from .errors import InvalidParameter, NoConvergence
 from .precision import exact
 
@@ -387,7 +391,7 @@ def _smooth(flint, g, Y, kind):
 
 
 def _family(yf):
-    from .families import Heaviside, Linear, PowerLaw, Sin2
+    from .families import CustomYield, Heaviside, Linear, PowerLaw, Sin2
 
     if type(yf) is Heaviside:
         return "heaviside"
@@ -397,12 +401,14 @@ def _family(yf):
         return "power2"
     if type(yf) is Sin2:
         return "sin2"
+    if type(yf) is CustomYield:
+        return "custom"
     if type(yf) is PowerLaw:
         if exact(yf.n) is None:
             raise InvalidParameter(f"certify: n={yf.n!r} has no exact rational value")
         return "power"
     raise InvalidParameter(f"certify: the {yf.kind} yield function cannot be certified (certified: heaviside, "
-                           "linear, power, sin2); drop certify=True for its mp value with guard digits")
+                           "linear, power, sin2, custom); drop certify=True for its mp value with guard digits")
 
 
 def certified_moduli(material, gamma, omega=1, dps=30) -> CertifiedModuliResult:
@@ -433,6 +439,8 @@ def certified_moduli(material, gamma, omega=1, dps=30) -> CertifiedModuliResult:
     Y = _rational("U_Y", yf.U_Y)
     Uy = _rational("U_y", yf.U_y) if kind == "linear" else Y
     n_exact = exact(yf.n) if kind == "power" else None
+    if kind == "custom":
+        certify_custom.prepare(flint, yf)            # refused before any amplitude, in one line
     scalar = isinstance(gamma, str) or np.ndim(gamma) == 0
     shape = () if scalar else np.shape(gamma)
     vals = [gamma] if scalar else list(np.asarray(gamma, dtype=object).ravel())
@@ -454,6 +462,8 @@ def certified_moduli(material, gamma, omega=1, dps=30) -> CertifiedModuliResult:
                     Um, g1, g2 = _linear(flint, g, Y, Uy)
                 elif kind == "power":
                     Um, g1, g2 = certify_power.moduli(flint, g, Y, n_exact)
+                elif kind == "custom":
+                    Um, g1, g2 = certify_custom.moduli(flint, g, yf)
                 else:
                     Um, g1, g2 = _smooth(flint, g, Y, kind)
                 G1 = _ball(flint, mu) * g1

@@ -4,8 +4,9 @@ The companion of :mod:`vep_exact.certify` (the moduli) for the other closed form
 number is an Arb ball (python-flint, optional) whose radius bounds every rounding, at a working precision
 raised (by the bits the measured widths miss the target by) until the relative width is at most
 10^-(d-1); the inputs enter as exact rationals (:func:`vep_exact.precision.exact`).  Certified here,
-for the Heaviside, Linear, PowerLaw and Sin2 families (creep: not the power law with n other than 1 and 2
-nor Sin2, whose t(U) is a quadrature; anything else is refused in one line):
+for the Heaviside, Linear, PowerLaw and Sin2 families and a CustomYield (creep: not the power law with n other
+than 1 and 2, Sin2 nor a CustomYield, whose t(U) is a quadrature; the CustomYield by
+:mod:`vep_exact.certify_custom`; anything else is refused in one line):
 
 * :func:`certified_loading`, U(eps) along the monotone leg from rest (Table I, eq. ``finite_Um``):
   min(eps, U_Y) (abrupt h); U_Y - a exp(-(eps - U_y)/a), a = U_Y - U_y, above U_y (linear h, the power
@@ -42,7 +43,7 @@ import numpy as np
 from .certify import (_ball, _bisect_then_newton, _endpoint, _family, _flint, _linear_root, _material, _next_prec, _rational,
                       _rel_width,
                       _smooth_root, _Smooth, enclosure_strings)
-from . import certify_power
+from . import certify_custom, certify_power
 from .errors import InvalidParameter, NoConvergence
 
 __all__ = ["certified_loading", "certified_creep", "certified_cycle_amplitude", "certified_cycle", "CertifiedValues",
@@ -154,9 +155,11 @@ def _values(name, values):
 
 
 # ----------------------------------------------------------------------------- loading from rest
-def _loading_ball(flint, kind, Y, Uy, e, n=None):
-    """U(e) >= 0 along the leg from rest at the exact rational strain e >= 0."""
+def _loading_ball(flint, kind, Y, Uy, e, n=None, yf=None):
+    """U(e) >= 0 along the leg from rest at the exact rational strain e >= 0 (``yf``: a CustomYield's)."""
     arb = flint.arb
+    if kind == "custom":
+        return certify_custom.loading(flint, yf, e) if e > 0 else arb(0)
     if kind == "heaviside" or e <= Uy and kind == "linear":
         return _ball(flint, min(e, Y) if kind == "heaviside" else e)
     if kind == "power":
@@ -185,13 +188,16 @@ def certified_loading(material, strain, dps=30) -> CertifiedValues:
     rows = []
     for q in qs:
         sgn = -1 if q < 0 else 1
-        rows.append(_certify(flint, dps, lambda: [sgn * _loading_ball(flint, kind, Y, Uy, abs(q), _n(material))],
+        rows.append(_certify(flint, dps, lambda: [sgn * _loading_ball(flint, kind, Y, Uy, abs(q), _n(material),
+                                                                             material.yield_function)],
                              "loading")[0])
     return CertifiedValues(out.array([_mid(out, flint, b) for b, _ in rows]), [e for _, e in rows], out)
 
 
 # ----------------------------------------------------------------------------- the cycle amplitude
-def _amplitude_ball(flint, kind, Y, Uy, g, n=None):
+def _amplitude_ball(flint, kind, Y, Uy, g, n=None, yf=None):
+    if kind == "custom":
+        return certify_custom.amplitude(flint, yf, g)
     if kind == "heaviside" or g <= Uy:
         return _ball(flint, min(g, Y))
     if kind == "power":
@@ -214,7 +220,7 @@ def certified_cycle_amplitude(material, gamma, dps=30) -> CertifiedValues:
     vals, qs = _values("gamma", gamma)
     if any(q <= 0 for q in qs):
         raise InvalidParameter(f"gamma={vals!r} must be > 0")
-    rows = [_certify(flint, dps, lambda: [_amplitude_ball(flint, kind, Y, Uy, q, _n(material))], "cycle amplitude")[0]
+    rows = [_certify(flint, dps, lambda: [_amplitude_ball(flint, kind, Y, Uy, q, _n(material), material.yield_function)], "cycle amplitude")[0]
             for q in qs]
     return CertifiedValues(out.array([_mid(out, flint, b) for b, _ in rows]), [e for _, e in rows], out)
 
@@ -355,8 +361,8 @@ def certified_creep(material, sigma_app, times, dps=30) -> CertifiedCreepResult:
     (('6.93147180559945309e-1', '6.93147180559945310e-1'), ('2.00000000000000000e+0', '2.00000000000000000e+0'))
     """
     flint, out, material, kind, Y, Uy = _setup(material, dps)
-    if kind in ("sin2", "power"):
-        what = "sin2" if kind == "sin2" else f"power-law (n={material.yield_function.n!r})"
+    if kind in ("sin2", "power", "custom"):
+        what = {"sin2": "sin2", "custom": "custom"}.get(kind) or f"power-law (n={material.yield_function.n!r})"
         raise InvalidParameter(f"certify: {what} creep has no closed form (its t(U) is a quadrature); certified "
                                "creep: heaviside, linear, power n = 1 and 2; drop certify=True for its mp value")
     mu, eta = _rational("mu", material.mu), _rational("eta", material.eta)
@@ -454,7 +460,7 @@ def certified_cycle(material, gamma, omega=1, dps=30) -> CertifiedCycle:
             Um = min(g, Y)
             up = [_ball(flint, Um - g)] + ([_ball(flint, Um - g + Uy)] if onset else [])
         else:
-            Um = _amplitude_ball(flint, kind, Y, Uy, g, n)
+            Um = _amplitude_ball(flint, kind, Y, Uy, g, n, material.yield_function)
             up = [Um - gb] + ([Um - gb + _ball(flint, Uy)] if onset and Uy > 0 else [])   # U = 0, U = U_y
         strains = up + [gb] + [-e for e in up]
         times = [(e / gb).asin() / omb for e in up] + [flint.arb.pi() / (2 * omb)]
