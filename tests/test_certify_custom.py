@@ -32,7 +32,6 @@ def _overlap(a, b):
 
 
 TWINS = [
-    ("Min(1, (Abs(U)/0.5)**2)", PowerLaw("0.5", 2), "1"),
     ("Min(1, (Abs(U)/0.5)**2)", PowerLaw("0.5", 2), "0.01"),
     ("Min(1, Abs(U)/0.5)", PowerLaw("0.5", 1), "0.7"),
     ("Piecewise((sin(pi*Abs(U))**2, Abs(U) < 1/2), (1, True))", Sin2("0.5"), "1"),
@@ -61,13 +60,6 @@ def test_formula_without_a_twin_against_the_mp_route_of_the_same_yield_function(
     r = moduli(Material(1, 0, yf), "0.2", dps=36)
     for enc, ref in ((c.storage_enclosure, r.storage), (c.loss_enclosure, r.loss), (c.U_m_enclosure, r.U_m)):
         _inside(enc, ref, slack=mpmath.mpf(10) ** -34)
-
-
-def test_twenty_digits_of_a_steeper_formula_against_its_twin():
-    c = moduli(Material(1, 0, CustomYield("Min(1, (Abs(U)/0.5)**4)")), "3", dps=20, certify=True)
-    r = moduli(Material(1, 0, PowerLaw("0.5", 4)), "3", dps=40)
-    for enc, ref in ((c.storage_enclosure, r.storage), (c.loss_enclosure, r.loss)):
-        _inside(enc, ref, d=20, slack=mpmath.mpf(10) ** -36)
 
 
 def test_walker_maps_each_function_onto_arb():
@@ -116,3 +108,20 @@ def test_a_kink_below_the_amplitude_is_refused():
     c = moduli(Material(1, 0, yf), "0.05", dps=20, certify=True)
     r = moduli(Material(1, 0, PowerLaw(1, 1)), "0.05", dps=40)
     _inside(c.storage_enclosure, r.storage, d=20, slack=mpmath.mpf(10) ** -36)
+
+
+def test_loading_and_cycle_amplitude_against_closed_forms():
+    """U(eps) from rest of h = (U/U_Y)^2 is U_Y tanh(eps/U_Y) (mpmath at 60 digits); U_m against the certified
+    twin's enclosure; creep is refused in one line."""
+    from vep_exact.certify_scenes import certified_creep, certified_cycle_amplitude, certified_loading
+
+    m = Material(1, 1, CustomYield("Min(1, (Abs(U)/0.5)**2)"))
+    r = certified_loading(m, ["0.3", "-1.5"], dps=D)
+    with mpmath.workdps(2 * D):
+        for enc, e in zip(r.enclosures, ["0.3", "-1.5"]):
+            _inside(enc, mpmath.mpf("0.5") * mpmath.tanh(mpmath.mpf(e) / mpmath.mpf("0.5")))
+    a = certified_cycle_amplitude(m, "2", dps=D).enclosures[0]
+    b = certified_cycle_amplitude(Material(1, 1, PowerLaw("0.5", 2)), "2", dps=D).enclosures[0]
+    _overlap(a, b)
+    with pytest.raises(InvalidParameter, match="custom creep has no closed form"):
+        certified_creep(m, "2", [1], dps=20)

@@ -42,7 +42,9 @@ raises the working precision where 1 - h cancels (U_m near U_Y costs about -s_m/
 h'(U_Y) > 0): deep saturation (gamma >> U_Y with h'(U_Y) > 0) ends in ``NoConvergence``, never in an
 unproven interval.
 
-Cost (measured at 30 digits on a shared 2-core machine): see the tests; a few seconds per amplitude.
+Cost (measured at 30 digits on a shared 2-core machine, one amplitude): (e^U - 1)/(e - 1) at gamma = U_Y 1.2 s,
+the sin^2 formula at gamma = 2 U_Y 3.5 s, (U/U_Y)^2 at gamma = U_Y/5 1.4 s; where 1 - h cancels deeply
+(gamma >= 2 U_Y with h'(U_Y) > 0) minutes (the inner integrals at raised precision).
 """
 
 from __future__ import annotations
