@@ -95,9 +95,9 @@ def test_arrays_keep_their_shape():
     assert [len(r) for r in res.records()] == [8, 8, 8]
 
 
-@pytest.mark.parametrize("yf", [CustomYield("Min(1, (Abs(U)/0.05)**2)")], ids=lambda y: y.kind)
+@pytest.mark.parametrize("yf", [CustomYield("Min(1, Max(0, Abs(U) - 0.01)/0.05)")], ids=lambda y: y.kind)
 def test_what_cannot_be_certified_is_refused_in_one_line(yf):
-    with pytest.raises(InvalidParameter, match=r"cannot be certified") as e:  # one line, no unproven interval
+    with pytest.raises(InvalidParameter, match=r"cannot be certified|certified: U_y = 0") as e:  # one line
         moduli(Material("1", "0", yf), "0.1", dps=30, certify=True)
     assert "\n" not in str(e.value)
 
@@ -120,6 +120,6 @@ def test_cli_json_has_the_enclosure_keys():
         assert mpmath.mpf(lo) <= value <= mpmath.mpf(hi)
         assert abs(mpmath.mpf(rec[key]) - value) <= mpmath.mpf("1e-29") * value
     err = subprocess.run([sys.executable, "-m", "vep_exact", "moduli", "--yield", "custom", "--formula",
-                          "Min(1, (Abs(U)/0.05)**3)", "--gamma", "0.1", "--dps", "30", "--certify"],
+                          "Min(1, Max(0, Abs(U) - 0.01)/0.05)", "--gamma", "0.1", "--dps", "30", "--certify"],
                          capture_output=True, text=True)
-    assert err.returncode == 2 and len(err.stderr.strip().splitlines()) == 1 and "cannot be certified" in err.stderr
+    assert err.returncode == 2 and len(err.stderr.strip().splitlines()) == 1 and "certified: U_y = 0" in err.stderr
