@@ -82,8 +82,8 @@ def test_loading_and_amplitude_below_the_thresholds_are_exact():
 
 @pytest.mark.parametrize("call, message", [
     (lambda: certified_loading(Material(1, 0, PowerLaw(1, PiMultiple(1))), "1", dps=D), "no exact rational"),
-    (lambda: certified_cycle_amplitude(Material(1, 0, CustomYield("Min(1, (Abs(U)/0.05)**3)")), "1", dps=D),
-     "cannot be certified"),
+    (lambda: certified_cycle_amplitude(Material(1, 0, CustomYield("Min(1, Max(0, Abs(U) - 0.01)/0.05)")), "1", dps=D),
+     "certified: U_y = 0"),
     (lambda: certified_creep(Material(1, 1, Sin2(1)), "2", ["1"], dps=D), "sin2 creep has no closed form"),
     (lambda: certified_creep(Material(1, 0, Heaviside(1)), "2", ["1"], dps=D), "eta = 0"),
     (lambda: certified_loading(Material(1, 0, Sin2(PiMultiple("1/2"))), "1", dps=D), "no exact rational"),
