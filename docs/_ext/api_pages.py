@@ -64,7 +64,7 @@ GROUPS = [
       "fitting.solve", "fitting.covariance", "fitting.likelihood", "fitting.profile", "fitting.identification",
       "fitting.resampling", "fitting.bayes", "fitting.compare", "fitting.joint", "fitting.joint_problem",
       "fitting.protocols", "fitting.starts", "fitting.forward_waveform", "fitting.plot_measurements",
-      "couette_radial", "moduli_records"]),
+      "couette_radial", "moduli_records", "certify_power", "certify_custom"]),
 ]
 
 #: pages whose modules are shown by their docstring alone (no table, no page per name)
