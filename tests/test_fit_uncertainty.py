@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import sys
+from pathlib import Path
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -354,3 +355,26 @@ def test_the_profile_of_a_ratio_parameter_holds_its_natural_value():
         x0 = [math.log(f.params["mu"]), 0.0, math.log(f.params["U_Y"])]
         r = minimize(m2, x0, method="Nelder-Mead", options={"xatol": 1e-10, "fatol": 1e-10, "maxiter": 4000})
         assert r.fun - best == pytest.approx(chi2_threshold(0.95), abs=0.05)
+
+
+def test_a_plasticity_yield_fitted_at_zero_gets_an_interval_from_zero():
+    """Creep of a linear material with 1 % noise hardly identifies U_y: fits end at U_y ~ 0 (the bound of its
+    ratio).  Its profile is in the natural value, so the interval starts at the bound 0 and reaches past the
+    truth (U_y = 0.03), instead of collapsing onto the estimate."""
+    sys.path.insert(0, str(Path(__file__).parent))
+    from fit_data import MAKERS, truth
+    from vep_exact.fitting import fit_measurements
+    from vep_exact.measurement import Measurement
+    from vep_exact.fitting.protocols import OBSERVED
+
+    clean = MAKERS["creep"]("linear")
+    rng = np.random.default_rng(2)
+    cols = dict(clean.columns)
+    y = cols[OBSERVED["creep"][0]]
+    cols[OBSERVED["creep"][0]] = y + 0.01 * np.sqrt(np.mean(y ** 2)) * rng.standard_normal(y.size)
+    f = fit_measurements([Measurement("creep", cols)], "linear")
+    assert f.params["U_y"] < 1e-6                      # the estimate sits at the bound
+    prof = profile_likelihood(f, names=("U_y",))
+    lo, hi = prof.intervals()["U_y"]
+    assert prof["U_y"].lower_status == "bound" and lo == 0.0
+    assert prof["U_y"].upper_status == "found" and hi > truth("linear")["U_y"]

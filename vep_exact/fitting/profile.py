@@ -240,45 +240,48 @@ class _NaturalOfRatio:
     """The problem in coordinates where the natural value of a ratio parameter can be held fixed.
 
     A ratio coordinate z_i = U_y/U_Y held fixed while U_Y is refitted profiles the ratio, not U_y.  Here
-    z'_i = log U_y and the slot j of the reference (U_Y) holds the ratio r = U_y/U_Y, within the ratio's
-    bounds (its lower bound raised to 1e-9, where U_Y = U_y/r stays finite); then U_Y = U_y/r, and every
-    other coordinate is unchanged.  A box-bounded change of variables: holding z'_i fixed holds U_y, and
-    every (U_y, r) maps to a feasible point.  Jacobian by the chain rule.
+    z'_i = U_y itself (>= 0) and the slot j of the reference holds w = log(U_Y - U_y/r_max) (r_max the
+    ratio's upper bound, 0.98), so U_Y = U_y/r_max + e^w: every (U_y, w) is a feasible point, U_y = 0
+    included (then U_Y = e^w), and holding z'_i holds U_y.  Every other coordinate is unchanged; the
+    Jacobian by the chain rule.
     """
 
     def __init__(self, pb, i, j):
         self.pb, self.i, self.j = pb, i, j
         self.free = pb.free
+        self.r_max = float(pb.hi[i])
         self.lo = np.array(pb.lo, dtype=float)
         self.hi = np.array(pb.hi, dtype=float)
-        self.lo[i], self.hi[i] = -np.inf, np.inf
-        self.lo[j], self.hi[j] = max(float(pb.lo[i]), 1e-9), float(pb.hi[i])
+        self.lo[i], self.hi[i] = 0.0, np.inf
+        self.lo[j], self.hi[j] = -np.inf, np.inf
         self.blocks = getattr(pb, "blocks", None)
         self._names = (pb.free[i], pb.free[j])
 
-    def _natural_params(self, zp):
-        """The natural parameters at z'."""
+    def _params(self, zp):
+        uy_name, UY_name = self._names
         z = np.array(zp, dtype=float)
         z[self.i] = 0.5 * (self.pb.lo[self.i] + self.pb.hi[self.i])   # a feasible placeholder ratio
-        uy_name, UY_name = self._names
-        z[self.j] = self.pb.to_internal({**self.pb.to_params(z), UY_name: 1.0})[self.j]
+        z[self.j] = 0.0
         p = dict(self.pb.to_params(z))
-        p[uy_name] = math.exp(zp[self.i])
-        p[UY_name] = p[uy_name] / zp[self.j]
+        p[uy_name] = max(float(zp[self.i]), 0.0)
+        p[UY_name] = p[uy_name] / self.r_max + math.exp(zp[self.j])
         return p
 
     def inner(self, zp):
-        p = self._natural_params(zp)
+        p = self._params(zp)
+        uy_name, UY_name = self._names
         z = np.array(zp, dtype=float)
-        z[self.i] = zp[self.j]                                    # the ratio
-        z[self.j] = self.pb.to_internal(p)[self.j]                # U_Y's own coordinate
+        z[self.i] = p[uy_name] / p[UY_name]
+        z[self.j] = self.pb.coords[UY_name].internal(p, UY_name)
         return z
 
     def outer(self, z):
+        uy_name, UY_name = self._names
         p = self.pb.to_params(z)
         zp = np.array(z, dtype=float)
-        zp[self.i] = math.log(float(p[self._names[0]]))
-        zp[self.j] = z[self.i]
+        zp[self.i] = float(p[uy_name])
+        gap = float(p[UY_name]) - float(p[uy_name]) / self.r_max
+        zp[self.j] = math.log(max(gap, 1e-300))
         return zp
 
     def resid(self, zp):
@@ -287,14 +290,18 @@ class _NaturalOfRatio:
     def jac(self, zp):
         z = self.inner(zp)
         J = np.asarray(self.pb.jac(z), dtype=float)
+        uy_name, UY_name = self._names
         p = self.pb.to_params(z)
-        UY_name = self._names[1]
-        dUY_dzj = self.pb.coords[UY_name].derivative(p, UY_name)  # d U_Y / d z_j
-        UY, r = float(p[UY_name]), float(zp[self.j])
+        Uy, UY = float(p[uy_name]), float(p[UY_name])
+        e_w = math.exp(zp[self.j])
+        dUY_dzj = self.pb.coords[UY_name].derivative(p, UY_name)       # d U_Y / d z_j
         M = np.eye(len(self.free))
-        M[self.i, self.i], M[self.i, self.j] = 0.0, 1.0           # z_i = r
-        M[self.j, self.i] = UY / dUY_dzj                          # z_j(U_Y = U_y/r): d/dlog U_y
-        M[self.j, self.j] = -UY / r / dUY_dzj                     # and d/dr
+        # z_i = U_y/U_Y with U_Y = U_y/r_max + e^w; z_j = c(U_Y)
+        dUY_dUy, dUY_dw = 1.0 / self.r_max, e_w
+        M[self.i, self.i] = 1.0 / UY - Uy / UY ** 2 * dUY_dUy
+        M[self.i, self.j] = -Uy / UY ** 2 * dUY_dw
+        M[self.j, self.i] = dUY_dUy / dUY_dzj
+        M[self.j, self.j] = dUY_dw / dUY_dzj
         return J @ M
 
     def to_params(self, zp):
@@ -334,7 +341,9 @@ class _Side:
 
     def beyond_limit(self, t):
         v = _natural(self.pb, self.points[t][0], self.i)
-        if self.v0 != 0 and v / self.v0 > 0:
+        natural = self.z0[self.i] == self.v0          # the coordinate is the natural value itself (U_y)
+        if self.v0 != 0 and v / self.v0 > 0 and not (natural and abs(self.v0) <= self.se):
+            # a factor away from the optimum (not for a natural value near zero: there, steps of se)
             r = abs(v / self.v0)
             return r > self.factor or r < 1.0 / self.factor
         return abs(t) > self.factor * max(self.se, abs(self.z0[self.i]))
@@ -444,7 +453,7 @@ def profile_likelihood(fit, z=None, *, level=0.95, names=None, search_factor=1e3
         i = free.index(name)
         pb_i, like_i, z0_i, d0_i, cov_i = pb, like, z0, d0, cov
         j = _ratio_of(pb, i)
-        if j is not None and _natural(pb, z0, i) > 0:
+        if j is not None:
             # a ratio coordinate (U_y/U_Y): profile the natural value, not the ratio
             pb_i = _NaturalOfRatio(pb, i, j)
             z0_i = pb_i.outer(z0)
