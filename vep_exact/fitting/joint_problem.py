@@ -24,7 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InvalidParameter, NoConvergence
-from .parameters import shape_names, unit_of
+from .parameters import CoordinateMap, shape_names, unit_of
 
 __all__ = ["JointProblem", "H"]
 
@@ -36,7 +36,7 @@ _REJECT = 1e3
 FAILURES = (NoConvergence, InvalidParameter, OverflowError, FloatingPointError, ZeroDivisionError, ValueError)
 
 
-class JointProblem:
+class JointProblem(CoordinateMap):
     """Weighted residuals of several data sets sharing one material, in the internal coordinates of ``free``.
 
     Attributes
@@ -100,28 +100,7 @@ class JointProblem:
         self.failed_points = []
         self._cache = {}
 
-    # -------------------------------------------------------------- coordinates
-    def to_internal(self, p):
-        return np.array([self.coords[k].internal(p, k) for k in self.free], dtype=float)
-
-    def to_params(self, z):
-        """The natural parameters at z (a ratio parameter is set after the value it is a ratio of)."""
-        p = dict(self.p0)
-        ratios = []
-        for k, v in zip(self.free, np.asarray(z, dtype=float)):
-            c = self.coords[k]
-            if c.relative_to:
-                ratios.append((k, c, float(v)))
-            else:
-                p[k] = c.natural(float(v), p)
-        for k, c, v in ratios:
-            p[k] = c.natural(v, p)
-        return p
-
-    def feasible(self, p):
-        return all(p[k] < p[c.relative_to] for k, c in self.coords.items() if c.relative_to)
-
-    # -------------------------------------------------------------- the model
+    # -------------------------------------------------------------- the model (coordinates: CoordinateMap)
     def model_values(self, j, z):
         """(values, exact) of data set j at z (cached)."""
         key = (j,) + tuple(np.asarray(z, dtype=float).tolist())

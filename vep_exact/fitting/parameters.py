@@ -30,7 +30,7 @@ import numpy as np
 from ..errors import InvalidParameter
 
 __all__ = ["YIELD_PARAMETERS", "fit_kinds", "check_kind", "parameter_names", "shape_names", "make_yield_function",
-           "unit_shape", "natural_shape", "unit_of", "shape_keywords", "coordinates", "Coordinate"]
+           "unit_shape", "natural_shape", "unit_of", "shape_keywords", "coordinates", "Coordinate", "CoordinateMap"]
 
 
 def fit_kinds() -> tuple:
@@ -289,3 +289,46 @@ _COORDINATES = {"mu": _Log(), "U_Y": _Log(), "U_y": _Ratio("U_Y", 0.98), "n": _B
 def coordinates(names, eta_scale) -> dict:
     """The coordinate of each name (eta scaled by ``eta_scale``), in the order of ``names``."""
     return {k: (_Scaled(eta_scale) if k == "eta" else _COORDINATES.get(k, _PLAIN)) for k in names}
+
+
+class CoordinateMap:
+    """The map between the internal coordinates z of the free parameters and the natural parameters.
+
+    Shared by the fit problems (:class:`~.solve.Problem`, :class:`~.joint_problem.JointProblem`), which set
+    ``free`` (names), ``coords`` (a :class:`Coordinate` per name) and ``p0`` (every parameter: the fixed
+    ones keep these values).
+
+    Examples
+    --------
+    >>> m = CoordinateMap()
+    >>> m.free, m.p0 = ("mu", "U_Y", "U_y"), {"mu": 1.0, "eta": 0.0, "U_Y": 1.0, "U_y": 0.1}
+    >>> m.coords = coordinates(("mu", "eta", "U_Y", "U_y"), 1.0)
+    >>> p = m.to_params(m.to_internal({"mu": 2.0, "eta": 0.0, "U_Y": 0.5, "U_y": 0.25}))
+    >>> [round(p[k], 12) for k in ("mu", "U_Y", "U_y")], m.feasible(p)
+    ([2.0, 0.5, 0.25], True)
+    """
+
+    free: tuple = ()
+    coords: dict = {}
+    p0: dict = {}
+
+    def to_internal(self, p):
+        return np.array([self.coords[k].internal(p, k) for k in self.free], dtype=float)
+
+    def to_params(self, z):
+        """The natural parameters at z (a ratio parameter is set after the value it is a ratio of)."""
+        p = dict(self.p0)
+        ratios = []
+        for k, v in zip(self.free, np.asarray(z, dtype=float)):
+            c = self.coords[k]
+            if c.relative_to:
+                ratios.append((k, c, float(v)))
+            else:
+                p[k] = c.natural(float(v), p)
+        for k, c, v in ratios:
+            p[k] = c.natural(v, p)
+        return p
+
+    def feasible(self, p):
+        """False where a ratio parameter (U_y) is not below its reference (U_Y)."""
+        return all(p[k] < p[c.relative_to] for k, c in self.coords.items() if c.relative_to)

@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InvalidParameter, NoConvergence
+from .parameters import CoordinateMap
 
 __all__ = ["Problem", "solve"]
 
@@ -22,7 +23,7 @@ H = 1e-7
 _REJECT = 1e3
 
 
-class Problem:
+class Problem(CoordinateMap):
     """The fit of the unit moduli of ``kind`` to a sorted sweep in the internal coordinates z of ``free``.
 
     Parameters
@@ -57,29 +58,7 @@ class Problem:
         self.failed_points = []
         self._cache = {}
 
-    # -------------------------------------------------------------- coordinates
-    def to_internal(self, p):
-        return np.array([self.coords[k].internal(p, k) for k in self.free])
-
-    def to_params(self, z):
-        """The parameters at z; a ratio parameter is set after the value it is a ratio of."""
-        p = dict(self.p0)
-        ratios = []
-        for k, v in zip(self.free, z):
-            c = self.coords[k]
-            if c.relative_to:
-                ratios.append((k, c, float(v)))
-            else:
-                p[k] = c.natural(float(v), p)
-        for k, c, v in ratios:
-            p[k] = c.natural(v, p)
-        return p
-
-    def feasible(self, p):
-        """False where a ratio parameter (U_y) is not below its reference (U_Y)."""
-        return all(p[k] < p[c.relative_to] for k, c in self.coords.items() if c.relative_to)
-
-    # -------------------------------------------------------------- the model
+    # -------------------------------------------------------------- the model (coordinates: CoordinateMap)
     def unit(self, z):
         """(p, f1, f2): parameters and the normalised moduli at x = gamma/U_Y (cached per z)."""
         from .model import unit_moduli
