@@ -350,7 +350,8 @@ def test_tiny_U_y_periodic_cycle(ratio, dps):
     _check_path(c.path, m.yield_function, ctx)
     # the up-leg from -U_m ends at +U_m, the down-leg back at -U_m
     start, top, end = turning_states(c.path)
-    assert start == -c.U_m and abs(float(top - c.U_m)) <= tol and abs(float(end + c.U_m)) <= tol
+    # the path is kept at the cycle's working precision (guard digits), U_m is rounded once to dps
+    assert abs(float(start + c.U_m)) <= tol and abs(float(top - c.U_m)) <= tol and abs(float(end + c.U_m)) <= tol
     T = c.period
     ts = [T * k / 7 for k in range(7)]
     _, eps, U, _ = c.sample(ctx.array(ts))
