@@ -61,7 +61,8 @@ class UnitFormula:
     def __init__(self, formula):
         from ..families.custom import CustomYield
 
-        yf = formula if isinstance(formula, CustomYield) else CustomYield(formula)
+        # a yield function given already (its kind, through the family protocol), else the text of one
+        yf = formula if getattr(formula, "kind", None) == "custom" else CustomYield(formula)
         if abs(float(yf.U_Y) - 1.0) > 1e-9:
             raise InvalidParameter(f"the formula {yf.formula!r} reaches h = 1 at U = {float(yf.U_Y):.6g}: give the "
                                    "shape at U_Y = 1 (h reaching 1 at U = 1), the fit rescales it by U_Y")
